@@ -1,0 +1,121 @@
+//! The flow a model sees in one sample, and the reduced (dimensionless) rates built from it.
+//!
+//! Sign conventions: alpha positive nose-up relative to the flow; q positive nose-up (body
+//! pitch rate); control deflections positive trailing-edge down. Angles in radians, rates
+//! in rad/s, airspeed in m/s. Reduced rates use the reference length c (chord):
+//! `q_hat = q c / (2 V)`, `alpha_dot_hat = alpha_dot c / (2 V)`; characteristic times of
+//! the separation-lag model are given in units of `c / V`.
+
+use crate::real::Real;
+use crate::status::{Flags, StepError};
+
+/// Largest number of control-surface deflections a sample carries.
+pub const MAX_CONTROLS: usize = 4;
+
+/// Airspeed below which reduced quantities are computed at this value instead (m/s), and
+/// [`Flags::LOW_AIRSPEED`] is raised: c/(2V) is unbounded as V -> 0 (tail slide, tunnel
+/// start-up), and a bounded, flagged result is more useful to a simulator than infinity.
+pub const MIN_AIRSPEED_M_S: f64 = 0.5;
+
+/// One sample of the flow about the model.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct FlowSample<F> {
+    /// Angle of attack (rad).
+    pub alpha_rad: F,
+    /// Rate of change of the angle of attack (rad/s).
+    pub alpha_dot_rad_s: F,
+    /// Body pitch rate (rad/s). On a pure-pitch rig q = alpha_dot.
+    pub q_rad_s: F,
+    /// Airspeed (m/s).
+    pub airspeed_m_s: F,
+    /// Control-surface deflections (rad), in the order the model's tables name them.
+    pub controls_rad: [F; MAX_CONTROLS],
+}
+
+impl<F: Real> FlowSample<F> {
+    /// A pure-pitch sample (q = alpha_dot, no control deflection).
+    pub fn pitch(alpha_rad: F, alpha_dot_rad_s: F, airspeed_m_s: F) -> Self {
+        FlowSample {
+            alpha_rad,
+            alpha_dot_rad_s,
+            q_rad_s: alpha_dot_rad_s,
+            airspeed_m_s,
+            controls_rad: [F::ZERO; MAX_CONTROLS],
+        }
+    }
+
+    /// `Err(NonFiniteInput)` when any field is NaN or infinite.
+    pub fn check_finite(&self) -> Result<(), StepError> {
+        let scalars = [
+            self.alpha_rad,
+            self.alpha_dot_rad_s,
+            self.q_rad_s,
+            self.airspeed_m_s,
+        ];
+        if scalars
+            .iter()
+            .chain(self.controls_rad.iter())
+            .all(|v| v.is_finite())
+        {
+            Ok(())
+        } else {
+            Err(StepError::NonFiniteInput)
+        }
+    }
+
+    /// The reduced rates for reference length `c_m` (m). Airspeed is taken as its magnitude
+    /// and limited below by [`MIN_AIRSPEED_M_S`] (flagged).
+    #[inline]
+    pub fn reduced(&self, c_m: F) -> (Reduced<F>, Flags) {
+        let v_min = F::from_f64(MIN_AIRSPEED_M_S);
+        let speed = self.airspeed_m_s.abs();
+        let mut flags = Flags::NONE;
+        flags.set_if(speed < v_min, Flags::LOW_AIRSPEED);
+        let v = speed.max(v_min);
+        let half_c_over_v = c_m / (F::TWO * v);
+        (
+            Reduced {
+                q_hat: self.q_rad_s * half_c_over_v,
+                alpha_dot_hat: self.alpha_dot_rad_s * half_c_over_v,
+                c_over_v_s: c_m / v,
+            },
+            flags,
+        )
+    }
+}
+
+/// Dimensionless rates and the convective time of one sample.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Reduced<F> {
+    /// q c / (2 V)
+    pub q_hat: F,
+    /// alpha_dot c / (2 V)
+    pub alpha_dot_hat: F,
+    /// c / V (s): the unit of the separation-lag characteristic times.
+    pub c_over_v_s: F,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn reduced_rates_follow_the_definitions() {
+        let s = FlowSample::pitch(0.1_f64, 1.0, 20.0);
+        let (r, f) = s.reduced(0.5);
+        assert!(f.is_empty());
+        assert!((r.q_hat - 1.0 * 0.5 / 40.0).abs() < 1e-15);
+        assert!((r.c_over_v_s - 0.025).abs() < 1e-15);
+    }
+
+    #[test]
+    fn zero_airspeed_is_bounded_and_flagged() {
+        let s = FlowSample::pitch(0.1_f64, 1.0, 0.0);
+        let (r, f) = s.reduced(0.5);
+        assert!(f.contains(Flags::LOW_AIRSPEED));
+        assert!(r.q_hat.is_finite() && r.c_over_v_s.is_finite());
+        assert!(FlowSample::pitch(f64::NAN, 0.0, 1.0)
+            .check_finite()
+            .is_err());
+    }
+}

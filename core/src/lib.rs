@@ -1,0 +1,17 @@
+//! hialpha-core: every model that runs in a simulation, `no_std` and allocation-free.
+//!
+//! Models are generic over the float type ([`real::Real`]: `f32` for a Cortex-M4F, `f64` for
+//! hosts); their parameters (borrowed `const` tables) are kept apart from their state, so one
+//! parameter set drives any number of states. Nothing here knows about files, FMI or C.
+#![cfg_attr(not(any(test, feature = "std")), no_std)]
+#![forbid(unsafe_code)]
+#![warn(missing_docs)]
+
+pub mod flow;
+pub mod real;
+pub mod status;
+pub mod table;
+
+pub use flow::{FlowSample, Reduced};
+pub use real::Real;
+pub use status::{Flags, StepError};

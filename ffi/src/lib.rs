@@ -1,0 +1,1 @@
+//! C ABI over hialpha-core (filled by the C ABI issue).

@@ -1,0 +1,29 @@
+#!/usr/bin/env bash
+# Every test hialpha has, on a fresh machine of this kind: installs what is missing
+# (scripts/setup.sh), then fmt, clippy with warnings denied, the workspace tests, and each
+# cross-tool stage in scripts/test.d/ (embedded build and QEMU comparison, C ABI under
+# valgrind and ASan, FMUs through fmpy, the bounded fuzz run), in file-name order.
+set -euo pipefail
+cd "$(dirname "${BASH_SOURCE[0]}")/.."
+start=$(date +%s)
+stage() { printf '\n=== %s (%ss)\n' "$1" "$(( $(date +%s) - start ))"; }
+
+stage setup
+bash scripts/setup.sh
+
+stage "cargo fmt --check"
+cargo fmt --all -- --check
+
+stage "cargo clippy -D warnings"
+cargo clippy --workspace --all-targets --locked -- -D warnings
+
+stage "cargo test --workspace"
+cargo test --workspace --locked --release
+
+for s in scripts/test.d/*.sh; do
+  [ -e "$s" ] || continue
+  stage "$s"
+  bash "$s"
+done
+
+stage "all tests passed"

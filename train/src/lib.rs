@@ -1,0 +1,1 @@
+//! hialpha-train: the std tool around the core (campaigns, identification, diagnosis, simulation).

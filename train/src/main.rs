@@ -1,0 +1,5 @@
+//! The `hialpha` command line.
+fn main() {
+    eprintln!("hialpha: no subcommands yet");
+    std::process::exit(2);
+}
