@@ -7,8 +7,17 @@
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
+pub mod aero;
+pub mod aircraft;
+pub mod blocks;
+pub mod default_model;
 pub mod flow;
+pub mod model;
+pub mod nn;
+pub mod onera;
+pub mod quasi_steady;
 pub mod real;
+pub mod separation_lag;
 pub mod status;
 pub mod table;
 

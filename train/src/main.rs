@@ -1,5 +1,40 @@
 //! The `hialpha` command line.
+use clap::{Parser, Subcommand};
+use hialpha_train::{compare, diagnose, generate, identify, simulate};
+
+/// hialpha: unsteady aerodynamics at high angles of attack.
+#[derive(Debug, Parser)]
+#[command(name = "hialpha", version, about)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Make a campaign with the virtual wind tunnel.
+    Generate(generate::Args),
+    /// Identify one model from a campaign; writes model.json and model.rs.
+    Identify(identify::Args),
+    /// The first seed's comparison of models on held-out runs.
+    Compare(compare::Args),
+    /// Show what the quasi-steady model gets wrong, name the cause, extend, measure the gain.
+    Diagnose(diagnose::Args),
+    /// Fly a 6-DOF scenario.
+    Simulate(simulate::Args),
+}
+
 fn main() {
-    eprintln!("hialpha: no subcommands yet");
-    std::process::exit(2);
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Generate(a) => generate::run(a),
+        Command::Identify(a) => identify::run(a),
+        Command::Compare(a) => compare::run(a),
+        Command::Diagnose(a) => diagnose::run(a),
+        Command::Simulate(a) => simulate::run(a),
+    };
+    if let Err(e) = result {
+        eprintln!("hialpha: error: {e:#}");
+        std::process::exit(1);
+    }
 }

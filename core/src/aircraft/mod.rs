@@ -1,0 +1,1 @@
+//! Six-degree-of-freedom aircraft (in progress).

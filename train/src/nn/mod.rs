@@ -1,0 +1,1 @@
+//! Neural-network training (Levenberg-Marquardt with Bayesian regularization), in progress.
