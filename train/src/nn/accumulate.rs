@@ -1,0 +1,177 @@
+//! Accumulation of the Gauss-Newton normal equations without storing the Jacobian.
+//!
+//! For each residual e_s = y_s - target_s with Jacobian row j_s = dy_s/dtheta, a group g
+//! accumulates A_g = sum_s j_s^T j_s (upper triangle only), b_g = sum_s j_s^T e_s,
+//! E_Dg = sum_s e_s^2 and n_g. Rows are buffered four at a time and added as one rank-4
+//! update (A[i][j] += r0_i r0_j + r1_i r1_j + r2_i r2_j + r3_i r3_j), which quarters the
+//! load/store traffic on A compared to rank-1 updates; the inner loop over j is contiguous
+//! and vectorises. The order of operations depends only on the order rows are pushed, so a
+//! chunk's result is the same bits on every thread and machine (no FMA contraction: Rust
+//! never fuses mul+add implicitly).
+
+/// The per-group sums of one chunk of residuals.
+#[derive(Debug, Clone)]
+pub(crate) struct GroupAcc {
+    /// Upper triangle of J^T J, row-major n x n (lower triangle left 0 until mirrored).
+    pub jtj: Vec<f64>,
+    /// J^T e.
+    pub jte: Vec<f64>,
+    /// Sum of squared residuals.
+    pub sse: f64,
+    /// Number of residuals.
+    pub count: usize,
+    buf: Vec<f64>,
+    buf_e: [f64; 4],
+    buffered: usize,
+    n: usize,
+}
+
+impl GroupAcc {
+    pub fn new(n: usize) -> Self {
+        GroupAcc {
+            jtj: vec![0.0; n * n],
+            jte: vec![0.0; n],
+            sse: 0.0,
+            count: 0,
+            buf: vec![0.0; 4 * n],
+            buf_e: [0.0; 4],
+            buffered: 0,
+            n,
+        }
+    }
+
+    /// The slot to write the next Jacobian row into; then call [`GroupAcc::commit`].
+    #[inline]
+    pub fn next_row(&mut self) -> &mut [f64] {
+        let n = self.n;
+        let k = self.buffered;
+        &mut self.buf[k * n..(k + 1) * n]
+    }
+
+    /// Accept the row last written by [`GroupAcc::next_row`] with residual `e`.
+    #[inline]
+    pub fn commit(&mut self, e: f64) {
+        self.buf_e[self.buffered] = e;
+        self.buffered += 1;
+        self.sse += e * e;
+        self.count += 1;
+        if self.buffered == 4 {
+            self.flush();
+        }
+    }
+
+    /// Add the buffered rows into A and b. Called automatically every four rows and once at
+    /// the end of a chunk.
+    pub fn flush(&mut self) {
+        let n = self.n;
+        let k = self.buffered;
+        if k == 0 {
+            return;
+        }
+        let (r0, rest) = self.buf.split_at(n);
+        let (r1, rest) = rest.split_at(n);
+        let (r2, r3) = rest.split_at(n);
+        let r3 = &r3[..n];
+        if k == 4 {
+            rank4(&mut self.jtj, n, r0, r1, r2, r3);
+        } else {
+            let rows = [r0, r1, r2, r3];
+            for r in rows.iter().take(k) {
+                rank1(&mut self.jtj, n, r);
+            }
+        }
+        let rows = [r0, r1, r2, r3];
+        for (r, &e) in rows.iter().zip(self.buf_e.iter()).take(k) {
+            for (b, &x) in self.jte.iter_mut().zip(r.iter()) {
+                *b += x * e;
+            }
+        }
+        self.buffered = 0;
+    }
+
+    /// Add `other` (a later chunk) into `self`; both must be flushed.
+    pub fn add(&mut self, other: &GroupAcc) {
+        for (a, b) in self.jtj.iter_mut().zip(&other.jtj) {
+            *a += *b;
+        }
+        for (a, b) in self.jte.iter_mut().zip(&other.jte) {
+            *a += *b;
+        }
+        self.sse += other.sse;
+        self.count += other.count;
+    }
+}
+
+#[inline]
+fn rank4(a: &mut [f64], n: usize, r0: &[f64], r1: &[f64], r2: &[f64], r3: &[f64]) {
+    for i in 0..n {
+        let (p0, p1, p2, p3) = (r0[i], r1[i], r2[i], r3[i]);
+        let row = &mut a[i * n + i..(i + 1) * n];
+        let (q0, q1, q2, q3) = (&r0[i..n], &r1[i..n], &r2[i..n], &r3[i..n]);
+        for j in 0..row.len() {
+            row[j] += (p0 * q0[j] + p1 * q1[j]) + (p2 * q2[j] + p3 * q3[j]);
+        }
+    }
+}
+
+#[inline]
+fn rank1(a: &mut [f64], n: usize, r: &[f64]) {
+    for i in 0..n {
+        let p = r[i];
+        let row = &mut a[i * n + i..(i + 1) * n];
+        let q = &r[i..n];
+        for j in 0..row.len() {
+            row[j] += p * q[j];
+        }
+    }
+}
+
+/// Per-chunk accumulators, one per group.
+#[derive(Debug, Clone)]
+pub(crate) struct ChunkAcc {
+    pub groups: Vec<GroupAcc>,
+}
+
+impl ChunkAcc {
+    pub fn new(n_params: usize, n_groups: usize) -> Self {
+        ChunkAcc {
+            groups: (0..n_groups).map(|_| GroupAcc::new(n_params)).collect(),
+        }
+    }
+
+    pub fn flush(&mut self) {
+        for g in &mut self.groups {
+            g.flush();
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn buffered_updates_equal_the_plain_sums() {
+        let n = 5;
+        let rows: Vec<Vec<f64>> = (0..11)
+            .map(|s| (0..n).map(|i| ((s * 3 + i * 5) % 7) as f64 - 3.0).collect())
+            .collect();
+        let es: Vec<f64> = (0..11).map(|s| s as f64 * 0.5 - 2.0).collect();
+        let mut g = GroupAcc::new(n);
+        for (r, &e) in rows.iter().zip(&es) {
+            g.next_row().copy_from_slice(r);
+            g.commit(e);
+        }
+        g.flush();
+        for i in 0..n {
+            for j in i..n {
+                let want: f64 = rows.iter().map(|r| r[i] * r[j]).sum();
+                assert_eq!(g.jtj[i * n + j], want);
+            }
+            let want: f64 = rows.iter().zip(&es).map(|(r, e)| r[i] * e).sum();
+            assert_eq!(g.jte[i], want);
+        }
+        assert_eq!(g.count, 11);
+        assert_eq!(g.sse, es.iter().map(|e| e * e).sum::<f64>());
+    }
+}

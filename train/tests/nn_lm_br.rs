@@ -1,0 +1,58 @@
+//! LM with Bayesian regularization on data with known truth and noise.
+
+use hialpha_train::nn::synthetic::{bench_function, bench_set};
+use hialpha_train::nn::{train_mlp, LmConfig, Regularization, StopReason};
+
+#[test]
+fn recovers_a_smooth_function_to_the_noise_floor() {
+    let sigma = 0.05;
+    let data = bench_set(4000, sigma, 11);
+    let cfg = LmConfig {
+        hidden: 10,
+        seed: 3,
+        max_epochs: 300,
+        regularization: Regularization::Conventional,
+        ..LmConfig::default()
+    };
+    let t0 = std::time::Instant::now();
+    let net = train_mlp(&data, &cfg).expect("training");
+    let r = &net.report;
+    eprintln!(
+        "epochs {} stop {:?} rmse {:.5} gamma {:.2} alpha {:.3e} noise {:.5} in {:?}",
+        r.epochs.len(),
+        r.stop_reason,
+        r.rmse,
+        r.gamma,
+        r.alpha,
+        r.groups[0].noise_std,
+        t0.elapsed()
+    );
+    assert_ne!(r.stop_reason, StopReason::MaxEpochs);
+    // Training residual at the noise floor: sigma^2 (n - gamma)/n expected.
+    assert!(r.rmse < sigma * 1.03 && r.rmse > sigma * 0.93, "rmse {}", r.rmse);
+    // The implied noise level is the true one.
+    let est = r.groups[0].noise_std;
+    assert!((est / sigma - 1.0).abs() < 0.05, "noise estimate {est}");
+    // Fewer effective parameters than weights, more than a trivial fit.
+    assert!(r.gamma > 10.0 && r.gamma < r.n_params as f64, "gamma {}", r.gamma);
+    // Against the noise-free truth on a fresh grid the error is far below the noise.
+    let mut s = 0.0;
+    let mut k = 0;
+    for i in 0..=20 {
+        for j in 0..=6 {
+            for m in 0..=6 {
+                let x = [
+                    -0.2 + 1.2 * i as f64 / 20.0,
+                    -0.5 + j as f64 / 6.0,
+                    -0.5 + m as f64 / 6.0,
+                ];
+                let e = net.predict(&x) - bench_function(&x);
+                s += e * e;
+                k += 1;
+            }
+        }
+    }
+    let rmse_truth = (s / k as f64).sqrt();
+    eprintln!("rmse against truth {rmse_truth:.5}");
+    assert!(rmse_truth < 0.3 * sigma, "rmse vs truth {rmse_truth}");
+}
