@@ -102,14 +102,41 @@ impl GroupAcc {
     }
 }
 
+/// Rank-4 update of the upper triangle. On x86-64 with AVX the same loop is compiled for
+/// 256-bit vectors: only the vector width changes, not the per-element operations (Rust
+/// never fuses or reassociates floating-point operations), so the bits are identical.
 #[inline]
 fn rank4(a: &mut [f64], n: usize, r0: &[f64], r1: &[f64], r2: &[f64], r3: &[f64]) {
+    #[cfg(target_arch = "x86_64")]
+    {
+        if std::arch::is_x86_feature_detected!("avx") {
+            // SAFETY: the CPU supports AVX (checked just above).
+            unsafe { rank4_avx(a, n, r0, r1, r2, r3) };
+            return;
+        }
+    }
+    rank4_body(a, n, r0, r1, r2, r3);
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx")]
+unsafe fn rank4_avx(a: &mut [f64], n: usize, r0: &[f64], r1: &[f64], r2: &[f64], r3: &[f64]) {
+    rank4_body(a, n, r0, r1, r2, r3);
+}
+
+#[inline(always)]
+fn rank4_body(a: &mut [f64], n: usize, r0: &[f64], r1: &[f64], r2: &[f64], r3: &[f64]) {
     for i in 0..n {
         let (p0, p1, p2, p3) = (r0[i], r1[i], r2[i], r3[i]);
         let row = &mut a[i * n + i..(i + 1) * n];
-        let (q0, q1, q2, q3) = (&r0[i..n], &r1[i..n], &r2[i..n], &r3[i..n]);
-        for j in 0..row.len() {
-            row[j] += (p0 * q0[j] + p1 * q1[j]) + (p2 * q2[j] + p3 * q3[j]);
+        for ((((x, &q0), &q1), &q2), &q3) in row
+            .iter_mut()
+            .zip(&r0[i..n])
+            .zip(&r1[i..n])
+            .zip(&r2[i..n])
+            .zip(&r3[i..n])
+        {
+            *x += (p0 * q0 + p1 * q1) + (p2 * q2 + p3 * q3);
         }
     }
 }

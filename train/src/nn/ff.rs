@@ -214,7 +214,7 @@ impl LmProblem for MlpProblem<'_> {
         let mut t = vec![0.0; self.n_hidden];
         for s in self.range(c) {
             let x = self.data.input(s);
-            let y = mlp::eval(&v, self.input_scaling, self.output_scaling, x, Some(&mut t));
+            let y = mlp::eval::<mlp::FastTanh>(&v, self.input_scaling, self.output_scaling, x, Some(&mut t));
             let g = &mut acc.groups[self.data.groups[s]];
             mlp::jacobian_row(
                 &v,
@@ -231,7 +231,7 @@ impl LmProblem for MlpProblem<'_> {
     fn sse_chunk(&self, theta: &[f64], c: usize, sse: &mut [f64]) {
         let v = ThetaView::from_theta(self.data.n_inputs, self.n_hidden, theta);
         for s in self.range(c) {
-            let y = mlp::eval(
+            let y = mlp::eval::<mlp::FastTanh>(
                 &v,
                 self.input_scaling,
                 self.output_scaling,

@@ -162,7 +162,7 @@ impl MlpWeights {
     /// Network output for one raw input vector `x` (length IN).
     pub fn predict(&self, x: &[f64]) -> f64 {
         let view = ThetaView::new(self.n_inputs, self.n_hidden, &self.w1, &self.b1, &self.w2, self.b2);
-        eval(&view, &self.input_scaling, self.output_scaling, x, None)
+        eval::<CoreTanh>(&view, &self.input_scaling, self.output_scaling, x, None)
     }
 }
 
@@ -209,66 +209,102 @@ impl<'a> ThetaView<'a> {
     }
 }
 
+/// The tanh used by a forward pass: the core's (for predictions) or the fast one
+/// (inside training loops; see [`super::fast_tanh`]).
+pub(crate) trait Activation {
+    fn tanh(x: f64) -> f64;
+    /// tanh of every element in place.
+    fn tanh_slice(v: &mut [f64]) {
+        for x in v.iter_mut() {
+            *x = Self::tanh(*x);
+        }
+    }
+}
+
+/// `Real::tanh` (libm), exactly what the core evaluates.
+#[derive(Debug)]
+pub(crate) struct CoreTanh;
+impl Activation for CoreTanh {
+    #[inline(always)]
+    fn tanh(x: f64) -> f64 {
+        Real::tanh(x)
+    }
+}
+
+/// [`super::fast_tanh::tanh`], for training loops.
+#[derive(Debug)]
+pub(crate) struct FastTanh;
+impl Activation for FastTanh {
+    #[inline(always)]
+    fn tanh(x: f64) -> f64 {
+        super::fast_tanh::tanh(x)
+    }
+    #[inline(always)]
+    fn tanh_slice(v: &mut [f64]) {
+        super::fast_tanh::tanh_in_place(v)
+    }
+}
+
 /// Forward pass. When `hidden` is given it receives t_h (length H) for the Jacobian.
-/// The summation order (bias first, then inputs in order) is the one the core uses.
+/// The summation order (bias first, then inputs in order; output bias first, then hidden
+/// units in order) is the one the core uses.
 #[inline]
-pub(crate) fn eval(
+pub(crate) fn eval<A: Activation>(
     v: &ThetaView<'_>,
     input_scaling: &[Scaling],
     output_scaling: OutputScaling,
     x: &[f64],
-    mut hidden: Option<&mut [f64]>,
+    hidden: Option<&mut [f64]>,
+) -> f64 {
+    const STACK: usize = 64;
+    let (n_in, n_h) = (v.n_in, v.n_hidden);
+    if n_in > STACK || n_h > STACK {
+        let mut s = vec![0.0; n_in];
+        let mut t = vec![0.0; n_h];
+        return eval_into::<A>(v, input_scaling, output_scaling, x, &mut s, &mut t, hidden);
+    }
+    let mut s = [0.0f64; STACK];
+    let mut t = [0.0f64; STACK];
+    eval_into::<A>(
+        v,
+        input_scaling,
+        output_scaling,
+        x,
+        &mut s[..n_in],
+        &mut t[..n_h],
+        hidden,
+    )
+}
+
+#[inline(always)]
+fn eval_into<A: Activation>(
+    v: &ThetaView<'_>,
+    input_scaling: &[Scaling],
+    output_scaling: OutputScaling,
+    x: &[f64],
+    s: &mut [f64],
+    t: &mut [f64],
+    hidden: Option<&mut [f64]>,
 ) -> f64 {
     let n_in = v.n_in;
-    let mut s = [0.0f64; 64];
-    let s = if n_in <= 64 {
-        &mut s[..n_in]
-    } else {
-        // Very wide inputs are rare (NARX with long delay lines); fall back to the heap.
-        return eval_wide(v, input_scaling, output_scaling, x, hidden);
-    };
     for i in 0..n_in {
         s[i] = (x[i] - input_scaling[i].offset) * input_scaling[i].scale;
     }
-    let mut z = v.b2;
-    for h in 0..v.n_hidden {
+    for (h, th) in t.iter_mut().enumerate() {
         let row = &v.w1[h * n_in..(h + 1) * n_in];
         let mut a = v.b1[h];
         for i in 0..n_in {
             a += row[i] * s[i];
         }
-        let t = Real::tanh(a);
-        if let Some(hb) = hidden.as_deref_mut() {
-            hb[h] = t;
-        }
-        z += v.w2[h] * t;
+        *th = a;
     }
-    z * output_scaling.gain + output_scaling.offset
-}
-
-fn eval_wide(
-    v: &ThetaView<'_>,
-    input_scaling: &[Scaling],
-    output_scaling: OutputScaling,
-    x: &[f64],
-    mut hidden: Option<&mut [f64]>,
-) -> f64 {
-    let n_in = v.n_in;
-    let s: Vec<f64> = (0..n_in)
-        .map(|i| (x[i] - input_scaling[i].offset) * input_scaling[i].scale)
-        .collect();
+    A::tanh_slice(t);
     let mut z = v.b2;
-    for h in 0..v.n_hidden {
-        let row = &v.w1[h * n_in..(h + 1) * n_in];
-        let mut a = v.b1[h];
-        for i in 0..n_in {
-            a += row[i] * s[i];
-        }
-        let t = Real::tanh(a);
-        if let Some(hb) = hidden.as_deref_mut() {
-            hb[h] = t;
-        }
-        z += v.w2[h] * t;
+    for (w, th) in v.w2.iter().zip(t.iter()) {
+        z += *w * *th;
+    }
+    if let Some(hb) = hidden {
+        hb.copy_from_slice(t);
     }
     z * output_scaling.gain + output_scaling.offset
 }
@@ -324,7 +360,7 @@ pub fn analytic_jacobian_row(weights: &MlpWeights, x: &[f64]) -> Vec<f64> {
         weights.b2,
     );
     let mut t = vec![0.0; weights.n_hidden];
-    eval(&v, &weights.input_scaling, weights.output_scaling, x, Some(&mut t));
+    eval::<CoreTanh>(&v, &weights.input_scaling, weights.output_scaling, x, Some(&mut t));
     let mut row = vec![0.0; weights.n_params()];
     jacobian_row(
         &v,

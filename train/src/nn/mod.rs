@@ -5,10 +5,12 @@
 //! API for the identification tool (in progress, see the end of this file's docs).
 
 mod accumulate;
+pub mod fast_tanh;
 pub mod ff;
 pub mod linalg;
 pub mod lm;
 pub mod mlp;
+pub mod narx;
 pub mod rng;
 pub mod synthetic;
 
@@ -17,6 +19,7 @@ pub use lm::{
     EpochRecord, GroupReport, LmConfig, Regularization, StopReason, TrainingReport,
 };
 pub use mlp::{MlpWeights, OutputScaling, Scaling};
+pub use narx::{train_narx, train_narx_observed, NarxConfig, NarxSpec, Sequence, TrainedNarx};
 
 /// What can go wrong in training; every message names the sample, run or setting.
 #[derive(Debug, thiserror::Error)]

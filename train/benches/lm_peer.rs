@@ -1,0 +1,96 @@
+//! Side-by-side speed benchmark support (harness = false): writes the benchmark data set and
+//! the initial weights as CSV for the scipy peer (bench/scipy-peer/run.sh), trains the same
+//! network from the same weights with hialpha's LM-BR, and prints one JSON line with the
+//! timings and per-epoch history.
+//!
+//! Usage: cargo bench -p hialpha-train --bench lm_peer -- [--out DIR] [--n N] [--hidden H]
+//!        [--noise SIGMA] [--seed S]
+
+use std::io::Write;
+use std::path::PathBuf;
+use std::time::Instant;
+
+use hialpha_train::nn::synthetic::bench_set;
+use hialpha_train::nn::{train_mlp_from_weights, LmConfig, MlpWeights, Regularization};
+
+fn write_atomic(path: &std::path::Path, text: &str) -> std::io::Result<()> {
+    let dir = path.parent().unwrap_or_else(|| std::path::Path::new("."));
+    let mut tmp = tempfile::NamedTempFile::new_in(dir)?;
+    tmp.write_all(text.as_bytes())?;
+    tmp.persist(path).map_err(|e| e.error)?;
+    Ok(())
+}
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let mut out: Option<PathBuf> = None;
+    let (mut n, mut hidden, mut noise, mut seed) = (50_000usize, 16usize, 0.02f64, 2026u64);
+    let max_epochs: usize = std::env::var("LM_MAX_EPOCHS").ok().and_then(|v| v.parse().ok()).unwrap_or(200);
+    let mut args = std::env::args().skip(1);
+    while let Some(a) = args.next() {
+        match a.as_str() {
+            "--out" => out = args.next().map(PathBuf::from),
+            "--n" => n = args.next().ok_or("--n needs a value")?.parse()?,
+            "--hidden" => hidden = args.next().ok_or("--hidden needs a value")?.parse()?,
+            "--noise" => noise = args.next().ok_or("--noise needs a value")?.parse()?,
+            "--seed" => seed = args.next().ok_or("--seed needs a value")?.parse()?,
+            "--bench" => {} // cargo bench passes this
+            other => return Err(format!("unknown argument {other}").into()),
+        }
+    }
+    let data = bench_set(n, noise, seed);
+    let (is, os) = data.scalings();
+    let init = MlpWeights::nguyen_widrow(3, hidden, is, os, seed ^ 0x5EED);
+    if let Some(dir) = &out {
+        std::fs::create_dir_all(dir)?;
+        let mut csv = String::from("x0,x1,x2,y\n");
+        for s in 0..data.len() {
+            let x = data.input(s);
+            csv.push_str(&format!("{:e},{:e},{:e},{:e}\n", x[0], x[1], x[2], data.targets[s]));
+        }
+        write_atomic(&dir.join("data.csv"), &csv)?;
+        // Network description for the peer: scalings and initial theta (layout of mlp.rs).
+        let meta = serde_json::json!({
+            "n_inputs": 3,
+            "n_hidden": hidden,
+            "noise_std": noise,
+            "input_offset": init.input_scaling.iter().map(|s| s.offset).collect::<Vec<_>>(),
+            "input_scale": init.input_scaling.iter().map(|s| s.scale).collect::<Vec<_>>(),
+            "output_offset": init.output_scaling.offset,
+            "output_gain": init.output_scaling.gain,
+            "theta0": init.to_theta(),
+        });
+        write_atomic(&dir.join("network.json"), &meta.to_string())?;
+    }
+    let cfg = LmConfig {
+        hidden,
+        max_epochs,
+        regularization: Regularization::Conventional,
+        ..LmConfig::default()
+    };
+    let t0 = Instant::now();
+    let net = train_mlp_from_weights(&data, init, &cfg)?;
+    let wall = t0.elapsed().as_secs_f64();
+    let r = &net.report;
+    let n_f = data.len() as f64;
+    let history: Vec<serde_json::Value> = r
+        .epochs
+        .iter()
+        .map(|e| {
+            serde_json::json!({"epoch": e.epoch, "t_s": e.elapsed_s,
+                "mse": e.e_d.iter().sum::<f64>() / n_f, "gamma": e.gamma, "mu": e.mu})
+        })
+        .collect();
+    let result = serde_json::json!({
+        "n": n, "hidden": hidden, "noise_std": noise,
+        "threads": rayon::current_num_threads(),
+        "wall_s": wall, "epochs": r.epochs.len(), "stop": format!("{:?}", r.stop_reason),
+        "final_mse": r.rmse * r.rmse, "gamma": r.gamma, "alpha": r.alpha,
+        "noise_std_estimate": r.groups[0].noise_std,
+        "history": history,
+    });
+    println!("{result}");
+    if let Some(dir) = &out {
+        write_atomic(&dir.join("rust.json"), &result.to_string())?;
+    }
+    Ok(())
+}
