@@ -4,14 +4,32 @@
 //! timings and per-epoch history.
 //!
 //! Usage: cargo bench -p hialpha-train --bench lm_peer -- [--out DIR] [--n N] [--hidden H]
-//!        [--noise SIGMA] [--seed S]
+//!        [--noise SIGMA] [--seed S]      (env LM_MAX_EPOCHS caps the epochs)
+//!
+//! Data: `hialpha_train::nn::synthetic::bench_set` (documented formula, SplitMix64 noise),
+//! 50 000 samples, sigma = 0.02, a 3-16-1 network (81 weights), conventional (single-beta)
+//! Bayesian regularization, library defaults otherwise.
 
 use std::io::Write;
 use std::path::PathBuf;
 use std::time::Instant;
 
-use hialpha_train::nn::synthetic::bench_set;
+use hialpha_train::nn::synthetic::{bench_function, bench_set};
 use hialpha_train::nn::{train_mlp_from_weights, LmConfig, MlpWeights, Regularization};
+
+/// Within 1 % of the realised noise variance counts as "at the noise floor".
+const FLOOR_FACTOR: f64 = 1.01;
+
+/// CPU time (user + system, all threads) of this process in seconds, from /proc/self/stat
+/// (10 ms resolution); None where /proc is unavailable.
+fn cpu_time_s() -> Option<f64> {
+    let stat = std::fs::read_to_string("/proc/self/stat").ok()?;
+    // Fields after the parenthesised command name; utime and stime are fields 14 and 15.
+    let rest = &stat[stat.rfind(')')? + 2..];
+    let f: Vec<&str> = rest.split_whitespace().collect();
+    let ticks: f64 = f.get(11)?.parse::<f64>().ok()? + f.get(12)?.parse::<f64>().ok()?;
+    Some(ticks / 100.0)
+}
 
 fn write_atomic(path: &std::path::Path, text: &str) -> std::io::Result<()> {
     let dir = path.parent().unwrap_or_else(|| std::path::Path::new("."));
@@ -24,7 +42,11 @@ fn write_atomic(path: &std::path::Path, text: &str) -> std::io::Result<()> {
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut out: Option<PathBuf> = None;
     let (mut n, mut hidden, mut noise, mut seed) = (50_000usize, 16usize, 0.02f64, 2026u64);
-    let max_epochs: usize = std::env::var("LM_MAX_EPOCHS").ok().and_then(|v| v.parse().ok()).unwrap_or(200);
+    // LM_MAX_EPOCHS caps the epochs (profiling); the default is the library's.
+    let max_epochs: usize = std::env::var("LM_MAX_EPOCHS")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(LmConfig::default().max_epochs);
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
         match a.as_str() {
@@ -38,6 +60,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         }
     }
     let data = bench_set(n, noise, seed);
+    // The noise floor: the MSE of the true function on these samples (the realised noise
+    // variance). "Reaching the noise floor" = training MSE <= FLOOR_FACTOR x this.
+    let floor_mse = (0..data.len())
+        .map(|s| (data.targets[s] - bench_function(data.input(s))).powi(2))
+        .sum::<f64>()
+        / data.len() as f64;
+    let target_mse = FLOOR_FACTOR * floor_mse;
     let (is, os) = data.scalings();
     let init = MlpWeights::nguyen_widrow(3, hidden, is, os, seed ^ 0x5EED);
     if let Some(dir) = &out {
@@ -45,7 +74,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let mut csv = String::from("x0,x1,x2,y\n");
         for s in 0..data.len() {
             let x = data.input(s);
-            csv.push_str(&format!("{:e},{:e},{:e},{:e}\n", x[0], x[1], x[2], data.targets[s]));
+            csv.push_str(&format!(
+                "{:e},{:e},{:e},{:e}\n",
+                x[0], x[1], x[2], data.targets[s]
+            ));
         }
         write_atomic(&dir.join("data.csv"), &csv)?;
         // Network description for the peer: scalings and initial theta (layout of mlp.rs).
@@ -53,6 +85,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             "n_inputs": 3,
             "n_hidden": hidden,
             "noise_std": noise,
+            "floor_mse": floor_mse,
+            "target_mse": target_mse,
             "input_offset": init.input_scaling.iter().map(|s| s.offset).collect::<Vec<_>>(),
             "input_scale": init.input_scaling.iter().map(|s| s.scale).collect::<Vec<_>>(),
             "output_offset": init.output_scaling.offset,
@@ -67,11 +101,21 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         regularization: Regularization::Conventional,
         ..LmConfig::default()
     };
+    let cpu0 = cpu_time_s();
     let t0 = Instant::now();
     let net = train_mlp_from_weights(&data, init, &cfg)?;
     let wall = t0.elapsed().as_secs_f64();
+    let cpu = cpu_time_s().zip(cpu0).map(|(b, a)| b - a);
     let r = &net.report;
     let n_f = data.len() as f64;
+    // MSE at the start of epoch k is that of the weights accepted in epoch k-1; its time is
+    // taken as the end of epoch k (an upper bound: includes epoch k's step).
+    let time_to_target = r
+        .epochs
+        .iter()
+        .find(|e| e.e_d.iter().sum::<f64>() / n_f <= target_mse)
+        .map(|e| e.elapsed_s)
+        .or_else(|| (r.rmse * r.rmse <= target_mse).then_some(wall));
     let history: Vec<serde_json::Value> = r
         .epochs
         .iter()
@@ -83,7 +127,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let result = serde_json::json!({
         "n": n, "hidden": hidden, "noise_std": noise,
         "threads": rayon::current_num_threads(),
-        "wall_s": wall, "epochs": r.epochs.len(), "stop": format!("{:?}", r.stop_reason),
+        "wall_s": wall, "cpu_s": cpu, "floor_mse": floor_mse, "target_mse": target_mse,
+        "time_to_target_s": time_to_target, "epochs": r.epochs.len(), "stop": format!("{:?}", r.stop_reason),
         "final_mse": r.rmse * r.rmse, "gamma": r.gamma, "alpha": r.alpha,
         "noise_std_estimate": r.groups[0].noise_std,
         "history": history,

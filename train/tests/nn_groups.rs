@@ -27,7 +27,10 @@ fn rmse_truth(net: &TrainedMlp) -> f64 {
     let m = 25;
     for i in 0..=m {
         for j in 0..=m {
-            let x = [-1.0 + 2.0 * i as f64 / m as f64, -1.0 + 2.0 * j as f64 / m as f64];
+            let x = [
+                -1.0 + 2.0 * i as f64 / m as f64,
+                -1.0 + 2.0 * j as f64 / m as f64,
+            ];
             let e = net.predict(&x) - truth(&x);
             s += e * e;
         }
@@ -78,8 +81,16 @@ fn per_group_betas_recover_noise_levels_and_beat_a_single_beta() {
         conv.report.gamma,
         conv.report.epochs.len()
     );
-    assert!((g[0].noise_std / s0 - 1.0).abs() < 0.2, "static sigma {}", g[0].noise_std);
-    assert!((g[1].noise_std / s1 - 1.0).abs() < 0.2, "large sigma {}", g[1].noise_std);
+    assert!(
+        (g[0].noise_std / s0 - 1.0).abs() < 0.2,
+        "static sigma {}",
+        g[0].noise_std
+    );
+    assert!(
+        (g[1].noise_std / s1 - 1.0).abs() < 0.2,
+        "large sigma {}",
+        g[1].noise_std
+    );
     // gamma is fully apportioned.
     assert!((g[0].gamma + g[1].gamma - per.report.gamma).abs() < 1e-6 * per.report.gamma);
     // Conventional: one beta for both groups (same implied sigma), between the two levels.
@@ -91,6 +102,9 @@ fn per_group_betas_recover_noise_levels_and_beat_a_single_beta() {
     let (vp, vc) = (per.rmse(&held_out), conv.rmse(&held_out));
     eprintln!("rmse vs truth: per-group {tp:.5} conventional {tc:.5}");
     eprintln!("held-out precise data: per-group {vp:.5} conventional {vc:.5}");
-    assert!(tp < 0.7 * tc, "per-group {tp} vs conventional {tc} against the truth");
+    assert!(
+        tp < 0.7 * tc,
+        "per-group {tp} vs conventional {tc} against the truth"
+    );
     assert!(vp < vc, "held-out: per-group {vp} vs conventional {vc}");
 }

@@ -45,9 +45,12 @@ fn mlp_jacobian_matches_finite_differences() {
     let j = analytic_jacobian_row(&w, &x);
     assert_eq!(j.len(), w.n_params());
     let h = 1e-6;
-    for k in 0..w.n_params() {
+    for (k, &jk) in j.iter().enumerate() {
         let fd = (perturbed(&w, k, h).predict(&x) - perturbed(&w, k, -h).predict(&x)) / (2.0 * h);
-        assert!((fd - j[k]).abs() < 1e-8 * (1.0 + j[k].abs()), "param {k}: {fd} vs {}", j[k]);
+        assert!(
+            (fd - jk).abs() < 1e-8 * (1.0 + jk.abs()),
+            "param {k}: {fd} vs {jk}"
+        );
     }
 }
 
@@ -99,7 +102,10 @@ fn closed_loop_rtrl_jacobian_matches_finite_differences_of_the_simulation() {
         for k in 0..n {
             let fd = (ya[k] - yb[k]) / (2.0 * h);
             let an = jac[k * np + p];
-            assert!((fd - an).abs() < 1e-7 * (1.0 + an.abs()), "k {k} p {p}: {fd} vs {an}");
+            assert!(
+                (fd - an).abs() < 1e-7 * (1.0 + an.abs()),
+                "k {k} p {p}: {fd} vs {an}"
+            );
             checked += (an != 0.0) as usize;
         }
     }

@@ -29,12 +29,20 @@ fn recovers_a_smooth_function_to_the_noise_floor() {
     );
     assert_ne!(r.stop_reason, StopReason::MaxEpochs);
     // Training residual at the noise floor: sigma^2 (n - gamma)/n expected.
-    assert!(r.rmse < sigma * 1.03 && r.rmse > sigma * 0.93, "rmse {}", r.rmse);
+    assert!(
+        r.rmse < sigma * 1.03 && r.rmse > sigma * 0.93,
+        "rmse {}",
+        r.rmse
+    );
     // The implied noise level is the true one.
     let est = r.groups[0].noise_std;
     assert!((est / sigma - 1.0).abs() < 0.05, "noise estimate {est}");
     // Fewer effective parameters than weights, more than a trivial fit.
-    assert!(r.gamma > 10.0 && r.gamma < r.n_params as f64, "gamma {}", r.gamma);
+    assert!(
+        r.gamma > 10.0 && r.gamma < r.n_params as f64,
+        "gamma {}",
+        r.gamma
+    );
     // Against the noise-free truth on a fresh grid the error is far below the noise.
     let mut s = 0.0;
     let mut k = 0;

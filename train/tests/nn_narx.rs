@@ -21,7 +21,7 @@ fn run(seed: u64, n: usize, noise: f64) -> (Sequence, Vec<f64>) {
             (
                 rng.uniform(0.2, 0.5),
                 rng.uniform(0.5, 4.0),
-                rng.uniform(0.0, 6.283),
+                rng.uniform(0.0, std::f64::consts::TAU),
             )
         })
         .collect();
@@ -34,7 +34,11 @@ fn run(seed: u64, n: usize, noise: f64) -> (Sequence, Vec<f64>) {
             .iter()
             .map(|(amp, f, ph)| amp * (2.0 * std::f64::consts::PI * f * t + ph).sin())
             .sum();
-        y = if k == 0 { gain(u) } else { a * y + (1.0 - a) * gain(u) };
+        y = if k == 0 {
+            gain(u)
+        } else {
+            a * y + (1.0 - a) * gain(u)
+        };
         inputs.push(u);
         clean.push(y);
     }
@@ -93,11 +97,18 @@ fn closed_loop_training_identifies_a_first_order_lag() {
     // Closed-loop simulation of the held-out run against the noise-free response.
     let rmse_vs_clean = |net: &hialpha_train::nn::TrainedNarx| {
         let y = net.simulate(&valid.inputs, &valid_clean[..1]).unwrap();
-        let s: f64 = y.iter().zip(&valid_clean).skip(1).map(|(a, b)| (a - b).powi(2)).sum();
+        let s: f64 = y
+            .iter()
+            .zip(&valid_clean)
+            .skip(1)
+            .map(|(a, b)| (a - b).powi(2))
+            .sum();
         (s / (y.len() - 1) as f64).sqrt()
     };
     let (e_open, e_closed) = (rmse_vs_clean(&open), rmse_vs_clean(&closed));
-    let v_closed = closed.rmse_closed_loop(std::slice::from_ref(&valid)).unwrap();
+    let v_closed = closed
+        .rmse_closed_loop(std::slice::from_ref(&valid))
+        .unwrap();
     eprintln!(
         "held-out closed-loop rmse vs clean: open-loop-trained {e_open:.5}, closed-loop-trained \
          {e_closed:.5}; vs measured {v_closed:.5}; closed-loop noise estimate {:.5}, epochs {}, stop {:?}",
@@ -106,11 +117,17 @@ fn closed_loop_training_identifies_a_first_order_lag() {
         cl.stop_reason
     );
     // The simulated response follows the true lag well below the noise level...
-    assert!(e_closed < 0.5 * noise, "closed-loop error vs truth {e_closed}");
+    assert!(
+        e_closed < 0.5 * noise,
+        "closed-loop error vs truth {e_closed}"
+    );
     // ... the measured validation residual is at the noise floor ...
     assert!(v_closed < 1.15 * noise, "validation rmse {v_closed}");
     // ... the closed-loop phase estimates the measurement noise ...
     assert!((cl.groups[0].noise_std / noise - 1.0).abs() < 0.2);
     // ... and does not lose against the open-loop-only network.
-    assert!(e_closed <= e_open * 1.05, "closed {e_closed} vs open {e_open}");
+    assert!(
+        e_closed <= e_open * 1.05,
+        "closed {e_closed} vs open {e_open}"
+    );
 }

@@ -2,10 +2,10 @@
 //!
 //! For each residual e_s = y_s - target_s with Jacobian row j_s = dy_s/dtheta, a group g
 //! accumulates A_g = sum_s j_s^T j_s (upper triangle only), b_g = sum_s j_s^T e_s,
-//! E_Dg = sum_s e_s^2 and n_g. Rows are buffered four at a time and added as one rank-4
-//! update (A[i][j] += r0_i r0_j + r1_i r1_j + r2_i r2_j + r3_i r3_j), which quarters the
-//! load/store traffic on A compared to rank-1 updates; the inner loop over j is contiguous
-//! and vectorises. The order of operations depends only on the order rows are pushed, so a
+//! E_Dg = sum_s e_s^2 and n_g. Rows are buffered eight at a time and added as one rank-8
+//! update (A[i][j] += sum_{m<8} r_m,i r_m,j, summed as a balanced tree), which cuts the
+//! load/store traffic on A eightfold compared to rank-1 updates; the inner loop over j is
+//! contiguous and vectorises. The order of operations depends only on the order rows are pushed, so a
 //! chunk's result is the same bits on every thread and machine (no FMA contraction: Rust
 //! never fuses mul+add implicitly).
 
@@ -21,7 +21,7 @@ pub(crate) struct GroupAcc {
     /// Number of residuals.
     pub count: usize,
     buf: Vec<f64>,
-    buf_e: [f64; 4],
+    buf_e: [f64; ROWS],
     buffered: usize,
     n: usize,
 }
@@ -33,8 +33,8 @@ impl GroupAcc {
             jte: vec![0.0; n],
             sse: 0.0,
             count: 0,
-            buf: vec![0.0; 4 * n],
-            buf_e: [0.0; 4],
+            buf: vec![0.0; ROWS * n],
+            buf_e: [0.0; ROWS],
             buffered: 0,
             n,
         }
@@ -55,12 +55,12 @@ impl GroupAcc {
         self.buffered += 1;
         self.sse += e * e;
         self.count += 1;
-        if self.buffered == 4 {
+        if self.buffered == ROWS {
             self.flush();
         }
     }
 
-    /// Add the buffered rows into A and b. Called automatically every four rows and once at
+    /// Add the buffered rows into A and b. Called automatically every `ROWS` rows and once at
     /// the end of a chunk.
     pub fn flush(&mut self) {
         let n = self.n;
@@ -68,19 +68,15 @@ impl GroupAcc {
         if k == 0 {
             return;
         }
-        let (r0, rest) = self.buf.split_at(n);
-        let (r1, rest) = rest.split_at(n);
-        let (r2, r3) = rest.split_at(n);
-        let r3 = &r3[..n];
-        if k == 4 {
-            rank4(&mut self.jtj, n, r0, r1, r2, r3);
+        let buf = &self.buf;
+        let rows: [&[f64]; ROWS] = core::array::from_fn(|m| &buf[m * n..(m + 1) * n]);
+        if k == ROWS {
+            rank8(&mut self.jtj, n, &self.buf);
         } else {
-            let rows = [r0, r1, r2, r3];
             for r in rows.iter().take(k) {
                 rank1(&mut self.jtj, n, r);
             }
         }
-        let rows = [r0, r1, r2, r3];
         for (r, &e) in rows.iter().zip(self.buf_e.iter()).take(k) {
             for (b, &x) in self.jte.iter_mut().zip(r.iter()) {
                 *b += x * e;
@@ -102,41 +98,46 @@ impl GroupAcc {
     }
 }
 
-/// Rank-4 update of the upper triangle. On x86-64 with AVX the same loop is compiled for
-/// 256-bit vectors: only the vector width changes, not the per-element operations (Rust
-/// never fuses or reassociates floating-point operations), so the bits are identical.
+/// Rows buffered per update.
+const ROWS: usize = 8;
+
+/// Rank-8 update of the upper triangle from the 8 rows in `buf` (row-major, 8 x n). On
+/// x86-64 with AVX the same loop is compiled for 256-bit vectors: only the vector width
+/// changes, not the per-element operations (Rust never fuses or reassociates floating-point
+/// operations), so the bits are identical.
 #[inline]
-fn rank4(a: &mut [f64], n: usize, r0: &[f64], r1: &[f64], r2: &[f64], r3: &[f64]) {
+fn rank8(a: &mut [f64], n: usize, buf: &[f64]) {
     #[cfg(target_arch = "x86_64")]
     {
         if std::arch::is_x86_feature_detected!("avx") {
             // SAFETY: the CPU supports AVX (checked just above).
-            unsafe { rank4_avx(a, n, r0, r1, r2, r3) };
+            unsafe { rank8_avx(a, n, buf) };
             return;
         }
     }
-    rank4_body(a, n, r0, r1, r2, r3);
+    rank8_body(a, n, buf);
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx")]
-unsafe fn rank4_avx(a: &mut [f64], n: usize, r0: &[f64], r1: &[f64], r2: &[f64], r3: &[f64]) {
-    rank4_body(a, n, r0, r1, r2, r3);
+unsafe fn rank8_avx(a: &mut [f64], n: usize, buf: &[f64]) {
+    rank8_body(a, n, buf);
 }
 
 #[inline(always)]
-fn rank4_body(a: &mut [f64], n: usize, r0: &[f64], r1: &[f64], r2: &[f64], r3: &[f64]) {
+fn rank8_body(a: &mut [f64], n: usize, buf: &[f64]) {
+    let r: [&[f64]; ROWS] = core::array::from_fn(|m| &buf[m * n..(m + 1) * n]);
     for i in 0..n {
-        let (p0, p1, p2, p3) = (r0[i], r1[i], r2[i], r3[i]);
+        let p: [f64; ROWS] = core::array::from_fn(|m| r[m][i]);
         let row = &mut a[i * n + i..(i + 1) * n];
-        for ((((x, &q0), &q1), &q2), &q3) in row
-            .iter_mut()
-            .zip(&r0[i..n])
-            .zip(&r1[i..n])
-            .zip(&r2[i..n])
-            .zip(&r3[i..n])
-        {
-            *x += (p0 * q0 + p1 * q1) + (p2 * q2 + p3 * q3);
+        let len = row.len();
+        let q: [&[f64]; ROWS] = core::array::from_fn(|m| &r[m][i..i + len]);
+        for j in 0..len {
+            let s01 = p[0] * q[0][j] + p[1] * q[1][j];
+            let s23 = p[2] * q[2][j] + p[3] * q[3][j];
+            let s45 = p[4] * q[4][j] + p[5] * q[5][j];
+            let s67 = p[6] * q[6][j] + p[7] * q[7][j];
+            row[j] += (s01 + s23) + (s45 + s67);
         }
     }
 }

@@ -12,9 +12,9 @@
 //! tool's predictions exactly; the ~1e-16 relative difference only affects which of many
 //! equally good weight vectors the optimiser lands on.
 
-const LN2_HI: f64 = 6.931_471_803_691_238_164_90e-01;
-const LN2_LO: f64 = 1.908_214_929_270_587_700_02e-10;
-const INV_LN2: f64 = 1.442_695_040_888_963_387_00e+00;
+const LN2_HI: f64 = 6.931_471_803_691_238e-1;
+const LN2_LO: f64 = 1.908_214_929_270_587_7e-10;
+const INV_LN2: f64 = core::f64::consts::LOG2_E;
 
 /// expm1 of r for |r| <= ln2/2 (Taylor series to r^13/13!, Horner form).
 #[inline(always)]
@@ -112,7 +112,10 @@ mod tests {
         }
         for &x in &[0.0, 1e-300, -1e-20, 1e-9, 0.3465, 0.3466, 19.5, -30.0] {
             let (a, b) = (super::tanh(x), <f64 as hialpha_core::real::Real>::tanh(x));
-            assert!((a - b).abs() <= 4.0 * b.abs() * f64::EPSILON, "{x}: {a} vs {b}");
+            assert!(
+                (a - b).abs() <= 4.0 * b.abs() * f64::EPSILON,
+                "{x}: {a} vs {b}"
+            );
         }
         assert!(super::tanh(f64::NAN).is_nan());
         let mut v: Vec<f64> = (0..1000).map(|i| i as f64 * 0.037 - 18.0).collect();

@@ -107,7 +107,11 @@ impl TrainingSet {
                 self.len()
             )));
         }
-        if let Some(s) = self.groups.iter().position(|&g| g >= self.group_names.len()) {
+        if let Some(s) = self
+            .groups
+            .iter()
+            .position(|&g| g >= self.group_names.len())
+        {
             return Err(NnError::Dimension(format!(
                 "sample {s}: group {} but only {} group names",
                 self.groups[s],
@@ -211,17 +215,23 @@ impl LmProblem for MlpProblem<'_> {
     }
     fn accumulate_chunk(&self, theta: &[f64], c: usize, acc: &mut ChunkAcc) {
         let v = ThetaView::from_theta(self.data.n_inputs, self.n_hidden, theta);
-        let mut t = vec![0.0; self.n_hidden];
+        let mut sc = mlp::Scratch::new(self.data.n_inputs, self.n_hidden);
         for s in self.range(c) {
             let x = self.data.input(s);
-            let y = mlp::eval::<mlp::FastTanh>(&v, self.input_scaling, self.output_scaling, x, Some(&mut t));
+            let y = mlp::eval_scratch::<mlp::FastTanh>(
+                &v,
+                self.input_scaling,
+                self.output_scaling,
+                x,
+                &mut sc,
+            );
             let g = &mut acc.groups[self.data.groups[s]];
             mlp::jacobian_row(
                 &v,
                 self.input_scaling,
                 self.output_scaling,
                 x,
-                &t,
+                &sc.t,
                 g.next_row(),
                 None,
             );
@@ -230,13 +240,14 @@ impl LmProblem for MlpProblem<'_> {
     }
     fn sse_chunk(&self, theta: &[f64], c: usize, sse: &mut [f64]) {
         let v = ThetaView::from_theta(self.data.n_inputs, self.n_hidden, theta);
+        let mut sc = mlp::Scratch::new(self.data.n_inputs, self.n_hidden);
         for s in self.range(c) {
-            let y = mlp::eval::<mlp::FastTanh>(
+            let y = mlp::eval_scratch::<mlp::FastTanh>(
                 &v,
                 self.input_scaling,
                 self.output_scaling,
                 self.data.input(s),
-                None,
+                &mut sc,
             );
             let e = y - self.data.targets[s];
             sse[self.data.groups[s]] += e * e;

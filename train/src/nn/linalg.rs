@@ -28,7 +28,7 @@ pub fn cholesky(a: &[f64], n: usize) -> Option<Vec<f64>> {
                 s -= li[k] * lj[k];
             }
             if i == j {
-                if !(s > 0.0) || !s.is_finite() {
+                if s.is_nan() || s <= 0.0 || !s.is_finite() {
                     return None;
                 }
                 l[i * n + i] = s.sqrt();
@@ -126,7 +126,12 @@ mod tests {
             .collect();
         cholesky_solve(&l, n, &mut b);
         for i in 0..n {
-            assert!((b[i] - x_true[i]).abs() < 1e-12, "{i}: {} vs {}", b[i], x_true[i]);
+            assert!(
+                (b[i] - x_true[i]).abs() < 1e-12,
+                "{i}: {} vs {}",
+                b[i],
+                x_true[i]
+            );
         }
         let inv = cholesky_inverse(&l, n);
         for i in 0..n {

@@ -67,6 +67,13 @@ pub struct LmConfig {
     pub tol_gamma: f64,
     /// ... for this many consecutive epochs.
     pub patience: usize,
+    /// Damping matrix of the Marquardt term: false = mu I (Levenberg, as in Foresee & Hagan),
+    /// true = mu diag(H) (Marquardt's scale-invariant form).
+    pub diagonal_damping: bool,
+    /// Warm start: plain (unregularized) Levenberg-Marquardt on E_D until an accepted step
+    /// lowers E_D by less than this fraction, then Bayesian regularization (initialised
+    /// with gamma = N, as Foresee & Hagan do at the first epoch). 0 disables the warm start.
+    pub warmup_tol: f64,
     /// Residuals per parallel work unit (static networks). Part of the arithmetic: the
     /// result's bits depend on it, not on the number of threads.
     pub chunk_size: usize,
@@ -83,9 +90,11 @@ impl Default for LmConfig {
             mu_inc: 10.0,
             mu_max: 1e10,
             regularization: Regularization::PerGroup,
-            tol_objective: 1e-5,
-            tol_gamma: 1e-3,
+            tol_objective: 1e-4,
+            tol_gamma: 1e-2,
             patience: 3,
+            diagonal_damping: false,
+            warmup_tol: 0.05,
             chunk_size: 2048,
         }
     }
@@ -109,7 +118,7 @@ impl LmConfig {
         if !(self.mu_inc > 1.0 && self.mu_inc.is_finite()) {
             return bad("mu_inc must be > 1");
         }
-        if !(self.mu_max > self.mu_init) {
+        if self.mu_max.partial_cmp(&self.mu_init) != Some(std::cmp::Ordering::Greater) {
             return bad("mu_max must exceed mu_init");
         }
         if self.chunk_size == 0 {
@@ -313,6 +322,8 @@ pub(crate) fn train<P: LmProblem>(
     let mut stop = StopReason::MaxEpochs;
     let mut gammas_g = vec![0.0; ng];
     let mut gamma = n as f64;
+    // Warm-up (plain LM) unless disabled or hyperparameters were handed over.
+    let mut warm = cfg.warmup_tol > 0.0 && hyper.is_none();
 
     for epoch in 0..cfg.max_epochs {
         let e_w: f64 = theta.iter().map(|w| w * w).sum();
@@ -375,9 +386,8 @@ pub(crate) fn train<P: LmProblem>(
                         // gamma_g = tr(2 beta_c A_g H^-1) for each group.
                         for g in 0..ng {
                             let bc = h.betas[class_of[g]];
-                            gammas_g[g] = 2.0
-                                * bc
-                                * linalg::trace_of_product_sym(&tot.groups[g].jtj, &hinv);
+                            gammas_g[g] =
+                                2.0 * bc * linalg::trace_of_product_sym(&tot.groups[g].jtj, &hinv);
                         }
                         let alpha = if e_w > 0.0 { gamma / (2.0 * e_w) } else { 1.0 };
                         let betas = (0..n_classes)
@@ -399,12 +409,18 @@ pub(crate) fn train<P: LmProblem>(
             }
         };
         let alpha = if alpha > 0.0 { alpha } else { TINY };
-        hyper = Some(Hyper {
-            alpha,
-            betas: betas.clone(),
-        });
-        let objective =
-            (0..n_classes).map(|c| betas[c] * class_ed[c]).sum::<f64>() + alpha * e_w;
+        let (alpha, betas) = if warm {
+            // Plain least squares: F = E_D (alpha ~ 0, beta = 1); hyperparameters start
+            // from gamma = N when the warm-up ends.
+            (TINY, vec![1.0; n_classes])
+        } else {
+            hyper = Some(Hyper {
+                alpha,
+                betas: betas.clone(),
+            });
+            (alpha, betas)
+        };
+        let objective = (0..n_classes).map(|c| betas[c] * class_ed[c]).sum::<f64>() + alpha * e_w;
 
         // --- Levenberg-Marquardt step ---
         let mut hm = vec![0.0; n * n];
@@ -427,7 +443,12 @@ pub(crate) fn train<P: LmProblem>(
             trials += 1;
             let mut m = hm.clone();
             for i in 0..n {
-                m[i * n + i] += alpha + mu;
+                let d = if cfg.diagonal_damping {
+                    mu * (hm[i * n + i] + alpha)
+                } else {
+                    mu
+                };
+                m[i * n + i] += alpha + d;
             }
             if let Some(l) = linalg::cholesky(&m, n) {
                 let mut delta: Vec<f64> = grad.iter().map(|g| -g).collect();
@@ -474,6 +495,15 @@ pub(crate) fn train<P: LmProblem>(
         check_finite(&tot, "network output after an accepted step")?;
 
         let rel_f = (objective - f) / objective.abs().max(TINY);
+        if warm {
+            if rel_f < cfg.warmup_tol {
+                warm = false;
+                // beta jumps from 1 to ~1/(2 sigma^2): rescale mu with it.
+                let sum_ed: f64 = tot.groups.iter().map(|g| g.sse).sum();
+                mu *= (total_count as f64 / (2.0 * sum_ed.max(TINY))).max(1.0);
+            }
+            continue;
+        }
         let rel_g = prev_gamma.map_or(f64::INFINITY, |pg| (gamma - pg).abs() / pg.max(1.0));
         prev_gamma = Some(gamma);
         if rel_f < cfg.tol_objective && rel_g < cfg.tol_gamma {

@@ -60,8 +60,15 @@ impl OutputScaling {
     /// Mid-range scaling from the target range; a constant target gets gain 1.
     pub fn from_range(min: f64, max: f64) -> Self {
         let span = max - min;
-        let gain = if span > 0.0 && span.is_finite() { 0.5 * span } else { 1.0 };
-        OutputScaling { offset: 0.5 * (min + max), gain }
+        let gain = if span > 0.0 && span.is_finite() {
+            0.5 * span
+        } else {
+            1.0
+        };
+        OutputScaling {
+            offset: 0.5 * (min + max),
+            gain,
+        }
     }
 }
 
@@ -161,7 +168,14 @@ impl MlpWeights {
 
     /// Network output for one raw input vector `x` (length IN).
     pub fn predict(&self, x: &[f64]) -> f64 {
-        let view = ThetaView::new(self.n_inputs, self.n_hidden, &self.w1, &self.b1, &self.w2, self.b2);
+        let view = ThetaView::new(
+            self.n_inputs,
+            self.n_hidden,
+            &self.w1,
+            &self.b1,
+            &self.w2,
+            self.b2,
+        );
         eval::<CoreTanh>(&view, &self.input_scaling, self.output_scaling, x, None)
     }
 }
@@ -276,6 +290,42 @@ pub(crate) fn eval<A: Activation>(
     )
 }
 
+/// Reusable buffers of a forward pass (scaled inputs s, hidden activations t).
+#[derive(Debug, Clone)]
+pub(crate) struct Scratch {
+    pub s: Vec<f64>,
+    pub t: Vec<f64>,
+}
+
+impl Scratch {
+    pub fn new(n_in: usize, n_hidden: usize) -> Self {
+        Scratch {
+            s: vec![0.0; n_in],
+            t: vec![0.0; n_hidden],
+        }
+    }
+}
+
+/// Forward pass into `sc` (afterwards `sc.t` holds the hidden activations).
+#[inline]
+pub(crate) fn eval_scratch<A: Activation>(
+    v: &ThetaView<'_>,
+    input_scaling: &[Scaling],
+    output_scaling: OutputScaling,
+    x: &[f64],
+    sc: &mut Scratch,
+) -> f64 {
+    eval_into::<A>(
+        v,
+        input_scaling,
+        output_scaling,
+        x,
+        &mut sc.s,
+        &mut sc.t,
+        None,
+    )
+}
+
 #[inline(always)]
 fn eval_into<A: Activation>(
     v: &ThetaView<'_>,
@@ -340,8 +390,8 @@ pub(crate) fn jacobian_row(
     if let Some(dx) = dydx {
         for (i, dxi) in dx.iter_mut().enumerate().take(n_in) {
             let mut s = 0.0;
-            for h in 0..n_h {
-                s += rb1[h] * v.w1[h * n_in + i];
+            for (h, d) in rb1.iter().enumerate() {
+                s += d * v.w1[h * n_in + i];
             }
             *dxi = s * input_scaling[i].scale;
         }
@@ -360,7 +410,13 @@ pub fn analytic_jacobian_row(weights: &MlpWeights, x: &[f64]) -> Vec<f64> {
         weights.b2,
     );
     let mut t = vec![0.0; weights.n_hidden];
-    eval::<CoreTanh>(&v, &weights.input_scaling, weights.output_scaling, x, Some(&mut t));
+    eval::<CoreTanh>(
+        &v,
+        &weights.input_scaling,
+        weights.output_scaling,
+        x,
+        Some(&mut t),
+    );
     let mut row = vec![0.0; weights.n_params()];
     jacobian_row(
         &v,

@@ -15,9 +15,7 @@ pub mod rng;
 pub mod synthetic;
 
 pub use ff::{train_mlp, train_mlp_from_weights, train_mlp_observed, TrainedMlp, TrainingSet};
-pub use lm::{
-    EpochRecord, GroupReport, LmConfig, Regularization, StopReason, TrainingReport,
-};
+pub use lm::{EpochRecord, GroupReport, LmConfig, Regularization, StopReason, TrainingReport};
 pub use mlp::{MlpWeights, OutputScaling, Scaling};
 pub use narx::{train_narx, train_narx_observed, NarxConfig, NarxSpec, Sequence, TrainedNarx};
 

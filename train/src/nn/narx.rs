@@ -177,8 +177,8 @@ impl TrainedNarx {
         let (mut s, mut c) = (0.0, 0usize);
         for run in runs {
             let y = self.simulate(&run.inputs, &run.outputs)?;
-            for k in w..run.len() {
-                let e = y[k] - run.outputs[k];
+            for (yk, ok) in y.iter().zip(&run.outputs).skip(w) {
+                let e = yk - ok;
                 s += e * e;
                 c += 1;
             }
@@ -275,9 +275,7 @@ pub fn train_narx_observed(
         s.scale = 1.0 / os.gain;
     }
     let init = MlpWeights::nguyen_widrow(set.n_inputs, cfg.lm.hidden, is, os, cfg.lm.seed);
-    let (open, hyper) = ff::train_mlp_from(&set, init, &cfg.lm, None, &mut |e| {
-        observer(false, e)
-    })?;
+    let (open, hyper) = ff::train_mlp_from(&set, init, &cfg.lm, None, &mut |e| observer(false, e))?;
     let mut weights = open.weights;
     let mut closed = None;
     if cfg.closed_loop_epochs > 0 {
