@@ -64,3 +64,36 @@ fn recovers_a_smooth_function_to_the_noise_floor() {
     eprintln!("rmse against truth {rmse_truth:.5}");
     assert!(rmse_truth < 0.3 * sigma, "rmse vs truth {rmse_truth}");
 }
+
+#[test]
+fn bad_input_is_rejected_with_the_sample_named() {
+    use hialpha_train::nn::{NnError, TrainingSet};
+    let mut set = TrainingSet::new(2, vec!["static".into()]);
+    set.push(&[0.0, 1.0], 0.5, 0).unwrap();
+    let e = set.push(&[0.0], 0.5, 0).unwrap_err();
+    assert!(
+        matches!(e, NnError::Dimension(_)) && e.to_string().contains("sample 1"),
+        "{e}"
+    );
+    let e = set.push(&[0.0, f64::NAN], 0.5, 0).unwrap_err();
+    assert!(e.to_string().contains("sample 1: input 1"), "{e}");
+    let e = set.push(&[0.0, 1.0], 0.5, 3).unwrap_err();
+    assert!(e.to_string().contains("group 3"), "{e}");
+    // A set edited field by field is validated before training.
+    set.targets[0] = f64::INFINITY;
+    let e = train_mlp(&set, &LmConfig::default()).unwrap_err();
+    assert!(e.to_string().contains("sample 0: target"), "{e}");
+    let e = train_mlp(&TrainingSet::new(2, vec!["g".into()]), &LmConfig::default()).unwrap_err();
+    assert!(matches!(e, NnError::EmptyData(_)));
+    let mut ok = TrainingSet::new(1, vec!["g".into()]);
+    ok.push(&[1.0], 1.0, 0).unwrap();
+    let e = train_mlp(
+        &ok,
+        &LmConfig {
+            mu_dec: 2.0,
+            ..LmConfig::default()
+        },
+    )
+    .unwrap_err();
+    assert!(e.to_string().contains("mu_dec"), "{e}");
+}

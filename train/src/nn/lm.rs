@@ -358,7 +358,12 @@ pub(crate) fn train<P: LmProblem>(
                         let nc = class_counts[c] as f64;
                         let gc = gamma * nc / total_count as f64;
                         let dof = if nc - gc > 0.0 { nc - gc } else { nc };
-                        dof / (2.0 * class_ed[c].max(TINY))
+                        // A group without samples carries no likelihood term.
+                        if nc == 0.0 {
+                            0.0
+                        } else {
+                            dof / (2.0 * class_ed[c].max(TINY))
+                        }
                     })
                     .collect::<Vec<_>>();
                 for (g, &c) in class_of.iter().enumerate() {
@@ -398,7 +403,11 @@ pub(crate) fn train<P: LmProblem>(
                                     .map(|g| gammas_g[g])
                                     .sum();
                                 let dof = (nc - gc).max(1.0);
-                                dof / (2.0 * class_ed[c].max(TINY))
+                                if nc == 0.0 {
+                                    0.0
+                                } else {
+                                    dof / (2.0 * class_ed[c].max(TINY))
+                                }
                             })
                             .collect::<Vec<_>>();
                         (alpha, betas)
