@@ -98,6 +98,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let cfg = LmConfig {
         hidden,
         max_epochs,
+        gain_ratio_mu: std::env::var("LM_CLASSIC_MU").is_err(),
         regularization: Regularization::Conventional,
         ..LmConfig::default()
     };

@@ -74,6 +74,12 @@ pub struct LmConfig {
     /// lowers E_D by less than this fraction, then Bayesian regularization (initialised
     /// with gamma = N, as Foresee & Hagan do at the first epoch). 0 disables the warm start.
     pub warmup_tol: f64,
+    /// Damping update: false = multiply by `mu_dec` / `mu_inc` (Hagan & Menhaj, as in
+    /// trainbr); true = Nielsen's gain-ratio rule (Nielsen 1999; Madsen, Nielsen & Tingleff
+    /// 2004): after a step with gain ratio rho = actual / predicted decrease of F > 0,
+    /// mu *= max(1/3, 1 - (2 rho - 1)^3); after a failure mu *= nu, nu *= 2 (nu = 2 after a
+    /// success). Fewer rejected trial steps.
+    pub gain_ratio_mu: bool,
     /// Residuals per parallel work unit (static networks). Part of the arithmetic: the
     /// result's bits depend on it, not on the number of threads.
     pub chunk_size: usize,
@@ -94,6 +100,7 @@ impl Default for LmConfig {
             tol_gamma: 1e-2,
             patience: 3,
             diagonal_damping: false,
+            gain_ratio_mu: true,
             warmup_tol: 0.05,
             chunk_size: 2048,
         }
@@ -315,6 +322,7 @@ pub(crate) fn train<P: LmProblem>(
     check_finite(&tot, "initial network output")?;
 
     let mut mu = cfg.mu_init;
+    let mut nu = 2.0;
     let mut hyper: Option<Hyper> = start.filter(|h| h.betas.len() == n_classes);
     let mut history = Vec::new();
     let mut calm = 0usize;
@@ -451,13 +459,17 @@ pub(crate) fn train<P: LmProblem>(
         while mu <= cfg.mu_max {
             trials += 1;
             let mut m = hm.clone();
+            let damp: Vec<f64> = (0..n)
+                .map(|i| {
+                    if cfg.diagonal_damping {
+                        mu * (hm[i * n + i] + alpha)
+                    } else {
+                        mu
+                    }
+                })
+                .collect();
             for i in 0..n {
-                let d = if cfg.diagonal_damping {
-                    mu * (hm[i * n + i] + alpha)
-                } else {
-                    mu
-                };
-                m[i * n + i] += alpha + d;
+                m[i * n + i] += alpha + damp[i];
             }
             if let Some(l) = linalg::cholesky(&m, n) {
                 let mut delta: Vec<f64> = grad.iter().map(|g| -g).collect();
@@ -471,12 +483,29 @@ pub(crate) fn train<P: LmProblem>(
                 let ew: f64 = trial.iter().map(|w| w * w).sum();
                 let f = (0..n_classes).map(|c| betas[c] * cs[c]).sum::<f64>() + alpha * ew;
                 if f.is_finite() && f < objective {
-                    mu *= cfg.mu_dec;
+                    if cfg.gain_ratio_mu {
+                        // Decrease predicted by the quadratic model (half-scaled: grad and
+                        // hm are half of F's gradient and Gauss-Newton Hessian).
+                        let pred: f64 = (0..n)
+                            .map(|i| -grad[i] * delta[i] + damp[i] * delta[i] * delta[i])
+                            .sum();
+                        let rho = (objective - f) / pred.max(TINY);
+                        let c = 2.0 * rho - 1.0;
+                        mu *= (1.0 - c * c * c).max(1.0 / 3.0);
+                        nu = 2.0;
+                    } else {
+                        mu *= cfg.mu_dec;
+                    }
                     accepted = Some((trial, f));
                     break;
                 }
             }
-            mu *= cfg.mu_inc;
+            if cfg.gain_ratio_mu {
+                mu *= nu;
+                nu *= 2.0;
+            } else {
+                mu *= cfg.mu_inc;
+            }
         }
         let objective_after = accepted.as_ref().map_or(objective, |(_, f)| *f);
         let record = EpochRecord {
