@@ -1,5 +1,7 @@
 //! Feed-forward network training: a static map from one feature vector to one coefficient.
 
+use std::sync::Mutex;
+
 use serde::{Deserialize, Serialize};
 
 use super::accumulate::ChunkAcc;
@@ -194,9 +196,26 @@ pub(crate) struct MlpProblem<'a> {
     pub input_scaling: &'a [Scaling],
     pub output_scaling: OutputScaling,
     pub chunk_size: usize,
+    /// Per chunk: the hidden activations and outputs of the last error evaluation, with
+    /// the weights they belong to. The accepted trial step is always the last evaluation, so
+    /// the next Jacobian pass reuses its forward pass (same arithmetic, same bits).
+    pub cache: Vec<Mutex<HiddenCache>>,
+}
+
+#[derive(Debug, Default)]
+pub(crate) struct HiddenCache {
+    theta: Vec<f64>,
+    t: Vec<f64>,
+    y: Vec<f64>,
 }
 
 impl MlpProblem<'_> {
+    pub fn empty_cache(n_chunks: usize) -> Vec<Mutex<HiddenCache>> {
+        (0..n_chunks)
+            .map(|_| Mutex::new(HiddenCache::default()))
+            .collect()
+    }
+
     fn range(&self, c: usize) -> std::ops::Range<usize> {
         let start = c * self.chunk_size;
         start..(start + self.chunk_size).min(self.data.len())
@@ -215,16 +234,25 @@ impl LmProblem for MlpProblem<'_> {
     }
     fn accumulate_chunk(&self, theta: &[f64], c: usize, acc: &mut ChunkAcc) {
         let v = ThetaView::from_theta(self.data.n_inputs, self.n_hidden, theta);
-        let mut sc = mlp::Scratch::new(self.data.n_inputs, self.n_hidden);
-        for s in self.range(c) {
+        let nh = self.n_hidden;
+        let mut sc = mlp::Scratch::new(self.data.n_inputs, nh);
+        // A poisoned lock only means another chunk's thread panicked; the data is plain.
+        let cache = self.cache[c].lock().unwrap_or_else(|e| e.into_inner());
+        let cached = cache.theta.as_slice() == theta;
+        for (k, s) in self.range(c).enumerate() {
             let x = self.data.input(s);
-            let y = mlp::eval_scratch::<mlp::FastTanh>(
-                &v,
-                self.input_scaling,
-                self.output_scaling,
-                x,
-                &mut sc,
-            );
+            let y = if cached {
+                sc.t.copy_from_slice(&cache.t[k * nh..(k + 1) * nh]);
+                cache.y[k]
+            } else {
+                mlp::eval_scratch::<mlp::FastTanh>(
+                    &v,
+                    self.input_scaling,
+                    self.output_scaling,
+                    x,
+                    &mut sc,
+                )
+            };
             let g = &mut acc.groups[self.data.groups[s]];
             mlp::jacobian_row(
                 &v,
@@ -240,8 +268,14 @@ impl LmProblem for MlpProblem<'_> {
     }
     fn sse_chunk(&self, theta: &[f64], c: usize, sse: &mut [f64]) {
         let v = ThetaView::from_theta(self.data.n_inputs, self.n_hidden, theta);
-        let mut sc = mlp::Scratch::new(self.data.n_inputs, self.n_hidden);
-        for s in self.range(c) {
+        let nh = self.n_hidden;
+        let mut sc = mlp::Scratch::new(self.data.n_inputs, nh);
+        let mut cache = self.cache[c].lock().unwrap_or_else(|e| e.into_inner());
+        let len = self.range(c).len();
+        cache.theta.clear();
+        cache.t.resize(len * nh, 0.0);
+        cache.y.resize(len, 0.0);
+        for (k, s) in self.range(c).enumerate() {
             let y = mlp::eval_scratch::<mlp::FastTanh>(
                 &v,
                 self.input_scaling,
@@ -249,9 +283,12 @@ impl LmProblem for MlpProblem<'_> {
                 self.data.input(s),
                 &mut sc,
             );
+            cache.t[k * nh..(k + 1) * nh].copy_from_slice(&sc.t);
+            cache.y[k] = y;
             let e = y - self.data.targets[s];
             sse[self.data.groups[s]] += e * e;
         }
+        cache.theta.extend_from_slice(theta);
     }
 }
 
@@ -316,6 +353,7 @@ pub(crate) fn train_mlp_from(
         input_scaling: &scaling,
         output_scaling: weights.output_scaling,
         chunk_size: cfg.chunk_size,
+        cache: MlpProblem::empty_cache(data.len().div_ceil(cfg.chunk_size)),
     };
     let mut theta = weights.to_theta();
     let (report, hyper) = lm::train(
