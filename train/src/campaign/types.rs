@@ -101,6 +101,8 @@ pub struct RunData {
     pub coefficients: BTreeMap<String, Vec<f64>>,
     /// Columns the format does not name: kept and reported, not rejected.
     pub extra: BTreeMap<String, Vec<f64>>,
+    /// Columns the format does not name and that hold no number at all: kept as text.
+    pub extra_text: BTreeMap<String, Vec<String>>,
 }
 
 impl RunData {

@@ -1,0 +1,246 @@
+//! One run's CSV file (campaign/1): comma-separated, one header row, `#` comment lines allowed
+//! before the header. Empty lines (only whitespace) are skipped anywhere; every other line must
+//! have exactly as many fields as the header. Fields are trimmed of surrounding whitespace.
+//!
+//! Columns the format names (`t_s`, `alpha_deg`, `q_deg_s`, `airspeed_m_s`, `beta_deg`,
+//! `<name>_deg` controls and the campaign's coefficients) must hold finite numbers in every row.
+//! Other columns are kept: as numbers (non-numeric fields become NaN) in `RunData::extra` when
+//! at least one field parses, else as text in `RunData::extra_text`.
+
+use super::manifest::RunPlan;
+use super::{CampaignError, RunData, RunKind};
+use std::path::Path;
+
+/// What a column is, for the reader.
+#[derive(Debug, Clone, PartialEq)]
+enum Role {
+    Time,
+    Alpha,
+    Q,
+    Airspeed,
+    Beta,
+    Control(String),
+    Coefficient(String),
+    /// t_s of a static run: ignored by the format, kept as an extra column.
+    Extra(String),
+}
+
+/// Parses the CSV text of one run (already read from `file`).
+pub(crate) fn parse_run_csv(
+    file: &Path,
+    text: &str,
+    plan: &RunPlan,
+    coefficients: &[String],
+) -> Result<RunData, CampaignError> {
+    let line_err = |line: usize, message: String| CampaignError::Line {
+        file: file.to_path_buf(),
+        line,
+        message,
+    };
+    let mut lines = text
+        .lines()
+        .enumerate()
+        .map(|(i, l)| (i + 1, l.strip_suffix('\r').unwrap_or(l)));
+    // Header: the first line that is neither a comment nor empty.
+    let (header_line, header) = loop {
+        match lines.next() {
+            None => {
+                return Err(line_err(
+                    1,
+                    "no header row (the file is empty or only comments)".into(),
+                ))
+            }
+            Some((_, l)) if l.trim().is_empty() || l.trim_start().starts_with('#') => continue,
+            Some(h) => break h,
+        }
+    };
+    let names: Vec<String> = header.split(',').map(|s| s.trim().to_string()).collect();
+    let mut roles = Vec::with_capacity(names.len());
+    for (i, n) in names.iter().enumerate() {
+        if n.is_empty() {
+            return Err(line_err(
+                header_line,
+                format!("header field {} is empty", i + 1),
+            ));
+        }
+        if names[..i].contains(n) {
+            return Err(line_err(
+                header_line,
+                format!("column `{n}` appears twice in the header"),
+            ));
+        }
+        let role = match n.as_str() {
+            "t_s" if plan.kind == RunKind::Static => Role::Extra(n.clone()),
+            "t_s" => Role::Time,
+            "alpha_deg" => Role::Alpha,
+            "q_deg_s" => Role::Q,
+            "airspeed_m_s" => Role::Airspeed,
+            "beta_deg" => Role::Beta,
+            c if coefficients.iter().any(|k| k == c) => Role::Coefficient(n.clone()),
+            c if c.ends_with("_deg") && c.len() > 4 => Role::Control(n.clone()),
+            _ => Role::Extra(n.clone()),
+        };
+        roles.push(role);
+    }
+    let missing = |what: &str| {
+        line_err(
+            header_line,
+            format!("required column `{what}` is missing from the header"),
+        )
+    };
+    if !roles.contains(&Role::Alpha) {
+        return Err(missing("alpha_deg"));
+    }
+    if plan.kind != RunKind::Static && !roles.contains(&Role::Time) {
+        return Err(missing("t_s"));
+    }
+    for c in coefficients {
+        if !roles.contains(&Role::Coefficient(c.clone())) {
+            return Err(missing(c));
+        }
+    }
+    let has_airspeed_col = roles.contains(&Role::Airspeed);
+    if !has_airspeed_col && plan.airspeed_m_s.is_none() {
+        return Err(CampaignError::Key {
+            file: file.with_file_name("campaign.toml"),
+            key: format!("{}.airspeed_m_s", plan.key),
+            message: format!(
+                "required key is missing (and {} has no airspeed_m_s column)",
+                file.display()
+            ),
+        });
+    }
+
+    // Columns as raw strings first, then each converted by its role.
+    let mut cols: Vec<Vec<f64>> = vec![Vec::new(); names.len()];
+    let mut text_cols: Vec<Vec<String>> = vec![Vec::new(); names.len()];
+    let mut line_nos: Vec<usize> = Vec::new();
+    for (line_no, l) in lines {
+        if l.trim().is_empty() {
+            continue;
+        }
+        let fields: Vec<&str> = l.split(',').map(str::trim).collect();
+        if fields.len() != names.len() {
+            return Err(line_err(
+                line_no,
+                format!(
+                    "row has {} fields, the header has {}",
+                    fields.len(),
+                    names.len()
+                ),
+            ));
+        }
+        for (j, f) in fields.iter().enumerate() {
+            let strict = !matches!(roles[j], Role::Extra(_));
+            if strict {
+                let v = parse_number(f).map_err(|m| CampaignError::Field {
+                    file: file.to_path_buf(),
+                    line: line_no,
+                    column: names[j].clone(),
+                    column_index: j + 1,
+                    message: m,
+                })?;
+                cols[j].push(v);
+            } else {
+                cols[j].push(f.parse::<f64>().unwrap_or(f64::NAN));
+                text_cols[j].push((*f).to_string());
+            }
+        }
+        line_nos.push(line_no);
+    }
+    if line_nos.is_empty() {
+        return Err(line_err(
+            header_line,
+            "no data rows after the header".into(),
+        ));
+    }
+
+    let mut d = RunData::default();
+    for (j, role) in roles.iter().enumerate() {
+        let col = std::mem::take(&mut cols[j]);
+        match role {
+            Role::Time => d.t_s = Some(col),
+            Role::Alpha => d.alpha_deg = col,
+            Role::Q => {
+                d.q_deg_s = col;
+                d.q_measured = true;
+            }
+            Role::Airspeed => d.airspeed_m_s = col,
+            Role::Beta => d.beta_deg = Some(col),
+            Role::Control(n) => {
+                d.controls_deg.insert(n.clone(), col);
+            }
+            Role::Coefficient(n) => {
+                d.coefficients.insert(n.clone(), col);
+            }
+            Role::Extra(n) => {
+                if text_cols[j].iter().any(|s| s.parse::<f64>().is_ok()) {
+                    d.extra.insert(n.clone(), col);
+                } else {
+                    d.extra_text
+                        .insert(n.clone(), std::mem::take(&mut text_cols[j]));
+                }
+            }
+        }
+    }
+    if let Some(t) = &d.t_s {
+        let tcol = roles.iter().position(|r| *r == Role::Time).unwrap_or(0);
+        for i in 1..t.len() {
+            if t[i] <= t[i - 1] {
+                return Err(CampaignError::Field {
+                    file: file.to_path_buf(),
+                    line: line_nos[i],
+                    column: "t_s".into(),
+                    column_index: tcol + 1,
+                    message: format!(
+                        "time does not increase: {} after {} (line {})",
+                        t[i],
+                        t[i - 1],
+                        line_nos[i - 1]
+                    ),
+                });
+            }
+        }
+    }
+    if !has_airspeed_col {
+        d.airspeed_m_s = vec![plan.airspeed_m_s.unwrap_or(f64::NAN); line_nos.len()];
+    }
+    if !d.q_measured {
+        d.q_deg_s = match &d.t_s {
+            Some(t) => derivative(t, &d.alpha_deg),
+            None => vec![0.0; line_nos.len()],
+        };
+    }
+    Ok(d)
+}
+
+/// A finite decimal or exponent-notation number; empty fields, `nan` and `inf` are rejected.
+fn parse_number(f: &str) -> Result<f64, String> {
+    if f.is_empty() {
+        return Err("empty field".into());
+    }
+    match f.parse::<f64>() {
+        Ok(v) if v.is_finite() => Ok(v),
+        Ok(_) => Err(format!("non-finite number {f:?}")),
+        Err(_) => Err(format!("not a number: {f:?}")),
+    }
+}
+
+/// d(alpha)/dt by finite differences: the three-point formula for unequal spacing inside
+/// (second-order accurate), one-sided first differences at the two ends; zero for one sample.
+pub fn derivative(t: &[f64], y: &[f64]) -> Vec<f64> {
+    let n = y.len();
+    let mut d = vec![0.0; n];
+    if n < 2 {
+        return d;
+    }
+    d[0] = (y[1] - y[0]) / (t[1] - t[0]);
+    d[n - 1] = (y[n - 1] - y[n - 2]) / (t[n - 1] - t[n - 2]);
+    for i in 1..n - 1 {
+        let h0 = t[i] - t[i - 1];
+        let h1 = t[i + 1] - t[i];
+        d[i] =
+            (y[i + 1] - y[i]) * h0 / (h1 * (h0 + h1)) + (y[i] - y[i - 1]) * h1 / (h0 * (h0 + h1));
+    }
+    d
+}
