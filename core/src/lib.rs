@@ -10,7 +10,12 @@
 pub mod aero;
 pub mod aircraft;
 pub mod blocks;
+// Generated form (see its header): kept byte for byte, numbers exactly as written.
+#[rustfmt::skip]
+#[allow(clippy::approx_constant, clippy::excessive_precision, clippy::unreadable_literal)]
 pub mod default_model;
+#[cfg(test)]
+mod default_model_tests;
 pub mod flow;
 pub mod model;
 pub mod nn;
@@ -18,6 +23,7 @@ pub mod onera;
 pub mod quasi_steady;
 pub mod real;
 pub mod separation_lag;
+pub mod serial;
 pub mod status;
 pub mod table;
 

@@ -41,6 +41,14 @@ pub trait Real:
     const EPSILON: Self;
     /// Largest finite value.
     const MAX: Self;
+    /// Size of the IEEE-754 encoding in bytes (4 or 8).
+    const BYTES: usize;
+
+    /// Writes the little-endian IEEE-754 encoding (bit-exact, NaN payloads included) into
+    /// `out[..BYTES]`; returns false (writing nothing) when `out` is shorter.
+    fn write_le(self, out: &mut [u8]) -> bool;
+    /// Reads a value written by [`Real::write_le`] from `bytes[..BYTES]`; `None` when too short.
+    fn read_le(bytes: &[u8]) -> Option<Self>;
 
     /// Conversion from `f64`, rounding to nearest (exact for `f64`).
     fn from_f64(x: f64) -> Self;
@@ -119,6 +127,23 @@ macro_rules! impl_real {
             const PI: Self = $pi;
             const EPSILON: Self = <$t>::EPSILON;
             const MAX: Self = <$t>::MAX;
+            const BYTES: usize = core::mem::size_of::<$t>();
+            #[inline]
+            fn write_le(self, out: &mut [u8]) -> bool {
+                match out.get_mut(..Self::BYTES) {
+                    Some(dst) => {
+                        dst.copy_from_slice(&self.to_le_bytes());
+                        true
+                    }
+                    None => false,
+                }
+            }
+            #[inline]
+            fn read_le(bytes: &[u8]) -> Option<Self> {
+                let src = bytes.get(..Self::BYTES)?;
+                let arr: [u8; core::mem::size_of::<$t>()] = src.try_into().ok()?;
+                Some(<$t>::from_le_bytes(arr))
+            }
             #[inline]
             fn from_f64(x: f64) -> Self {
                 x as $t

@@ -62,6 +62,9 @@ pub enum StepError {
     NonFiniteInput,
     /// The step size was not a finite number greater than zero.
     InvalidStepSize,
+    /// A run-time parameter (reference length, a tuned characteristic time) was out of
+    /// range: the reference length must be finite and > 0, tau1 finite and >= 0, tau2 finite.
+    InvalidParameter,
 }
 
 impl core::fmt::Display for StepError {
@@ -69,6 +72,9 @@ impl core::fmt::Display for StepError {
         match self {
             StepError::NonFiniteInput => f.write_str("an input is NaN or infinite"),
             StepError::InvalidStepSize => f.write_str("the step size is not finite and positive"),
+            StepError::InvalidParameter => {
+                f.write_str("a parameter (reference length or characteristic time) is out of range")
+            }
         }
     }
 }

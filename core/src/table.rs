@@ -182,6 +182,104 @@ impl<'a, F: Real> Table2<'a, F> {
     }
 }
 
+/// Compile-time constructors for the concrete float types, so that generated model sources
+/// (`model.rs`, [`crate::default_model`]) can hold whole models in `static`s.
+///
+/// `new_const` performs exactly the checks of `new`. `from_const` is meant for `const`/`static`
+/// initializers only: there an invalid table is a compile error (a panic during constant
+/// evaluation); called at run time with an invalid table it would panic, so run-time code
+/// uses `new`.
+macro_rules! const_constructors {
+    ($t:ty) => {
+        const fn check_axis_const(x: &[$t]) -> Result<(), TableError> {
+            if x.len() < 2 {
+                return Err(TableError::TooShort);
+            }
+            let mut i = 1;
+            while i < x.len() {
+                if !(x[i - 1].is_finite() && x[i].is_finite() && x[i] > x[i - 1]) {
+                    return Err(TableError::NotIncreasing);
+                }
+                i += 1;
+            }
+            Ok(())
+        }
+
+        const fn check_finite_const(v: &[$t]) -> Result<(), TableError> {
+            let mut i = 0;
+            while i < v.len() {
+                if !v[i].is_finite() {
+                    return Err(TableError::NonFinite);
+                }
+                i += 1;
+            }
+            Ok(())
+        }
+
+        impl<'a> Table1<'a, $t> {
+            /// `const` form of [`Table1::new`] (same checks, same errors).
+            pub const fn new_const(x: &'a [$t], y: &'a [$t]) -> Result<Self, TableError> {
+                if let Err(e) = check_axis_const(x) {
+                    return Err(e);
+                }
+                if y.len() != x.len() {
+                    return Err(TableError::LengthMismatch);
+                }
+                if let Err(e) = check_finite_const(y) {
+                    return Err(e);
+                }
+                Ok(Table1 { x, y })
+            }
+            /// For `const`/`static` initializers: an invalid table fails the build.
+            pub const fn from_const(x: &'a [$t], y: &'a [$t]) -> Self {
+                match Self::new_const(x, y) {
+                    Ok(t) => t,
+                    Err(_) => panic!("invalid Table1 in a constant initializer"),
+                }
+            }
+        }
+
+        impl<'a> Table2<'a, $t> {
+            /// `const` form of [`Table2::new`] (same checks, same errors).
+            pub const fn new_const(
+                x: &'a [$t],
+                y: &'a [$t],
+                z: &'a [$t],
+            ) -> Result<Self, TableError> {
+                if let Err(e) = check_axis_const(x) {
+                    return Err(e);
+                }
+                if let Err(e) = check_axis_const(y) {
+                    return Err(e);
+                }
+                if z.len() != x.len() * y.len() {
+                    return Err(TableError::LengthMismatch);
+                }
+                if let Err(e) = check_finite_const(z) {
+                    return Err(e);
+                }
+                Ok(Table2 { x, y, z })
+            }
+            /// For `const`/`static` initializers: an invalid table fails the build.
+            pub const fn from_const(x: &'a [$t], y: &'a [$t], z: &'a [$t]) -> Self {
+                match Self::new_const(x, y, z) {
+                    Ok(t) => t,
+                    Err(_) => panic!("invalid Table2 in a constant initializer"),
+                }
+            }
+        }
+    };
+}
+
+mod const_f64 {
+    use super::{Table1, Table2, TableError};
+    const_constructors!(f64);
+}
+mod const_f32 {
+    use super::{Table1, Table2, TableError};
+    const_constructors!(f32);
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -237,5 +335,25 @@ mod tests {
         assert!((l.value - (3.0 + 0.75 + 1.0)).abs() < 1e-15);
         assert!((l.slope - 2.0).abs() < 1e-15);
         assert!(t.eval(3.0, 0.0).clamped);
+    }
+
+    #[test]
+    fn const_constructors_check_like_new() {
+        const X: [f64; 3] = [0.0, 1.0, 3.0];
+        const Y: [f64; 3] = [0.0, 2.0, 0.0];
+        static T: Table1<'static, f64> = Table1::<f64>::from_const(&X, &Y);
+        assert_eq!(T.eval(0.5).value, 1.0);
+        assert_eq!(
+            Table1::<f64>::new_const(&[0.0, 0.0], &[1.0, 1.0]).unwrap_err(),
+            TableError::NotIncreasing
+        );
+        assert_eq!(
+            Table1::<f32>::new_const(&[0.0, 1.0], &[1.0, f32::INFINITY]).unwrap_err(),
+            TableError::NonFinite
+        );
+        assert_eq!(
+            Table2::<f32>::new_const(&[0.0, 1.0], &[0.0, 1.0], &[0.0; 3]).unwrap_err(),
+            TableError::LengthMismatch
+        );
     }
 }
