@@ -82,17 +82,26 @@ fn the_sequence_is_deterministic_and_its_checksum_matches_its_lines() {
 }
 
 #[test]
-fn every_run_has_a_line_for_every_step() {
+fn every_run_has_a_line_for_every_step_in_order() {
     let out = run_to_string();
     let sums: Vec<&str> = out.lines().filter(|l| l.starts_with("sum ")).collect();
-    assert!(!sums.is_empty());
+    assert!(sums.len() >= 3, "{sums:?}");
     for sum in sums {
         let tag = sum.split(' ').nth(1).unwrap();
-        let steps = out
+        let steps: Vec<u32> = out
             .lines()
             .filter(|l| l.starts_with(&format!("{tag} ")) && !l.contains(" event "))
-            .count();
-        assert_eq!(steps as u32, STEPS, "run {tag}");
+            .map(|l| l.split(' ').nth(1).unwrap().parse().unwrap())
+            .collect();
+        assert!(
+            steps.len() as u32 >= STEPS,
+            "run {tag}: {} lines",
+            steps.len()
+        );
+        assert!(
+            steps.iter().enumerate().all(|(i, &s)| s == i as u32),
+            "run {tag}"
+        );
     }
 }
 

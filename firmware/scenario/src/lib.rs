@@ -14,9 +14,11 @@
 
 use core::fmt::{self, Write};
 
+use hialpha_core::aero::ModelKind;
 use hialpha_core::table::TableError;
 use hialpha_core::StepError;
 
+pub mod aero_runs;
 pub mod foundations;
 pub mod motion;
 pub mod record;
@@ -72,6 +74,8 @@ pub struct Summary {
 pub fn run<W: Write>(out: &mut W) -> Result<Summary, ScenarioError> {
     let mut rec = Recorder::new(out);
     foundations::run(&mut rec)?;
+    aero_runs::run(&mut rec, "qs", ModelKind::QuasiSteady)?;
+    aero_runs::run(&mut rec, "sl", ModelKind::StateSpace)?;
     let (lines, checksum) = rec.finish().map_err(|_| ScenarioError {
         run: "total",
         step: 0,

@@ -6,11 +6,12 @@
 //! - `<tag> <step> <name>=<8 hex digits> ... flags=<hex>`: one step of one model;
 //! - `<tag> <step> event <text>`: something the sequence checks besides outputs (a refused
 //!   step, a state left unchanged), printed so both sides must agree on it too;
+//! - `<tag> <step> event <name>=<hex bytes>`: a byte string, e.g. a serialized model state;
 //! - `sum <tag> lines=<n> fnv=<16 hex digits>`: the checksum of that model's lines;
 //! - `total lines=<n> fnv=<16 hex digits>`: the checksum of everything before it.
 //!
 //! The checksum is 64-bit FNV-1a over the little-endian bytes of every printed `u32` (f32 bit
-//! patterns, flags, step numbers) and of the event texts, in order.
+//! patterns, flags, step numbers) and of the event texts and byte strings, in order.
 
 use core::fmt::{self, Write};
 
@@ -108,6 +109,22 @@ impl<'w, W: Write> Recorder<'w, W> {
         writeln!(self.out, "{tag} {step} event {text}")?;
         self.word(step);
         self.text(text);
+        self.count();
+        Ok(())
+    }
+
+    /// A checked event whose payload is a byte string (e.g. a serialized state), printed as
+    /// `<tag> <step> event <name>=<hex bytes>`.
+    pub fn event_bytes(&mut self, tag: &str, step: u32, name: &str, data: &[u8]) -> fmt::Result {
+        write!(self.out, "{tag} {step} event {name}=")?;
+        self.word(step);
+        self.text(name);
+        for b in data {
+            write!(self.out, "{b:02x}")?;
+        }
+        writeln!(self.out)?;
+        self.run.bytes(data);
+        self.total.bytes(data);
         self.count();
         Ok(())
     }
