@@ -31,7 +31,7 @@
 //! header `b"HAAS"`, format version, float width (4 or 8), model kind, then the fields.
 
 use crate::flow::{FlowSample, MAX_CONTROLS};
-use crate::model::{check_dt, CoefficientModel, CoefficientState, Tuning};
+use crate::model::{check_dt, CoefficientModel, CoefficientState, ModelError, Tuning};
 use crate::real::Real;
 use crate::serial::{Codec, Decoder, Encoder, StateBytesError};
 use crate::status::{Flags, StepError};
@@ -298,6 +298,8 @@ pub enum AeroError {
     InvalidParameter,
     /// The state belongs to another model kind.
     StateMismatch,
+    /// A coefficient model's parameters are unusable (see [`ModelError`]).
+    InvalidModel(ModelError),
 }
 
 impl core::fmt::Display for AeroError {
@@ -306,6 +308,7 @@ impl core::fmt::Display for AeroError {
             AeroError::KindUnavailable => "the model set does not provide this model kind",
             AeroError::InvalidParameter => "parameter out of range",
             AeroError::StateMismatch => "the state belongs to another model kind",
+            AeroError::InvalidModel(_) => "a coefficient model's parameters are unusable",
         })
     }
 }
@@ -328,9 +331,13 @@ pub struct AeroModel<'a, F> {
 impl<'a, F: Real> AeroModel<'a, F> {
     /// The `kind` models of `set`, in the steady state at alpha = 0, q = 0, airspeed 0 (call
     /// [`AeroModel::reset`] with the real initial input). `Err(KindUnavailable)` when the set
-    /// lacks the kind; `Err(InvalidParameter)` when the set's reference length is not > 0.
+    /// lacks the kind; `Err(InvalidParameter)` when the set's reference length is not > 0;
+    /// `Err(InvalidModel)` when a coefficient model fails [`CoefficientModel::check`].
     pub fn new(set: &'a AeroModelSet<'a, F>, kind: ModelKind) -> Result<Self, AeroError> {
         let models = set.get(kind).ok_or(AeroError::KindUnavailable)?;
+        for m in [&models.cl, &models.cd, &models.cm].into_iter().flatten() {
+            m.check().map_err(AeroError::InvalidModel)?;
+        }
         let c = set.reference_length_m;
         if !(c.is_finite() && c > F::ZERO) {
             return Err(AeroError::InvalidParameter);

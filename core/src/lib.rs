@@ -22,6 +22,7 @@ pub mod nn;
 pub mod onera;
 pub mod quasi_steady;
 pub mod real;
+pub mod second_order;
 pub mod separation_lag;
 pub mod serial;
 pub mod status;

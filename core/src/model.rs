@@ -1,27 +1,44 @@
 //! One aerodynamic coefficient as a composition: a [`Dynamics`] (the model proper) followed by
 //! optional blocks that a diagnosis adds. Parameters borrow `const` tables; the state
-//! ([`CoefficientState`], `Copy`, fixed size) is kept apart, so one model drives many states.
+//! ([`CoefficientState`], `Copy`, fixed size, no pointers) is kept apart, so one model drives
+//! any number of states. Nothing allocates.
+//!
+//! ## Composition (in this order, each step)
+//! 1. dynamics: `C_dyn` (and a separation state for [`Dynamics::SeparationLag`]);
+//! 2. static hysteresis ([`crate::blocks::hysteresis`]): the branch is switched by the new
+//!    alpha; on the separated branch its increment `dC(alpha)` is added;
+//! 3. control increments ([`crate::blocks::control`]): `+ sum T_i(alpha, delta_i)`;
+//! 4. pure time delay ([`crate::blocks::delay`]) of the sum (the aerodynamic response);
+//! 5. measurement filter ([`crate::blocks::filter`]) of the delayed value (the balance).
 //!
 //! ## Step contract
 //! `model.step(&mut state, &sample, c_m, dt_s)` advances the state over `dt_s` seconds; the
 //! `sample` is the flow at the END of the step (the start is what the state remembers from the
-//! previous step or from [`CoefficientModel::initial_state`]). Inputs between the two ends
-//! are taken as linear in time. On `Err` the state is untouched; a step never panics.
+//! previous step or from [`CoefficientModel::initial_state`]). Inputs are taken as linear in time
+//! between the two ends. On `Err` the state is untouched; a step never panics.
 //! Errors: [`StepError::NonFiniteInput`] (NaN/inf in the sample), [`StepError::InvalidStepSize`]
 //! (`dt_s` not finite or not > 0), [`StepError::InvalidParameter`] (`c_m` not finite and > 0,
-//! or a tuned tau out of range). Degraded results set [`Flags`]: `TABLE_CLAMPED` (alpha
-//! outside a table; the end value is used), `LOW_AIRSPEED` (reduced rates computed at
-//! [`crate::flow::MIN_AIRSPEED_M_S`]).
+//! or a tuned tau out of range). Degraded results set [`Flags`]: `TABLE_CLAMPED` (alpha or a
+//! deflection outside a table; its end value is used), `LOW_AIRSPEED` (reduced rates computed at
+//! [`crate::flow::MIN_AIRSPEED_M_S`]), `NETWORK_EXTRAPOLATED` (a network input outside its
+//! training range), `DELAY_HISTORY_SHORT` (see the delay block).
 //!
 //! ## Separation output `x_sep`
 //! 1 attached, 0 separated: the separation-lag state `x` for [`Dynamics::SeparationLag`];
-//! otherwise the `x_sep_table` evaluated at alpha when the model has one (the quasi-steady
-//! separation point), otherwise 1.
+//! otherwise the hysteresis branch when the model has that block; otherwise `x_sep_table`
+//! evaluated at alpha when the model has one (a quasi-steady separation point); otherwise 1.
 
+use crate::blocks::control::ControlIncrement;
+use crate::blocks::delay::{DelayParams, DelayState};
+use crate::blocks::filter::{FilterParams, FilterState};
+use crate::blocks::hysteresis::{HysteresisParams, HysteresisState};
 use crate::flow::{FlowSample, Reduced};
+use crate::nn::narx::NarxState;
+use crate::nn::network::{features, FeedForwardNet, RecurrentNet};
+use crate::onera::{OneraParams, OneraState};
 use crate::quasi_steady::QuasiSteadyParams;
 use crate::real::Real;
-use crate::separation_lag::{lag_update, SeparationLagParams};
+use crate::separation_lag::{lag_update, LagState, SeparationLagParams};
 use crate::serial::Codec;
 use crate::status::{Flags, StepError};
 use crate::table::Table1;
@@ -33,6 +50,12 @@ pub enum Dynamics<'a, F> {
     QuasiSteady(QuasiSteadyParams<'a, F>),
     /// Goman-Khrabrov separation lag ([`crate::separation_lag`]).
     SeparationLag(SeparationLagParams<'a, F>),
+    /// ONERA dynamic stall ([`crate::onera`]).
+    Onera(OneraParams<'a, F>),
+    /// Feed-forward network of the current features ([`crate::nn::mlp`]).
+    FeedForward(&'a dyn FeedForwardNet<F>),
+    /// Recurrent NARX network ([`crate::nn::narx`]).
+    Recurrent(&'a dyn RecurrentNet<F>),
 }
 
 /// Run-time overrides of a model's physical parameters (e.g. FMU tunable parameters). `None`
@@ -75,26 +98,80 @@ pub struct CoefficientOutput<F> {
     pub flags: Flags,
 }
 
-/// The state of one coefficient model: fixed size, `Copy`, no pointers. Its fields are private;
-/// it is created by [`CoefficientModel::initial_state`] and advanced by
-/// [`CoefficientModel::step`]. The last output is kept in it ([`CoefficientState::output`]).
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+/// Why a model's parameters are unusable (found by [`CoefficientModel::check`]).
+#[derive(Clone, Copy, PartialEq, Eq, Debug, Hash)]
+pub enum ModelError {
+    /// Separation lag: tau1 negative or not finite, or tau2 not finite.
+    SeparationLag,
+    /// ONERA: a scalar not finite, or lambda, a0, a2 negative.
+    Onera,
+    /// A network's shape does not fit the feature vector or its delay lines.
+    Network,
+    /// Hysteresis: an angle not finite, or alpha_down > alpha_up.
+    Hysteresis,
+    /// A control increment names a control index >= MAX_CONTROLS.
+    Control,
+    /// Delay negative or not finite.
+    Delay,
+    /// Filter frequency not > 0 or damping negative (or not finite).
+    Filter,
+}
+
+impl core::fmt::Display for ModelError {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.write_str(match self {
+            ModelError::SeparationLag => "separation lag: tau1 must be >= 0, tau2 finite",
+            ModelError::Onera => "ONERA: parameters must be finite, lambda, a0, a2 >= 0",
+            ModelError::Network => "network shape does not fit its inputs",
+            ModelError::Hysteresis => "hysteresis: alpha_down must not exceed alpha_up",
+            ModelError::Control => "control increment: control index out of range",
+            ModelError::Delay => "delay must be finite and >= 0",
+            ModelError::Filter => "filter: frequency must be > 0, damping >= 0",
+        })
+    }
+}
+
+#[cfg(feature = "std")]
+impl std::error::Error for ModelError {}
+
+/// The state of one coefficient model: fixed size, `Copy`, no pointers. Created by
+/// [`CoefficientModel::initial_state`], advanced by [`CoefficientModel::step`]; it keeps the
+/// last output ([`CoefficientState::output`]). Every block has its slot whether the model uses
+/// it or not, so all states of one float type have one size and one serialized form.
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct CoefficientState<F> {
-    /// Separation-lag state x.
-    pub(crate) x: F,
-    /// The dynamics' forcing at the end of the previous step (start of the next one).
-    pub(crate) u_prev: F,
-    /// Output of the last step (or of the initial state).
+    pub(crate) lag: LagState<F>,
+    pub(crate) onera: OneraState<F>,
+    pub(crate) narx: NarxState<F>,
+    pub(crate) hysteresis: HysteresisState,
+    pub(crate) delay: DelayState<F>,
+    pub(crate) filter: FilterState<F>,
     pub(crate) output: CoefficientOutput<F>,
 }
 
+impl<F: Real> Default for CoefficientState<F> {
+    fn default() -> Self {
+        CoefficientState {
+            lag: LagState::default(),
+            onera: OneraState::default(),
+            narx: NarxState::default(),
+            hysteresis: HysteresisState::default(),
+            delay: DelayState::default(),
+            filter: FilterState::default(),
+            output: CoefficientOutput::default(),
+        }
+    }
+}
+
 impl<F: Real> CoefficientState<F> {
-    /// Number of float fields in the serialized form.
-    pub(crate) const REALS: usize = 4;
-    /// Number of u32 fields in the serialized form.
-    pub(crate) const WORDS: usize = 1;
-    /// Number of boolean fields in the serialized form.
-    pub(crate) const FLAGS: usize = 0;
+    const REALS: usize = LagState::<F>::REALS
+        + OneraState::<F>::REALS
+        + NarxState::<F>::REALS
+        + DelayState::<F>::REALS
+        + FilterState::<F>::REALS
+        + 2;
+    const WORDS: usize = DelayState::<F>::WORDS + 1;
+    const FLAGS: usize = 1;
     /// Bytes of the serialized form.
     pub(crate) const SERIALIZED_LEN: usize = Self::REALS * F::BYTES + Self::WORDS * 4 + Self::FLAGS;
 
@@ -104,16 +181,25 @@ impl<F: Real> CoefficientState<F> {
         self.output
     }
 
-    /// True when every field is in range (used after deserialization).
+    /// The separation-lag state x (meaningful for [`Dynamics::SeparationLag`] only).
+    pub fn separation_lag_x(&self) -> F {
+        self.lag.x
+    }
+
+    /// True when every field is in range (checked after deserialization; float finiteness is
+    /// checked by the decoder).
     pub(crate) fn is_valid(&self) -> bool {
-        // Finiteness of the floats is checked by the decoder; nothing else to check yet.
-        true
+        self.delay.is_valid() && self.narx.elapsed_s >= F::ZERO
     }
 
     /// Visit every field in the fixed serialization order.
     pub(crate) fn codec<C: Codec<F>>(&mut self, c: &mut C) {
-        c.real(&mut self.x);
-        c.real(&mut self.u_prev);
+        self.lag.codec(c);
+        self.onera.codec(c);
+        self.narx.codec(c);
+        self.hysteresis.codec::<F, C>(c);
+        self.delay.codec(c);
+        self.filter.codec(c);
         c.real(&mut self.output.value);
         c.real(&mut self.output.x_sep);
         c.word(&mut self.output.flags.0);
@@ -129,6 +215,14 @@ pub struct CoefficientModel<'a, F> {
     /// Quasi-steady separation point x0(alpha), reported as `x_sep` by dynamics that have no
     /// separation state of their own.
     pub x_sep_table: Option<Table1<'a, F>>,
+    /// Static hysteresis block.
+    pub hysteresis: Option<HysteresisParams<'a, F>>,
+    /// Control-surface increments (any number, summed).
+    pub controls: &'a [ControlIncrement<'a, F>],
+    /// Pure time delay of the aerodynamic response.
+    pub delay: Option<DelayParams<F>>,
+    /// Measurement filter.
+    pub filter: Option<FilterParams<F>>,
 }
 
 impl<'a, F: Real> CoefficientModel<'a, F> {
@@ -137,14 +231,72 @@ impl<'a, F: Real> CoefficientModel<'a, F> {
         CoefficientModel {
             dynamics,
             x_sep_table: None,
+            hysteresis: None,
+            controls: &[],
+            delay: None,
+            filter: None,
         }
     }
 
-    /// The same model, reporting `x_sep = table(alpha)` when the dynamics have no state of
-    /// their own.
+    /// Reports `x_sep = table(alpha)` when nothing else provides a separation state.
     pub const fn with_x_sep_table(mut self, table: Table1<'a, F>) -> Self {
         self.x_sep_table = Some(table);
         self
+    }
+
+    /// Adds a static hysteresis block.
+    pub const fn with_hysteresis(mut self, h: HysteresisParams<'a, F>) -> Self {
+        self.hysteresis = Some(h);
+        self
+    }
+
+    /// Adds control-surface increments.
+    pub const fn with_controls(mut self, controls: &'a [ControlIncrement<'a, F>]) -> Self {
+        self.controls = controls;
+        self
+    }
+
+    /// Adds a pure time delay.
+    pub const fn with_delay(mut self, d: DelayParams<F>) -> Self {
+        self.delay = Some(d);
+        self
+    }
+
+    /// Adds a measurement filter.
+    pub const fn with_filter(mut self, f: FilterParams<F>) -> Self {
+        self.filter = Some(f);
+        self
+    }
+
+    /// Checks every parameter that a step relies on.
+    pub fn check(&self) -> Result<(), ModelError> {
+        let ok = match &self.dynamics {
+            Dynamics::QuasiSteady(_) => true,
+            Dynamics::SeparationLag(p) => p.is_valid(),
+            Dynamics::Onera(p) => p.check().is_ok(),
+            Dynamics::FeedForward(n) => n.is_valid(),
+            Dynamics::Recurrent(n) => n.is_valid(),
+        };
+        if !ok {
+            return Err(match &self.dynamics {
+                Dynamics::SeparationLag(_) => ModelError::SeparationLag,
+                Dynamics::Onera(_) => ModelError::Onera,
+                _ => ModelError::Network,
+            });
+        }
+        if self.hysteresis.as_ref().is_some_and(|h| !h.is_valid()) {
+            return Err(ModelError::Hysteresis);
+        }
+        if self.controls.iter().any(|c| !c.is_valid()) {
+            return Err(ModelError::Control);
+        }
+        if self.delay.as_ref().is_some_and(|d| !d.is_valid()) {
+            return Err(ModelError::Delay);
+        }
+        if self.filter.as_ref().is_some_and(|f| !f.is_valid()) {
+            return Err(ModelError::Filter);
+        }
+        Ok(())
     }
 
     /// The characteristic times (tau1, tau2) of separation-lag dynamics, `None` otherwise.
@@ -155,7 +307,8 @@ impl<'a, F: Real> CoefficientModel<'a, F> {
         }
     }
 
-    /// The steady state at `sample` (all rates as given, held forever), and its output.
+    /// The steady state at `sample` (all rates as given, held forever); its output is in
+    /// [`CoefficientState::output`].
     pub fn initial_state(
         &self,
         sample: &FlowSample<F>,
@@ -176,7 +329,7 @@ impl<'a, F: Real> CoefficientModel<'a, F> {
         Ok(self.settle(sample, &r, flags, tuning))
     }
 
-    /// Advance `state` over `dt_s` seconds to `sample` (the flow at the end of the step).
+    /// Advances `state` over `dt_s` seconds to `sample` (the flow at the end of the step).
     pub fn step(
         &self,
         state: &mut CoefficientState<F>,
@@ -202,15 +355,41 @@ impl<'a, F: Real> CoefficientModel<'a, F> {
         Ok(self.advance(state, sample, &r, flags, dt_s, tuning))
     }
 
-    fn static_x_sep(&self, alpha: F, flags: &mut Flags) -> F {
-        match &self.x_sep_table {
-            Some(t) => {
+    /// Hysteresis increment, control increments and the separation output, after the
+    /// dynamics gave `(c, x_dyn)`; the hysteresis branch in `st` is already up to date.
+    #[inline]
+    fn blocks_before_delay(
+        &self,
+        st: &CoefficientState<F>,
+        sample: &FlowSample<F>,
+        c: F,
+        x_dyn: Option<F>,
+        flags: &mut Flags,
+    ) -> (F, F) {
+        let alpha = sample.alpha_rad;
+        let mut c = c;
+        let mut x_h = None;
+        if let Some(h) = &self.hysteresis {
+            let (inc, x, clamped) = h.output(&st.hysteresis, alpha);
+            c += inc;
+            x_h = Some(x);
+            flags.set_if(clamped, Flags::TABLE_CLAMPED);
+        }
+        for ctl in self.controls {
+            let (inc, clamped) = ctl.eval(alpha, &sample.controls_rad);
+            c += inc;
+            flags.set_if(clamped, Flags::TABLE_CLAMPED);
+        }
+        let x_sep = match (x_dyn, x_h, &self.x_sep_table) {
+            (Some(x), _, _) | (None, Some(x), _) => x,
+            (None, None, Some(t)) => {
                 let l = t.eval(alpha);
                 flags.set_if(l.clamped, Flags::TABLE_CLAMPED);
                 l.value
             }
-            None => F::ONE,
-        }
+            (None, None, None) => F::ONE,
+        };
+        (c, x_sep)
     }
 
     /// The steady state (inputs already validated). Infallible.
@@ -223,24 +402,46 @@ impl<'a, F: Real> CoefficientModel<'a, F> {
     ) -> CoefficientState<F> {
         let alpha = sample.alpha_rad;
         let mut st = CoefficientState::default();
-        let (value, x_sep) = match &self.dynamics {
+        let (c, x_dyn, clamped, extrapolated) = match &self.dynamics {
             Dynamics::QuasiSteady(p) => {
-                let (c, clamped) = p.eval(alpha, r.q_hat, r.alpha_dot_hat);
-                flags.set_if(clamped, Flags::TABLE_CLAMPED);
-                (c, self.static_x_sep(alpha, &mut flags))
+                let (c, cl) = p.eval(alpha, r.q_hat, r.alpha_dot_hat);
+                (c, None, cl, false)
             }
             Dynamics::SeparationLag(p) => {
                 let tau2 = tuning.tau2.unwrap_or(p.tau2);
                 let (u, c1) = p.forcing(alpha, r.alpha_dot_hat, tau2);
-                st.x = u;
-                st.u_prev = u;
+                st.lag = LagState { x: u, u_prev: u };
                 let (c, c2) = p.output(u, alpha, r.q_hat);
-                flags.set_if(c1 || c2, Flags::TABLE_CLAMPED);
-                (c, u)
+                (c, Some(u), c1 || c2, false)
+            }
+            Dynamics::Onera(p) => {
+                let (os, c, cl) = p.steady(alpha, r.alpha_dot_hat);
+                st.onera = os;
+                (c, None, cl, false)
+            }
+            Dynamics::FeedForward(n) => {
+                let (c, e) = n.eval(&features(sample, r));
+                (c, None, false, e)
+            }
+            Dynamics::Recurrent(n) => {
+                let (c, e) = n.settle(&mut st.narx, &features(sample, r));
+                (c, None, false, e)
             }
         };
+        flags.set_if(clamped, Flags::TABLE_CLAMPED);
+        flags.set_if(extrapolated, Flags::NETWORK_EXTRAPOLATED);
+        if let Some(h) = &self.hysteresis {
+            st.hysteresis = h.initial(alpha);
+        }
+        let (c, x_sep) = self.blocks_before_delay(&st, sample, c, x_dyn, &mut flags);
+        if let Some(d) = &self.delay {
+            st.delay = d.initial(c);
+        }
+        if let Some(f) = &self.filter {
+            st.filter = f.initial(c);
+        }
         st.output = CoefficientOutput {
-            value,
+            value: c,
             x_sep,
             flags,
         };
@@ -258,26 +459,51 @@ impl<'a, F: Real> CoefficientModel<'a, F> {
         tuning: &Tuning<F>,
     ) -> CoefficientOutput<F> {
         let alpha = sample.alpha_rad;
-        let (value, x_sep) = match &self.dynamics {
+        let (c, x_dyn, clamped, extrapolated) = match &self.dynamics {
             Dynamics::QuasiSteady(p) => {
-                let (c, clamped) = p.eval(alpha, r.q_hat, r.alpha_dot_hat);
-                flags.set_if(clamped, Flags::TABLE_CLAMPED);
-                (c, self.static_x_sep(alpha, &mut flags))
+                let (c, cl) = p.eval(alpha, r.q_hat, r.alpha_dot_hat);
+                (c, None, cl, false)
             }
             Dynamics::SeparationLag(p) => {
                 let tau1 = tuning.tau1.unwrap_or(p.tau1);
                 let tau2 = tuning.tau2.unwrap_or(p.tau2);
                 let (u, c1) = p.forcing(alpha, r.alpha_dot_hat, tau2);
-                let x = lag_update(st.x, st.u_prev, u, tau1 * r.c_over_v_s, dt_s);
-                st.x = x;
-                st.u_prev = u;
+                let x = lag_update(st.lag.x, st.lag.u_prev, u, tau1 * r.c_over_v_s, dt_s);
+                st.lag = LagState { x, u_prev: u };
                 let (c, c2) = p.output(x, alpha, r.q_hat);
-                flags.set_if(c1 || c2, Flags::TABLE_CLAMPED);
-                (c, x)
+                (c, Some(x), c1 || c2, false)
+            }
+            Dynamics::Onera(p) => {
+                // Reduced time 2 V t / c = 2 t / (c / V).
+                let dtau = F::TWO * dt_s / r.c_over_v_s;
+                let (c, cl) = p.step(&mut st.onera, alpha, r.alpha_dot_hat, dtau);
+                (c, None, cl, false)
+            }
+            Dynamics::FeedForward(n) => {
+                let (c, e) = n.eval(&features(sample, r));
+                (c, None, false, e)
+            }
+            Dynamics::Recurrent(n) => {
+                let (c, e) = n.advance(&mut st.narx, &features(sample, r), dt_s);
+                (c, None, false, e)
             }
         };
+        flags.set_if(clamped, Flags::TABLE_CLAMPED);
+        flags.set_if(extrapolated, Flags::NETWORK_EXTRAPOLATED);
+        if let Some(h) = &self.hysteresis {
+            h.update(&mut st.hysteresis, alpha);
+        }
+        let (mut c, x_sep) = self.blocks_before_delay(st, sample, c, x_dyn, &mut flags);
+        if let Some(d) = &self.delay {
+            let (v, short) = d.step(&mut st.delay, c, dt_s);
+            c = v;
+            flags.set_if(short, Flags::DELAY_HISTORY_SHORT);
+        }
+        if let Some(f) = &self.filter {
+            c = f.step(&mut st.filter, c, dt_s);
+        }
         let out = CoefficientOutput {
-            value,
+            value: c,
             x_sep,
             flags,
         };
@@ -307,7 +533,6 @@ pub(crate) fn check_dt<F: Real>(dt_s: F) -> Result<(), StepError> {
         Err(StepError::InvalidStepSize)
     }
 }
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -333,7 +558,7 @@ mod tests {
             let Dynamics::SeparationLag(p) = &m.dynamics else {
                 unreachable!()
             };
-            assert_eq!(st.x, p.x0.eval(a).value);
+            assert_eq!(st.lag.x, p.x0.eval(a).value);
             assert_eq!(st.output.value, p.c_static.eval(a).value);
             // Steady state is a fixed point of the step.
             let mut s2 = st;

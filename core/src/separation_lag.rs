@@ -20,7 +20,26 @@
 //! `tau1 >= 0`; `tau1 = 0` gives `x = x0` exactly (the quasi-steady model).
 
 use crate::real::Real;
+use crate::serial::Codec;
 use crate::table::Table1;
+
+/// State of the separation-lag model.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct LagState<F> {
+    /// Separation state x (1 attached, 0 separated).
+    pub x: F,
+    /// Forcing `x0(alpha - 2 tau2 alphadot_hat)` at the end of the last step.
+    pub u_prev: F,
+}
+
+impl<F: Real> LagState<F> {
+    pub(crate) const REALS: usize = 2;
+
+    pub(crate) fn codec<C: Codec<F>>(&mut self, c: &mut C) {
+        c.real(&mut self.x);
+        c.real(&mut self.u_prev);
+    }
+}
 
 /// Tables (functions of alpha in rad) and characteristic times of the model.
 #[derive(Clone, Copy, Debug)]
@@ -40,6 +59,11 @@ pub struct SeparationLagParams<'a, F> {
 }
 
 impl<F: Real> SeparationLagParams<'_, F> {
+    /// True when tau1 is finite and >= 0 and tau2 finite.
+    pub fn is_valid(&self) -> bool {
+        self.tau1.is_finite() && self.tau1 >= F::ZERO && self.tau2.is_finite()
+    }
+
     /// The forcing `x0(alpha - 2 tau2 alphadot_hat)` of the state equation, and whether the
     /// table was clamped.
     #[inline]
