@@ -1,5 +1,21 @@
 //! `cargo xtask <task>`: build steps that cargo alone does not do.
+//!
+//! - `fmu [--model PATH] [--out DIR]`: build the FMI 2.0 and 3.0 FMUs (see `fmu.rs`).
+//! - `model-description [--check]`: regenerate (or check) `modelDescription/`.
+mod fmu;
+
 fn main() {
-    eprintln!("xtask: no tasks yet");
-    std::process::exit(2);
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let result = match args.first().map(String::as_str) {
+        Some("fmu") => fmu::build_fmus(&args[1..]),
+        Some("model-description") => fmu::model_description(&args[1..]),
+        _ => {
+            eprintln!("usage: cargo xtask fmu [--model PATH/model.rs] [--out DIR] | model-description [--check]");
+            std::process::exit(2);
+        }
+    };
+    if let Err(e) = result {
+        eprintln!("xtask: {e:#}");
+        std::process::exit(1);
+    }
 }

@@ -1,0 +1,86 @@
+//! Build script of hialpha-fmu.
+//!
+//! 1. Chooses the model compiled into the FMU: the core's shipped default, or the `model.rs`
+//!    named by the environment variable `HIALPHA_FMU_MODEL_RS` (what `hialpha identify`
+//!    wrote; `cargo xtask fmu --model PATH` sets it). The chosen file is exposed to the crate
+//!    as `HIALPHA_FMU_MODEL_RS_PATH` with the cfg `hialpha_user_model`.
+//! 2. Derives the FMU's GUID / instantiationToken from the content that defines the FMU's
+//!    behaviour: SHA-256 over the variable table source, the model source and the crate
+//!    version. Same model and table => same token; any change => a new token, so an importer
+//!    never mixes a modelDescription.xml with a binary of another model.
+use sha2::{Digest, Sha256};
+use std::path::{Path, PathBuf};
+
+fn main() {
+    let manifest = PathBuf::from(std::env::var("CARGO_MANIFEST_DIR").expect("CARGO_MANIFEST_DIR"));
+    println!("cargo::rustc-check-cfg=cfg(hialpha_user_model)");
+    println!("cargo::rerun-if-env-changed=HIALPHA_FMU_MODEL_RS");
+    let variables = manifest.join("src/variables.rs");
+    println!("cargo::rerun-if-changed={}", variables.display());
+
+    let mut h = Sha256::new();
+    h.update(b"hialpha-fmu variable table\0");
+    h.update(read(&variables));
+    h.update(b"\0version\0");
+    h.update(
+        std::env::var("CARGO_PKG_VERSION")
+            .unwrap_or_default()
+            .as_bytes(),
+    );
+
+    let model_files: Vec<PathBuf> = match std::env::var_os("HIALPHA_FMU_MODEL_RS") {
+        Some(p) if !p.is_empty() => {
+            let p = PathBuf::from(p);
+            let p = if p.is_absolute() {
+                p
+            } else {
+                std::env::current_dir().expect("cwd").join(p)
+            };
+            if !p.is_file() {
+                panic!("HIALPHA_FMU_MODEL_RS = {} is not a file", p.display());
+            }
+            println!("cargo::rustc-cfg=hialpha_user_model");
+            println!("cargo::rustc-env=HIALPHA_FMU_MODEL_RS_PATH={}", p.display());
+            vec![p]
+        }
+        _ => default_model_files(&manifest),
+    };
+    for f in &model_files {
+        println!("cargo::rerun-if-changed={}", f.display());
+        h.update(b"\0model\0");
+        h.update(read(f));
+    }
+    let d = h.finalize();
+    let hex: String = d.iter().take(16).map(|b| format!("{b:02x}")).collect();
+    let guid = format!(
+        "{{{}-{}-{}-{}-{}}}",
+        &hex[0..8],
+        &hex[8..12],
+        &hex[12..16],
+        &hex[16..20],
+        &hex[20..32]
+    );
+    println!("cargo::rustc-env=HIALPHA_FMU_TOKEN={guid}");
+}
+
+/// The source files of the core's shipped default model (the file and, if the core splits
+/// it, its directory).
+fn default_model_files(manifest: &Path) -> Vec<PathBuf> {
+    let core = manifest.join("../core/src");
+    let mut files = vec![core.join("default_model.rs")];
+    let dir = core.join("default_model");
+    println!("cargo::rerun-if-changed={}", dir.display());
+    if let Ok(rd) = std::fs::read_dir(&dir) {
+        let mut more: Vec<PathBuf> = rd
+            .filter_map(|e| e.ok().map(|e| e.path()))
+            .filter(|p| p.is_file())
+            .collect();
+        more.sort();
+        files.extend(more);
+    }
+    files
+}
+
+fn read(p: &Path) -> Vec<u8> {
+    std::fs::read(p).unwrap_or_else(|e| panic!("cannot read {}: {e}", p.display()))
+}
