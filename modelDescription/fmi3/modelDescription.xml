@@ -3,7 +3,7 @@
 <fmiModelDescription
   fmiVersion="3.0"
   modelName="hialpha_aero"
-  instantiationToken="{bf6b0fb1-7090-f3a3-49dd-2edfe6834dfe}"
+  instantiationToken="{7009bfe3-0f24-a0e8-f6be-71103559ef3c}"
   description="Unsteady aerodynamic coefficients (cl, cd, cm) at high angles of attack from hialpha-core: quasi-steady, Goman-Khrabrov separation lag, neural networks"
   generationTool="hialpha-fmu 0.1.0"
   variableNamingConvention="flat">

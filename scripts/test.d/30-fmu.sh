@@ -1,0 +1,27 @@
+#!/usr/bin/env bash
+# FMU stage: build both FMUs with `cargo xtask fmu`, run the Python tests (fmpy from the
+# repo's .venv) against them, and check 10 000 instantiate/free cycles under valgrind.
+set -euo pipefail
+cd "$(dirname "${BASH_SOURCE[0]}")/../.."
+
+py=.venv/bin/python
+[ -x "$py" ] || { echo "30-fmu: $py missing; run scripts/setup.sh" >&2; exit 1; }
+command -v valgrind >/dev/null || { echo "30-fmu: valgrind missing; run scripts/setup.sh" >&2; exit 1; }
+command -v cc >/dev/null || { echo "30-fmu: no C compiler (cc)" >&2; exit 1; }
+
+cargo xtask fmu
+target=$(cargo metadata --format-version 1 --no-deps | "$py" -c 'import json,sys; print(json.load(sys.stdin)["target_directory"])')
+export HIALPHA_FMU_DIR="$target/fmu"
+export HIALPHA_FMU_TOOL="$target/release/hialpha-fmu-tool"
+
+echo "30-fmu: Python tests (fmpy $("$py" -c 'import fmpy; print(fmpy.__version__)'))"
+(cd tests/fmu && "../../$py" -m unittest -v test_validate test_simulate test_instances_state test_c_api)
+
+echo "30-fmu: 10 000 instantiate/free cycles under valgrind"
+driver="$target/fmu/fmu_driver"
+cc -O2 -Wall -Wextra -Werror -o "$driver" tests/fmu/fmu_driver.c -ldl -lm
+token=$("$HIALPHA_FMU_TOOL" token)
+valgrind --quiet --leak-check=full --show-leak-kinds=definite,indirect,possible \
+  --errors-for-leak-kinds=definite,indirect,possible --error-exitcode=9 \
+  "$driver" leak "$target/release/libhialpha_fmu.so" "$token" 10000
+echo "30-fmu: ok"
