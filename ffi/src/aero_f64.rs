@@ -1,0 +1,478 @@
+//! The double-precision aerodynamic-model API (`hialpha_aero_*`), for hosts and simulators.
+//! Its single-precision twin is in `aero_f32.rs`; keep the two in step.
+
+use crate::guard::ffi_guard;
+use crate::handle::{DegInput, Handle};
+use crate::kinds::HialphaModelKind;
+use crate::status::{to_status, Error, HialphaStatus, HIALPHA_OK};
+use core::ffi::c_void;
+
+/// An aerodynamic model instance in double precision: parameters, state and last outputs.
+/// Opaque: create it with `hialpha_aero_create` (heap) or `hialpha_aero_init` (your storage),
+/// use it through its pointer only, end it with `hialpha_aero_destroy` or
+/// `hialpha_aero_deinit`.
+#[derive(Debug)]
+pub struct HialphaAeroModel {
+    _opaque: [u8; 0],
+}
+
+/// Outputs of the last step (or of the steady state set by a reset).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct HialphaAeroOutput {
+    /// Lift coefficient (dimensionless, positive up, normal to the airspeed).
+    pub cl: f64,
+    /// Drag coefficient (dimensionless, positive along the airspeed, backwards).
+    pub cd: f64,
+    /// Pitching-moment coefficient about the reference point (dimensionless, positive
+    /// nose-up), referred to the reference length.
+    pub cm: f64,
+    /// Flow-separation point, 1 = attached flow, 0 = fully separated: the separation-lag state
+    /// x of the state-space kind; for kinds without that state the quasi-steady separation
+    /// point x0(alpha) where the model has a table for it, else 1.
+    pub x_sep: f64,
+    /// Bitwise OR of `HIALPHA_FLAG_*`: the result is valid but degraded. 0 = nothing to report.
+    pub flags: u32,
+}
+
+type H = Handle<f64>;
+
+fn cast(p: *const HialphaAeroModel) -> *const H {
+    p.cast()
+}
+fn cast_mut(p: *mut HialphaAeroModel) -> *mut H {
+    p.cast()
+}
+
+/// Run `f` on the live handle behind `model`, with the status of the outcome.
+///
+/// # Safety
+/// `model` must be NULL or a pointer obtained from create/init (see the crate's safety note).
+#[inline(always)]
+unsafe fn with_mut(
+    model: *mut HialphaAeroModel,
+    f: impl FnOnce(&mut H) -> Result<(), Error>,
+) -> HialphaStatus {
+    // SAFETY: forwarded contract.
+    to_status(unsafe { H::live_mut(cast_mut(model)) }.and_then(f))
+}
+
+/// Read a value out of the live handle into `*out`.
+///
+/// # Safety
+/// As [`with_mut`]; `out` must be NULL or valid for a write of `T`.
+#[inline(always)]
+unsafe fn read<T>(
+    model: *const HialphaAeroModel,
+    out: *mut T,
+    f: impl FnOnce(&H) -> Result<T, Error>,
+) -> HialphaStatus {
+    if out.is_null() {
+        return Error::NullPointer.code();
+    }
+    // SAFETY: forwarded contract.
+    match unsafe { H::live(cast(model)) }.and_then(f) {
+        Ok(v) => {
+            // SAFETY: checked non-null; validity is the caller's contract.
+            unsafe { out.write(v) };
+            HIALPHA_OK
+        }
+        Err(e) => e.code(),
+    }
+}
+
+/// Size in bytes of the storage `hialpha_aero_init` needs for one model. Fixed for a given
+/// library build and target; at most `HIALPHA_AERO_STORAGE_MAX_SIZE`.
+#[no_mangle]
+pub extern "C" fn hialpha_aero_storage_size() -> usize {
+    H::SIZE
+}
+
+/// Alignment in bytes the storage given to `hialpha_aero_init` must have (a power of two, at
+/// most `HIALPHA_AERO_STORAGE_MAX_ALIGN`).
+#[no_mangle]
+pub extern "C" fn hialpha_aero_storage_align() -> usize {
+    H::ALIGN
+}
+
+/// Build a model of `kind` (a `HIALPHA_MODEL_*` value) in storage you provide: no heap is
+/// used. `storage` must hold at least `hialpha_aero_storage_size()` bytes (`storage_size`
+/// says how many it holds) aligned to `hialpha_aero_storage_align()`; a static or stack
+/// buffer of `HIALPHA_AERO_STORAGE_MAX_SIZE` bytes aligned to `HIALPHA_AERO_STORAGE_MAX_ALIGN`
+/// always fits. On success `*out_model` points into `storage` (keep the storage alive and
+/// unmoved while the model is used; end it with `hialpha_aero_deinit`). The model starts with
+/// the shipped default parameters and needs `hialpha_aero_reset` before the first step.
+///
+/// Errors: `HIALPHA_ERR_NULL_POINTER` (storage or out_model NULL),
+/// `HIALPHA_ERR_STORAGE_TOO_SMALL`, `HIALPHA_ERR_STORAGE_MISALIGNED`,
+/// `HIALPHA_ERR_INVALID_MODEL_KIND`, `HIALPHA_ERR_MODEL_UNAVAILABLE` (the built-in model set
+/// lacks this kind). On error `*out_model` is set to NULL (if out_model is not
+/// NULL) and the storage is not written.
+///
+/// # Safety
+/// `storage` must be valid for writes of `storage_size` bytes; `out_model` valid for a write.
+#[no_mangle]
+pub unsafe extern "C" fn hialpha_aero_init(
+    kind: HialphaModelKind,
+    storage: *mut c_void,
+    storage_size: usize,
+    out_model: *mut *mut HialphaAeroModel,
+) -> HialphaStatus {
+    ffi_guard!({
+        if out_model.is_null() {
+            return Error::NullPointer.code();
+        }
+        // SAFETY: out_model checked non-null; storage per contract.
+        unsafe {
+            match H::init_in(kind, storage.cast(), storage_size) {
+                Ok(p) => {
+                    out_model.write(p.cast());
+                    HIALPHA_OK
+                }
+                Err(e) => {
+                    out_model.write(core::ptr::null_mut());
+                    e.code()
+                }
+            }
+        }
+    })
+}
+
+/// End a model made by `hialpha_aero_init`: the handle becomes invalid (later calls with it
+/// return `HIALPHA_ERR_INVALID_HANDLE` as long as the storage is not reused) and the storage
+/// is yours again. Nothing is freed.
+///
+/// Errors: `HIALPHA_ERR_NULL_POINTER`, `HIALPHA_ERR_INVALID_HANDLE`,
+/// `HIALPHA_ERR_WRONG_ALLOCATION` (the model came from `hialpha_aero_create`: use
+/// `hialpha_aero_destroy`).
+///
+/// # Safety
+/// `model` must be NULL or a pointer from `hialpha_aero_init`/`hialpha_aero_create`.
+#[no_mangle]
+pub unsafe extern "C" fn hialpha_aero_deinit(model: *mut HialphaAeroModel) -> HialphaStatus {
+    // SAFETY: forwarded contract.
+    ffi_guard!(to_status(unsafe { H::deinit(cast_mut(model)) }))
+}
+
+/// Allocate a model of `kind` (a `HIALPHA_MODEL_*` value) on the heap, with the shipped
+/// default parameters. It needs `hialpha_aero_reset` before the first step; free it with
+/// `hialpha_aero_destroy`. Hosted builds only: the embedded (thumbv7em) library has no heap
+/// and does not contain this function; use `hialpha_aero_init` there.
+///
+/// Errors: `HIALPHA_ERR_NULL_POINTER` (out_model NULL), `HIALPHA_ERR_INVALID_MODEL_KIND`,
+/// `HIALPHA_ERR_MODEL_UNAVAILABLE` (the built-in model set lacks this kind),
+/// `HIALPHA_ERR_OUT_OF_MEMORY`. On error `*out_model` is set to NULL (if out_model is not NULL).
+///
+/// # Safety
+/// `out_model` must be NULL or valid for a write.
+#[cfg(feature = "std")]
+#[no_mangle]
+pub unsafe extern "C" fn hialpha_aero_create(
+    kind: HialphaModelKind,
+    out_model: *mut *mut HialphaAeroModel,
+) -> HialphaStatus {
+    ffi_guard!({
+        if out_model.is_null() {
+            return Error::NullPointer.code();
+        }
+        let (p, status) = match H::create(kind) {
+            Ok(p) => (p.cast(), HIALPHA_OK),
+            Err(e) => (core::ptr::null_mut(), e.code()),
+        };
+        // SAFETY: checked non-null; validity is the caller's contract.
+        unsafe { out_model.write(p) };
+        status
+    })
+}
+
+/// Free a model made by `hialpha_aero_create`. The pointer is invalid afterwards.
+///
+/// Errors: `HIALPHA_ERR_NULL_POINTER`, `HIALPHA_ERR_INVALID_HANDLE`,
+/// `HIALPHA_ERR_WRONG_ALLOCATION` (the model lives in your storage, from `hialpha_aero_init`:
+/// use `hialpha_aero_deinit`). Hosted builds only.
+///
+/// # Safety
+/// `model` must be NULL or a pointer from `hialpha_aero_create`/`hialpha_aero_init` that was
+/// not destroyed yet.
+#[cfg(feature = "std")]
+#[no_mangle]
+pub unsafe extern "C" fn hialpha_aero_destroy(model: *mut HialphaAeroModel) -> HialphaStatus {
+    // SAFETY: forwarded contract.
+    ffi_guard!(to_status(unsafe { H::destroy(cast_mut(model)) }))
+}
+
+/// Write the model's kind (a `HIALPHA_MODEL_*` value) to `*out_kind`.
+///
+/// Errors: `HIALPHA_ERR_NULL_POINTER`, `HIALPHA_ERR_INVALID_HANDLE`.
+///
+/// # Safety
+/// `model` as for every function taking a model; `out_kind` NULL or valid for a write.
+#[no_mangle]
+pub unsafe extern "C" fn hialpha_aero_kind(
+    model: *const HialphaAeroModel,
+    out_kind: *mut HialphaModelKind,
+) -> HialphaStatus {
+    // SAFETY: forwarded contract.
+    ffi_guard!(unsafe { read(model, out_kind, |h| Ok(h.kind())) })
+}
+
+/// Override the separation-point time constant tau1 (units of c/V, the time the flow takes
+/// to travel one reference length: tau1 in seconds = tau1_c_over_v * c / V). It must be
+/// finite and >= 0 (0: the separation point follows its quasi-steady value at once). Takes
+/// effect from the next step; the state is kept. Only the state-space kind's outputs depend
+/// on it; the other kinds store the value and ignore it.
+///
+/// Errors: `HIALPHA_ERR_NULL_POINTER`, `HIALPHA_ERR_INVALID_HANDLE`,
+/// `HIALPHA_ERR_INVALID_PARAMETER` (the old value is kept).
+///
+/// # Safety
+/// `model` NULL or a live handle from create/init.
+#[no_mangle]
+pub unsafe extern "C" fn hialpha_aero_set_tau1(
+    model: *mut HialphaAeroModel,
+    tau1_c_over_v: f64,
+) -> HialphaStatus {
+    // SAFETY: forwarded contract.
+    ffi_guard!(unsafe { with_mut(model, |h| h.set_tau1(tau1_c_over_v)) })
+}
+
+/// Override the time delay tau2 of the separation point's quasi-steady input,
+/// x0(alpha - tau2 dalpha/dt) (units of c/V; any finite value). Otherwise as
+/// `hialpha_aero_set_tau1`.
+///
+/// # Safety
+/// `model` NULL or a live handle from create/init.
+#[no_mangle]
+pub unsafe extern "C" fn hialpha_aero_set_tau2(
+    model: *mut HialphaAeroModel,
+    tau2_c_over_v: f64,
+) -> HialphaStatus {
+    // SAFETY: forwarded contract.
+    ffi_guard!(unsafe { with_mut(model, |h| h.set_tau2(tau2_c_over_v)) })
+}
+
+/// Set the reference length c (m, finite and > 0; the mean aerodynamic chord) used for the
+/// reduced rates q_hat = q c / (2 V), alphadot_hat = alphadot c / (2 V) and the time unit
+/// c/V of tau1 and tau2. Takes effect from the next step; the state is kept.
+///
+/// Errors: `HIALPHA_ERR_NULL_POINTER`, `HIALPHA_ERR_INVALID_HANDLE`,
+/// `HIALPHA_ERR_INVALID_PARAMETER` (the old value is kept).
+///
+/// # Safety
+/// `model` NULL or a live handle from create/init.
+#[no_mangle]
+pub unsafe extern "C" fn hialpha_aero_set_reference_length_m(
+    model: *mut HialphaAeroModel,
+    reference_length_m: f64,
+) -> HialphaStatus {
+    // SAFETY: forwarded contract.
+    ffi_guard!(unsafe { with_mut(model, |h| h.set_reference_length_m(reference_length_m)) })
+}
+
+/// Write tau1 (units of c/V) in effect to `*out_tau1_c_over_v`: the value set with
+/// `hialpha_aero_set_tau1`, else the model's own.
+///
+/// Errors: `HIALPHA_ERR_NULL_POINTER`, `HIALPHA_ERR_INVALID_HANDLE`,
+/// `HIALPHA_ERR_NO_SUCH_PARAMETER` (a kind without separation-lag dynamics, nothing set).
+///
+/// # Safety
+/// `model` NULL or a live handle; the out pointer NULL or valid for a write.
+#[no_mangle]
+pub unsafe extern "C" fn hialpha_aero_get_tau1(
+    model: *const HialphaAeroModel,
+    out_tau1_c_over_v: *mut f64,
+) -> HialphaStatus {
+    // SAFETY: forwarded contract.
+    ffi_guard!(unsafe { read(model, out_tau1_c_over_v, |h| h.tau1()) })
+}
+
+/// Write tau2 (units of c/V) in effect to `*out_tau2_c_over_v`. As `hialpha_aero_get_tau1`.
+///
+/// # Safety
+/// `model` NULL or a live handle; the out pointer NULL or valid for a write.
+#[no_mangle]
+pub unsafe extern "C" fn hialpha_aero_get_tau2(
+    model: *const HialphaAeroModel,
+    out_tau2_c_over_v: *mut f64,
+) -> HialphaStatus {
+    // SAFETY: forwarded contract.
+    ffi_guard!(unsafe { read(model, out_tau2_c_over_v, |h| h.tau2()) })
+}
+
+/// Write the reference length c (m) to `*out_reference_length_m`.
+///
+/// Errors: `HIALPHA_ERR_NULL_POINTER`, `HIALPHA_ERR_INVALID_HANDLE`.
+///
+/// # Safety
+/// `model` NULL or a live handle; the out pointer NULL or valid for a write.
+#[no_mangle]
+pub unsafe extern "C" fn hialpha_aero_get_reference_length_m(
+    model: *const HialphaAeroModel,
+    out_reference_length_m: *mut f64,
+) -> HialphaStatus {
+    // SAFETY: forwarded contract.
+    ffi_guard!(unsafe {
+        read(
+            model,
+            out_reference_length_m,
+            |h| Ok(h.reference_length_m()),
+        )
+    })
+}
+
+/// Put the model in the steady state of this flow (dalpha/dt = 0, every lag settled) and make
+/// the outputs those of that state. Needed once before the first step; call it again to
+/// restart. Angles in degrees: `alpha_deg` angle of attack (positive nose-up), `q_deg_s`
+/// pitch rate (deg/s, positive nose-up), `airspeed_m_s` airspeed (m/s), `canard_deg` canard
+/// deflection (positive trailing edge down).
+///
+/// Errors: `HIALPHA_ERR_NULL_POINTER`, `HIALPHA_ERR_INVALID_HANDLE`,
+/// `HIALPHA_ERR_NON_FINITE_INPUT` (state and outputs unchanged).
+///
+/// # Safety
+/// `model` NULL or a live handle from create/init.
+#[no_mangle]
+pub unsafe extern "C" fn hialpha_aero_reset(
+    model: *mut HialphaAeroModel,
+    alpha_deg: f64,
+    q_deg_s: f64,
+    airspeed_m_s: f64,
+    canard_deg: f64,
+) -> HialphaStatus {
+    let input = DegInput {
+        alpha_deg,
+        q_deg_s,
+        airspeed_m_s,
+        canard_deg,
+    };
+    // SAFETY: forwarded contract.
+    ffi_guard!(unsafe { with_mut(model, |h| h.reset(input)) })
+}
+
+/// Advance the model by `dt_s` seconds to the flow given (the flow at the END of the step;
+/// dalpha/dt over the step is the secant from the previous alpha). Units as
+/// `hialpha_aero_reset`. Read the new outputs with `hialpha_aero_get_output`.
+///
+/// Errors: `HIALPHA_ERR_NULL_POINTER`, `HIALPHA_ERR_INVALID_HANDLE`, `HIALPHA_ERR_NOT_RESET`,
+/// `HIALPHA_ERR_NON_FINITE_INPUT`, `HIALPHA_ERR_INVALID_STEP_SIZE` (dt_s not finite and > 0).
+/// On any error the state and the last outputs are exactly as before the call.
+///
+/// # Safety
+/// `model` NULL or a live handle from create/init.
+#[no_mangle]
+pub unsafe extern "C" fn hialpha_aero_step(
+    model: *mut HialphaAeroModel,
+    dt_s: f64,
+    alpha_deg: f64,
+    q_deg_s: f64,
+    airspeed_m_s: f64,
+    canard_deg: f64,
+) -> HialphaStatus {
+    let input = DegInput {
+        alpha_deg,
+        q_deg_s,
+        airspeed_m_s,
+        canard_deg,
+    };
+    // SAFETY: forwarded contract.
+    ffi_guard!(unsafe { with_mut(model, |h| h.step(dt_s, input)) })
+}
+
+/// Copy the outputs of the model's current state (after the last successful step, reset or
+/// snapshot restore) to `*out`.
+///
+/// Errors: `HIALPHA_ERR_NULL_POINTER`, `HIALPHA_ERR_INVALID_HANDLE`, `HIALPHA_ERR_NOT_RESET`.
+///
+/// # Safety
+/// `model` NULL or a live handle; `out` NULL or valid for a write.
+#[no_mangle]
+pub unsafe extern "C" fn hialpha_aero_get_output(
+    model: *const HialphaAeroModel,
+    out: *mut HialphaAeroOutput,
+) -> HialphaStatus {
+    // SAFETY: forwarded contract.
+    ffi_guard!(unsafe {
+        read(model, out, |h| {
+            h.output().map(|o| HialphaAeroOutput {
+                cl: o.cl,
+                cd: o.cd,
+                cm: o.cm,
+                x_sep: o.x_sep,
+                flags: o.flags.0,
+            })
+        })
+    })
+}
+
+/// Size in bytes of a state snapshot of a double-precision model (equal to
+/// `HIALPHA_AERO_SNAPSHOT_SIZE`, the same on every target).
+#[no_mangle]
+pub extern "C" fn hialpha_aero_snapshot_size() -> usize {
+    H::SNAPSHOT_SIZE
+}
+
+/// Save the model's dynamic state into `buf` (`buf_size` must equal
+/// `HIALPHA_AERO_SNAPSHOT_SIZE`); the outputs follow from the state. The bytes hold no
+/// pointers and are little-endian on every target: they can be stored, copied, and restored
+/// into any double-precision model of the same kind, also in another process or on another
+/// machine. Parameters (tau1, tau2, reference length) are not part of the snapshot.
+///
+/// Errors: `HIALPHA_ERR_NULL_POINTER`, `HIALPHA_ERR_INVALID_HANDLE`, `HIALPHA_ERR_NOT_RESET`,
+/// `HIALPHA_ERR_INVALID_SNAPSHOT` (wrong buf_size).
+///
+/// # Safety
+/// `model` NULL or a live handle; `buf` NULL or valid for writes of `buf_size` bytes.
+#[no_mangle]
+pub unsafe extern "C" fn hialpha_aero_get_snapshot(
+    model: *const HialphaAeroModel,
+    buf: *mut u8,
+    buf_size: usize,
+) -> HialphaStatus {
+    ffi_guard!({
+        if buf.is_null() {
+            return Error::NullPointer.code();
+        }
+        // SAFETY: forwarded contract for model; buf checked non-null, its extent is the
+        // caller's contract.
+        to_status(unsafe { H::live(cast(model)) }.and_then(|h| {
+            if buf_size != H::SNAPSHOT_SIZE {
+                return Err(Error::InvalidSnapshot);
+            }
+            // SAFETY: buf is valid for buf_size bytes, which is a small constant.
+            h.snapshot(unsafe { core::slice::from_raw_parts_mut(buf, buf_size) })
+        }))
+    })
+}
+
+/// Restore the state (and so the outputs) from a snapshot made by `hialpha_aero_get_snapshot`
+/// of a model of the same kind. The snapshot is fully validated first; if it is rejected the
+/// model is unchanged. A restored model counts as reset.
+///
+/// Errors: `HIALPHA_ERR_NULL_POINTER`, `HIALPHA_ERR_INVALID_HANDLE`,
+/// `HIALPHA_ERR_INVALID_SNAPSHOT` (wrong size, other precision, kind or format version, or a
+/// non-finite or out-of-range field).
+///
+/// # Safety
+/// `model` NULL or a live handle; `buf` NULL or valid for reads of `buf_size` bytes.
+#[no_mangle]
+pub unsafe extern "C" fn hialpha_aero_set_snapshot(
+    model: *mut HialphaAeroModel,
+    buf: *const u8,
+    buf_size: usize,
+) -> HialphaStatus {
+    ffi_guard!({
+        if buf.is_null() {
+            return Error::NullPointer.code();
+        }
+        // SAFETY: as in get_snapshot.
+        unsafe {
+            with_mut(model, |h| {
+                if buf_size != H::SNAPSHOT_SIZE {
+                    return Err(Error::InvalidSnapshot);
+                }
+                // SAFETY: buf is valid for buf_size bytes, which is a small constant.
+                h.restore(core::slice::from_raw_parts(buf, buf_size))
+            })
+        }
+    })
+}

@@ -1,0 +1,25 @@
+//! Sizes a C caller can use at compile time, checked against the real ones when this crate
+//! is built (for every target it is built for).
+
+use crate::handle::Handle;
+
+/// Storage that fits a model of either precision on every supported target: a static or
+/// stack buffer of this many bytes, aligned to `HIALPHA_AERO_STORAGE_MAX_ALIGN`, can always be
+/// passed to `hialpha_aero_init` / `hialpha_aero_f32_init`. The exact need of this build is
+/// returned by `hialpha_aero_storage_size()` / `hialpha_aero_f32_storage_size()`.
+pub const HIALPHA_AERO_STORAGE_MAX_SIZE: usize = 4096;
+/// Alignment that satisfies every model handle on every supported target (bytes).
+pub const HIALPHA_AERO_STORAGE_MAX_ALIGN: usize = 16;
+/// Size in bytes of a double-precision state snapshot (`hialpha_aero_get_snapshot`).
+pub const HIALPHA_AERO_SNAPSHOT_SIZE: usize = 124;
+/// Size in bytes of a single-precision state snapshot (`hialpha_aero_f32_get_snapshot`).
+pub const HIALPHA_AERO_F32_SNAPSHOT_SIZE: usize = 72;
+
+const _: () = {
+    assert!(Handle::<f64>::SIZE <= HIALPHA_AERO_STORAGE_MAX_SIZE);
+    assert!(Handle::<f32>::SIZE <= HIALPHA_AERO_STORAGE_MAX_SIZE);
+    assert!(Handle::<f64>::ALIGN <= HIALPHA_AERO_STORAGE_MAX_ALIGN);
+    assert!(Handle::<f32>::ALIGN <= HIALPHA_AERO_STORAGE_MAX_ALIGN);
+    assert!(Handle::<f64>::SNAPSHOT_SIZE == HIALPHA_AERO_SNAPSHOT_SIZE);
+    assert!(Handle::<f32>::SNAPSHOT_SIZE == HIALPHA_AERO_F32_SNAPSHOT_SIZE);
+};
