@@ -138,9 +138,9 @@ pub fn generic_fighter<F: Real>() -> AircraftData<F> {
     let wing = section(3.3 / libm::cos(WING_SWEEP_C4_RAD), 1.3, 0.007, 0.117, -0.02, 22.0, 60.0);
     // LERX: slender delta (A about 1): attached slope about pi A / 2 plus vortex lift
     // (Polhamus); vortex breakdown past 35-65 deg: estimate.
-    let lerx = section(2.5, 1.2, 0.0, 0.0, 0.0, 35.0, 65.0);
+    let lerx = section(3.0, 1.2, 0.0, 0.0, 0.0, 35.0, 65.0);
     // Horizontal tail (all-moving stabilator, A about 3, 40 deg sweep): estimate.
-    let tail = section(3.8, 1.2, 0.008, 0.12, 0.0, 18.0, 45.0);
+    let tail = section(3.8, 1.2, 0.008, 0.12, 0.0, 16.0, 45.0);
     // Twin fins (A about 1.6 each, 40 deg sweep): estimate.
     let fin = section(3.0, 1.2, 0.008, 0.2, 0.0, 18.0, 45.0);
 
@@ -153,7 +153,7 @@ pub fn generic_fighter<F: Real>() -> AircraftData<F> {
     let y_mac = WING_SPAN_M / 6.0 * 1.5 / 1.25;
     // Quarter chord of the MAC 0.45 m aft of the nominal cg: estimate, giving about 3-5 %
     // static margin at low alpha (relaxed stability, as on the MiG-29 and F-16).
-    let x_mac = -0.45;
+    let x_mac = -0.1;
     let mut strips = [horizontal::<F>(0.0, 1.0, 0.0, 1.0, 1.0, 0.0, &wing, [0.0; 3], (false, false)); MAX_STRIPS];
     let mut n = 0;
     let mut push = |s: Strip<F>| {
@@ -170,12 +170,18 @@ pub fn generic_fighter<F: Real>() -> AircraftData<F> {
             // flap, thin-aerofoil theory): estimate. Left wing trailing edge down for a
             // positive (right-roll) aileron.
             let ail = if k == n_wing - 1 { -0.45 * side } else { 0.0 };
-            push(horizontal(x, side * y, 0.1, chord(y), dy, sweep, &wing, [0.0, ail, 0.0], (true, false)));
+            // Swept wings stall from the tip: onset 26, 20, 14 deg from root to tip, so that
+            // the lift lost aft of the cg pitches the aircraft up at moderate alpha
+            // (estimate; the classic swept-wing pitch-up).
+            let mut sec = wing;
+            sec.stall_onset_rad = [26.0, 20.0, 14.0][k] * DEG;
+            sec.stall_full_rad = [62.0, 56.0, 48.0][k] * DEG;
+            push(horizontal(x, side * y, 0.1, chord(y), dy, sweep, &sec, [0.0, ail, 0.0], (true, false)));
         }
     }
-    // LERX: two strips of 3 m^2 each 3.8 m ahead of the cg (MiG-29 LERX planform: estimate).
+    // LERX: two strips of 4.4 m^2 each 3.8 m ahead of the cg (MiG-29 LERX planform: estimate).
     for side in [-1.0, 1.0] {
-        push(horizontal(3.8, side * 0.9, 0.0, 3.5, 0.857, 0.0, &lerx, [0.0; 3], (false, false)));
+        push(horizontal(3.8, side * 0.9, 0.0, 4.0, 1.1, 0.0, &lerx, [0.0; 3], (false, false)));
     }
     // Horizontal tail: public total area 7.05 m^2 (span 7.78 m); quarter chord 6.0 m aft of
     // the cg (estimate from drawings). All-moving: elevator gain 1; differential 0.35 of the
