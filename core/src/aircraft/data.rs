@@ -140,7 +140,7 @@ pub fn generic_fighter<F: Real>() -> AircraftData<F> {
     // (Polhamus); vortex breakdown past 35-65 deg: estimate.
     let lerx = section(3.0, 1.2, 0.0, 0.0, 0.0, 35.0, 65.0);
     // Horizontal tail (all-moving stabilator, A about 3, 40 deg sweep): estimate.
-    let tail = section(3.8, 1.2, 0.008, 0.12, 0.0, 16.0, 45.0);
+    let tail = section(3.8, 1.2, 0.008, 0.12, 0.0, 16.0, 60.0);
     // Twin fins (A about 1.6 each, 40 deg sweep): estimate.
     let fin = section(3.0, 1.2, 0.008, 0.2, 0.0, 18.0, 45.0);
 
@@ -151,9 +151,10 @@ pub fn generic_fighter<F: Real>() -> AircraftData<F> {
     let chord = |y: f64| ROOT_CHORD_M - (ROOT_CHORD_M - TIP_CHORD_M) * y / y_tip;
     // Spanwise station of the mean aerodynamic chord: (b/6)(1 + 2l)/(1 + l).
     let y_mac = WING_SPAN_M / 6.0 * 1.5 / 1.25;
-    // Quarter chord of the MAC 0.45 m aft of the nominal cg: estimate, giving about 3-5 %
-    // static margin at low alpha (relaxed stability, as on the MiG-29 and F-16).
-    let x_mac = -0.1;
+    // Quarter chord of the MAC 0.05 m aft of the nominal cg: estimate, giving a neutral to
+    // slightly unstable aircraft at low and moderate alpha (relaxed static stability, as on
+    // the MiG-29 and F-16).
+    let x_mac = -0.05;
     let mut strips = [horizontal::<F>(0.0, 1.0, 0.0, 1.0, 1.0, 0.0, &wing, [0.0; 3], (false, false)); MAX_STRIPS];
     let mut n = 0;
     let mut push = |s: Strip<F>| {
@@ -205,7 +206,7 @@ pub fn generic_fighter<F: Real>() -> AircraftData<F> {
         crossflow_drag: F::from_f64(1.1),
     };
     let mut stations = [BodyStation::default(); MAX_STATIONS];
-    stations[0] = st(6.5, 3.0, 3.5);
+    stations[0] = st(6.5, 5.0, 3.5);
     stations[1] = st(2.5, 6.0, 4.0);
     stations[2] = st(-2.5, 8.0, 5.0);
     stations[3] = st(-6.5, 3.0, 3.0);
