@@ -15,6 +15,8 @@ pub mod blocks;
 #[allow(clippy::approx_constant, clippy::excessive_precision, clippy::unreadable_literal)]
 pub mod default_model;
 #[cfg(test)]
+mod default_model_gen;
+#[cfg(test)]
 mod default_model_tests;
 pub mod flow;
 pub mod model;
