@@ -21,8 +21,8 @@ use crate::{Failure, ScenarioError};
 /// Tunings applied halfway through the run: (tau1, tau2) in units of c/V.
 const RETUNE: (f32, f32) = (2.5, 1.5);
 
-/// Largest serialized `f32` state (bytes) the run can print.
-const STATE_BUF: usize = 256;
+/// Length of a serialized `f32` state (bytes).
+const STATE_BUF: usize = AeroState::<f32>::SERIALIZED_LEN;
 
 fn input(i: u32) -> AeroInput<f32> {
     let s = motion::sample(i);

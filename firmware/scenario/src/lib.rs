@@ -21,6 +21,8 @@ use hialpha_core::StepError;
 pub mod aero_runs;
 pub mod foundations;
 pub mod motion;
+pub mod network_runs;
+pub mod networks;
 pub mod record;
 
 pub use record::Recorder;
@@ -76,6 +78,7 @@ pub fn run<W: Write>(out: &mut W) -> Result<Summary, ScenarioError> {
     foundations::run(&mut rec)?;
     aero_runs::run(&mut rec, "qs", ModelKind::QuasiSteady)?;
     aero_runs::run(&mut rec, "sl", ModelKind::StateSpace)?;
+    network_runs::run(&mut rec)?;
     let (lines, checksum) = rec.finish().map_err(|_| ScenarioError {
         run: "total",
         step: 0,
