@@ -5,6 +5,7 @@
 pub mod campaign;
 pub mod compare;
 pub mod diagnose;
+pub mod emit;
 pub mod generate;
 pub mod identify;
 pub mod nn;

@@ -1,0 +1,652 @@
+//! Goman-Khrabrov (state-space) identification by output error: the whole response of every
+//! dynamic training run is simulated and fitted to the measured one.
+//!
+//! Model (the core's `separation_lag`): `tau1 dx/dt + x = x0(alpha - tau2 dalpha/dt)` with tau
+//! in c/V, `C = C_st(alpha) + c_delta(alpha) (x - x0(alpha)) + C_q(alpha) q_hat`, and
+//! `x0(alpha) = 1 / (1 + exp((alpha - alpha_star) / width))` sampled on the table grid (so
+//! alpha_star is where x0 = 0.5). C_st comes from the quasi-steady identification (static
+//! points); the separation state is shared by all fitted coefficients.
+//!
+//! Parameters: alpha_star, width, tau1, tau2 (shared) and, per coefficient, the c_delta and
+//! C_q tables on the grid. Levenberg-Marquardt on the weighted sum of squares (each
+//! coefficient's residual divided by its quasi-steady residual RMS) plus a second-difference
+//! smoothing penalty on the tables. The Jacobian is exact (forward sensitivities): the
+//! discrete state update is the core's first-order-hold exponential step
+//! `x' = x + (E-1)(x - u0) + g (u1 - u0)`, `E = exp(-a)`, `a = dt/(tau1 c/V)`,
+//! `g = 1 - (1-E)/a`, differentiated with respect to alpha_star, width, tau1, tau2 and carried
+//! along the run. Runs are simulated in parallel (rayon) and summed in run order, so the result
+//! is deterministic. Standard errors: `s^2 (J'J + R)^-1`, `s^2 = S / (N - P)`.
+
+#![allow(clippy::needless_range_loop)] // index arithmetic over matrices reads better as loops
+
+use super::data::Series;
+use super::grid::{add_smoothing, Grid, D2R};
+use super::linalg::Cholesky;
+use super::tables::{sigmoid_table, CoefficientTables, Form, LagTables, TableModel};
+use rayon::prelude::*;
+use serde::Serialize;
+
+/// Number of shared (nonlinear) parameters: alpha_star, width, tau1, tau2.
+const NL: usize = 4;
+
+/// The first SETTLE_S seconds of every run are simulated but not fitted: the run's history
+/// before its first sample (the state's lag) is unknown, and its decaying transient would
+/// otherwise bias tau1 and tau2.
+pub const SETTLE_S: f64 = 0.2;
+
+/// Result of the fit.
+#[derive(Debug, Clone)]
+pub struct StateSpaceFit {
+    /// The model.
+    pub model: TableModel,
+    /// Estimates and standard errors of the shared parameters.
+    pub parameters: LagParameters,
+    /// LM iterations taken.
+    pub iterations: usize,
+    /// Final weighted objective.
+    pub objective: f64,
+    /// Residual weights used (1/sigma of each coefficient).
+    pub weights: Vec<f64>,
+}
+
+/// Shared parameters in user units, with standard errors.
+#[derive(Debug, Clone, Serialize)]
+pub struct LagParameters {
+    /// tau1 (c/V).
+    pub tau1: f64,
+    /// Standard error of tau1.
+    pub tau1_se: f64,
+    /// tau2 (c/V).
+    pub tau2: f64,
+    /// Standard error of tau2.
+    pub tau2_se: f64,
+    /// alpha where x0 = 0.5 (deg).
+    pub alpha_star_deg: f64,
+    /// Standard error (deg).
+    pub alpha_star_deg_se: f64,
+    /// Sigmoid width (deg).
+    pub width_deg: f64,
+    /// Standard error (deg).
+    pub width_deg_se: f64,
+}
+
+struct Setup<'a> {
+    grid: &'a Grid,
+    c_m: f64,
+    statics: Vec<Vec<f64>>,
+    weights: Vec<f64>,
+    n: usize,
+    nc: usize,
+    p: usize,
+}
+
+impl Setup<'_> {
+    fn off_delta(&self, j: usize) -> usize {
+        NL + 2 * self.n * j
+    }
+    fn off_q(&self, j: usize) -> usize {
+        NL + 2 * self.n * j + self.n
+    }
+}
+
+/// Normal-equation pieces of one run.
+struct Acc {
+    jtj: Vec<f64>,
+    jtr: Vec<f64>,
+    sse: f64,
+    count: usize,
+}
+
+impl Acc {
+    fn new(p: usize, with_jac: bool) -> Self {
+        Acc {
+            jtj: if with_jac {
+                vec![0.0; p * p]
+            } else {
+                Vec::new()
+            },
+            jtr: if with_jac { vec![0.0; p] } else { Vec::new() },
+            sse: 0.0,
+            count: 0,
+        }
+    }
+    fn add(&mut self, o: &Acc) {
+        for (a, b) in self.jtj.iter_mut().zip(&o.jtj) {
+            *a += b;
+        }
+        for (a, b) in self.jtr.iter_mut().zip(&o.jtr) {
+            *a += b;
+        }
+        self.sse += o.sse;
+        self.count += o.count;
+    }
+}
+
+/// d x0_table(z)/d(alpha_star, width) by interpolating the node derivatives; and the table's
+/// value and slope.
+#[inline]
+fn x0_eval(grid: &Grid, s: &[f64], ds_da: &[f64], ds_dw: &[f64], z: f64) -> (f64, f64, f64, f64) {
+    let (i, w) = grid.locate(z);
+    let v = (1.0 - w) * s[i] + w * s[i + 1];
+    let da = (1.0 - w) * ds_da[i] + w * ds_da[i + 1];
+    let dw = (1.0 - w) * ds_dw[i] + w * ds_dw[i + 1];
+    (v, da, dw, grid.slope(s, z))
+}
+
+/// Simulates one run and accumulates J'J, J'r (when `jac`) and the weighted SSE.
+/// `nl_only_linear`: the Jacobian columns of the shared parameters are left out (the linear
+/// sub-problem of the start search).
+fn run_acc(su: &Setup, theta: &[f64], s: &Series, jac: bool, linear_only: bool) -> Acc {
+    let g = su.grid;
+    let (astar, width, tau1, tau2) = (theta[0], theta[1], theta[2], theta[3]);
+    let sig = sigmoid_table(g, astar, width);
+    let ds_da: Vec<f64> = sig.iter().map(|v| v * (1.0 - v) / width).collect();
+    let ds_dw: Vec<f64> = sig
+        .iter()
+        .zip(&g.nodes)
+        .map(|(v, a)| v * (1.0 - v) * (a - astar) / (width * width))
+        .collect();
+    let mut acc = Acc::new(su.p, jac);
+    let mut x = 0.0;
+    let mut dx = [0.0; NL];
+    let mut u_prev = 0.0;
+    let mut du_prev = [0.0; NL];
+    let mut idx = [0usize; NL + 4];
+    let mut val = [0.0; NL + 4];
+    for k in 0..s.len() {
+        let a = s.alpha_rad[k];
+        let v = s.airspeed_m_s[k].abs().max(0.5);
+        let half_cv = su.c_m / (2.0 * v);
+        let adh = s.alpha_dot_rad_s[k] * half_cv;
+        let qh = s.q_rad_s[k] * half_cv;
+        let z = a - 2.0 * tau2 * adh;
+        let (u, du_a, du_w, slope) = x0_eval(g, &sig, &ds_da, &ds_dw, z);
+        let du = [du_a, du_w, 0.0, -2.0 * adh * slope];
+        if k == 0 {
+            x = u;
+            dx = du;
+        } else {
+            let dt = s.t_s[k] - s.t_s[k - 1];
+            let tau_s = tau1 * su.c_m / v;
+            let aa = dt / tau_s;
+            let em1 = libm::expm1(-aa);
+            let gg = 1.0 + em1 / aa;
+            let dem1 = -(1.0 + em1);
+            let dg = (dem1 * aa - em1) / (aa * aa);
+            let da_dtau1 = -aa / tau1;
+            let xn = x + em1 * (x - u_prev) + gg * (u - u_prev);
+            let mut dxn = [0.0; NL];
+            for m in 0..NL {
+                dxn[m] = dx[m] * (1.0 + em1) - du_prev[m] * (em1 + gg) + du[m] * gg;
+            }
+            dxn[2] += (dem1 * (x - u_prev) + dg * (u - u_prev)) * da_dtau1;
+            x = xn;
+            dx = dxn;
+        }
+        u_prev = u;
+        du_prev = du;
+        if s.t_s[k] - s.t_s[0] < SETTLE_S {
+            continue;
+        }
+        let (xa, dxa_a, dxa_w, _) = x0_eval(g, &sig, &ds_da, &ds_dw, a);
+        let (i, w) = g.locate(a);
+        for j in 0..su.nc {
+            let ym = s.y[j][k];
+            let od = su.off_delta(j);
+            let oq = su.off_q(j);
+            let cd = (1.0 - w) * theta[od + i] + w * theta[od + i + 1];
+            let cq = (1.0 - w) * theta[oq + i] + w * theta[oq + i + 1];
+            let cst = (1.0 - w) * su.statics[j][i] + w * su.statics[j][i + 1];
+            let wt = su.weights[j];
+            let r = wt * (cst + cd * (x - xa) + cq * qh - ym);
+            acc.sse += r * r;
+            acc.count += 1;
+            if !jac {
+                continue;
+            }
+            let mut m = 0;
+            if !linear_only {
+                let d = [
+                    cd * (dx[0] - dxa_a),
+                    cd * (dx[1] - dxa_w),
+                    cd * dx[2],
+                    cd * dx[3],
+                ];
+                for (q, dv) in d.iter().enumerate() {
+                    idx[m] = q;
+                    val[m] = wt * dv;
+                    m += 1;
+                }
+            }
+            for (o, f) in [(od, x - xa), (oq, qh)] {
+                idx[m] = o + i;
+                val[m] = wt * (1.0 - w) * f;
+                idx[m + 1] = o + i + 1;
+                val[m + 1] = wt * w * f;
+                m += 2;
+            }
+            for r1 in 0..m {
+                acc.jtr[idx[r1]] += val[r1] * r;
+                let row = idx[r1] * su.p;
+                for r2 in 0..m {
+                    acc.jtj[row + idx[r2]] += val[r1] * val[r2];
+                }
+            }
+        }
+    }
+    acc
+}
+
+fn total(su: &Setup, theta: &[f64], runs: &[Series], jac: bool, linear_only: bool) -> Acc {
+    let parts: Vec<Acc> = runs
+        .par_iter()
+        .map(|s| run_acc(su, theta, s, jac, linear_only))
+        .collect();
+    let mut acc = Acc::new(su.p, jac);
+    for p in &parts {
+        acc.add(p);
+    }
+    acc
+}
+
+/// The penalty matrix R (smoothing of every table, a tiny ridge).
+fn penalty(su: &Setup, mu: f64) -> Vec<f64> {
+    let p = su.p;
+    let mut r = vec![0.0; p * p];
+    for j in 0..su.nc {
+        add_smoothing(&mut r, p, su.off_delta(j), su.n, mu);
+        add_smoothing(&mut r, p, su.off_q(j), su.n, mu);
+    }
+    for i in NL..p {
+        r[i * p + i] += 1e-6;
+    }
+    r
+}
+
+fn pen_value(r: &[f64], theta: &[f64], p: usize) -> (f64, Vec<f64>) {
+    let mut rt = vec![0.0; p];
+    for i in NL..p {
+        let mut s = 0.0;
+        for k in NL..p {
+            s += r[i * p + k] * theta[k];
+        }
+        rt[i] = s;
+    }
+    let v = (NL..p).map(|i| theta[i] * rt[i]).sum();
+    (v, rt)
+}
+
+/// Bounds of the shared parameters: alpha_star within the grid, width 0.5..20 deg,
+/// tau1 0.01..200, tau2 -20..100 (c/V).
+fn clamp(theta: &mut [f64], grid: &Grid) {
+    let lo = grid.nodes[0];
+    let hi = grid.nodes[grid.len() - 1];
+    theta[0] = theta[0].clamp(lo, hi);
+    theta[1] = theta[1].clamp(0.5 * D2R, 20.0 * D2R);
+    theta[2] = theta[2].clamp(0.01, 200.0);
+    theta[3] = theta[3].clamp(-20.0, 100.0);
+}
+
+/// Solves the linear sub-problem (tables) for fixed shared parameters, in place.
+fn solve_linear(su: &Setup, theta: &mut [f64], runs: &[Series], r: &[f64]) -> f64 {
+    let p = su.p;
+    let acc = total(su, theta, runs, true, true);
+    let (_, rt) = pen_value(r, theta, p);
+    let nlin = p - NL;
+    let mut h = vec![0.0; nlin * nlin];
+    let mut g = vec![0.0; nlin];
+    for i in 0..nlin {
+        g[i] = -(acc.jtr[NL + i] + rt[NL + i]);
+        for k in 0..nlin {
+            h[i * nlin + k] = acc.jtj[(NL + i) * p + NL + k] + r[(NL + i) * p + NL + k];
+        }
+    }
+    // The objective is quadratic in the tables: f(d) = f0 - 2 g'd + d'Hd with g = -(J'r + R theta);
+    // at the minimizer d = H^-1 g it is f0 - g'd.
+    let f0 = acc.sse + pen_value(r, theta, p).0;
+    match super::linalg::solve_spd(&h, &g, nlin) {
+        Some(d) => {
+            let gd: f64 = g.iter().zip(&d).map(|(a, b)| a * b).sum();
+            for i in 0..nlin {
+                theta[NL + i] += d[i];
+            }
+            (f0 - gd).max(0.0)
+        }
+        None => f0,
+    }
+}
+
+/// Levenberg-Marquardt on the shared parameters, the tables projected out (variable
+/// projection): at every trial the tables are solved exactly, and the step uses the Schur
+/// complement of the full normal matrix, H_nn - H_nl H_ll^-1 H_ln.
+fn levenberg_marquardt(
+    su: &Setup,
+    runs: &[Series],
+    r: &[f64],
+    obj0: f64,
+    theta0: Vec<f64>,
+) -> (f64, Vec<f64>, usize) {
+    let p = su.p;
+    let grid = su.grid;
+    let mut obj = obj0;
+    let mut theta = theta0;
+    let mut lambda = 1e-3;
+    let mut iterations = 0;
+    let nlin = p - NL;
+    for it in 0..40 {
+        iterations = it + 1;
+        let acc = total(su, &theta, runs, true, false);
+        let (_, rt) = pen_value(r, &theta, p);
+        let g: Vec<f64> = (0..p).map(|i| acc.jtr[i] + rt[i]).collect();
+        let h = |i: usize, k: usize| acc.jtj[i * p + k] + r[i * p + k];
+        let mut hll = vec![0.0; nlin * nlin];
+        for i in 0..nlin {
+            for k in 0..nlin {
+                hll[i * nlin + k] = h(NL + i, NL + k);
+            }
+        }
+        let Some(chol) = Cholesky::new(&hll, nlin) else {
+            break;
+        };
+        // X = H_ll^-1 [H_ln | g_l]
+        let mut hred = [0.0; NL * NL];
+        let mut gred = [0.0; NL];
+        let gl: Vec<f64> = g[NL..].to_vec();
+        let xg = chol.solve(&gl);
+        for a in 0..NL {
+            let col: Vec<f64> = (0..nlin).map(|i| h(NL + i, a)).collect();
+            let xa = chol.solve(&col);
+            for b in 0..NL {
+                let hb: f64 = (0..nlin).map(|i| h(b, NL + i) * xa[i]).sum();
+                hred[b * NL + a] = h(b, a) - hb;
+            }
+            let ga: f64 = (0..nlin).map(|i| h(a, NL + i) * xg[i]).sum();
+            gred[a] = g[a] - ga;
+        }
+        let mut improved = false;
+        let mut converged = false;
+        for _ in 0..12 {
+            let mut m = hred;
+            for a in 0..NL {
+                m[a * NL + a] += lambda * hred[a * NL + a].max(1e-12);
+            }
+            let neg: Vec<f64> = gred.iter().map(|v| -v).collect();
+            let Some(d) = super::linalg::solve_spd(&m, &neg, NL) else {
+                lambda *= 10.0;
+                continue;
+            };
+            let mut trial = theta.clone();
+            for a in 0..NL {
+                trial[a] += d[a];
+            }
+            clamp(&mut trial, grid);
+            let tobj = solve_linear(su, &mut trial, runs, r);
+            if tobj.is_finite() && tobj < obj {
+                converged = (obj - tobj) < 1e-9 * obj.max(1e-300);
+                theta = trial;
+                obj = tobj;
+                lambda = (lambda / 4.0).max(1e-12);
+                improved = true;
+                break;
+            }
+            lambda *= 4.0;
+        }
+        if !improved || converged {
+            break;
+        }
+    }
+    (obj, theta, iterations)
+}
+
+/// Fits the model. `statics`: C_st tables (from the quasi-steady fit), `weights`: 1/sigma per
+/// coefficient, `runs`: dynamic training runs.
+pub fn identify(
+    grid: &Grid,
+    c_m: f64,
+    names: &[String],
+    statics: Vec<Vec<f64>>,
+    weights: Vec<f64>,
+    runs: &[Series],
+) -> anyhow::Result<StateSpaceFit> {
+    if runs.is_empty() {
+        anyhow::bail!("state_space: no dynamic training run (oscillation, sweep or free) to fit");
+    }
+    let n = grid.len();
+    let nc = names.len();
+    let su = Setup {
+        grid,
+        c_m,
+        statics,
+        weights,
+        n,
+        nc,
+        p: NL + 2 * n * nc,
+    };
+    let p = su.p;
+    let r = penalty(&su, 1.0);
+    // Start: a small grid over (alpha_star, tau1, tau2), tables solved exactly for each.
+    let (lo, hi) = {
+        let mut lo = f64::INFINITY;
+        let mut hi = f64::NEG_INFINITY;
+        for s in runs {
+            for &a in &s.alpha_rad {
+                lo = lo.min(a);
+                hi = hi.max(a);
+            }
+        }
+        (lo, hi)
+    };
+    let mut starts: Vec<(f64, Vec<f64>)> = Vec::new();
+    for ia in 0..7 {
+        let astar = lo + (hi - lo) * (0.15 + 0.75 * ia as f64 / 6.0);
+        for &t1 in &[1.5, 4.0, 10.0] {
+            for &t2 in &[0.5, 3.0] {
+                let mut th = vec![0.0; p];
+                th[0] = astar;
+                th[1] = 3.0 * D2R;
+                th[2] = t1;
+                th[3] = t2;
+                let obj = solve_linear(&su, &mut th, runs, &r);
+                if obj.is_finite() {
+                    starts.push((obj, th));
+                }
+            }
+        }
+    }
+    starts.sort_by(|a, b| a.0.total_cmp(&b.0));
+    // LM from the best start of each of the three best distinct alpha_star values: the
+    // separation state can also be placed where the data hardly see it (a local minimum).
+    let mut chosen: Vec<(f64, Vec<f64>)> = Vec::new();
+    for st in starts {
+        if chosen.len() == 3 {
+            break;
+        }
+        if chosen.iter().all(|c| c.1[0] != st.1[0]) {
+            chosen.push(st);
+        }
+    }
+    if chosen.is_empty() {
+        anyhow::bail!("state_space: no finite start");
+    }
+    let mut best: Option<(f64, Vec<f64>, usize)> = None;
+    for (obj0, th0) in chosen {
+        let (o, th, it) = levenberg_marquardt(&su, runs, &r, obj0, th0);
+        if best.as_ref().is_none_or(|b| o < b.0) {
+            best = Some((o, th, it));
+        }
+    }
+    let (obj, theta, iterations) = best.ok_or_else(|| anyhow::anyhow!("state_space: no fit"))?;
+    let acc = total(&su, &theta, runs, true, false);
+    let mut h = vec![0.0; p * p];
+    for i in 0..p * p {
+        h[i] = acc.jtj[i] + r[i];
+    }
+    let dof = (acc.count as f64 - p as f64).max(1.0);
+    let s2 = obj / dof;
+    let var = match Cholesky::new(&h, p) {
+        Some(c) => {
+            // only the shared parameters' variances are needed
+            (0..NL)
+                .map(|i| {
+                    let mut e = vec![0.0; p];
+                    e[i] = 1.0;
+                    c.solve(&e)[i] * s2
+                })
+                .collect::<Vec<f64>>()
+        }
+        None => vec![f64::NAN; NL],
+    };
+    let se = |i: usize| var[i].max(0.0).sqrt();
+    let parameters = LagParameters {
+        tau1: theta[2],
+        tau1_se: se(2),
+        tau2: theta[3],
+        tau2_se: se(3),
+        alpha_star_deg: theta[0] / D2R,
+        alpha_star_deg_se: se(0) / D2R,
+        width_deg: theta[1] / D2R,
+        width_deg_se: se(1) / D2R,
+    };
+    let coefficients = names
+        .iter()
+        .enumerate()
+        .map(|(j, name)| CoefficientTables {
+            name: name.clone(),
+            c_static: su.statics[j].clone(),
+            c_q: theta[su.off_q(j)..su.off_q(j) + n].to_vec(),
+            c_alpha_dot: vec![0.0; n],
+            c_delta: theta[su.off_delta(j)..su.off_delta(j) + n].to_vec(),
+        })
+        .collect();
+    let model = TableModel {
+        form: Form::SeparationLag,
+        grid: grid.clone(),
+        reference_length_m: c_m,
+        coefficients,
+        lag: Some(LagTables {
+            x0: sigmoid_table(grid, theta[0], theta[1]),
+            tau1: theta[2],
+            tau2: theta[3],
+            alpha_star_rad: theta[0],
+            width_rad: theta[1],
+        }),
+    };
+    Ok(StateSpaceFit {
+        model,
+        parameters,
+        iterations,
+        objective: obj,
+        weights: su.weights.clone(),
+    })
+}
+
+/// The objective with the shared parameters fixed at (alpha_star_rad, width_rad, tau1, tau2)
+/// and the tables solved for them: a profile of the fit, for diagnostics and tests.
+pub fn profile(
+    grid: &Grid,
+    c_m: f64,
+    nc: usize,
+    statics: Vec<Vec<f64>>,
+    weights: Vec<f64>,
+    runs: &[Series],
+    shared: [f64; 4],
+) -> f64 {
+    let n = grid.len();
+    let su = Setup {
+        grid,
+        c_m,
+        statics,
+        weights,
+        n,
+        nc,
+        p: NL + 2 * n * nc,
+    };
+    let r = penalty(&su, 1.0);
+    let mut th = vec![0.0; su.p];
+    th[..NL].copy_from_slice(&shared);
+    solve_linear(&su, &mut th, runs, &r)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn synthetic() -> (Grid, Vec<Series>) {
+        let grid = Grid::covering(0.0, 50.0);
+        let mut runs = Vec::new();
+        for (r, f) in [(0usize, 0.7), (1, 1.6)] {
+            let n = 600;
+            let t: Vec<f64> = (0..n).map(|i| i as f64 / 200.0).collect();
+            let alpha: Vec<f64> = t
+                .iter()
+                .map(|t| (30.0 + 18.0 * (2.0 * std::f64::consts::PI * f * t).sin()) * D2R)
+                .collect();
+            let mut ad = vec![0.0; n];
+            for k in 1..n {
+                ad[k] = (alpha[k] - alpha[k - 1]) / (t[k] - t[k - 1]);
+            }
+            ad[0] = ad[1];
+            let y = vec![alpha
+                .iter()
+                .map(|a| 0.1 - 0.4 * a + 0.05 * (3.0 * a).sin())
+                .collect()];
+            runs.push(Series {
+                run: r,
+                id: format!("r{r}"),
+                t_s: t,
+                alpha_rad: alpha,
+                alpha_dot_rad_s: ad.clone(),
+                q_rad_s: ad,
+                airspeed_m_s: vec![30.0; n],
+                y,
+            });
+        }
+        (grid, runs)
+    }
+
+    #[test]
+    fn jacobian_matches_finite_differences() {
+        let (grid, runs) = synthetic();
+        let n = grid.len();
+        let su = Setup {
+            grid: &grid,
+            c_m: 0.27,
+            statics: vec![grid.nodes.iter().map(|a| 0.1 - 0.4 * a).collect()],
+            weights: vec![10.0],
+            n,
+            nc: 1,
+            p: NL + 2 * n,
+        };
+        let mut theta = vec![0.0; su.p];
+        theta[0] = 31.0 * D2R;
+        theta[1] = 3.0 * D2R;
+        theta[2] = 4.0;
+        theta[3] = 2.0;
+        for i in 0..n {
+            theta[NL + i] = 0.1 + 0.01 * i as f64;
+            theta[NL + n + i] = -2.0 + 0.05 * i as f64;
+        }
+        let acc = total(&su, &theta, &runs, true, false);
+        for (m, h) in [
+            (0usize, 1e-6),
+            (1, 1e-7),
+            (2, 1e-5),
+            (3, 1e-5),
+            (NL + 15, 1e-5),
+            (NL + n + 15, 1e-5),
+        ] {
+            let mut tp = theta.clone();
+            tp[m] += h;
+            let mut tm = theta.clone();
+            tm[m] -= h;
+            let fp = total(&su, &tp, &runs, false, false).sse;
+            let fm = total(&su, &tm, &runs, false, false).sse;
+            let fd = (fp - fm) / (2.0 * h) / 2.0; // d(sse)/dtheta = 2 J'r
+            let an = acc.jtr[m];
+            assert!(
+                (fd - an).abs() <= 1e-4 * an.abs().max(1.0),
+                "param {m}: fd {fd} analytic {an}"
+            );
+        }
+    }
+}
