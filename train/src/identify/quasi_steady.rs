@@ -110,7 +110,43 @@ pub type Harmonics = (f64, f64, f64, f64, Vec<(f64, f64)>);
 /// Fourier analysis of one oscillation run: (mean_deg, amplitude_deg, f_hz, k, per-coefficient
 /// (in-phase, out-of-phase)).
 pub fn fourier(c: &Campaign, s: &Series) -> Option<Harmonics> {
-    let f = frequency_of(c, s)?;
+    let f0 = frequency_of(c, s)?;
+    // The nominal frequency is rounded; the out-of-phase part is a few percent of the
+    // in-phase one, so a small phase drift would leak into it. Refine the frequency to the
+    // one whose harmonic fits alpha best (golden-section search within +-3 %).
+    let resid = |f: f64| {
+        let w = 2.0 * std::f64::consts::PI * f;
+        let h = harmonic(&s.t_s, &s.alpha_rad, w);
+        s.t_s
+            .iter()
+            .zip(&s.alpha_rad)
+            .map(|(t, a)| {
+                let e = a - h[0] - h[1] * libm::sin(w * t) - h[2] * libm::cos(w * t);
+                e * e
+            })
+            .sum::<f64>()
+    };
+    let g = 0.5 * (5f64.sqrt() - 1.0);
+    let (mut lo, mut hi) = (0.97 * f0, 1.03 * f0);
+    let mut x1 = hi - g * (hi - lo);
+    let mut x2 = lo + g * (hi - lo);
+    let (mut r1, mut r2) = (resid(x1), resid(x2));
+    for _ in 0..40 {
+        if r1 < r2 {
+            hi = x2;
+            x2 = x1;
+            r2 = r1;
+            x1 = hi - g * (hi - lo);
+            r1 = resid(x1);
+        } else {
+            lo = x1;
+            x1 = x2;
+            r1 = r2;
+            x2 = lo + g * (hi - lo);
+            r2 = resid(x2);
+        }
+    }
+    let f = 0.5 * (lo + hi);
     let w = 2.0 * std::f64::consts::PI * f;
     let h = harmonic(&s.t_s, &s.alpha_rad, w);
     let amp = (h[1] * h[1] + h[2] * h[2]).sqrt();
