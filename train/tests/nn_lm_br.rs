@@ -29,12 +29,20 @@ fn recovers_a_smooth_function_to_the_noise_floor() {
     );
     assert_ne!(r.stop_reason, StopReason::MaxEpochs);
     // Training residual at the noise floor: sigma^2 (n - gamma)/n expected.
-    assert!(r.rmse < sigma * 1.03 && r.rmse > sigma * 0.93, "rmse {}", r.rmse);
+    assert!(
+        r.rmse < sigma * 1.03 && r.rmse > sigma * 0.93,
+        "rmse {}",
+        r.rmse
+    );
     // The implied noise level is the true one.
     let est = r.groups[0].noise_std;
     assert!((est / sigma - 1.0).abs() < 0.05, "noise estimate {est}");
     // Fewer effective parameters than weights, more than a trivial fit.
-    assert!(r.gamma > 10.0 && r.gamma < r.n_params as f64, "gamma {}", r.gamma);
+    assert!(
+        r.gamma > 10.0 && r.gamma < r.n_params as f64,
+        "gamma {}",
+        r.gamma
+    );
     // Against the noise-free truth on a fresh grid the error is far below the noise.
     let mut s = 0.0;
     let mut k = 0;
@@ -55,4 +63,37 @@ fn recovers_a_smooth_function_to_the_noise_floor() {
     let rmse_truth = (s / k as f64).sqrt();
     eprintln!("rmse against truth {rmse_truth:.5}");
     assert!(rmse_truth < 0.3 * sigma, "rmse vs truth {rmse_truth}");
+}
+
+#[test]
+fn bad_input_is_rejected_with_the_sample_named() {
+    use hialpha_train::nn::{NnError, TrainingSet};
+    let mut set = TrainingSet::new(2, vec!["static".into()]);
+    set.push(&[0.0, 1.0], 0.5, 0).unwrap();
+    let e = set.push(&[0.0], 0.5, 0).unwrap_err();
+    assert!(
+        matches!(e, NnError::Dimension(_)) && e.to_string().contains("sample 1"),
+        "{e}"
+    );
+    let e = set.push(&[0.0, f64::NAN], 0.5, 0).unwrap_err();
+    assert!(e.to_string().contains("sample 1: input 1"), "{e}");
+    let e = set.push(&[0.0, 1.0], 0.5, 3).unwrap_err();
+    assert!(e.to_string().contains("group 3"), "{e}");
+    // A set edited field by field is validated before training.
+    set.targets[0] = f64::INFINITY;
+    let e = train_mlp(&set, &LmConfig::default()).unwrap_err();
+    assert!(e.to_string().contains("sample 0: target"), "{e}");
+    let e = train_mlp(&TrainingSet::new(2, vec!["g".into()]), &LmConfig::default()).unwrap_err();
+    assert!(matches!(e, NnError::EmptyData(_)));
+    let mut ok = TrainingSet::new(1, vec!["g".into()]);
+    ok.push(&[1.0], 1.0, 0).unwrap();
+    let e = train_mlp(
+        &ok,
+        &LmConfig {
+            mu_dec: 2.0,
+            ..LmConfig::default()
+        },
+    )
+    .unwrap_err();
+    assert!(e.to_string().contains("mu_dec"), "{e}");
 }
