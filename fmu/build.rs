@@ -3,7 +3,7 @@
 //! 1. Chooses the model compiled into the FMU: the core's shipped default, or the `model.rs`
 //!    named by the environment variable `HIALPHA_FMU_MODEL_RS` (what `hialpha identify`
 //!    wrote; `cargo xtask fmu --model PATH` sets it). The chosen file is exposed to the crate
-//!    as `HIALPHA_FMU_MODEL_RS_PATH` with the cfg `hialpha_user_model`.
+//!    as `OUT_DIR/user_model.rs` (see `includable`) with the cfg `hialpha_user_model`.
 //! 2. Derives the FMU's GUID / instantiationToken from the content that defines the FMU's
 //!    behaviour: SHA-256 over the variable table source, the model source and the crate
 //!    version. Same model and table => same token; any change => a new token, so an importer
@@ -40,7 +40,10 @@ fn main() {
                 panic!("HIALPHA_FMU_MODEL_RS = {} is not a file", p.display());
             }
             println!("cargo::rustc-cfg=hialpha_user_model");
-            println!("cargo::rustc-env=HIALPHA_FMU_MODEL_RS_PATH={}", p.display());
+            let out =
+                PathBuf::from(std::env::var("OUT_DIR").expect("OUT_DIR")).join("user_model.rs");
+            std::fs::write(&out, includable(&String::from_utf8_lossy(&read(&p))))
+                .unwrap_or_else(|e| panic!("cannot write {}: {e}", out.display()));
             vec![p]
         }
         _ => default_model_files(&manifest),
@@ -79,6 +82,29 @@ fn default_model_files(manifest: &Path) -> Vec<PathBuf> {
         files.extend(more);
     }
     files
+}
+
+/// The user's `model.rs` made includable in this crate: inner doc comments (`//!`, not
+/// allowed in `include!`) become plain comments, and `crate::` (the core, where the file is
+/// designed to live) becomes `hialpha_core::`. Nothing else changes.
+fn includable(src: &str) -> String {
+    let mut out = String::with_capacity(src.len());
+    for line in src.lines() {
+        let t = line.trim_start();
+        let line = if t.starts_with("//!") {
+            line.replacen("//!", "//", 1)
+        } else {
+            line.to_owned()
+        };
+        let line = if line.trim_start().starts_with("//") {
+            line
+        } else {
+            line.replace("crate::", "hialpha_core::")
+        };
+        out.push_str(&line);
+        out.push('\n');
+    }
+    out
 }
 
 fn read(p: &Path) -> Vec<u8> {

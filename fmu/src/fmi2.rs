@@ -403,7 +403,7 @@ pub unsafe extern "C" fn fmi2SetString(
 /// `*slot` is NULL or a live snapshot of this FMU.
 pub unsafe fn store_snapshot(
     slot: &mut *mut c_void,
-    values: crate::instance::Values,
+    values: crate::instance::Saved,
 ) -> crate::instance::Res {
     if slot.is_null() {
         *slot = Snapshot::boxed(values);
@@ -497,7 +497,7 @@ fn not_ours(what: &str) -> crate::instance::Failure {
 }
 
 /// Write the serialized `values` into `buf` (zero-padded); error when it does not fit.
-pub fn write_serialized(values: &crate::instance::Values, buf: &mut [u8]) -> crate::instance::Res {
+pub fn write_serialized(values: &crate::instance::Saved, buf: &mut [u8]) -> crate::instance::Res {
     let bytes = snapshot::serialize(values);
     if buf.len() < bytes.len() {
         return error(format!(

@@ -84,8 +84,7 @@ pub fn error<T>(message: impl Into<String>) -> Result<T, Failure> {
 /// Result of an instance call.
 pub type Res<T = ()> = Result<T, Failure>;
 
-/// Everything that makes up the simulation state of an instance: what an FMU state
-/// (`fmi2GetFMUstate`) captures and what serialization writes.
+/// The values of an instance besides the model's dynamic state (which its [`Plant`] holds).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Values {
     /// Mode.
@@ -102,7 +101,15 @@ pub struct Values {
     pub params: Params,
     /// Outputs of the last step (or of initialization).
     pub outputs: Outputs,
-    /// Model state; `None` before exitInitializationMode.
+}
+
+/// What an FMU state (`fmi2GetFMUstate`) captures and what serialization writes: all values
+/// and, from exitInitializationMode on, the model's dynamic state.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Saved {
+    /// The instance's values.
+    pub values: Values,
+    /// The model state; `None` before exitInitializationMode.
     pub state: Option<State>,
 }
 
@@ -126,7 +133,6 @@ impl Values {
             },
             params: Params::default(),
             outputs: Outputs::default(),
-            state: None,
         }
     }
 }
@@ -234,8 +240,10 @@ impl Instance {
     /// set so far.
     pub fn exit_initialization(&mut self) -> Res {
         self.require(&[Mode::Initialization])?;
-        let (state, out) = self.plant.initial(&self.v.inputs);
-        self.v.state = Some(state);
+        let out = self.plant.reset(&self.v.inputs).map_err(|e| Failure {
+            status: Status::Error,
+            message: format!("the model refused the initial inputs: {e}"),
+        })?;
         self.v.outputs = out;
         self.v.time = self.v.start_time;
         self.v.mode = Mode::Step;
@@ -294,21 +302,11 @@ impl Instance {
                 ));
             }
         }
-        let Some(mut state) = self.v.state else {
-            return Err(Failure {
-                status: Status::Fatal,
-                message: "Step Mode without a model state".into(),
-            });
-        };
-        let out = self
-            .plant
-            .step(&mut state, &self.v.inputs, h)
-            .map_err(|e| Failure {
-                status: Status::Error,
-                message: format!("the model refused the step from t = {t_c} s: {e}"),
-            })?;
+        let out = self.plant.step(&self.v.inputs, h).map_err(|e| Failure {
+            status: Status::Error,
+            message: format!("the model refused the step from t = {t_c} s: {e}"),
+        })?;
         let before = self.v.outputs.flags;
-        self.v.state = Some(state);
         self.v.outputs = out;
         self.v.time = t_end;
         self.report_flags(before, out.flags);
@@ -332,11 +330,16 @@ impl Instance {
 
     /// Outputs as the getters see them: in Initialization Mode, the steady state at the
     /// current inputs (the initial unknowns); afterwards the last step's.
-    fn current_outputs(&self) -> Outputs {
+    fn current_outputs(&self) -> Res<Outputs> {
         if self.v.mode == Mode::Initialization {
-            self.plant.initial(&self.v.inputs).1
+            self.plant
+                .steady_outputs(&self.v.inputs)
+                .map_err(|e| Failure {
+                    status: Status::Error,
+                    message: format!("no initial outputs for these inputs: {e}"),
+                })
         } else {
-            self.v.outputs
+            Ok(self.v.outputs)
         }
     }
 
@@ -371,7 +374,7 @@ impl Instance {
     /// fmiGetReal / fmiGetFloat64.
     pub fn get_real(&self, vrs: &[u32], out: &mut [f64]) -> Res {
         self.check_get()?;
-        let o = self.current_outputs();
+        let o = self.current_outputs()?;
         for (&r, slot) in vrs.iter().zip(out.iter_mut()) {
             lookup_typed(r, VarType::Real)?;
             *slot = match r {
@@ -400,7 +403,7 @@ impl Instance {
             lookup_typed(r, VarType::Integer)?;
             *slot = match r {
                 vr::MODEL => self.v.params.kind,
-                vr::STATUS_FLAGS => self.current_outputs().flags as i32,
+                vr::STATUS_FLAGS => self.current_outputs()?.flags as i32,
                 _ => return error(format!("value reference {r} has no Integer getter")),
             };
         }
@@ -473,7 +476,12 @@ impl Instance {
                 message: m,
             })?;
         } else if params.tau1 != self.v.params.tau1 || params.tau2 != self.v.params.tau2 {
-            self.plant.set_tau(params.tau1, params.tau2);
+            self.plant
+                .set_tau(params.tau1, params.tau2)
+                .map_err(|m| Failure {
+                    status: Status::Error,
+                    message: m,
+                })?;
         }
         self.v.inputs = inputs;
         self.v.params = params;
@@ -481,34 +489,43 @@ impl Instance {
     }
 
     /// Capture the simulation state (fmiGetFMUstate).
-    pub fn snapshot(&self) -> Res<Values> {
+    pub fn snapshot(&self) -> Res<Saved> {
         self.require(&[
             Mode::Instantiated,
             Mode::Initialization,
             Mode::Step,
             Mode::Terminated,
         ])?;
-        Ok(self.v)
+        let has_state = matches!(self.v.mode, Mode::Step | Mode::Terminated);
+        Ok(Saved {
+            values: self.v,
+            state: has_state.then(|| self.plant.state()),
+        })
     }
 
-    /// Restore a captured state (fmiSetFMUstate). The state is validated first.
-    pub fn restore(&mut self, v: &Values) -> Res {
+    /// Restore a captured state (fmiSetFMUstate). It is validated completely before
+    /// anything changes.
+    pub fn restore(&mut self, s: &Saved) -> Res {
         self.require(&[
             Mode::Instantiated,
             Mode::Initialization,
             Mode::Step,
             Mode::Terminated,
         ])?;
-        if matches!(v.mode, Mode::Step | Mode::Terminated) != v.state.is_some()
+        let v = &s.values;
+        if matches!(v.mode, Mode::Step | Mode::Terminated) != s.state.is_some()
             || v.mode == Mode::Failed
         {
             return error("FMU state is inconsistent (mode and model state disagree)");
         }
-        let mut plant = Plant::new(&v.params).map_err(|m| Failure {
+        let fail = |m: String| Failure {
             status: Status::Error,
             message: m,
-        })?;
-        plant.set_tau(v.params.tau1, v.params.tau2);
+        };
+        let mut plant = Plant::new(&v.params).map_err(fail)?;
+        if let Some(st) = &s.state {
+            plant.set_state(st).map_err(fail)?;
+        }
         self.plant = plant;
         self.v = *v;
         self.logger.log_with(Status::Ok, Category::Events, || {

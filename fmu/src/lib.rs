@@ -19,6 +19,7 @@ pub mod fmi3;
 pub mod instance;
 pub mod logger;
 pub mod model_description;
+pub mod model_set;
 pub mod plant;
 pub mod reference;
 pub mod resource;

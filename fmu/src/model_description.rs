@@ -83,7 +83,21 @@ fn common_attrs(v: &Variable) -> String {
     if let Some(i) = initial(v) {
         let _ = write!(a, " initial=\"{i}\"");
     }
-    let _ = write!(a, " description=\"{}\"", esc(v.description));
+    let description = if v.vr == crate::variables::vr::MODEL {
+        let kinds: Vec<String> = crate::plant::available_kinds()
+            .iter()
+            .map(|k| k.to_string())
+            .collect();
+        format!(
+            "{} This build (model set \"{}\") provides: {}.",
+            v.description,
+            crate::model_set::aero_set().name,
+            kinds.join(", ")
+        )
+    } else {
+        v.description.to_owned()
+    };
+    let _ = write!(a, " description=\"{}\"", esc(&description));
     a
 }
 

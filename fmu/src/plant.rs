@@ -1,21 +1,42 @@
-//! The only file that talks to the core model: converts the FMU's units (deg, deg/s) to the
-//! core's (rad, rad/s) and back, owns the per-instance model parameters, and steps the state.
-//!
-//! SCAFFOLD: until `hialpha_core::aero` lands this holds a small separation-lag model with the
-//! same interface, so that the FMI layer can be built and tested. It is replaced, not kept.
+//! The only code of the FMU layer that calls the core model: converts the FMU's units
+//! (deg, deg/s) to the core's (rad, rad/s), owns one instance's `AeroModel` (parameters and
+//! state), and maps its results and errors.
 
+use hialpha_core::aero::{AeroInput, AeroModel, AeroOutput, AeroState, ModelKind};
 use hialpha_core::StepError;
 
-/// Highest value of the `model` parameter.
-pub const MAX_MODEL_KIND: i32 = 4;
-/// Description of the `model` parameter (goes into the XML).
-pub const MODEL_KIND_DESCRIPTION: &str =
-    "Model kind: 0 quasi-steady, 1 state-space (Goman-Khrabrov separation lag), 2 feed-forward network, 3 recurrent (NARX) network, 4 ONERA dynamic stall";
+use crate::model_set::aero_set;
+
+/// Highest value of the `model` parameter (the core's `ModelKind::Onera`).
+pub const MAX_MODEL_KIND: i32 = ModelKind::ALL.len() as i32 - 1;
+
+/// Description of the `model` parameter (the XML adds which kinds this build provides).
+pub const MODEL_KIND_DESCRIPTION: &str = "Model kind: 0 quasi-steady, 1 state-space (Goman-Khrabrov separation lag), 2 feed-forward network, 3 recurrent (NARX) network, 4 ONERA dynamic stall. Fixed before initialization; a kind the compiled-in model set lacks is refused with an error.";
+
+/// The model kinds the compiled-in set provides, ascending.
+pub fn available_kinds() -> Vec<i32> {
+    ModelKind::ALL
+        .iter()
+        .filter(|k| aero_set().get(**k).is_some())
+        .map(|k| *k as i32)
+        .collect()
+}
+
+fn kind_name(k: i32) -> &'static str {
+    match k {
+        0 => "quasi-steady",
+        1 => "state-space",
+        2 => "feed-forward network",
+        3 => "recurrent network",
+        4 => "ONERA",
+        _ => "unknown",
+    }
+}
 
 /// Parameters a user may set.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Params {
-    /// Model kind (see [`MODEL_KIND_DESCRIPTION`]).
+    /// Model kind (`ModelKind` discriminant).
     pub kind: i32,
     /// Reference length c (m).
     pub reference_length_m: f64,
@@ -26,12 +47,26 @@ pub struct Params {
 }
 
 impl Default for Params {
+    /// The compiled-in set's own values: the state-space kind when provided (else the first
+    /// kind there is), its reference length, and the tau1/tau2 of its separation-lag models
+    /// (0 when it has none).
     fn default() -> Self {
+        let set = aero_set();
+        let kind = if set.get(ModelKind::StateSpace).is_some() {
+            ModelKind::StateSpace
+        } else {
+            ModelKind::ALL
+                .into_iter()
+                .find(|k| set.get(*k).is_some())
+                .unwrap_or(ModelKind::QuasiSteady)
+        };
+        // tau of the state-space models even when another kind is the default.
+        let lag = AeroModel::new(set, ModelKind::StateSpace).ok();
         Params {
-            kind: 1,
-            reference_length_m: 0.5,
-            tau1: 8.0,
-            tau2: 2.0,
+            kind: kind as i32,
+            reference_length_m: set.reference_length_m,
+            tau1: lag.and_then(|m| m.tau1()).unwrap_or(0.0),
+            tau2: lag.and_then(|m| m.tau2()).unwrap_or(0.0),
         }
     }
 }
@@ -49,6 +84,18 @@ pub struct Inputs {
     pub canard_deg: f64,
 }
 
+impl Inputs {
+    #[inline]
+    fn to_core(self) -> AeroInput<f64> {
+        AeroInput {
+            alpha_rad: self.alpha_deg.to_radians(),
+            q_rad_s: self.q_deg_s.to_radians(),
+            airspeed_m_s: self.airspeed_m_s,
+            canard_rad: self.canard_deg.to_radians(),
+        }
+    }
+}
+
 /// Outputs of one evaluation.
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
 pub struct Outputs {
@@ -58,98 +105,115 @@ pub struct Outputs {
     pub cd: f64,
     /// Pitching-moment coefficient.
     pub cm: f64,
-    /// Separation state.
+    /// Separation state (1 attached, 0 separated).
     pub x_sep: f64,
     /// Status flags (bits of `hialpha_core::Flags`).
     pub flags: u32,
 }
 
-/// Model state (scaffold).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct State {
-    alpha_rad: f64,
-    x: f64,
+impl From<AeroOutput<f64>> for Outputs {
+    #[inline]
+    fn from(o: AeroOutput<f64>) -> Self {
+        Outputs {
+            cl: o.cl,
+            cd: o.cd,
+            cm: o.cm,
+            x_sep: o.x_sep,
+            flags: o.flags.0,
+        }
+    }
 }
 
-/// Bytes of a serialized [`State`].
-pub const STATE_BYTES: usize = 16;
+/// The core model's dynamic state.
+pub type State = AeroState<f64>;
 
-impl State {
-    /// Pointer-free little-endian bytes.
-    pub fn to_bytes(&self) -> [u8; STATE_BYTES] {
-        let mut b = [0u8; STATE_BYTES];
-        b[..8].copy_from_slice(&self.alpha_rad.to_le_bytes());
-        b[8..].copy_from_slice(&self.x.to_le_bytes());
-        b
-    }
-    /// Inverse of [`State::to_bytes`]; `None` for a wrong length or non-finite values.
-    pub fn from_bytes(b: &[u8]) -> Option<State> {
-        if b.len() != STATE_BYTES {
-            return None;
-        }
-        let a = f64::from_le_bytes(b[..8].try_into().ok()?);
-        let x = f64::from_le_bytes(b[8..].try_into().ok()?);
-        (a.is_finite() && x.is_finite()).then_some(State { alpha_rad: a, x })
-    }
+/// Serialized bytes of a state.
+pub fn state_to_bytes(s: &State) -> Vec<u8> {
+    let mut b = vec![0u8; State::SERIALIZED_LEN];
+    // The buffer has exactly SERIALIZED_LEN bytes, the only failure condition.
+    let n = s.to_bytes(&mut b).unwrap_or(0);
+    b.truncate(n);
+    b
+}
+
+/// Inverse of [`state_to_bytes`].
+pub fn state_from_bytes(b: &[u8]) -> Result<State, String> {
+    State::from_bytes(b).map_err(|e| format!("model state: {e}"))
 }
 
 /// One instance's model.
-#[derive(Clone, Debug)]
+#[derive(Clone, Copy, Debug)]
 pub struct Plant {
-    params: Params,
-}
-
-fn x0(alpha: f64) -> f64 {
-    1.0 / (1.0 + libm_exp((alpha - 0.3) * 20.0))
-}
-fn libm_exp(v: f64) -> f64 {
-    v.exp()
+    model: AeroModel<'static, f64>,
 }
 
 impl Plant {
     /// The model for `params`, or why it cannot be built.
-    pub fn new(params: &Params) -> Result<Plant, String> {
-        if !(0..=MAX_MODEL_KIND).contains(&params.kind) {
-            return Err(format!(
-                "model = {} is not one of 0..={MAX_MODEL_KIND}",
-                params.kind
-            ));
-        }
-        Ok(Plant { params: *params })
+    pub fn new(p: &Params) -> Result<Plant, String> {
+        let kind = u32::try_from(p.kind)
+            .ok()
+            .and_then(ModelKind::from_index)
+            .ok_or_else(|| format!("model = {} is not one of 0..={MAX_MODEL_KIND}", p.kind))?;
+        let set = aero_set();
+        let mut model = AeroModel::new(set, kind).map_err(|_| {
+            format!(
+                "model = {} ({}) is not in the compiled-in model set \"{}\", which provides {:?}",
+                p.kind,
+                kind_name(p.kind),
+                set.name,
+                available_kinds()
+            )
+        })?;
+        model
+            .set_reference_length_m(p.reference_length_m)
+            .map_err(|_| {
+                format!(
+                    "reference_length_m = {} must be finite and > 0",
+                    p.reference_length_m
+                )
+            })?;
+        let mut plant = Plant { model };
+        plant.set_tau(p.tau1, p.tau2)?;
+        Ok(plant)
     }
-    /// Change the tunable time constants.
-    pub fn set_tau(&mut self, tau1: f64, tau2: f64) {
-        self.params.tau1 = tau1;
-        self.params.tau2 = tau2;
+
+    /// Change the tunable time constants (the state is kept).
+    pub fn set_tau(&mut self, tau1: f64, tau2: f64) -> Result<(), String> {
+        self.model
+            .set_tau1(tau1)
+            .map_err(|_| format!("tau1 = {tau1} must be finite and >= 0"))?;
+        self.model
+            .set_tau2(tau2)
+            .map_err(|_| format!("tau2 = {tau2} must be finite"))?;
+        Ok(())
     }
-    fn out(&self, alpha: f64, x: f64) -> Outputs {
-        Outputs {
-            cl: 2.0 * alpha * (1.0 + x) / 2.0,
-            cd: 0.02 + alpha * alpha,
-            cm: -0.1 * alpha,
-            x_sep: x,
-            flags: 0,
-        }
+
+    /// Outputs of the steady state at `u`, without changing this plant.
+    pub fn steady_outputs(&self, u: &Inputs) -> Result<Outputs, StepError> {
+        let mut m = self.model;
+        m.reset(&u.to_core()).map(Outputs::from)
     }
-    /// Steady state at `u` and its outputs.
-    pub fn initial(&self, u: &Inputs) -> (State, Outputs) {
-        let a = u.alpha_deg.to_radians();
-        let s = State {
-            alpha_rad: a,
-            x: x0(a),
-        };
-        (s, self.out(a, s.x))
+
+    /// Put the model into its steady state at `u`.
+    pub fn reset(&mut self, u: &Inputs) -> Result<Outputs, StepError> {
+        self.model.reset(&u.to_core()).map(Outputs::from)
     }
-    /// Advance `s` by `dt_s` with the flow `u` at the end of the step.
-    pub fn step(&self, s: &mut State, u: &Inputs, dt_s: f64) -> Result<Outputs, StepError> {
-        if !(dt_s.is_finite() && dt_s > 0.0) {
-            return Err(StepError::InvalidStepSize);
-        }
-        let a = u.alpha_deg.to_radians();
-        let tau = self.params.tau1 * self.params.reference_length_m / u.airspeed_m_s.abs().max(0.5);
-        let k = if tau > 0.0 { (-dt_s / tau).exp() } else { 0.0 };
-        let x = x0(a) + (s.x - x0(a)) * k;
-        *s = State { alpha_rad: a, x };
-        Ok(self.out(a, x))
+
+    /// Advance by `dt_s` with the flow `u` at the end of the step; on error nothing changes.
+    #[inline]
+    pub fn step(&mut self, u: &Inputs, dt_s: f64) -> Result<Outputs, StepError> {
+        self.model.step(&u.to_core(), dt_s).map(Outputs::from)
+    }
+
+    /// A copy of the dynamic state.
+    pub fn state(&self) -> State {
+        self.model.state()
+    }
+
+    /// Restore a state of the same model kind.
+    pub fn set_state(&mut self, s: &State) -> Result<(), String> {
+        self.model
+            .set_state(s)
+            .map_err(|e| format!("FMU state does not fit the model: {e}"))
     }
 }

@@ -8,8 +8,8 @@
 //! state bytes`. The token (the instantiation token / GUID) ties a state to the model it was
 //! taken from: a state of another build is refused, not misread.
 
-use crate::instance::{mode_from_u8, Values};
-use crate::plant::{Inputs, Outputs, Params, State};
+use crate::instance::{mode_from_u8, Saved, Values};
+use crate::plant::{state_from_bytes, state_to_bytes, Inputs, Outputs, Params, State};
 use crate::token::TOKEN;
 
 /// First bytes of every serialized state (name and format version).
@@ -23,12 +23,12 @@ const SNAPSHOT_MAGIC: u64 = u64::from_le_bytes(*b"hiaSnap1");
 pub struct Snapshot {
     magic: u64,
     /// The captured values.
-    pub values: Values,
+    pub values: Saved,
 }
 
 impl Snapshot {
     /// Box `values` for handing out as an opaque pointer.
-    pub fn boxed(values: Values) -> *mut core::ffi::c_void {
+    pub fn boxed(values: Saved) -> *mut core::ffi::c_void {
         Box::into_raw(Box::new(Snapshot {
             magic: SNAPSHOT_MAGIC,
             values,
@@ -67,15 +67,16 @@ impl Snapshot {
     }
 }
 
-/// Serialize `v`.
-pub fn serialize(v: &Values) -> Vec<u8> {
-    let mut b = Vec::with_capacity(serialized_len(v));
+/// Serialize `s`.
+pub fn serialize(s: &Saved) -> Vec<u8> {
+    let v = &s.values;
+    let mut b = Vec::with_capacity(serialized_len(s));
     b.extend_from_slice(&MAGIC);
     b.extend_from_slice(&(TOKEN.len() as u16).to_le_bytes());
     b.extend_from_slice(TOKEN.as_bytes());
     b.push(v.mode as u8);
     b.push(v.stop_time.is_some() as u8);
-    b.push(v.state.is_some() as u8);
+    b.push(s.state.is_some() as u8);
     b.extend_from_slice(&v.params.kind.to_le_bytes());
     for x in [
         v.time,
@@ -96,9 +97,9 @@ pub fn serialize(v: &Values) -> Vec<u8> {
         b.extend_from_slice(&x.to_le_bytes());
     }
     b.extend_from_slice(&v.outputs.flags.to_le_bytes());
-    match &v.state {
-        Some(s) => {
-            let sb = s.to_bytes();
+    match &s.state {
+        Some(st) => {
+            let sb = state_to_bytes(st);
             b.extend_from_slice(&(sb.len() as u16).to_le_bytes());
             b.extend_from_slice(&sb);
         }
@@ -107,9 +108,9 @@ pub fn serialize(v: &Values) -> Vec<u8> {
     b
 }
 
-/// Length of `serialize(v)` without building it.
-pub fn serialized_len(v: &Values) -> usize {
-    8 + 2 + TOKEN.len() + 3 + 4 + 14 * 8 + 4 + 2 + v.state.map_or(0, |s| s.to_bytes().len())
+/// Length of `serialize(s)` without building it.
+pub fn serialized_len(s: &Saved) -> usize {
+    8 + 2 + TOKEN.len() + 3 + 4 + 14 * 8 + 4 + 2 + s.state.map_or(0, |_| State::SERIALIZED_LEN)
 }
 
 struct Reader<'a> {
@@ -125,91 +126,80 @@ impl<'a> Reader<'a> {
         self.b = t;
         Ok(h)
     }
-    fn u8(&mut self) -> Result<u8, String> {
-        Ok(self.take(1)?[0])
-    }
-    fn u16(&mut self) -> Result<u16, String> {
-        Ok(u16::from_le_bytes(
-            self.take(2)?.try_into().map_err(|_| "length")?,
-        ))
-    }
-    fn u32(&mut self) -> Result<u32, String> {
-        Ok(u32::from_le_bytes(
-            self.take(4)?.try_into().map_err(|_| "length")?,
-        ))
-    }
-    fn f64(&mut self) -> Result<f64, String> {
-        Ok(f64::from_le_bytes(
-            self.take(8)?.try_into().map_err(|_| "length")?,
-        ))
+    fn array<const N: usize>(&mut self) -> Result<[u8; N], String> {
+        let mut a = [0u8; N];
+        a.copy_from_slice(self.take(N)?);
+        Ok(a)
     }
 }
 
-/// Parse a serialized state, checking format, model token and every value.
-pub fn deserialize(bytes: &[u8]) -> Result<Values, String> {
+/// Parse a serialized state, checking format, model token and every value. Zero bytes after
+/// the state are accepted (serialization pads a larger buffer with them).
+pub fn deserialize(bytes: &[u8]) -> Result<Saved, String> {
     let mut r = Reader { b: bytes };
     if r.take(8)? != MAGIC {
         return Err("not a serialized hialpha FMU state (bad magic)".into());
     }
-    let n = r.u16()? as usize;
+    let n = u16::from_le_bytes(r.array()?) as usize;
     if r.take(n)? != TOKEN.as_bytes() {
         return Err(
             "serialized FMU state belongs to another model (instantiation token differs)".into(),
         );
     }
-    let mode = mode_from_u8(r.u8()?).ok_or("serialized FMU state has an invalid mode")?;
-    let has_stop = r.u8()?;
-    let has_state = r.u8()?;
+    let [mode, has_stop, has_state] = r.array()?;
+    let mode = mode_from_u8(mode).ok_or("serialized FMU state has an invalid mode")?;
     if has_stop > 1 || has_state > 1 {
         return Err("serialized FMU state has invalid flags".into());
     }
-    let kind = i32::from_le_bytes(r.take(4)?.try_into().map_err(|_| "length")?);
+    let kind = i32::from_le_bytes(r.array()?);
     let mut f = [0.0; 14];
     for x in f.iter_mut() {
-        *x = r.f64()?;
+        *x = f64::from_le_bytes(r.array()?);
         if !x.is_finite() {
             return Err("serialized FMU state holds a non-finite number".into());
         }
     }
-    let flags = r.u32()?;
-    let sl = r.u16()? as usize;
+    let flags = u32::from_le_bytes(r.array()?);
+    let sl = u16::from_le_bytes(r.array()?) as usize;
     let sb = r.take(sl)?;
-    if !r.b.is_empty() {
+    if r.b.iter().any(|&x| x != 0) {
         return Err(format!(
-            "serialized FMU state has {} trailing bytes",
+            "serialized FMU state has {} trailing bytes that are not zero",
             r.b.len()
         ));
     }
     let state = match has_state {
-        1 => Some(State::from_bytes(sb).ok_or("serialized FMU state has an invalid model state")?),
+        1 => Some(state_from_bytes(sb)?),
         _ if sl != 0 => {
             return Err("serialized FMU state has model-state bytes but no model state".into())
         }
         _ => None,
     };
-    Ok(Values {
-        mode,
-        time: f[0],
-        start_time: f[1],
-        stop_time: (has_stop == 1).then_some(f[2]),
-        inputs: Inputs {
-            alpha_deg: f[3],
-            q_deg_s: f[4],
-            airspeed_m_s: f[5],
-            canard_deg: f[6],
-        },
-        params: Params {
-            kind,
-            reference_length_m: f[7],
-            tau1: f[8],
-            tau2: f[9],
-        },
-        outputs: Outputs {
-            cl: f[10],
-            cd: f[11],
-            cm: f[12],
-            x_sep: f[13],
-            flags,
+    Ok(Saved {
+        values: Values {
+            mode,
+            time: f[0],
+            start_time: f[1],
+            stop_time: (has_stop == 1).then_some(f[2]),
+            inputs: Inputs {
+                alpha_deg: f[3],
+                q_deg_s: f[4],
+                airspeed_m_s: f[5],
+                canard_deg: f[6],
+            },
+            params: Params {
+                kind,
+                reference_length_m: f[7],
+                tau1: f[8],
+                tau2: f[9],
+            },
+            outputs: Outputs {
+                cl: f[10],
+                cd: f[11],
+                cm: f[12],
+                x_sep: f[13],
+                flags,
+            },
         },
         state,
     })
@@ -221,25 +211,36 @@ mod tests {
     use crate::instance::Mode;
     use crate::plant::Plant;
 
-    fn stepped() -> Values {
+    fn stepped() -> Saved {
         let mut v = Values::initial();
-        let plant = Plant::new(&v.params).unwrap();
+        let mut plant = Plant::new(&v.params).unwrap();
         v.inputs.alpha_deg = 12.0;
-        let (mut s, _) = plant.initial(&v.inputs);
+        plant.reset(&v.inputs).unwrap();
         v.inputs.alpha_deg = 14.0;
-        v.outputs = plant.step(&mut s, &v.inputs, 1e-3).unwrap();
-        v.state = Some(s);
+        v.outputs = plant.step(&v.inputs, 1e-3).unwrap();
         v.mode = Mode::Step;
         v.stop_time = Some(10.0);
-        v
+        Saved {
+            values: v,
+            state: Some(plant.state()),
+        }
     }
 
     #[test]
     fn round_trip_is_exact_and_length_is_predicted() {
-        for v in [Values::initial(), stepped()] {
-            let b = serialize(&v);
-            assert_eq!(b.len(), serialized_len(&v));
-            assert_eq!(deserialize(&b).unwrap(), v);
+        for s in [
+            Saved {
+                values: Values::initial(),
+                state: None,
+            },
+            stepped(),
+        ] {
+            let b = serialize(&s);
+            assert_eq!(b.len(), serialized_len(&s));
+            assert_eq!(deserialize(&b).unwrap(), s);
+            let mut padded = b.clone();
+            padded.extend_from_slice(&[0; 7]);
+            assert_eq!(deserialize(&padded).unwrap(), s);
         }
     }
 
@@ -248,13 +249,18 @@ mod tests {
         let b = serialize(&stepped());
         assert!(deserialize(&b[..b.len() - 1]).is_err());
         let mut c = b.clone();
-        c.push(0);
+        c.push(1);
         assert!(deserialize(&c).is_err());
         let mut c = b.clone();
         c[0] ^= 1;
         assert!(deserialize(&c).is_err());
         let mut c = b.clone();
         c[12] ^= 1; // inside the token
+        assert!(deserialize(&c).is_err());
+        let mut c = b.clone();
+        let n = c.len();
+        let at = n - State::SERIALIZED_LEN + 8; // alpha_prev_rad, after the state's header
+        c[at..at + 8].copy_from_slice(&f64::NAN.to_le_bytes());
         assert!(deserialize(&c).is_err());
         assert!(deserialize(&[]).is_err());
     }

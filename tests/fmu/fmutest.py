@@ -25,11 +25,10 @@ FMUS = {"fmi2": FMU2, "fmi3": FMU3}
 INPUTS = ["alpha_deg", "q_deg_s", "airspeed_m_s", "canard_deg"]
 OUTPUTS = ["cl", "cd", "cm", "x_sep"]
 
-# The model kinds the parameter `model` accepts (read from the XML, not assumed).
-def model_kinds(fmu=FMU2):
-    md = read_model_description(str(fmu))
-    v = next(v for v in md.modelVariables if v.name == "model")
-    return list(range(int(v.min), int(v.max) + 1))
+def model_kinds():
+    """The model kinds the compiled-in model set provides (asked from the build's tool)."""
+    out = subprocess.run([str(TOOL), "kinds"], capture_output=True, text=True, check=True).stdout
+    return [int(k) for k in out.split()]
 
 
 def require_built():

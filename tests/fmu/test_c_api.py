@@ -206,6 +206,12 @@ class CApi(unittest.TestCase):
         self.assertEqual(L.fmi2SetInteger(c, vrs("model"), 1, (C.c_int * 1)(99)), ERROR)
         self.assertIn("model", self.last_error())
         self.assertEqual(L.fmi2SetInteger(c, vrs("model"), 1, (C.c_int * 1)(-1)), ERROR)
+        missing = [k for k in range(5) if k not in ft.model_kinds()]
+        for k in missing:
+            self.assertEqual(L.fmi2SetInteger(c, vrs("model"), 1, (C.c_int * 1)(k)), ERROR)
+            self.assertIn("not in the compiled-in model set", self.last_error())
+        for k in ft.model_kinds():
+            self.assertEqual(L.fmi2SetInteger(c, vrs("model"), 1, (C.c_int * 1)(k)), OK)
 
     def test_nan_inputs_are_rejected_and_nothing_changes(self):
         L = self.lib

@@ -2,6 +2,7 @@
 //!
 //! - `hialpha-fmu-tool model-description fmi2|fmi3` prints the modelDescription.xml.
 //! - `hialpha-fmu-tool token` prints the GUID / instantiationToken.
+//! - `hialpha-fmu-tool kinds` prints the model kinds the compiled-in set provides.
 //! - `hialpha-fmu-tool reference [--model K] [--tau1 X] [--tau2 X] [--reference-length-m X]`
 //!   simulates through the core directly (not through the FMU code): reads CSV rows
 //!   `dt_s,alpha_deg,q_deg_s,airspeed_m_s,canard_deg` from stdin, the first with dt_s = 0
@@ -37,12 +38,17 @@ fn run(args: &[String]) -> Result<(), String> {
             Ok(())
         }
         Some("reference") => reference(&args[1..]),
-        _ => Err("usage: hialpha-fmu-tool model-description fmi2|fmi3 | token | reference [options] < input.csv".into()),
+        Some("kinds") => {
+            let k: Vec<String> = hialpha_fmu::plant::available_kinds().iter().map(|k| k.to_string()).collect();
+            println!("{}", k.join(" "));
+            Ok(())
+        }
+        _ => Err("usage: hialpha-fmu-tool model-description fmi2|fmi3 | token | kinds | reference [options] < input.csv".into()),
     }
 }
 
 fn reference(args: &[String]) -> Result<(), String> {
-    let mut params = hialpha_fmu::reference::Params::default();
+    let mut o = hialpha_fmu::reference::Options::default();
     let mut it = args.iter();
     while let Some(a) = it.next() {
         let mut val = || -> Result<f64, String> {
@@ -52,14 +58,14 @@ fn reference(args: &[String]) -> Result<(), String> {
                 .map_err(|e| format!("{a}: {e}"))
         };
         match a.as_str() {
-            "--model" => params.kind = val()? as i32,
-            "--tau1" => params.tau1 = val()?,
-            "--tau2" => params.tau2 = val()?,
-            "--reference-length-m" => params.reference_length_m = val()?,
+            "--model" => o.kind = Some(val()? as u32),
+            "--tau1" => o.tau1 = Some(val()?),
+            "--tau2" => o.tau2 = Some(val()?),
+            "--reference-length-m" => o.reference_length_m = Some(val()?),
             _ => return Err(format!("unknown option {a}")),
         }
     }
-    let mut sim = hialpha_fmu::reference::Reference::new(&params)?;
+    let mut sim = hialpha_fmu::reference::Reference::new(&o)?;
     let stdin = std::io::stdin();
     let stdout = std::io::stdout();
     let mut out = std::io::BufWriter::new(stdout.lock());
