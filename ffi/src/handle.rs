@@ -288,8 +288,20 @@ impl<F: Family> Handle<F> {
 
     /// Replace the state by a snapshot. The core validates every byte before the state is
     /// replaced, so a rejected snapshot leaves the handle as it was.
+    ///
+    /// Only canonical snapshots are accepted: the state must serialize back to exactly `buf`
+    /// (the core's reader ignores its reserved header byte; a snapshot with that byte set was
+    /// not written by this library).
     pub(crate) fn restore(&mut self, buf: &[u8]) -> Result<(), Error> {
         let state = AeroState::<F>::from_bytes(buf).map_err(|_| Error::InvalidSnapshot)?;
+        let mut canonical = [0u8; 512];
+        let again = canonical
+            .get_mut(..Self::SNAPSHOT_SIZE)
+            .ok_or(Error::InvalidSnapshot)?;
+        match state.to_bytes(again) {
+            Ok(n) if n == buf.len() && again[..] == buf[..] => {}
+            _ => return Err(Error::InvalidSnapshot),
+        }
         self.model
             .set_state(&state)
             .map_err(|_| Error::InvalidSnapshot)?;

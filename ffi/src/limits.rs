@@ -22,4 +22,6 @@ const _: () = {
     assert!(Handle::<f32>::ALIGN <= HIALPHA_AERO_STORAGE_MAX_ALIGN);
     assert!(Handle::<f64>::SNAPSHOT_SIZE == HIALPHA_AERO_SNAPSHOT_SIZE);
     assert!(Handle::<f32>::SNAPSHOT_SIZE == HIALPHA_AERO_F32_SNAPSHOT_SIZE);
+    // The restore path re-serializes into a 512-byte stack buffer.
+    assert!(HIALPHA_AERO_SNAPSHOT_SIZE <= 512 && HIALPHA_AERO_F32_SNAPSHOT_SIZE <= 512);
 };

@@ -229,6 +229,9 @@ static void SUFFIX(life)(MODEL *m, HialphaModelKind kind) {
     memcpy(bad, snap, SNAP_SIZE);
     memset(bad + 8, 0xFF, sizeof(REAL)); /* first state field (after the 8-byte header) = NaN */
     CHECK_STATUS(FN(set_snapshot)(m, bad, SNAP_SIZE), HIALPHA_ERR_INVALID_SNAPSHOT);
+    memcpy(bad, snap, SNAP_SIZE);
+    bad[7] = 1; /* reserved header byte: only canonical snapshots are accepted */
+    CHECK_STATUS(FN(set_snapshot)(m, bad, SNAP_SIZE), HIALPHA_ERR_INVALID_SNAPSHOT);
     memset(bad, 0, SNAP_SIZE);
     CHECK_STATUS(FN(set_snapshot)(m, bad, SNAP_SIZE), HIALPHA_ERR_INVALID_SNAPSHOT);
     SUFFIX(check_unchanged)(m, snap, &before);
