@@ -42,7 +42,8 @@ impl<F: Real, const N: usize> Curve<F, N> {
         }
         let xs = &self.x[..self.len];
         let ys = &self.y[..self.len];
-        xs.windows(2).all(|w| w[0].is_finite() && w[1].is_finite() && w[1] > w[0])
+        xs.windows(2)
+            .all(|w| w[0].is_finite() && w[1].is_finite() && w[1] > w[0])
             && ys.iter().all(|v| v.is_finite())
     }
 

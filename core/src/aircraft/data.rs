@@ -46,7 +46,15 @@ pub const MASS_KG: f64 = 13_500.0;
 /// Relative spool speed below which the data set's thrust curve is the windmilling branch.
 pub const IDLE_SPOOL: f64 = 0.70;
 
-fn section(lift_slope: f64, cn_max: f64, cd0: f64, k_i: f64, cm0: f64, onset_deg: f64, full_deg: f64) -> SectionParams<f64> {
+fn section(
+    lift_slope: f64,
+    cn_max: f64,
+    cd0: f64,
+    k_i: f64,
+    cm0: f64,
+    onset_deg: f64,
+    full_deg: f64,
+) -> SectionParams<f64> {
     SectionParams {
         lift_slope_per_rad: lift_slope,
         normal_force_max: cn_max,
@@ -85,7 +93,17 @@ fn conv_section<F: Real>(s: &SectionParams<f64>) -> SectionParams<F> {
 /// A horizontal strip (wing, tail, LERX) of streamwise chord `c` and width `dy` at (x, y, z),
 /// quarter-chord line swept back by `sweep` (rad). Sweep tilts the chord axis toward the tip.
 #[allow(clippy::too_many_arguments)]
-fn horizontal<F: Real>(x: f64, y: f64, z: f64, c: f64, dy: f64, sweep: f64, sec: &SectionParams<f64>, gains: [f64; 3], downwash: (bool, bool)) -> Strip<F> {
+fn horizontal<F: Real>(
+    x: f64,
+    y: f64,
+    z: f64,
+    c: f64,
+    dy: f64,
+    sweep: f64,
+    sec: &SectionParams<f64>,
+    gains: [f64; 3],
+    downwash: (bool, bool),
+) -> Strip<F> {
     let side = if y >= 0.0 { 1.0 } else { -1.0 };
     Strip {
         position_m: from_f64([x, y, z]),
@@ -101,12 +119,22 @@ fn horizontal<F: Real>(x: f64, y: f64, z: f64, c: f64, dy: f64, sweep: f64, sec:
         },
         makes_downwash: downwash.0,
         in_downwash: downwash.1,
+        shielded: false,
         section: conv_section(sec),
     }
 }
 
 /// A vertical fin strip at (x, y, z), quarter-chord line swept back by `sweep` going up.
-fn vertical<F: Real>(x: f64, y: f64, z: f64, c: f64, dz: f64, sweep: f64, sec: &SectionParams<f64>, rudder_gain: f64) -> Strip<F> {
+fn vertical<F: Real>(
+    x: f64,
+    y: f64,
+    z: f64,
+    c: f64,
+    dz: f64,
+    sweep: f64,
+    sec: &SectionParams<f64>,
+    rudder_gain: f64,
+) -> Strip<F> {
     Strip {
         position_m: from_f64([x, y, z]),
         chord_m: F::from_f64(c * libm::cos(sweep)),
@@ -121,6 +149,7 @@ fn vertical<F: Real>(x: f64, y: f64, z: f64, c: f64, dz: f64, sweep: f64, sec: &
         },
         makes_downwash: false,
         in_downwash: false,
+        shielded: true,
         section: conv_section(sec),
     }
 }
@@ -135,7 +164,15 @@ pub fn generic_fighter<F: Real>() -> AircraftData<F> {
     // published for the MiG-29 and a gradual, vortex-dominated lift roll-off.
     // cn_max 1.3: normal force of a low-aspect-ratio flat plate at 90 deg (Hoerner,
     // Fluid-Dynamic Drag, ch. 3: 1.17-1.3 for A = 1-5). Induced factor 1 / (pi A e), e = 0.8.
-    let wing = section(3.3 / libm::cos(WING_SWEEP_C4_RAD), 1.3, 0.007, 0.117, -0.02, 22.0, 60.0);
+    let wing = section(
+        3.3 / libm::cos(WING_SWEEP_C4_RAD),
+        1.3,
+        0.007,
+        0.117,
+        -0.02,
+        22.0,
+        60.0,
+    );
     // LERX: slender delta (A about 1): attached slope about pi A / 2 plus vortex lift
     // (Polhamus); vortex breakdown past 35-65 deg: estimate.
     let lerx = section(3.0, 1.2, 0.0, 0.0, 0.0, 35.0, 65.0);
@@ -155,7 +192,17 @@ pub fn generic_fighter<F: Real>() -> AircraftData<F> {
     // slightly unstable aircraft at low and moderate alpha (relaxed static stability, as on
     // the MiG-29 and F-16).
     let x_mac = -0.05;
-    let mut strips = [horizontal::<F>(0.0, 1.0, 0.0, 1.0, 1.0, 0.0, &wing, [0.0; 3], (false, false)); MAX_STRIPS];
+    let mut strips = [horizontal::<F>(
+        0.0,
+        1.0,
+        0.0,
+        1.0,
+        1.0,
+        0.0,
+        &wing,
+        [0.0; 3],
+        (false, false),
+    ); MAX_STRIPS];
     let mut n = 0;
     let mut push = |s: Strip<F>| {
         if let Some(slot) = strips.get_mut(n) {
@@ -177,23 +224,62 @@ pub fn generic_fighter<F: Real>() -> AircraftData<F> {
             let mut sec = wing;
             sec.stall_onset_rad = [26.0, 20.0, 14.0][k] * DEG;
             sec.stall_full_rad = [62.0, 56.0, 48.0][k] * DEG;
-            push(horizontal(x, side * y, 0.1, chord(y), dy, sweep, &sec, [0.0, ail, 0.0], (true, false)));
+            push(horizontal(
+                x,
+                side * y,
+                0.1,
+                chord(y),
+                dy,
+                sweep,
+                &sec,
+                [0.0, ail, 0.0],
+                (true, false),
+            ));
         }
     }
     // LERX: two strips of 4.4 m^2 each 3.8 m ahead of the cg (MiG-29 LERX planform: estimate).
     for side in [-1.0, 1.0] {
-        push(horizontal(3.8, side * 0.9, 0.0, 4.0, 1.1, 0.0, &lerx, [0.0; 3], (false, false)));
+        push(horizontal(
+            3.8,
+            side * 0.9,
+            0.0,
+            4.0,
+            1.1,
+            0.0,
+            &lerx,
+            [0.0; 3],
+            (false, false),
+        ));
     }
     // Horizontal tail: public total area 7.05 m^2 (span 7.78 m); quarter chord 6.0 m aft of
     // the cg (estimate from drawings). All-moving: elevator gain 1; differential 0.35 of the
     // aileron command for roll (estimate).
     for side in [-1.0, 1.0] {
-        push(horizontal(-6.0, side * 2.6, 0.0, 1.8, 1.95, 40.0 * DEG, &tail, [1.0, -0.35 * side, 0.0], (false, true)));
+        push(horizontal(
+            -6.0,
+            side * 2.6,
+            0.0,
+            1.8,
+            1.95,
+            40.0 * DEG,
+            &tail,
+            [1.0, -0.35 * side, 0.0],
+            (false, true),
+        ));
     }
     // Twin fins: public total area 10.1 m^2; 1.8 m above and 5.3 m aft of the cg (estimate).
     // Rudder effectiveness 0.5 (estimate).
     for side in [-1.0, 1.0] {
-        push(vertical(-5.3, side * 1.6, -1.8, 1.9, 2.66, 40.0 * DEG, &fin, 0.5));
+        push(vertical(
+            -5.3,
+            side * 1.6,
+            -1.8,
+            1.9,
+            2.66,
+            40.0 * DEG,
+            &fin,
+            0.5,
+        ));
     }
 
     // Fuselage stations (plan and side areas from drawings, cross-flow drag of a rounded
@@ -219,7 +305,11 @@ pub fn generic_fighter<F: Real>() -> AircraftData<F> {
     let basic = BasicMass {
         mass_kg: f(MASS_KG),
         cg_m: [F::ZERO; 3],
-        inertia_kg_m2: [[f(ixx), F::ZERO, f(-ixz)], [F::ZERO, f(iyy), F::ZERO], [f(-ixz), F::ZERO, f(izz)]],
+        inertia_kg_m2: [
+            [f(ixx), F::ZERO, f(-ixz)],
+            [F::ZERO, f(iyy), F::ZERO],
+            [f(-ixz), F::ZERO, f(izz)],
+        ],
     };
     // Four wing pylons with 500 kg stores (FAB-500-class bomb: public mass class), drag area
     // 0.12 m^2 each (estimate). Order as the seed's cases: left outer, left inner,
@@ -285,6 +375,16 @@ pub fn generic_fighter<F: Real>() -> AircraftData<F> {
         },
         // Downwash at the tail 1.6 CL / (pi A) (elliptic far-field value 2 CL / (pi A), reduced
         // for a tail close to the wing plane): estimate.
-        downwash_per_lift_coefficient: f(1.6 / (core::f64::consts::PI * WING_SPAN_M * WING_SPAN_M / WING_AREA_M2)),
+        // Fins in the wake of the wing and forebody beyond about 25 deg alpha keep 30 % of
+        // their dynamic pressure past 55 deg (the loss of directional stability and yaw
+        // damping of fighters at high alpha that lets them spin): estimate.
+        fin_shielding: super::Shielding {
+            onset_rad: f(25.0 * DEG),
+            full_rad: f(55.0 * DEG),
+            factor_min: f(0.3),
+        },
+        downwash_per_lift_coefficient: f(
+            1.6 / (core::f64::consts::PI * WING_SPAN_M * WING_SPAN_M / WING_AREA_M2)
+        ),
     }
 }

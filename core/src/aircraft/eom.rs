@@ -36,7 +36,11 @@ pub const GRAVITY_M_S2: f64 = 9.80665;
 #[inline]
 pub fn dcm<F: Real>(q: [F; 4]) -> Mat3<F> {
     let n2 = q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3];
-    let s = if n2 > F::from_f64(1e-12) { F::TWO / n2 } else { F::TWO };
+    let s = if n2 > F::from_f64(1e-12) {
+        F::TWO / n2
+    } else {
+        F::TWO
+    };
     let (a, b, c, d) = (q[0], q[1], q[2], q[3]);
     [
         [
@@ -73,10 +77,16 @@ pub fn quat_from_euler<F: Real>(phi: F, theta: F, psi: F) -> [F; 4] {
 /// Roll, pitch, yaw (rad) of a quaternion; pitch from a clamped arcsine (no NaN at +-90 deg).
 pub fn euler_from_quat<F: Real>(q: [F; 4]) -> (F, F, F) {
     let n2 = q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3];
-    let inv = if n2 > F::from_f64(1e-12) { F::ONE / n2 } else { F::ONE };
+    let inv = if n2 > F::from_f64(1e-12) {
+        F::ONE / n2
+    } else {
+        F::ONE
+    };
     let (a, b, c, d) = (q[0], q[1], q[2], q[3]);
     let phi = (F::TWO * (a * b + c * d) * inv).atan2(F::ONE - F::TWO * (b * b + c * c) * inv);
-    let theta = (F::TWO * (a * c - d * b) * inv).clamp_to(-F::ONE, F::ONE).asin();
+    let theta = (F::TWO * (a * c - d * b) * inv)
+        .clamp_to(-F::ONE, F::ONE)
+        .asin();
     let psi = (F::TWO * (a * d + b * c) * inv).atan2(F::ONE - F::TWO * (c * c + d * d) * inv);
     (phi, theta, psi)
 }

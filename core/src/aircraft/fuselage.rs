@@ -42,14 +42,26 @@ impl<F: Real> Fuselage<F> {
     /// velocity (m/s) and rates (rad/s).
     #[inline]
     pub fn load(&self, cg_m: Vec3<F>, v: Vec3<F>, w: Vec3<F>, half_rho: F) -> (Vec3<F>, Vec3<F>) {
-        let mut force = [-half_rho * self.axial_drag_area_m2 * v[0].abs() * v[0], F::ZERO, F::ZERO];
+        let mut force = [
+            -half_rho * self.axial_drag_area_m2 * v[0].abs() * v[0],
+            F::ZERO,
+            F::ZERO,
+        ];
         let mut moment = [F::ZERO; 3];
-        for st in self.stations.iter().take(self.station_count.min(MAX_STATIONS)) {
+        for st in self
+            .stations
+            .iter()
+            .take(self.station_count.min(MAX_STATIONS))
+        {
             let r = vector::sub(st.position_m, cg_m);
             let vl = vector::add(v, vector::cross(w, r));
             let vn = (vl[1] * vl[1] + vl[2] * vl[2]).sqrt();
             let k = -half_rho * st.crossflow_drag * vn;
-            let f = [F::ZERO, k * st.side_area_m2 * vl[1], k * st.plan_area_m2 * vl[2]];
+            let f = [
+                F::ZERO,
+                k * st.side_area_m2 * vl[1],
+                k * st.plan_area_m2 * vl[2],
+            ];
             force = vector::add(force, f);
             moment = vector::add(moment, vector::cross(r, f));
         }

@@ -103,7 +103,10 @@ pub fn combine<F: Real>(
         point_inertia(basic.mass_kg, vector::sub(basic.cg_m, cg)),
     );
     for (_, s) in stores.iter().enumerate().filter(|(i, _)| on(*i)) {
-        add(&mut inertia, point_inertia(s.mass_kg, vector::sub(s.position_m, cg)));
+        add(
+            &mut inertia,
+            point_inertia(s.mass_kg, vector::sub(s.position_m, cg)),
+        );
     }
     // Positive definiteness by Sylvester's criterion (leading minors).
     let m1 = inertia[0][0];
@@ -133,8 +136,16 @@ mod tests {
             inertia_kg_m2: [[100.0, 0.0, 0.0], [0.0, 200.0, 0.0], [0.0, 0.0, 250.0]],
         };
         let stores = [
-            Store { mass_kg: 100.0, position_m: [0.0, -2.0, 0.5], drag_area_m2: 0.0 },
-            Store { mass_kg: 100.0, position_m: [0.0, 2.0, 0.5], drag_area_m2: 0.0 },
+            Store {
+                mass_kg: 100.0,
+                position_m: [0.0, -2.0, 0.5],
+                drag_area_m2: 0.0,
+            },
+            Store {
+                mass_kg: 100.0,
+                position_m: [0.0, 2.0, 0.5],
+                drag_area_m2: 0.0,
+            },
         ];
         let both = combine(&basic, &stores, 0b11).unwrap();
         assert!((both.mass_kg - 1200.0).abs() < 1e-12);
@@ -149,8 +160,17 @@ mod tests {
         let dy_b = 200.0 / 1100.0;
         let (dy_s, dz_s) = (-2.0 + dy_b, 0.5 - 100.0 * 0.5 / 1100.0);
         let dz_b = -100.0 * 0.5 / 1100.0;
-        let ixx = 100.0 + 1000.0 * (dy_b * dy_b + dz_b * dz_b) + 100.0 * (dy_s * dy_s + dz_s * dz_s);
+        let ixx =
+            100.0 + 1000.0 * (dy_b * dy_b + dz_b * dz_b) + 100.0 * (dy_s * dy_s + dz_s * dz_s);
         assert!((left_only.inertia_kg_m2[0][0] - ixx).abs() < 1e-9);
-        assert!(combine(&BasicMass { mass_kg: 0.0, ..basic }, &stores, 0).is_err());
+        assert!(combine(
+            &BasicMass {
+                mass_kg: 0.0,
+                ..basic
+            },
+            &stores,
+            0
+        )
+        .is_err());
     }
 }

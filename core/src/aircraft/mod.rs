@@ -105,8 +105,44 @@ pub struct AircraftData<F> {
     pub engine: EngineParams<F>,
     /// Control limits.
     pub limits: ControlLimits<F>,
+    /// Wake blanketing of the shielded strips (fins) at high alpha.
+    pub fin_shielding: Shielding<F>,
     /// Downwash at the tail per unit wing lift coefficient (rad).
     pub downwash_per_lift_coefficient: F,
+}
+
+/// Dynamic-pressure factor of strips in the wake at high body alpha: 1 below `onset_rad`,
+/// a smooth step to `factor_min` at `full_rad` (angles of |alpha| folded to [0, 90 deg]
+/// through |sin alpha|, so that reversed flow is treated alike).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Shielding<F> {
+    /// Body alpha where the wake reaches the fins (rad).
+    pub onset_rad: F,
+    /// Body alpha of full blanketing (rad).
+    pub full_rad: F,
+    /// Remaining fraction of the loads.
+    pub factor_min: F,
+}
+
+impl<F: Real> Shielding<F> {
+    /// Sines of the onset and full angles (computed once per step).
+    pub fn sines(&self) -> (F, F) {
+        (self.onset_rad.sin(), self.full_rad.sin())
+    }
+
+    /// The factor for body velocity `v`, given [`Shielding::sines`].
+    #[inline]
+    pub fn factor(&self, v: Vec3<F>, sines: (F, F)) -> F {
+        let s2 = v[0] * v[0] + v[2] * v[2];
+        if !(s2 > F::from_f64(1e-12)) {
+            return F::ONE;
+        }
+        let sin_a = v[2].abs() / s2.sqrt();
+        let (s0, s1) = sines;
+        let t = ((sin_a - s0) / (s1 - s0).max(F::from_f64(1e-6))).clamp_to(F::ZERO, F::ONE);
+        let smooth = t * t * (F::from_f64(3.0) - F::TWO * t);
+        F::ONE - (F::ONE - self.factor_min) * smooth
+    }
 }
 
 /// Why a data set or initial condition is refused.
@@ -277,6 +313,7 @@ struct Held<F> {
     quasi: bool,
     fuel_delayed_kg_s: F,
     norm_gain: F,
+    shield_sines: (F, F),
 }
 
 /// Forces and moments at one state.
@@ -364,7 +401,9 @@ impl<F: Real> Aircraft<F> {
     pub fn limit_controls(&self, c: &Controls<F>) -> Controls<F> {
         let l = &self.data.limits;
         Controls {
-            elevator_rad: c.elevator_rad.clamp_to(l.elevator_rad[0], l.elevator_rad[1]),
+            elevator_rad: c
+                .elevator_rad
+                .clamp_to(l.elevator_rad[0], l.elevator_rad[1]),
             aileron_rad: c.aileron_rad.clamp_to(l.aileron_rad[0], l.aileron_rad[1]),
             rudder_rad: c.rudder_rad.clamp_to(l.rudder_rad[0], l.rudder_rad[1]),
             throttle: c.throttle.clamp_to(F::ZERO, F::ONE),
@@ -459,7 +498,13 @@ impl<F: Real> Aircraft<F> {
     }
 
     #[inline]
-    fn strip_flow(&self, st: &Strip<F>, mass: &MassProperties<F>, v: Vec3<F>, w: Vec3<F>) -> (F, F, F) {
+    fn strip_flow(
+        &self,
+        st: &Strip<F>,
+        mass: &MassProperties<F>,
+        v: Vec3<F>,
+        w: Vec3<F>,
+    ) -> (F, F, F) {
         let r = vector::sub(st.position_m, mass.cg_m);
         strip::inplane(st, vector::add(v, vector::cross(w, r)))
     }
@@ -491,7 +536,12 @@ impl<F: Real> Aircraft<F> {
     ) -> F {
         let (v, w) = (self.vel(x), self.rates(x));
         let (mut lift_area, mut area) = (F::ZERO, F::ZERO);
-        for (i, st) in self.strips().iter().enumerate().filter(|(_, s)| s.makes_downwash) {
+        for (i, st) in self
+            .strips()
+            .iter()
+            .enumerate()
+            .filter(|(_, s)| s.makes_downwash)
+        {
             let (a, b, sp) = self.strip_flow(st, mass, v, w);
             let (cs, sn) = shifts[i];
             let (sa, ca) = strip::section_angle_sc(a, b, sp, cs, sn);
@@ -527,6 +577,7 @@ impl<F: Real> Aircraft<F> {
             quasi: true,
             fuel_delayed_kg_s: fuel_delayed,
             norm_gain: F::ZERO,
+            shield_sines: self.data.fin_shielding.sines(),
         }
     }
 
@@ -538,6 +589,7 @@ impl<F: Real> Aircraft<F> {
         let mut moment = [F::ZERO; 3];
         let mut low_speed = false;
         let v_min = F::from_f64(MIN_AIRSPEED_M_S);
+        let shield = self.data.fin_shielding.factor(v, h.shield_sines);
         for (i, st) in self.strips().iter().enumerate() {
             let r = vector::sub(st.position_m, mass.cg_m);
             let vl = vector::add(v, vector::cross(w, r));
@@ -550,7 +602,12 @@ impl<F: Real> Aircraft<F> {
             } else {
                 h.separation[i]
             };
-            let (f, m, _) = strip::load(st, r, a, b, sp, sa, ca, xs, h.half_rho);
+            let hr = if st.shielded {
+                h.half_rho * shield
+            } else {
+                h.half_rho
+            };
+            let (f, m, _) = strip::load(st, r, a, b, sp, sa, ca, xs, hr);
             force = vector::add(force, f);
             moment = vector::add(moment, m);
         }
@@ -577,7 +634,13 @@ impl<F: Real> Aircraft<F> {
 
     /// Store drag (attached stores only): `-rho/2 (C_D A) |v_l| v_l` at the store.
     #[inline]
-    fn store_loads(&self, x: &[F; STATE_LEN], attached: u32, half_rho: F, mass: &MassProperties<F>) -> (Vec3<F>, Vec3<F>) {
+    fn store_loads(
+        &self,
+        x: &[F; STATE_LEN],
+        attached: u32,
+        half_rho: F,
+        mass: &MassProperties<F>,
+    ) -> (Vec3<F>, Vec3<F>) {
         let (v, w) = (self.vel(x), self.rates(x));
         let mut force = [F::ZERO; 3];
         let mut moment = [F::ZERO; 3];
@@ -667,7 +730,9 @@ impl<F: Real> Aircraft<F> {
         h.norm_gain = F::HALF / dt_s;
         let mass = s.mass;
         let attached = s.stores_attached;
-        let mut xn = rk4::rk4_step(&s.x, dt_s, |x, out| self.derivative(x, &h, &mass, attached, out));
+        let mut xn = rk4::rk4_step(&s.x, dt_s, |x, out| {
+            self.derivative(x, &h, &mass, attached, out)
+        });
         flags |= self.guard(&mut xn);
         if !xn.iter().all(|v| v.is_finite()) {
             return Err(StepError::NonFiniteInput);
@@ -713,7 +778,12 @@ impl<F: Real> Aircraft<F> {
     /// Bound the state (never triggers in ordinary flight; see [`STATE_LIMITED`]).
     fn guard(&self, x: &mut [F; STATE_LEN]) -> Flags {
         let mut flags = Flags::NONE;
-        let q = [x[eom::QUAT], x[eom::QUAT + 1], x[eom::QUAT + 2], x[eom::QUAT + 3]];
+        let q = [
+            x[eom::QUAT],
+            x[eom::QUAT + 1],
+            x[eom::QUAT + 2],
+            x[eom::QUAT + 3],
+        ];
         let n2 = q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3];
         if !(n2 > F::from_f64(0.81) && n2 < F::from_f64(1.21)) {
             flags |= STATE_LIMITED;
@@ -856,7 +926,13 @@ impl<F: Real> Aircraft<F> {
     /// Static body-axis force and moment coefficients (quasi-steady, no rates, spool and
     /// thrust excluded) at alpha, beta (rad) for `controls`: `[CX, CY, CZ, Cl, Cm, Cn]` with
     /// S, c (pitch) and b (roll, yaw) of the data set, about the cg of `attached`.
-    pub fn static_coefficients(&self, alpha: F, beta: F, controls: &Controls<F>, attached: u32) -> [F; 6] {
+    pub fn static_coefficients(
+        &self,
+        alpha: F,
+        beta: F,
+        controls: &Controls<F>,
+        attached: u32,
+    ) -> [F; 6] {
         let c = self.limit_controls(controls);
         let mass = match self.mass_properties(attached) {
             Ok(m) => m,

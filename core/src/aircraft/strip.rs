@@ -88,6 +88,9 @@ pub struct Strip<F> {
     pub makes_downwash: bool,
     /// This strip sits in the wing's downwash (horizontal tail).
     pub in_downwash: bool,
+    /// This strip is blanketed by the wing and forebody wake at high body alpha (fins):
+    /// its loads are scaled by [`super::Shielding`].
+    pub shielded: bool,
     /// Section model.
     pub section: SectionParams<F>,
 }
@@ -174,7 +177,10 @@ pub fn section_angle_sc<F: Real>(a: F, b: F, speed: F, cos_shift: F, sin_shift: 
     } else {
         (F::ONE, F::ZERO)
     };
-    (sa * cos_shift + ca * sin_shift, ca * cos_shift - sa * sin_shift)
+    (
+        sa * cos_shift + ca * sin_shift,
+        ca * cos_shift - sa * sin_shift,
+    )
 }
 
 /// Force (body axes, N) and moment about the centre of gravity (N m) of one strip.
@@ -258,6 +264,7 @@ mod tests {
             controls: ControlGains::default(),
             makes_downwash: false,
             in_downwash: false,
+            shielded: false,
             section: params(),
         };
         let alpha: f64 = 0.1;
@@ -267,7 +274,10 @@ mod tests {
         assert!((sn - alpha.sin()).abs() < 1e-15 && (cs - alpha.cos()).abs() < 1e-15);
         let (f, m, cl) = load(&strip, strip.position_m, a, b, s, sn, cs, 1.0, 0.6);
         let q = 0.6 * 100.0 * 100.0;
-        let (l, d) = (-f[2] * alpha.cos() + f[0] * alpha.sin(), -f[0] * alpha.cos() - f[2] * alpha.sin());
+        let (l, d) = (
+            -f[2] * alpha.cos() + f[0] * alpha.sin(),
+            -f[0] * alpha.cos() - f[2] * alpha.sin(),
+        );
         assert!((l - q * 4.0 * cl).abs() < 1e-6);
         assert!((d - q * 4.0 * (0.01 + 0.1 * cl * cl)).abs() < 1e-6);
         // Lift on the right wing rolls left (negative L about x).

@@ -119,7 +119,7 @@ fn solve_linear<F: Real, const N: usize>(mut a: [[F; N]; N], mut b: [F; N]) -> O
                 piv = row;
             }
         }
-        if !(a[piv][col].abs() > F::from_f64(1e-300_f64.max(0.0)) ) || !a[piv][col].is_finite() {
+        if !(a[piv][col].abs() > F::from_f64(1e-300_f64.max(0.0))) || !a[piv][col].is_finite() {
             return None;
         }
         a.swap(col, piv);
@@ -154,7 +154,11 @@ fn deg<F: Real>(d: f64) -> F {
 }
 
 impl<F: Real> Aircraft<F> {
-    fn trim_state(&self, ic: &InitialCondition<F>, c: &Controls<F>) -> Result<AircraftState<F>, TrimError> {
+    fn trim_state(
+        &self,
+        ic: &InitialCondition<F>,
+        c: &Controls<F>,
+    ) -> Result<AircraftState<F>, TrimError> {
         self.initial_state(ic, c).map_err(TrimError::Aircraft)
     }
 
@@ -185,7 +189,9 @@ impl<F: Real> Aircraft<F> {
             };
             (ic, c)
         };
-        let mass = self.mass_properties(attached).map_err(|e| TrimError::Aircraft(e.into()))?;
+        let mass = self
+            .mass_properties(attached)
+            .map_err(|e| TrimError::Aircraft(e.into()))?;
         let resid = |u: &[F; 3]| {
             let (ic, c) = build(u);
             match self.trim_state(&ic, &c) {
@@ -246,7 +252,9 @@ impl<F: Real> Aircraft<F> {
             };
             (ic, c)
         };
-        let mass = self.mass_properties(attached).map_err(|e| TrimError::Aircraft(e.into()))?;
+        let mass = self
+            .mass_properties(attached)
+            .map_err(|e| TrimError::Aircraft(e.into()))?;
         let resid = |u: &[F; 6]| {
             let (ic, c) = build(u);
             match self.trim_state(&ic, &c) {
@@ -264,8 +272,22 @@ impl<F: Real> Aircraft<F> {
         let phi0 = (psi_dot_rad_s * airspeed_m_s / g).atan2(F::ONE);
         let (u, res) = newton(
             [deg(6.0), phi0, F::ZERO, F::ZERO, F::ZERO, F::from_f64(0.6)],
-            [deg(-10.0), deg(-85.0), lim.elevator_rad[0], lim.aileron_rad[0], lim.rudder_rad[0], F::ZERO],
-            [deg(45.0), deg(85.0), lim.elevator_rad[1], lim.aileron_rad[1], lim.rudder_rad[1], F::ONE],
+            [
+                deg(-10.0),
+                deg(-85.0),
+                lim.elevator_rad[0],
+                lim.aileron_rad[0],
+                lim.rudder_rad[0],
+                F::ZERO,
+            ],
+            [
+                deg(45.0),
+                deg(85.0),
+                lim.elevator_rad[1],
+                lim.aileron_rad[1],
+                lim.rudder_rad[1],
+                F::ONE,
+            ],
             resid,
         )?;
         let (ic, c) = build(&u);

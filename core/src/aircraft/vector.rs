@@ -78,11 +78,24 @@ pub fn inverse<F: Real>(m: &Mat3<F>) -> Option<Mat3<F>> {
         return None;
     }
     let inv_d = F::ONE / d;
-    let c = |r0: usize, c0: usize, r1: usize, c1: usize| m[r0][c0] * m[r1][c1] - m[r0][c1] * m[r1][c0];
+    let c =
+        |r0: usize, c0: usize, r1: usize, c1: usize| m[r0][c0] * m[r1][c1] - m[r0][c1] * m[r1][c0];
     Some([
-        [c(1, 1, 2, 2) * inv_d, -c(0, 1, 2, 2) * inv_d, c(0, 1, 1, 2) * inv_d],
-        [-c(1, 0, 2, 2) * inv_d, c(0, 0, 2, 2) * inv_d, -c(0, 0, 1, 2) * inv_d],
-        [c(1, 0, 2, 1) * inv_d, -c(0, 0, 2, 1) * inv_d, c(0, 0, 1, 1) * inv_d],
+        [
+            c(1, 1, 2, 2) * inv_d,
+            -c(0, 1, 2, 2) * inv_d,
+            c(0, 1, 1, 2) * inv_d,
+        ],
+        [
+            -c(1, 0, 2, 2) * inv_d,
+            c(0, 0, 2, 2) * inv_d,
+            -c(0, 0, 1, 2) * inv_d,
+        ],
+        [
+            c(1, 0, 2, 1) * inv_d,
+            -c(0, 0, 2, 1) * inv_d,
+            c(0, 0, 1, 1) * inv_d,
+        ],
     ])
 }
 

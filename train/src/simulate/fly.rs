@@ -1,7 +1,9 @@
 //! Flying one case of a scenario: trim or initial state, pilot inputs from the time table,
 //! optional attitude/speed-hold autopilot, events, ground impact.
 
-use super::scenario::{sample, store_mask, AeroKey, Autopilot, Event, InputMode, Inputs, Scenario, TrimKey};
+use super::scenario::{
+    sample, store_mask, AeroKey, Autopilot, Event, InputMode, Inputs, Scenario, TrimKey,
+};
 use anyhow::{anyhow, bail, Result};
 use hialpha_core::aircraft::{data, AeroMode, Aircraft, Controls, InitialCondition};
 
@@ -102,14 +104,35 @@ pub fn fly(s: &Scenario, case: &CaseSpec) -> Result<Flight> {
     let (mut state, base) = match ini.trim {
         TrimKey::Level => {
             let t = ac
-                .trim_level(ini.airspeed_m_s, ini.altitude_m, rad(ini.heading_deg), stores)
-                .map_err(|e| anyhow!("initial: trim = \"level\" at {} m/s, {} m: {e}", ini.airspeed_m_s, ini.altitude_m))?;
+                .trim_level(
+                    ini.airspeed_m_s,
+                    ini.altitude_m,
+                    rad(ini.heading_deg),
+                    stores,
+                )
+                .map_err(|e| {
+                    anyhow!(
+                        "initial: trim = \"level\" at {} m/s, {} m: {e}",
+                        ini.airspeed_m_s,
+                        ini.altitude_m
+                    )
+                })?;
             (t.state, t.controls)
         }
         TrimKey::Turn => {
             let t = ac
-                .trim_turn(ini.airspeed_m_s, ini.altitude_m, rad(ini.turn_rate_deg_s), stores)
-                .map_err(|e| anyhow!("initial: trim = \"turn\" at {} deg/s: {e}", ini.turn_rate_deg_s))?;
+                .trim_turn(
+                    ini.airspeed_m_s,
+                    ini.altitude_m,
+                    rad(ini.turn_rate_deg_s),
+                    stores,
+                )
+                .map_err(|e| {
+                    anyhow!(
+                        "initial: trim = \"turn\" at {} deg/s: {e}",
+                        ini.turn_rate_deg_s
+                    )
+                })?;
             (t.state, t.controls)
         }
         TrimKey::None => {
@@ -135,7 +158,9 @@ pub fn fly(s: &Scenario, case: &CaseSpec) -> Result<Flight> {
                 rudder_rad: rad(ini.rudder_deg.unwrap_or(0.0)),
                 throttle: ini.throttle.unwrap_or(0.5),
             };
-            let st = ac.initial_state(&ic, &c).map_err(|e| anyhow!("initial: {e}"))?;
+            let st = ac
+                .initial_state(&ic, &c)
+                .map_err(|e| anyhow!("initial: {e}"))?;
             (st, c)
         }
     };
@@ -170,21 +195,32 @@ pub fn fly(s: &Scenario, case: &CaseSpec) -> Result<Flight> {
     let mut events: Vec<(f64, u32)> = case
         .events
         .iter()
-        .map(|e| Ok((e.t_s, store_mask(&e.release_stores, "events.release_stores")?)))
+        .map(|e| {
+            Ok((
+                e.t_s,
+                store_mask(&e.release_stores, "events.release_stores")?,
+            ))
+        })
         .collect::<Result<_>>()?;
     events.sort_by(|a, b| a.0.total_cmp(&b.0));
     let mut next_event = 0;
     let mut rows = Vec::with_capacity(n_steps / s.output_every + 2);
     let mut notes = Vec::new();
     let mut controls = ac.limit_controls(&pilot(0.0));
-    rows.push(Row { out: ac.outputs(&state, &controls), controls });
+    rows.push(Row {
+        out: ac.outputs(&state, &controls),
+        controls,
+    });
     for k in 0..n_steps {
         let t = k as f64 * dt;
         while next_event < events.len() && events[next_event].0 <= t + 1e-12 {
             let (te, mask) = events[next_event];
             ac.release_stores(&mut state, mask)
                 .map_err(|e| anyhow!("events: release at t = {te} s: {e:?}"))?;
-            notes.push(format!("t = {te:.3} s: stores released (mask {mask:#06b}), mass now {:.0} kg", state.mass.mass_kg));
+            notes.push(format!(
+                "t = {te:.3} s: stores released (mask {mask:#06b}), mass now {:.0} kg",
+                state.mass.mass_kg
+            ));
             next_event += 1;
         }
         let mut c = pilot(t);
@@ -205,11 +241,17 @@ pub fn fly(s: &Scenario, case: &CaseSpec) -> Result<Flight> {
             rows.push(Row { out, controls });
         }
         if ground {
-            notes.push(format!("t = {:.3} s: altitude below {} m: ground impact, flight ends", out.time_s, s.stop_altitude_m));
+            notes.push(format!(
+                "t = {:.3} s: altitude below {} m: ground impact, flight ends",
+                out.time_s, s.stop_altitude_m
+            ));
             break;
         }
     }
-    if rows.iter().any(|r| !r.out.airspeed_m_s.is_finite() || !r.out.nz.is_finite()) {
+    if rows
+        .iter()
+        .any(|r| !r.out.airspeed_m_s.is_finite() || !r.out.nz.is_finite())
+    {
         bail!("non-finite output (a bug: the core must never produce one)");
     }
     Ok(Flight {

@@ -41,8 +41,13 @@ pub fn run(args: Args) -> Result<()> {
         .collect::<Result<_>>()?;
     let single = flights.len() == 1 && flights[0].name.is_empty();
     for f in &flights {
-        let dir = if single { args.out.clone() } else { args.out.join(&f.name) };
-        std::fs::create_dir_all(&dir).with_context(|| format!("cannot create {}", dir.display()))?;
+        let dir = if single {
+            args.out.clone()
+        } else {
+            args.out.join(&f.name)
+        };
+        std::fs::create_dir_all(&dir)
+            .with_context(|| format!("cannot create {}", dir.display()))?;
         output::write_atomic(&dir.join("trajectory.csv"), output::csv(f).as_bytes())?;
         let title = if single {
             format!("{} ({})", sc.title, f.aero.name())
@@ -65,10 +70,20 @@ pub fn run(args: Args) -> Result<()> {
 /// One line per flight on stdout: the numbers a reader checks first.
 fn summary(f: &fly::Flight) {
     let rows = &f.rows;
-    let (Some(first), Some(last)) = (rows.first(), rows.last()) else { return };
-    let max_alpha = rows.iter().map(|r| r.out.alpha_rad.to_degrees()).fold(f64::MIN, f64::max);
-    let min_v = rows.iter().map(|r| r.out.airspeed_m_s).fold(f64::MAX, f64::min);
-    let (h_min, h_max) = rows.iter().fold((f64::MAX, f64::MIN), |(a, b), r| (a.min(r.out.altitude_m), b.max(r.out.altitude_m)));
+    let (Some(first), Some(last)) = (rows.first(), rows.last()) else {
+        return;
+    };
+    let max_alpha = rows
+        .iter()
+        .map(|r| r.out.alpha_rad.to_degrees())
+        .fold(f64::MIN, f64::max);
+    let min_v = rows
+        .iter()
+        .map(|r| r.out.airspeed_m_s)
+        .fold(f64::MAX, f64::min);
+    let (h_min, h_max) = rows.iter().fold((f64::MAX, f64::MIN), |(a, b), r| {
+        (a.min(r.out.altitude_m), b.max(r.out.altitude_m))
+    });
     println!(
         "{:<28} {:<12} t_end {:6.2} s  alpha_max {:6.1} deg  V {:6.1} -> min {:6.1} m/s  H {:7.1} .. {:7.1} m",
         if f.name.is_empty() { "flight" } else { &f.name },

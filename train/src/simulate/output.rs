@@ -136,7 +136,9 @@ pub fn figure_svg(title: &str, panels: &[Panel]) -> Result<String> {
                     .draw_series(LineSeries::new(data.iter().copied(), color.stroke_width(2)))
                     .map_err(|e| anyhow::anyhow!("{e}"))?
                     .label(name.as_str())
-                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2)));
+                    .legend(move |(x, y)| {
+                        PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
+                    });
             }
             if p.series.len() > 1 || !p.series.first().map(|s| s.0.is_empty()).unwrap_or(true) {
                 chart
@@ -169,9 +171,15 @@ pub const QUANTITIES: [(&str, &str, Getter); 14] = [
     ("theta", "theta (deg)", |r| r.out.theta_rad.to_degrees()),
     ("psi", "psi (deg)", |r| r.out.psi_rad.to_degrees()),
     ("beta", "beta (deg)", |r| r.out.beta_rad.to_degrees()),
-    ("elevator", "elevator (deg)", |r| r.controls.elevator_rad.to_degrees()),
-    ("rudder", "rudder (deg)", |r| r.controls.rudder_rad.to_degrees()),
-    ("aileron", "aileron (deg)", |r| r.controls.aileron_rad.to_degrees()),
+    ("elevator", "elevator (deg)", |r| {
+        r.controls.elevator_rad.to_degrees()
+    }),
+    ("rudder", "rudder (deg)", |r| {
+        r.controls.rudder_rad.to_degrees()
+    }),
+    ("aileron", "aileron (deg)", |r| {
+        r.controls.aileron_rad.to_degrees()
+    }),
 ];
 
 fn series(f: &Flight, g: Getter) -> Vec<(f64, f64)> {
@@ -214,24 +222,53 @@ pub fn flight_figures(title: &str, f: &Flight) -> Result<Vec<(String, String)>> 
     };
     let t = |s: &str| format!("{title}: {s}");
     Ok(vec![
-        ("alpha_nz.svg".into(), figure_svg(&t("angle of attack and normal load factor"), &one(&["alpha", "nz"]))?),
-        ("airspeed_altitude.svg".into(), figure_svg(&t("airspeed and altitude"), &one(&["airspeed", "altitude"]))?),
+        (
+            "alpha_nz.svg".into(),
+            figure_svg(
+                &t("angle of attack and normal load factor"),
+                &one(&["alpha", "nz"]),
+            )?,
+        ),
+        (
+            "airspeed_altitude.svg".into(),
+            figure_svg(&t("airspeed and altitude"), &one(&["airspeed", "altitude"]))?,
+        ),
         (
             "rates.svg".into(),
-            figure_svg(&t("angular velocities"), &[multi("deg/s", &[("p", "p"), ("q", "q"), ("r", "r")])])?,
+            figure_svg(
+                &t("angular velocities"),
+                &[multi("deg/s", &[("p", "p"), ("q", "q"), ("r", "r")])],
+            )?,
         ),
         (
             "attitude.svg".into(),
             figure_svg(
                 &t("attitude and sideslip"),
-                &[multi("deg", &[("phi", "phi (roll)"), ("theta", "theta (pitch)"), ("psi", "psi (yaw)")]), multi("deg", &[("beta", "beta")])],
+                &[
+                    multi(
+                        "deg",
+                        &[
+                            ("phi", "phi (roll)"),
+                            ("theta", "theta (pitch)"),
+                            ("psi", "psi (yaw)"),
+                        ],
+                    ),
+                    multi("deg", &[("beta", "beta")]),
+                ],
             )?,
         ),
         (
             "controls.svg".into(),
             figure_svg(
                 &t("control deflections"),
-                &[multi("deg", &[("elevator", "elevator"), ("aileron", "aileron"), ("rudder", "rudder")])],
+                &[multi(
+                    "deg",
+                    &[
+                        ("elevator", "elevator"),
+                        ("aileron", "aileron"),
+                        ("rudder", "rudder"),
+                    ],
+                )],
             )?,
         ),
     ])
@@ -243,9 +280,15 @@ pub fn comparison_figures(title: &str, flights: &[Flight]) -> Result<Vec<(String
     for (name, lab, g) in QUANTITIES.iter().take(11) {
         let p = Panel {
             y_label: lab.to_string(),
-            series: flights.iter().map(|f| (f.name.clone(), series(f, *g))).collect(),
+            series: flights
+                .iter()
+                .map(|f| (f.name.clone(), series(f, *g)))
+                .collect(),
         };
-        out.push((format!("compare_{name}.svg"), figure_svg(&format!("{title}: {lab}"), &[p])?));
+        out.push((
+            format!("compare_{name}.svg"),
+            figure_svg(&format!("{title}: {lab}"), &[p])?,
+        ));
     }
     Ok(out)
 }

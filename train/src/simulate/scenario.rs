@@ -273,7 +273,10 @@ pub fn store_mask(names: &[String], key: &str) -> Result<u32> {
     for n in names {
         match STORE_NAMES.iter().position(|s| s == n) {
             Some(i) => m |= 1 << i,
-            None => bail!("{key}: unknown store {n:?} (known: {})", STORE_NAMES.join(", ")),
+            None => bail!(
+                "{key}: unknown store {n:?} (known: {})",
+                STORE_NAMES.join(", ")
+            ),
         }
     }
     Ok(m)
@@ -336,10 +339,16 @@ impl Scenario {
     /// Semantic checks; errors name the key.
     pub fn validate(&self) -> Result<()> {
         if self.aircraft != "generic_fighter" {
-            bail!("aircraft: unknown data set {:?} (known: generic_fighter)", self.aircraft);
+            bail!(
+                "aircraft: unknown data set {:?} (known: generic_fighter)",
+                self.aircraft
+            );
         }
         if !(self.duration_s.is_finite() && self.duration_s > 0.0 && self.duration_s <= 3600.0) {
-            bail!("duration_s: must be in (0, 3600] s, got {}", self.duration_s);
+            bail!(
+                "duration_s: must be in (0, 3600] s, got {}",
+                self.duration_s
+            );
         }
         if !(self.step_s.is_finite()
             && self.step_s > 0.0
@@ -357,10 +366,16 @@ impl Scenario {
         finite(self.stop_altitude_m, "stop_altitude_m")?;
         let i = &self.initial;
         if !(i.airspeed_m_s.is_finite() && i.airspeed_m_s >= 0.0 && i.airspeed_m_s < 1000.0) {
-            bail!("initial.airspeed_m_s: must be in [0, 1000) m/s, got {}", i.airspeed_m_s);
+            bail!(
+                "initial.airspeed_m_s: must be in [0, 1000) m/s, got {}",
+                i.airspeed_m_s
+            );
         }
         if !(i.altitude_m.is_finite() && (-500.0..=20_000.0).contains(&i.altitude_m)) {
-            bail!("initial.altitude_m: must be in [-500, 20000] m, got {}", i.altitude_m);
+            bail!(
+                "initial.altitude_m: must be in [-500, 20000] m, got {}",
+                i.altitude_m
+            );
         }
         finite(i.heading_deg, "initial.heading_deg")?;
         finite(i.turn_rate_deg_s, "initial.turn_rate_deg_s")?;
@@ -381,7 +396,11 @@ impl Scenario {
         for (k, v) in opt {
             if let Some(v) = v {
                 finite(v, &format!("initial.{k}"))?;
-                if i.trim != TrimKey::None && !k.ends_with("_deg_s") && k != "beta_deg" && k != "phi_deg" {
+                if i.trim != TrimKey::None
+                    && !k.ends_with("_deg_s")
+                    && k != "beta_deg"
+                    && k != "phi_deg"
+                {
                     bail!("initial.{k}: only allowed with trim = \"none\" (the trim finds it)");
                 }
             }
@@ -402,7 +421,10 @@ impl Scenario {
                     .chars()
                     .all(|ch| ch.is_ascii_alphanumeric() || ch == '_' || ch == '-')
             {
-                bail!("cases[{k}].name: {:?} must be non-empty [A-Za-z0-9_-]", c.name);
+                bail!(
+                    "cases[{k}].name: {:?} must be non-empty [A-Za-z0-9_-]",
+                    c.name
+                );
             }
             if !names.insert(c.name.clone()) {
                 bail!("cases[{k}].name: {:?} used twice", c.name);
@@ -412,7 +434,10 @@ impl Scenario {
             }
             for (j, e) in c.events.iter().flatten().enumerate() {
                 finite(e.t_s, &format!("cases[{k}].events[{j}].t_s"))?;
-                store_mask(&e.release_stores, &format!("cases[{k}].events[{j}].release_stores"))?;
+                store_mask(
+                    &e.release_stores,
+                    &format!("cases[{k}].events[{j}].release_stores"),
+                )?;
             }
         }
         Ok(())
