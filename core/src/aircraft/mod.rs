@@ -52,6 +52,12 @@ pub const MAX_STEP_S: f64 = 0.05;
 /// quaternion re-normalised, spool speed out of [0, 1.2]): the result is bounded, not physical.
 pub const STATE_LIMITED: Flags = Flags(1 << 16);
 
+/// lambda dt of the quaternion normalisation correction (see [`eom`]). The RK4 stages see
+/// |q| != 1 by O((w dt)^2), which a large lambda turns into a norm bias (1e-7 at
+/// lambda dt = 1); 1e-3 keeps the bias near 1e-13 and still removes a drift within
+/// about a thousand steps.
+pub const QUAT_NORM_GAIN_PER_STEP: f64 = 1e-3;
+
 const MAX_SPEED_M_S: f64 = 3000.0;
 const MAX_RATE_RAD_S: f64 = 50.0;
 /// Downwash is limited to this magnitude (rad).
@@ -726,8 +732,7 @@ impl<F: Real> Aircraft<F> {
         let mut h = self.held(&s.x, &c, s.downwash_rad, fuel_delayed);
         h.quasi = self.mode == AeroMode::QuasiSteady;
         h.separation = s.separation;
-        // Normalisation correction gain: restores |q| = 1 with time constant 2 dt.
-        h.norm_gain = F::HALF / dt_s;
+        h.norm_gain = F::from_f64(QUAT_NORM_GAIN_PER_STEP) / dt_s;
         let mass = s.mass;
         let attached = s.stores_attached;
         let mut xn = rk4::rk4_step(&s.x, dt_s, |x, out| {
