@@ -1,0 +1,462 @@
+//! The diagnosis itself: baseline, what it gets wrong, candidate extensions, greedy selection
+//! on held-out runs, and what is left unexplained.
+
+use super::baseline::{self, Baseline};
+use super::metrics::{run_error, whiteness, RunError, Whiteness};
+use super::prep::{prepare, Series};
+use super::search::{self, Data, Scored};
+use super::signatures::{measure, Signatures};
+use super::split::{categorical_keys, level_name, split, SPLIT_RULE};
+use super::structure::{predict, ConditionCoding, Effect, Grid, Structure};
+use crate::campaign::{Campaign, ConditionValue, RunKind};
+use std::collections::BTreeMap;
+
+const DEG: f64 = std::f64::consts::PI / 180.0;
+
+/// The significance rule for adding an extension.
+pub const MIN_STEP_GAIN: f64 = 0.10;
+/// Held-out RMSE within this factor of the noise floor: nothing left to explain.
+pub const NOISE_FLOOR_FACTOR: f64 = 1.15;
+/// The significance rule, in words, for the report.
+pub const SIGNIFICANCE_RULE: &str = "an extension is added when (1) the held-out RMSE is at least 1.15 x the noise floor (estimated from second differences of the measured coefficient in the held-out runs), (2) it cuts the held-out RMSE by at least 10 % against the current model (and, for the first finding, also against the quasi-steady model with its damping refitted by least squares, so that a better damping fit alone never counts as a finding), and (3) the cut is consistent over runs: among held-out runs whose MSE changes by more than 4 %, at least three in four improve";
+
+/// Options of a diagnosis.
+#[derive(Debug, Clone)]
+pub struct Options {
+    /// Coefficient column (default: the campaign's first).
+    pub coefficient: Option<String>,
+    /// Largest number of findings.
+    pub max_findings: usize,
+}
+
+impl Default for Options {
+    fn default() -> Self {
+        Options {
+            coefficient: None,
+            max_findings: 5,
+        }
+    }
+}
+
+/// One candidate tried in one round.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct Candidate {
+    /// Effect name (with its input or condition).
+    pub effect: String,
+    /// Held-out RMSE with the candidate added.
+    pub rmse_validation: f64,
+    /// 1 - rmse / rmse of the current model.
+    pub step_gain: f64,
+    /// Held-out runs improved / worsened (by more than 4 % in MSE).
+    pub runs_improved: usize,
+    /// Held-out runs worsened.
+    pub runs_worsened: usize,
+    /// Whether it met the significance rule.
+    pub significant: bool,
+}
+
+/// One finding: an effect added to the model.
+#[derive(Debug, Clone)]
+pub struct Finding {
+    /// The effect as added (nonlinear parameters).
+    pub effect: Effect,
+    /// Standard errors of its nonlinear parameters.
+    pub se: Vec<f64>,
+    /// Held-out RMSE before and after.
+    pub rmse_before: f64,
+    /// After.
+    pub rmse_after: f64,
+    /// Evidence paragraph.
+    pub evidence: String,
+    /// Signatures of the residual just before the effect was added.
+    pub before: Signatures,
+}
+
+/// The complete diagnosis of one coefficient.
+#[derive(Debug)]
+pub struct Diagnosis {
+    /// Campaign name.
+    pub campaign: String,
+    /// Campaign data hash.
+    pub data_hash: String,
+    /// Reference length (m).
+    pub reference_length_m: f64,
+    /// Coefficient.
+    pub coefficient: String,
+    /// The runs.
+    pub series: Vec<Series>,
+    /// Training run indices.
+    pub train: Vec<usize>,
+    /// Validation run indices.
+    pub val: Vec<usize>,
+    /// The baseline.
+    pub baseline: Baseline,
+    /// Baseline as scored.
+    pub baseline_scored: Scored,
+    /// The quasi-steady model with damping refitted by least squares, scored.
+    pub qs_refit: Scored,
+    /// Findings, in order.
+    pub findings: Vec<Finding>,
+    /// The final model, scored.
+    pub final_scored: Scored,
+    /// Candidates tried, per round.
+    pub rounds: Vec<Vec<Candidate>>,
+    /// Noise floor of the held-out runs (RMS of their noise estimates).
+    pub noise_rms_validation: f64,
+    /// Baseline per-run errors, final per-run errors (every run).
+    pub run_errors: Vec<(RunError, RunError)>,
+    /// Whiteness of the held-out residuals: baseline, final.
+    pub whiteness: (Whiteness, Whiteness),
+    /// Signatures of the baseline residual (every run).
+    pub baseline_signatures: Signatures,
+    /// Signatures of the final residual.
+    pub final_signatures: Signatures,
+    /// Whether structure remains.
+    pub unexplained: bool,
+    /// What the remaining residual looks like, in words.
+    pub residual_description: String,
+    /// Predictions of every run: baseline, final.
+    pub predictions: Vec<(Vec<f64>, Vec<f64>)>,
+    /// Wall-clock time of the analysis (s).
+    pub run_time_s: f64,
+}
+
+/// The coarse grid of the linear tables over the alpha range of the data.
+fn coarse_grid(series: &[Series]) -> Grid {
+    let (lo, hi) = baseline::alpha_range(series);
+    let span = (hi - lo).max(1e-3);
+    let n = ((span / (2.5 * DEG)).round() as usize + 1).clamp(5, 20);
+    Grid::uniform(lo, lo + span, n)
+}
+
+fn significance(data: &Data, reference: &[f64], cand: &Scored, ref_rmse: f64) -> (f64, usize, usize, bool) {
+    let step_gain = 1.0 - cand.rmse_validation / ref_rmse;
+    let mut improved = 0;
+    let mut worse = 0;
+    for (a, b) in reference.iter().zip(&cand.val_mse) {
+        if *b < 0.96 * a {
+            improved += 1;
+        } else if *b > 1.04 * a {
+            worse += 1;
+        }
+    }
+    let _ = data;
+    let ok = step_gain >= MIN_STEP_GAIN && improved >= 1 && improved >= 3 * worse;
+    (step_gain, improved, worse, ok)
+}
+
+/// Candidate condition effects: categorical keys seen at two or more levels in training and
+/// at no held-out level unseen in training; numeric keys with more than four distinct values
+/// (not one per run) as a linear trend.
+fn condition_candidates(series: &[Series], train: &[usize], val: &[usize]) -> Vec<Effect> {
+    let mut out = Vec::new();
+    let cats = categorical_keys(series);
+    for key in &cats {
+        let mut counts: BTreeMap<String, usize> = BTreeMap::new();
+        for &i in train {
+            *counts.entry(series[i].conditions.get(key).map(level_name).unwrap_or_default()).or_default() += 1;
+        }
+        if counts.len() < 2 {
+            continue;
+        }
+        let unseen = val.iter().any(|&i| {
+            !counts.contains_key(&series[i].conditions.get(key).map(level_name).unwrap_or_default())
+        });
+        if unseen {
+            continue;
+        }
+        let reference = counts
+            .iter()
+            .max_by(|a, b| a.1.cmp(b.1).then(b.0.cmp(a.0)))
+            .map(|x| x.0.clone())
+            .unwrap_or_default();
+        let levels: Vec<String> = counts.keys().filter(|l| **l != reference).cloned().collect();
+        out.push(Effect::ConditionEffect {
+            key: key.clone(),
+            coding: ConditionCoding::Levels { reference, levels },
+        });
+    }
+    let mut keys: Vec<&String> = series.iter().flat_map(|s| s.conditions.keys()).collect();
+    keys.sort();
+    keys.dedup();
+    for key in keys {
+        if cats.contains(key) {
+            continue;
+        }
+        let vals: Option<Vec<f64>> = series
+            .iter()
+            .map(|s| match s.conditions.get(key) {
+                Some(ConditionValue::Number(v)) => Some(*v),
+                _ => None,
+            })
+            .collect();
+        let Some(vals) = vals else { continue };
+        let mut u = vals.clone();
+        u.sort_by(f64::total_cmp);
+        u.dedup();
+        if u.len() <= 4 || u.len() == vals.len() {
+            continue;
+        }
+        let tv: Vec<f64> = train.iter().map(|&i| vals[i]).collect();
+        let mean = tv.iter().sum::<f64>() / tv.len() as f64;
+        let sd = (tv.iter().map(|v| (v - mean) * (v - mean)).sum::<f64>() / tv.len() as f64).sqrt();
+        if sd > 0.0 {
+            out.push(Effect::ConditionEffect {
+                key: key.clone(),
+                coding: ConditionCoding::Numeric { mean, scale: sd },
+            });
+        }
+    }
+    out
+}
+
+fn control_candidates(series: &[Series], train: &[usize]) -> Vec<Effect> {
+    let mut cols: Vec<&String> = train.iter().flat_map(|&i| series[i].controls_rad.keys()).collect();
+    cols.sort();
+    cols.dedup();
+    cols.into_iter()
+        .filter(|c| {
+            let v: Vec<f64> = train
+                .iter()
+                .filter_map(|&i| series[i].controls_rad.get(*c))
+                .flat_map(|d| d.iter().copied())
+                .collect();
+            let m = v.iter().sum::<f64>() / v.len().max(1) as f64;
+            let sd = (v.iter().map(|x| (x - m) * (x - m)).sum::<f64>() / v.len().max(1) as f64).sqrt();
+            sd > 0.05 * DEG
+        })
+        .map(|c| Effect::ControlEffect { column: c.clone() })
+        .collect()
+}
+
+/// Label of an effect in lists (with its input or condition).
+pub fn effect_label(e: &Effect) -> String {
+    match e {
+        Effect::ControlEffect { column } => format!("control_effect({column})"),
+        Effect::ConditionEffect { key, .. } => format!("condition_effect({key})"),
+        other => other.name().to_string(),
+    }
+}
+
+fn residuals(st: &Structure, theta: &[f64], series: &[Series]) -> (Vec<Vec<f64>>, Vec<Vec<f64>>) {
+    let preds: Vec<Vec<f64>> = series.iter().map(|s| predict(st, theta, s)).collect();
+    let res = series
+        .iter()
+        .zip(&preds)
+        .map(|(s, p)| s.y.iter().zip(p).map(|(a, b)| a - b).collect())
+        .collect();
+    (preds, res)
+}
+
+/// Diagnoses one coefficient of a campaign.
+pub fn diagnose(c: &Campaign, opts: &Options) -> anyhow::Result<Diagnosis> {
+    let t0 = std::time::Instant::now();
+    let coefficient = match &opts.coefficient {
+        Some(x) => x.clone(),
+        None => c
+            .coefficients
+            .first()
+            .cloned()
+            .ok_or_else(|| anyhow::anyhow!("campaign {}: no coefficients", c.name))?,
+    };
+    anyhow::ensure!(
+        c.coefficients.iter().any(|x| *x == coefficient),
+        "campaign {}: no coefficient {coefficient} (it has {})",
+        c.name,
+        c.coefficients.join(", ")
+    );
+    let series = prepare(c, &coefficient)?;
+    let held = split(&series);
+    let train: Vec<usize> = (0..series.len()).filter(|i| !held[*i]).collect();
+    let val: Vec<usize> = (0..series.len()).filter(|i| held[*i]).collect();
+    anyhow::ensure!(
+        !val.is_empty(),
+        "campaign {}: too few runs to hold any out for validation (rule: {SPLIT_RULE})",
+        c.name
+    );
+    anyhow::ensure!(
+        val.iter().any(|&i| !series[i].is_static()) && train.iter().any(|&i| !series[i].is_static()),
+        "campaign {}: a diagnosis needs dynamic runs (sweeps, oscillations or free motions) in both training and validation",
+        c.name
+    );
+    let grid = coarse_grid(&series);
+    let base = baseline::identify(&series, &train, &grid);
+    let base_st = Structure {
+        grid: grid.clone(),
+        c_static: base.c_static.clone(),
+        effects: Vec::new(),
+    };
+    let data = Data {
+        series: &series,
+        train: train.clone(),
+        val: val.clone(),
+    };
+    let baseline_scored = data.score_with(base_st.clone(), base.c_q.clone(), f64::NAN);
+    let qs_refit = data
+        .score(&base_st)
+        .ok_or_else(|| anyhow::anyhow!("campaign {}: the quasi-steady least-squares problem is singular", c.name))?;
+    let noise_vals: Vec<f64> = val
+        .iter()
+        .map(|&i| series[i].noise_sd)
+        .filter(|v| v.is_finite())
+        .collect();
+    let noise_rms_validation = (noise_vals.iter().map(|v| v * v).sum::<f64>() / noise_vals.len().max(1) as f64).sqrt();
+
+    let mut current = baseline_scored.clone();
+    let mut findings: Vec<Finding> = Vec::new();
+    let mut rounds = Vec::new();
+    let conditions = condition_candidates(&series, &train, &val);
+    let controls = control_candidates(&series, &train);
+    while findings.len() < opts.max_findings {
+        if current.rmse_validation < NOISE_FLOOR_FACTOR * noise_rms_validation {
+            break;
+        }
+        // The comparator: the current model; for the first finding also the refitted QS.
+        let (ref_rmse, ref_mse) = if findings.is_empty() && qs_refit.rmse_validation < current.rmse_validation {
+            (qs_refit.rmse_validation, qs_refit.val_mse.clone())
+        } else {
+            (current.rmse_validation, current.val_mse.clone())
+        };
+        let st = &current.structure;
+        let has = |name: &str| st.effects.iter().any(|e| e.name() == name);
+        let mut fits: Vec<(Structure, Vec<f64>)> = Vec::new();
+        let mut lag_fit: Option<Effect> = None;
+        if !has("separation_lag") && !has("second_order_stall") {
+            if let Some(f) = search::fit_separation_lag(&data, st) {
+                lag_fit = f.0.effects.last().cloned();
+                fits.push(f);
+            }
+            if let Some(f) = search::fit_second_order(&data, st, lag_fit.as_ref()) {
+                fits.push(f);
+            }
+        }
+        if !has("time_delay") {
+            fits.extend(search::fit_time_delay(&data, st));
+        }
+        if !has("static_hysteresis") {
+            fits.extend(search::fit_hysteresis(&data, st));
+        }
+        if !has("measurement_dynamics") {
+            fits.extend(search::fit_measurement(&data, st));
+        }
+        for e in controls.iter().chain(&conditions) {
+            if !st.effects.contains(e) {
+                fits.push(search::fit_linear_effect(st, e.clone()));
+            }
+        }
+        let mut scored: Vec<(Scored, Candidate)> = fits
+            .into_iter()
+            .filter_map(|(s, se)| {
+                let mut sc = data.score(&s)?;
+                sc.se = se;
+                let (g, imp, wor, ok) = significance(&data, &ref_mse, &sc, ref_rmse);
+                let eff = s.effects.last().expect("candidate effect");
+                // A second-order stall must beat the first-order lag clearly to be preferred
+                // (it contains the lag as a special case); checked below.
+                let cand = Candidate {
+                    effect: effect_label(eff),
+                    rmse_validation: sc.rmse_validation,
+                    step_gain: g,
+                    runs_improved: imp,
+                    runs_worsened: wor,
+                    significant: ok,
+                };
+                Some((sc, cand))
+            })
+            .collect();
+        scored.sort_by(|a, b| a.0.rmse_validation.total_cmp(&b.0.rmse_validation));
+        // Parsimony: prefer the first-order lag unless the second-order model is clearly better.
+        if let (Some(i2), Some(i1)) = (
+            scored.iter().position(|x| x.1.effect == "second_order_stall"),
+            scored.iter().position(|x| x.1.effect == "separation_lag"),
+        ) {
+            if i2 < i1 && scored[i2].0.rmse_validation > (1.0 - MIN_STEP_GAIN) * scored[i1].0.rmse_validation {
+                let x = scored.remove(i2);
+                scored.insert(i1, x);
+            }
+        }
+        let pick = scored.iter().position(|x| x.1.significant);
+        rounds.push(scored.iter().map(|x| x.1.clone()).collect::<Vec<_>>());
+        let Some(pick) = pick else { break };
+        let (sc, _) = scored.swap_remove(pick);
+        let effect = sc.structure.effects.last().cloned().expect("effect");
+        let (_, res) = residuals(&current.structure, &current.theta, &series);
+        let before = measure(&series, &res);
+        findings.push(Finding {
+            effect,
+            se: sc.se.clone(),
+            rmse_before: current.rmse_validation,
+            rmse_after: sc.rmse_validation,
+            evidence: String::new(),
+            before,
+        });
+        current = sc;
+    }
+    let (base_pred, base_res) = residuals(&baseline_scored.structure, &baseline_scored.theta, &series);
+    let (fin_pred, fin_res) = residuals(&current.structure, &current.theta, &series);
+    let run_errors = series
+        .iter()
+        .enumerate()
+        .map(|(i, s)| (run_error(&s.y, &base_pred[i]), run_error(&s.y, &fin_pred[i])))
+        .collect();
+    let dyn_val: Vec<usize> = val.iter().copied().filter(|&i| series[i].kind != RunKind::Static).collect();
+    let wb = whiteness(&dyn_val.iter().map(|&i| base_res[i].as_slice()).collect::<Vec<_>>());
+    let wf = whiteness(&dyn_val.iter().map(|&i| fin_res[i].as_slice()).collect::<Vec<_>>());
+    let baseline_signatures = measure(&series, &base_res);
+    let final_signatures = measure(&series, &fin_res);
+    let near_noise = current.rmse_validation < 1.3 * noise_rms_validation;
+    let unexplained = !near_noise && wf.fraction_outside > 0.3;
+    let residual_description = describe_residual(&final_signatures, &wf, current.rmse_validation, noise_rms_validation);
+    let predictions = base_pred.into_iter().zip(fin_pred).collect();
+    let mut d = Diagnosis {
+        campaign: c.name.clone(),
+        data_hash: c.data_hash.clone(),
+        reference_length_m: c.reference_length_m,
+        coefficient,
+        series,
+        train,
+        val,
+        baseline: base,
+        baseline_scored,
+        qs_refit,
+        findings,
+        final_scored: current,
+        rounds,
+        noise_rms_validation,
+        run_errors,
+        whiteness: (wb, wf),
+        baseline_signatures,
+        final_signatures,
+        unexplained,
+        residual_description,
+        predictions,
+        run_time_s: 0.0,
+    };
+    for i in 0..d.findings.len() {
+        let ev = super::evidence::evidence(&d, i);
+        d.findings[i].evidence = ev;
+    }
+    d.run_time_s = t0.elapsed().as_secs_f64();
+    Ok(d)
+}
+
+fn describe_residual(sig: &Signatures, w: &Whiteness, rmse: f64, noise: f64) -> String {
+    let worst = sig
+        .bands
+        .iter()
+        .filter(|b| b.rms_rising.is_finite() || b.rms_falling.is_finite())
+        .max_by(|a, b| a.rms_rising.max(a.rms_falling).total_cmp(&b.rms_rising.max(b.rms_falling)));
+    let mut s = format!(
+        "Held-out RMSE {rmse:.4} against a noise floor of {noise:.4} (ratio {:.2}); {:.0} % of residual autocorrelations at lags 1-20 lie outside the 95 % band of white noise (about 5 % for white residuals), mean lag-1 autocorrelation {:.2}.",
+        rmse / noise.max(1e-300),
+        100.0 * w.fraction_outside,
+        w.lag1
+    );
+    if let Some(b) = worst {
+        s.push_str(&format!(
+            " The largest residual sits at alpha {:.1}-{:.1} deg (RMS {:.4} rising, {:.4} falling).",
+            b.alpha_lo_deg, b.alpha_hi_deg, b.rms_rising, b.rms_falling
+        ));
+    }
+    s
+}

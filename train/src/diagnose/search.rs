@@ -1,0 +1,433 @@
+//! Fitting candidate extensions on training runs and scoring them on held-out runs.
+//!
+//! Nonlinear parameters are searched (coarse scans, then Levenberg-Marquardt with forward-
+//! difference Jacobians of the variable-projection residual, or 1-D golden-section searches);
+//! the linear tables are solved exactly at every trial (see `structure`).
+
+use super::linalg::{scan_golden, spd_inverse, Normal};
+use super::metrics::autocorrelation;
+use super::prep::Series;
+use super::structure::{fit_linear, predict, residual_vector, Effect, Structure};
+use rayon::prelude::*;
+
+const DEG: f64 = std::f64::consts::PI / 180.0;
+
+/// Runs of the campaign, split.
+#[derive(Debug)]
+pub struct Data<'a> {
+    /// Every run.
+    pub series: &'a [Series],
+    /// Indices of the training runs.
+    pub train: Vec<usize>,
+    /// Indices of the validation runs.
+    pub val: Vec<usize>,
+}
+
+/// A structure with its linear unknowns solved and its held-out score.
+#[derive(Debug, Clone)]
+pub struct Scored {
+    /// Structure.
+    pub structure: Structure,
+    /// Linear unknowns.
+    pub theta: Vec<f64>,
+    /// Training cost (weighted MSE, each run weighs the same).
+    pub train_mse: f64,
+    /// Validation RMSE: sqrt(mean over validation runs of each run's MSE).
+    pub rmse_validation: f64,
+    /// MSE of each validation run, in `Data::val` order.
+    pub val_mse: Vec<f64>,
+    /// Standard errors of the last effect's nonlinear parameters (same order as
+    /// [`Effect::nonlinear`]).
+    pub se: Vec<f64>,
+}
+
+impl Data<'_> {
+    /// MSE of every run in `runs` under (structure, theta).
+    pub fn run_mse(&self, st: &Structure, theta: &[f64], runs: &[usize]) -> Vec<f64> {
+        runs.par_iter()
+            .map(|&i| {
+                let s = &self.series[i];
+                let p = predict(st, theta, s);
+                s.y.iter().zip(&p).map(|(a, b)| (a - b) * (a - b)).sum::<f64>() / s.len() as f64
+            })
+            .collect()
+    }
+
+    /// Solves the linear unknowns on training runs and scores on validation runs.
+    pub fn score(&self, st: &Structure) -> Option<Scored> {
+        let lf = fit_linear(st, self.series, &self.train)?;
+        Some(self.score_with(st.clone(), lf.theta, lf.mse))
+    }
+
+    /// Scores given linear unknowns.
+    pub fn score_with(&self, st: Structure, theta: Vec<f64>, train_mse: f64) -> Scored {
+        let val_mse = self.run_mse(&st, &theta, &self.val);
+        let rmse_validation = (val_mse.iter().sum::<f64>() / val_mse.len().max(1) as f64).sqrt();
+        Scored {
+            structure: st,
+            theta,
+            train_mse,
+            rmse_validation,
+            val_mse,
+            se: Vec::new(),
+        }
+    }
+
+    /// Training cost of `st` (weighted MSE), infinite when it cannot be solved.
+    fn cost(&self, st: &Structure) -> f64 {
+        fit_linear(st, self.series, &self.train).map_or(f64::INFINITY, |f| f.mse)
+    }
+}
+
+/// A map between an unconstrained search vector u and an effect's nonlinear parameters.
+#[derive(Debug, Clone, Copy)]
+enum Coord {
+    /// p = u.
+    Lin,
+    /// p = exp(u), for positive parameters.
+    Log,
+}
+
+impl Coord {
+    fn to_p(self, u: f64) -> f64 {
+        match self {
+            Coord::Lin => u,
+            Coord::Log => u.clamp(-30.0, 30.0).exp(),
+        }
+    }
+    fn to_u(self, p: f64) -> f64 {
+        match self {
+            Coord::Lin => p,
+            Coord::Log => p.max(1e-12).ln(),
+        }
+    }
+    /// dp/du.
+    fn deriv(self, u: f64) -> f64 {
+        match self {
+            Coord::Lin => 1.0,
+            Coord::Log => u.clamp(-30.0, 30.0).exp(),
+        }
+    }
+}
+
+fn with_last(base: &Structure, e: Effect) -> Structure {
+    let mut st = base.clone();
+    st.effects.push(e);
+    st
+}
+
+/// Levenberg-Marquardt over the last effect's nonlinear parameters; returns the best
+/// structure and the standard errors of its nonlinear parameters.
+fn lm_last(data: &Data, start: &Structure, coords: &[Coord], steps: &[f64], max_iter: usize) -> (Structure, Vec<f64>) {
+    let last = start.effects.last().cloned().expect("an effect to fit");
+    let q = coords.len();
+    let build = |u: &[f64]| {
+        let p: Vec<f64> = u.iter().zip(coords).map(|(v, c)| c.to_p(*v)).collect();
+        let mut st = start.clone();
+        *st.effects.last_mut().expect("nonempty") = last.with_nonlinear(&p);
+        st
+    };
+    let resid = |u: &[f64]| -> Option<Vec<f64>> {
+        let st = build(u);
+        let lf = fit_linear(&st, data.series, &data.train)?;
+        Some(residual_vector(&st, &lf.theta, data.series, &data.train))
+    };
+    let mut u: Vec<f64> = last.nonlinear().iter().zip(coords).map(|(p, c)| c.to_u(*p)).collect();
+    let Some(mut r) = resid(&u) else {
+        return (start.clone(), vec![f64::NAN; q]);
+    };
+    let sq = |v: &[f64]| v.iter().map(|x| x * x).sum::<f64>();
+    let mut cost = sq(&r);
+    let mut lambda = 1e-2;
+    let jac = |u: &[f64], r: &[f64]| -> Vec<Vec<f64>> {
+        (0..q)
+            .map(|j| {
+                let mut uu = u.to_vec();
+                uu[j] += steps[j];
+                match resid(&uu) {
+                    Some(rr) => rr.iter().zip(r).map(|(a, b)| (a - b) / steps[j]).collect(),
+                    None => vec![0.0; r.len()],
+                }
+            })
+            .collect()
+    };
+    let mut j = jac(&u, &r);
+    for _ in 0..max_iter {
+        let mut jtj = vec![0.0; q * q];
+        let mut jtr = vec![0.0; q];
+        for a in 0..q {
+            for b in 0..q {
+                jtj[a * q + b] = j[a].iter().zip(&j[b]).map(|(x, y)| x * y).sum();
+            }
+            jtr[a] = j[a].iter().zip(&r).map(|(x, y)| x * y).sum();
+        }
+        let mut improved = false;
+        for _ in 0..8 {
+            let mut m = Normal::new(q);
+            for a in 0..q {
+                for b in 0..q {
+                    m.ata[a * q + b] = jtj[a * q + b];
+                }
+                m.ata[a * q + a] += lambda * jtj[a * q + a].max(1e-12);
+                m.atb[a] = -jtr[a];
+            }
+            let Some(delta) = m.solve(1e-12) else {
+                lambda *= 10.0;
+                continue;
+            };
+            // Keep steps moderate: the responses are far from linear in the parameters.
+            let scale = delta.iter().map(|d| d.abs()).fold(0.0, f64::max).max(1.0);
+            let un: Vec<f64> = u.iter().zip(&delta).map(|(a, d)| a + d / scale).collect();
+            if let Some(rn) = resid(&un) {
+                let cn = sq(&rn);
+                if cn < cost {
+                    let rel = (cost - cn) / cost.max(1e-300);
+                    u = un;
+                    r = rn;
+                    cost = cn;
+                    lambda = (lambda / 3.0).max(1e-7);
+                    improved = rel > 1e-7;
+                    break;
+                }
+            }
+            lambda *= 4.0;
+        }
+        if !improved {
+            break;
+        }
+        j = jac(&u, &r);
+    }
+    // Standard errors: heteroscedasticity-consistent sandwich, inflated for AR(1) correlation.
+    let mut m = vec![0.0; q * q];
+    let mut b = vec![0.0; q * q];
+    for a in 0..q {
+        for c in 0..q {
+            m[a * q + c] = j[a].iter().zip(&j[c]).map(|(x, y)| x * y).sum();
+            b[a * q + c] = (0..r.len()).map(|i| j[a][i] * j[c][i] * r[i] * r[i]).sum();
+        }
+    }
+    let rho = autocorrelation(&r, 1).first().copied().unwrap_or(0.0).clamp(0.0, 0.99);
+    let inflate = (1.0 + rho) / (1.0 - rho);
+    let se = match spd_inverse(&m, q) {
+        Some(mi) => {
+            let mut cov = vec![0.0; q * q];
+            for a in 0..q {
+                for c in 0..q {
+                    let mut s = 0.0;
+                    for x in 0..q {
+                        for y in 0..q {
+                            s += mi[a * q + x] * b[x * q + y] * mi[y * q + c];
+                        }
+                    }
+                    cov[a * q + c] = s * inflate;
+                }
+            }
+            (0..q).map(|a| cov[a * q + a].max(0.0).sqrt() * coords[a].deriv(u[a]).abs()).collect()
+        }
+        None => vec![f64::NAN; q],
+    };
+    (build(&u), se)
+}
+
+/// Curvature-based standard errors of parameters searched without derivatives.
+fn curvature_se(data: &Data, st: &Structure, h: &[f64]) -> Vec<f64> {
+    let last = st.effects.last().cloned().expect("an effect");
+    let p0 = last.nonlinear();
+    let c0 = data.cost(st);
+    let n: usize = data.train.iter().map(|&i| data.series[i].len()).sum();
+    let n_runs = data.train.len().max(1) as f64;
+    // Weighted residuals have variance about mse / n_run each: sigma_w^2 = c0 * n_runs / n.
+    let sigma2 = c0 * n_runs / n.max(1) as f64;
+    (0..p0.len())
+        .map(|k| {
+            let mut at = |d: f64| {
+                let mut p = p0.clone();
+                p[k] += d;
+                let mut s = st.clone();
+                *s.effects.last_mut().expect("nonempty") = last.with_nonlinear(&p);
+                data.cost(&s) * n_runs
+            };
+            let (cp, cm) = (at(h[k]), at(-h[k]));
+            let curv = (cp + cm - 2.0 * c0 * n_runs) / (h[k] * h[k]);
+            if curv > 0.0 {
+                (2.0 * sigma2 / curv).sqrt()
+            } else {
+                f64::NAN
+            }
+        })
+        .collect()
+}
+
+fn best_of(data: &Data, base: &Structure, trials: Vec<Effect>) -> Option<Structure> {
+    let costs: Vec<(f64, Structure)> = trials
+        .into_iter()
+        .map(|e| {
+            let st = with_last(base, e);
+            (data.cost(&st), st)
+        })
+        .collect();
+    costs
+        .into_iter()
+        .filter(|c| c.0.is_finite())
+        .min_by(|a, b| a.0.total_cmp(&b.0))
+        .map(|c| c.1)
+}
+
+/// Alpha range of the non-static training data (rad), and the largest oscillation frequency.
+fn dynamic_range(data: &Data) -> ((f64, f64), f64) {
+    let mut lo = f64::INFINITY;
+    let mut hi = f64::NEG_INFINITY;
+    let mut fmax: f64 = 0.0;
+    for &i in &data.train {
+        let s = &data.series[i];
+        if s.is_static() {
+            continue;
+        }
+        for a in &s.alpha_rad {
+            lo = lo.min(*a);
+            hi = hi.max(*a);
+        }
+        if let Some(f) = s.motion.frequency_hz {
+            fmax = fmax.max(f);
+        }
+    }
+    if !lo.is_finite() {
+        lo = 0.0;
+        hi = 0.5;
+    }
+    if fmax <= 0.0 {
+        // No oscillations: use the fastest characteristic rate of the runs as a stand-in.
+        fmax = 1.0;
+    }
+    ((lo, hi), fmax)
+}
+
+/// Fits a separation lag (first order) added to `base`.
+pub fn fit_separation_lag(data: &Data, base: &Structure) -> Option<(Structure, Vec<f64>)> {
+    let ((lo, hi), _) = dynamic_range(data);
+    let mut trials = Vec::new();
+    for frac in [0.2, 0.35, 0.5, 0.65, 0.8] {
+        for tau1 in [1.0, 3.0, 8.0, 20.0] {
+            for w_deg in [1.5, 4.0] {
+                for tau2 in [0.0, 0.5 * tau1] {
+                    trials.push(Effect::SeparationLag {
+                        tau1,
+                        tau2,
+                        alpha_star_rad: lo + frac * (hi - lo),
+                        width_rad: w_deg * DEG,
+                    });
+                }
+            }
+        }
+    }
+    let start = best_of(data, base, trials)?;
+    let coords = [Coord::Log, Coord::Lin, Coord::Lin, Coord::Log];
+    Some(lm_last(data, &start, &coords, &[0.02, 0.05, 0.2 * DEG, 0.03], 30))
+}
+
+/// Fits second-order separation dynamics added to `base`, starting from a fitted lag.
+pub fn fit_second_order(data: &Data, base: &Structure, lag: Option<&Effect>) -> Option<(Structure, Vec<f64>)> {
+    let ((lo, hi), _) = dynamic_range(data);
+    let (t1, t2, a_s, w) = match lag {
+        Some(Effect::SeparationLag { tau1, tau2, alpha_star_rad, width_rad }) => (*tau1, *tau2, *alpha_star_rad, *width_rad),
+        _ => (3.0, 1.0, 0.5 * (lo + hi), 3.0 * DEG),
+    };
+    let mut trials = Vec::new();
+    for zeta in [0.15, 0.3, 0.5, 0.8] {
+        for tf in [0.25, 0.5, 1.0] {
+            trials.push(Effect::SecondOrderStall {
+                tau: (t1 * tf).max(0.05),
+                zeta,
+                tau2: t2,
+                alpha_star_rad: a_s,
+                width_rad: w,
+            });
+        }
+    }
+    let start = best_of(data, base, trials)?;
+    let coords = [Coord::Log, Coord::Log, Coord::Lin, Coord::Lin, Coord::Log];
+    Some(lm_last(data, &start, &coords, &[0.02, 0.02, 0.05, 0.2 * DEG, 0.03], 30))
+}
+
+/// Fits a pure time delay added to `base` (scan plus golden section on the delay).
+pub fn fit_time_delay(data: &Data, base: &Structure) -> Option<(Structure, Vec<f64>)> {
+    let (_, fmax) = dynamic_range(data);
+    let dmax = (0.3 / fmax).min(1.0);
+    let (d, _) = scan_golden(
+        |d| data.cost(&with_last(base, Effect::TimeDelay { delay_s: d })),
+        0.0,
+        dmax,
+        31,
+        30,
+    );
+    let st = with_last(base, Effect::TimeDelay { delay_s: d });
+    // Standard error from the local curvature of the training cost.
+    let se = curvature_se(data, &st, &[(0.02 * d).max(1e-4)]);
+    Some((st, se))
+}
+
+/// Fits a static hysteresis added to `base`: a scan over band centre and width, then
+/// coordinate searches on each switching angle.
+pub fn fit_hysteresis(data: &Data, base: &Structure) -> Option<(Structure, Vec<f64>)> {
+    let ((lo, hi), _) = dynamic_range(data);
+    let mut trials = Vec::new();
+    let span = hi - lo;
+    let n_c = ((span / DEG) / 2.0).ceil().clamp(4.0, 40.0) as usize;
+    for ic in 0..=n_c {
+        let c = lo + span * ic as f64 / n_c as f64;
+        for hw in [1.0, 2.5, 5.0] {
+            trials.push(Effect::StaticHysteresis {
+                alpha_up_rad: c + hw * DEG,
+                alpha_down_rad: c - hw * DEG,
+            });
+        }
+    }
+    let mut st = best_of(data, base, trials)?;
+    for (round, reach) in [(0, 2.0 * DEG), (1, 0.6 * DEG)] {
+        let _ = round;
+        for k in 0..2 {
+            let last = st.effects.last().cloned().expect("effect");
+            let p = last.nonlinear();
+            let (v, _) = scan_golden(
+                |x| {
+                    let mut q = p.clone();
+                    q[k] = x;
+                    if q[0] <= q[1] + 0.05 * DEG {
+                        return f64::INFINITY;
+                    }
+                    data.cost(&with_last(base, last.with_nonlinear(&q)))
+                },
+                p[k] - reach,
+                p[k] + reach,
+                13,
+                12,
+            );
+            let mut q = p.clone();
+            q[k] = v;
+            st = with_last(base, last.with_nonlinear(&q));
+        }
+    }
+    let se = curvature_se(data, &st, &[0.3 * DEG, 0.3 * DEG]);
+    Some((st, se))
+}
+
+/// Fits a second-order measurement filter added to `base`.
+pub fn fit_measurement(data: &Data, base: &Structure) -> Option<(Structure, Vec<f64>)> {
+    let (_, fmax) = dynamic_range(data);
+    let mut trials = Vec::new();
+    for m in [1.5, 3.0, 6.0, 12.0, 25.0] {
+        for z in [0.3, 0.7] {
+            trials.push(Effect::MeasurementDynamics {
+                natural_frequency_hz: fmax * m,
+                damping_ratio: z,
+            });
+        }
+    }
+    let start = best_of(data, base, trials)?;
+    Some(lm_last(data, &start, &[Coord::Log, Coord::Log], &[0.02, 0.03], 30))
+}
+
+/// Adds an effect with no nonlinear parameters (control, condition).
+pub fn fit_linear_effect(base: &Structure, e: Effect) -> (Structure, Vec<f64>) {
+    (with_last(base, e), Vec::new())
+}

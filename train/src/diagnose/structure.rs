@@ -1,0 +1,626 @@
+//! The model being diagnosed and extended, as a structure (which effects, with their nonlinear
+//! parameters) plus linear coefficients (tables over alpha on a coarse grid).
+//!
+//! Every model here has the form
+//!
+//! ```text
+//! C_aero = C_st(a) + C_q(a) q_hat + sum over effects of T_e(a) z_e(t)
+//! C_meas = H[ C_aero(t - d) ]
+//! ```
+//!
+//! where C_st is the fixed static table, C_q and every T_e are piecewise-linear tables on the
+//! coarse grid (their node values are the linear unknowns), z_e is the effect's own signal
+//! (x - x0 for a separation lag, s - 1/2 for a hysteresis branch, a deflection, a condition
+//! indicator), d is an optional pure delay and H an optional second-order measurement filter.
+//! Delay and filter are linear, so for fixed nonlinear parameters the measured coefficient is
+//! linear in the table values: they are solved exactly (variable projection), and only the few
+//! nonlinear parameters are searched.
+
+use super::linalg::Normal;
+use super::prep::Series;
+use rayon::prelude::*;
+
+/// Abscissa of piecewise-linear tables over alpha (rad), strictly increasing.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Grid {
+    /// Nodes (rad).
+    pub nodes: Vec<f64>,
+}
+
+impl Grid {
+    /// `n >= 2` equally spaced nodes over `[lo, hi]`.
+    pub fn uniform(lo: f64, hi: f64, n: usize) -> Self {
+        let n = n.max(2);
+        Grid {
+            nodes: (0..n).map(|i| lo + (hi - lo) * i as f64 / (n - 1) as f64).collect(),
+        }
+    }
+    /// Number of nodes.
+    pub fn len(&self) -> usize {
+        self.nodes.len()
+    }
+    /// True when there are no nodes.
+    pub fn is_empty(&self) -> bool {
+        self.nodes.is_empty()
+    }
+    /// Interval index and fraction of `a`, clamped to the ends.
+    pub fn locate(&self, a: f64) -> (usize, f64) {
+        let x = &self.nodes;
+        let n = x.len();
+        if a <= x[0] {
+            return (0, 0.0);
+        }
+        if a >= x[n - 1] {
+            return (n - 2, 1.0);
+        }
+        let i = x.partition_point(|v| *v <= a).saturating_sub(1).min(n - 2);
+        (i, (a - x[i]) / (x[i + 1] - x[i]))
+    }
+    /// Value of the table with node values `v` at `a`.
+    pub fn eval(&self, v: &[f64], a: f64) -> f64 {
+        let (i, f) = self.locate(a);
+        v[i] * (1.0 - f) + v[i + 1] * f
+    }
+}
+
+/// A piecewise-linear table (abscissa rad).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Table {
+    /// Abscissa.
+    pub grid: Grid,
+    /// Ordinates.
+    pub values: Vec<f64>,
+}
+
+impl Table {
+    /// Value at `a` (clamped to the end values).
+    pub fn eval(&self, a: f64) -> f64 {
+        self.grid.eval(&self.values, a)
+    }
+}
+
+/// How a condition enters a condition effect.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ConditionCoding {
+    /// One table for each listed level; runs at any other level (the reference) get none.
+    Levels {
+        /// The reference level (most common in training).
+        reference: String,
+        /// The other levels, one table each.
+        levels: Vec<String>,
+    },
+    /// One table times (value - mean) / scale.
+    Numeric {
+        /// Mean of the value over training runs.
+        mean: f64,
+        /// Standard deviation over training runs.
+        scale: f64,
+    },
+}
+
+/// One effect of the catalogue with its nonlinear parameters.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Effect {
+    /// Goman-Khrabrov lag: tau1 dx/dt + x = x0(alpha - tau2 c/V dalpha/dt), tau in c/V;
+    /// x0(a) = 1 / (1 + exp((a - alpha_star) / width)).
+    SeparationLag {
+        /// Relaxation time (c/V).
+        tau1: f64,
+        /// Convective delay of the separation point (c/V).
+        tau2: f64,
+        /// Angle where x0 = 0.5 (rad).
+        alpha_star_rad: f64,
+        /// Width of the x0 transition (rad).
+        width_rad: f64,
+    },
+    /// Second-order separation dynamics (overshoot and ringing), in c/V time units:
+    /// tau^2 x'' + 2 zeta tau x' + x = x0(alpha - tau2 c/V dalpha/dt).
+    SecondOrderStall {
+        /// Time scale 1/omega_n (c/V).
+        tau: f64,
+        /// Damping ratio.
+        zeta: f64,
+        /// Convective delay (c/V).
+        tau2: f64,
+        /// Angle where x0 = 0.5 (rad).
+        alpha_star_rad: f64,
+        /// Width of the x0 transition (rad).
+        width_rad: f64,
+    },
+    /// Pure time delay of the whole aerodynamic response.
+    TimeDelay {
+        /// Delay (s).
+        delay_s: f64,
+    },
+    /// Two branches switched by alpha: separated above alpha_up (rising), attached again
+    /// below alpha_down (falling).
+    StaticHysteresis {
+        /// Switch to the separated branch, alpha rising (rad).
+        alpha_up_rad: f64,
+        /// Switch back, alpha falling (rad).
+        alpha_down_rad: f64,
+    },
+    /// Second-order low-pass of the measured load: natural frequency (Hz), damping ratio.
+    MeasurementDynamics {
+        /// Natural frequency (Hz).
+        natural_frequency_hz: f64,
+        /// Damping ratio.
+        damping_ratio: f64,
+    },
+    /// An increment linear in a control column's deflection, with alpha-dependent slope.
+    ControlEffect {
+        /// Column name (`canard_deg`, ...).
+        column: String,
+    },
+    /// An increment that depends on a run condition.
+    ConditionEffect {
+        /// Condition key.
+        key: String,
+        /// Coding of the condition.
+        coding: ConditionCoding,
+    },
+}
+
+impl Effect {
+    /// The catalogue name.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Effect::SeparationLag { .. } => "separation_lag",
+            Effect::SecondOrderStall { .. } => "second_order_stall",
+            Effect::TimeDelay { .. } => "time_delay",
+            Effect::StaticHysteresis { .. } => "static_hysteresis",
+            Effect::MeasurementDynamics { .. } => "measurement_dynamics",
+            Effect::ControlEffect { .. } => "control_effect",
+            Effect::ConditionEffect { .. } => "condition_effect",
+        }
+    }
+
+    /// Number of linear tables the effect adds.
+    pub fn n_tables(&self) -> usize {
+        match self {
+            Effect::TimeDelay { .. } | Effect::MeasurementDynamics { .. } => 0,
+            Effect::ConditionEffect { coding: ConditionCoding::Levels { levels, .. }, .. } => levels.len(),
+            _ => 1,
+        }
+    }
+
+    /// The nonlinear parameters as a vector (the search space), and back.
+    pub fn nonlinear(&self) -> Vec<f64> {
+        match self {
+            Effect::SeparationLag { tau1, tau2, alpha_star_rad, width_rad } => {
+                vec![*tau1, *tau2, *alpha_star_rad, *width_rad]
+            }
+            Effect::SecondOrderStall { tau, zeta, tau2, alpha_star_rad, width_rad } => {
+                vec![*tau, *zeta, *tau2, *alpha_star_rad, *width_rad]
+            }
+            Effect::TimeDelay { delay_s } => vec![*delay_s],
+            Effect::StaticHysteresis { alpha_up_rad, alpha_down_rad } => vec![*alpha_up_rad, *alpha_down_rad],
+            Effect::MeasurementDynamics { natural_frequency_hz, damping_ratio } => {
+                vec![*natural_frequency_hz, *damping_ratio]
+            }
+            _ => Vec::new(),
+        }
+    }
+
+    /// The same effect with nonlinear parameters `p` (as from [`Effect::nonlinear`]).
+    pub fn with_nonlinear(&self, p: &[f64]) -> Effect {
+        match self {
+            Effect::SeparationLag { .. } => Effect::SeparationLag {
+                tau1: p[0],
+                tau2: p[1],
+                alpha_star_rad: p[2],
+                width_rad: p[3],
+            },
+            Effect::SecondOrderStall { .. } => Effect::SecondOrderStall {
+                tau: p[0],
+                zeta: p[1],
+                tau2: p[2],
+                alpha_star_rad: p[3],
+                width_rad: p[4],
+            },
+            Effect::TimeDelay { .. } => Effect::TimeDelay { delay_s: p[0] },
+            Effect::StaticHysteresis { .. } => Effect::StaticHysteresis {
+                alpha_up_rad: p[0],
+                alpha_down_rad: p[1],
+            },
+            Effect::MeasurementDynamics { .. } => Effect::MeasurementDynamics {
+                natural_frequency_hz: p[0],
+                damping_ratio: p[1],
+            },
+            other => other.clone(),
+        }
+    }
+}
+
+/// x0(a) = 1 / (1 + exp((a - a*) / w)): attached (1) below a*, separated (0) above.
+pub fn x0_logistic(a: f64, alpha_star: f64, width: f64) -> f64 {
+    let z = ((a - alpha_star) / width).clamp(-60.0, 60.0);
+    1.0 / (1.0 + z.exp())
+}
+
+/// One step of tau dx/dt + x = u(t) with u linear between `u0` and `u1` over the step
+/// (first-order hold; exact for that input).
+pub fn lag_update(x: f64, u0: f64, u1: f64, tau_s: f64, dt_s: f64) -> f64 {
+    if !(tau_s > 0.0) || !(dt_s > 0.0) {
+        return u1;
+    }
+    let h = dt_s / tau_s;
+    let e = (-h).exp();
+    // (1 - e)/h, computed without cancellation for small h.
+    let g = if h < 1e-6 { 1.0 - 0.5 * h } else { (1.0 - e) / h };
+    e * x + (1.0 - e) * u0 + (u1 - u0) * (1.0 - g)
+}
+
+/// Exact zero-order-hold discretisation of x'' + 2 z w x' + w^2 x = w^2 u over `h` s:
+/// returns (Phi (2x2, row-major), Gamma (2)) for the state [x, x'].
+pub fn second_order_zoh(w: f64, z: f64, h: f64) -> ([f64; 4], [f64; 2]) {
+    // A = [[0, 1], [-w^2, -2 z w]]; e^{Ah} = e^{m h} (c I + s (A - m I)), m = trace/2.
+    let m = -z * w;
+    let disc = m * m - w * w; // ((a - d)/2)^2 + b c with a = 0, d = -2zw, b = 1, c = -w^2
+    let (c, s) = if disc > 1e-14 * w * w {
+        let r = disc.sqrt();
+        ((r * h).cosh(), (r * h).sinh() / r)
+    } else if disc < -1e-14 * w * w {
+        let r = (-disc).sqrt();
+        ((r * h).cos(), (r * h).sin() / r)
+    } else {
+        (1.0, h)
+    };
+    let e = (m * h).exp();
+    let phi = [
+        e * (c + s * (0.0 - m)),
+        e * s,
+        e * s * (-w * w),
+        e * (c + s * (-2.0 * z * w - m)),
+    ];
+    // Gamma = A^{-1} (Phi - I) B with B = [0, w^2]; A^{-1} = [[-2z/w, -1/w^2], [1, 0]].
+    let b1 = phi[1] * w * w;
+    let b2 = (phi[3] - 1.0) * w * w;
+    let gamma = [-2.0 * z / w * b1 - b2 / (w * w), b1];
+    (phi, gamma)
+}
+
+/// The model structure: effects in the order they were added.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Structure {
+    /// Coarse grid of every linear table.
+    pub grid: Grid,
+    /// The fixed static table C_st(alpha).
+    pub c_static: Table,
+    /// Effects.
+    pub effects: Vec<Effect>,
+}
+
+/// The linear part of a design: for each sample, `y ~ fixed + cols . theta`.
+#[derive(Debug, Clone)]
+pub struct Design {
+    /// Number of samples.
+    pub n: usize,
+    /// Number of linear unknowns.
+    pub p: usize,
+    /// The part that does not depend on the linear unknowns.
+    pub fixed: Vec<f64>,
+    /// Row-major n x p.
+    pub cols: Vec<f64>,
+}
+
+impl Structure {
+    /// Number of linear unknowns: C_q plus every effect's tables.
+    pub fn n_linear(&self) -> usize {
+        self.grid.len() * (1 + self.effects.iter().map(Effect::n_tables).sum::<usize>())
+    }
+
+    /// Offsets of each table in the linear vector: (label, start).
+    pub fn table_layout(&self) -> Vec<(String, usize)> {
+        let g = self.grid.len();
+        let mut out = vec![("c_q".to_string(), 0)];
+        let mut at = g;
+        for e in &self.effects {
+            match e {
+                Effect::ConditionEffect { key, coding: ConditionCoding::Levels { levels, .. } } => {
+                    for l in levels {
+                        out.push((format!("condition {key}={l}"), at));
+                        at += g;
+                    }
+                }
+                Effect::ConditionEffect { key, .. } => {
+                    out.push((format!("condition {key} (per sd)"), at));
+                    at += g;
+                }
+                Effect::ControlEffect { column } => {
+                    out.push((format!("control {column} (per rad)"), at));
+                    at += g;
+                }
+                Effect::TimeDelay { .. } | Effect::MeasurementDynamics { .. } => {}
+                other => {
+                    out.push((format!("{} c_delta", other.name()), at));
+                    at += g;
+                }
+            }
+        }
+        out
+    }
+
+    /// The design of one run.
+    pub fn design(&self, s: &Series) -> Design {
+        let n = s.len();
+        let g = self.grid.len();
+        let p = self.n_linear();
+        let mut fixed: Vec<f64> = s.alpha_rad.iter().map(|a| self.c_static.eval(*a)).collect();
+        let mut cols = vec![0.0; n * p];
+        let put = |cols: &mut Vec<f64>, i: usize, start: usize, a: f64, z: f64| {
+            if z != 0.0 {
+                let (k, f) = self.grid.locate(a);
+                cols[i * p + start + k] += z * (1.0 - f);
+                cols[i * p + start + k + 1] += z * f;
+            }
+        };
+        for i in 0..n {
+            put(&mut cols, i, 0, s.alpha_rad[i], s.q_hat[i]);
+        }
+        let mut start = g;
+        for e in &self.effects {
+            match e {
+                Effect::SeparationLag { tau1, tau2, alpha_star_rad, width_rad } => {
+                    let x = lag_state(s, *tau1, *tau2, *alpha_star_rad, *width_rad);
+                    for i in 0..n {
+                        let z = x[i] - x0_logistic(s.alpha_rad[i], *alpha_star_rad, *width_rad);
+                        put(&mut cols, i, start, s.alpha_rad[i], z);
+                    }
+                    start += g;
+                }
+                Effect::SecondOrderStall { tau, zeta, tau2, alpha_star_rad, width_rad } => {
+                    let x = second_order_state(s, *tau, *zeta, *tau2, *alpha_star_rad, *width_rad);
+                    for i in 0..n {
+                        let z = x[i] - x0_logistic(s.alpha_rad[i], *alpha_star_rad, *width_rad);
+                        put(&mut cols, i, start, s.alpha_rad[i], z);
+                    }
+                    start += g;
+                }
+                Effect::StaticHysteresis { alpha_up_rad, alpha_down_rad } => {
+                    let br = hysteresis_branch(&s.alpha_rad, *alpha_up_rad, *alpha_down_rad);
+                    for i in 0..n {
+                        let a = s.alpha_rad[i];
+                        if a >= *alpha_down_rad && a <= *alpha_up_rad {
+                            put(&mut cols, i, start, a, br[i] - 0.5);
+                        }
+                    }
+                    start += g;
+                }
+                Effect::ControlEffect { column } => {
+                    if let Some(d) = s.controls_rad.get(column) {
+                        for i in 0..n {
+                            put(&mut cols, i, start, s.alpha_rad[i], d[i]);
+                        }
+                    }
+                    start += g;
+                }
+                Effect::ConditionEffect { key, coding } => match coding {
+                    ConditionCoding::Levels { levels, .. } => {
+                        let lv = s.conditions.get(key).map(super::split::level_name).unwrap_or_default();
+                        for (j, l) in levels.iter().enumerate() {
+                            if *l == lv {
+                                for i in 0..n {
+                                    put(&mut cols, i, start + j * g, s.alpha_rad[i], 1.0);
+                                }
+                            }
+                        }
+                        start += g * levels.len();
+                    }
+                    ConditionCoding::Numeric { mean, scale } => {
+                        let v = match s.conditions.get(key) {
+                            Some(crate::campaign::ConditionValue::Number(v)) => (v - mean) / scale,
+                            _ => 0.0,
+                        };
+                        for i in 0..n {
+                            put(&mut cols, i, start, s.alpha_rad[i], v);
+                        }
+                        start += g;
+                    }
+                },
+                Effect::TimeDelay { .. } | Effect::MeasurementDynamics { .. } => {}
+            }
+        }
+        if !s.is_static() {
+            for e in &self.effects {
+                match e {
+                    Effect::TimeDelay { delay_s } => {
+                        delay_in_place(&s.t_s, &mut fixed, 1, *delay_s);
+                        delay_in_place(&s.t_s, &mut cols, p, *delay_s);
+                    }
+                    Effect::MeasurementDynamics { natural_frequency_hz, damping_ratio } => {
+                        let w = 2.0 * std::f64::consts::PI * natural_frequency_hz;
+                        filter_in_place(&s.t_s, &mut fixed, 1, w, *damping_ratio);
+                        filter_in_place(&s.t_s, &mut cols, p, w, *damping_ratio);
+                    }
+                    _ => {}
+                }
+            }
+        }
+        Design { n, p, fixed, cols }
+    }
+}
+
+/// Separation state x(t) of a first-order lag over a run (steady at the first sample).
+pub fn lag_state(s: &Series, tau1: f64, tau2: f64, a_star: f64, w: f64) -> Vec<f64> {
+    let n = s.len();
+    let u: Vec<f64> = (0..n)
+        .map(|i| x0_logistic(s.alpha_rad[i] - tau2 * s.c_over_v_s[i] * s.alpha_dot_rad_s[i], a_star, w))
+        .collect();
+    if s.is_static() {
+        return (0..n).map(|i| x0_logistic(s.alpha_rad[i], a_star, w)).collect();
+    }
+    let mut x = vec![0.0; n];
+    x[0] = u[0];
+    for i in 1..n {
+        let tau_s = tau1 * s.c_over_v_s[i];
+        x[i] = lag_update(x[i - 1], u[i - 1], u[i], tau_s, s.t_s[i] - s.t_s[i - 1]);
+    }
+    x
+}
+
+/// Separation state of the second-order dynamics over a run (steady at the first sample).
+pub fn second_order_state(s: &Series, tau: f64, zeta: f64, tau2: f64, a_star: f64, w: f64) -> Vec<f64> {
+    let n = s.len();
+    if s.is_static() {
+        return (0..n).map(|i| x0_logistic(s.alpha_rad[i], a_star, w)).collect();
+    }
+    let u: Vec<f64> = (0..n)
+        .map(|i| x0_logistic(s.alpha_rad[i] - tau2 * s.c_over_v_s[i] * s.alpha_dot_rad_s[i], a_star, w))
+        .collect();
+    let mut out = vec![0.0; n];
+    let (mut x, mut v) = (u[0], 0.0);
+    out[0] = x;
+    for i in 1..n {
+        let h = s.t_s[i] - s.t_s[i - 1];
+        let om = 1.0 / (tau * s.c_over_v_s[i]).max(1e-9);
+        let (phi, gam) = second_order_zoh(om, zeta, h);
+        let um = 0.5 * (u[i - 1] + u[i]);
+        let xn = phi[0] * x + phi[1] * v + gam[0] * um;
+        let vn = phi[2] * x + phi[3] * v + gam[1] * um;
+        x = xn;
+        v = vn;
+        out[i] = x;
+    }
+    out
+}
+
+/// Branch (0 attached, 1 separated) of a two-branch static hysteresis along a path of alpha.
+/// The first sample takes the branch nearest to it (attached below the middle of the band).
+pub fn hysteresis_branch(alpha: &[f64], up: f64, down: f64) -> Vec<f64> {
+    let mut s = if alpha.first().copied().unwrap_or(0.0) > 0.5 * (up + down) { 1.0 } else { 0.0 };
+    alpha
+        .iter()
+        .map(|&a| {
+            if a >= up {
+                s = 1.0;
+            } else if a <= down {
+                s = 0.0;
+            }
+            s
+        })
+        .collect()
+}
+
+/// Replaces each of the `m` interleaved series in `v` (row-major n x m) by its value at
+/// t - d (linear interpolation; before the first sample, the first value: steady start).
+fn delay_in_place(t: &[f64], v: &mut [f64], m: usize, d: f64) {
+    let n = t.len();
+    if d <= 0.0 || n < 2 {
+        return;
+    }
+    let src = v.to_vec();
+    let mut j = 0usize;
+    for i in 0..n {
+        let tt = t[i] - d;
+        if tt <= t[0] {
+            for c in 0..m {
+                v[i * m + c] = src[c];
+            }
+            continue;
+        }
+        while j + 1 < n && t[j + 1] < tt {
+            j += 1;
+        }
+        let f = (tt - t[j]) / (t[j + 1] - t[j]);
+        for c in 0..m {
+            v[i * m + c] = src[j * m + c] * (1.0 - f) + src[(j + 1) * m + c] * f;
+        }
+    }
+}
+
+/// Second-order low-pass of each of the `m` interleaved series (steady start).
+fn filter_in_place(t: &[f64], v: &mut [f64], m: usize, w: f64, z: f64) {
+    let n = t.len();
+    if n < 2 || !(w > 0.0) {
+        return;
+    }
+    let mut x: Vec<f64> = v[0..m].to_vec();
+    let mut xd = vec![0.0; m];
+    let mut prev_u: Vec<f64> = v[0..m].to_vec();
+    let mut cache: Option<(f64, [f64; 4], [f64; 2])> = None;
+    for i in 1..n {
+        let h = t[i] - t[i - 1];
+        let (phi, gam) = match cache {
+            Some((hh, p, g)) if (hh - h).abs() <= 1e-12 * h.abs() => (p, g),
+            _ => {
+                let (p, g) = second_order_zoh(w, z, h);
+                cache = Some((h, p, g));
+                (p, g)
+            }
+        };
+        for c in 0..m {
+            let u = v[i * m + c];
+            let um = 0.5 * (prev_u[c] + u);
+            let xn = phi[0] * x[c] + phi[1] * xd[c] + gam[0] * um;
+            let vn = phi[2] * x[c] + phi[3] * xd[c] + gam[1] * um;
+            x[c] = xn;
+            xd[c] = vn;
+            prev_u[c] = u;
+            v[i * m + c] = xn;
+        }
+    }
+}
+
+/// Result of solving the linear unknowns of a structure on a set of runs.
+#[derive(Debug, Clone)]
+pub struct LinearFit {
+    /// Linear unknowns.
+    pub theta: Vec<f64>,
+    /// Weighted mean squared residual of the training runs (each run weighs the same).
+    pub mse: f64,
+}
+
+/// Relative weight of the smoothness penalty on every table (per unit of data weight).
+const SMOOTH: f64 = 1e-3;
+
+/// Solves the linear unknowns on the runs `train` (each run weighs the same in total).
+pub fn fit_linear(st: &Structure, series: &[Series], train: &[usize]) -> Option<LinearFit> {
+    let p = st.n_linear();
+    let ne = train
+        .par_iter()
+        .map(|&ri| {
+            let s = &series[ri];
+            let d = st.design(s);
+            let w = 1.0 / d.n as f64;
+            let mut ne = Normal::new(p);
+            let mut nz = Vec::new();
+            for i in 0..d.n {
+                ne.add_row(&d.cols[i * p..(i + 1) * p], s.y[i] - d.fixed[i], w, &mut nz);
+            }
+            ne
+        })
+        .reduce(|| Normal::new(p), |a, b| a.merge(&b));
+    let mut ne = ne;
+    let g = st.grid.len();
+    let mean_diag = (0..p).map(|i| ne.ata[i * p + i]).sum::<f64>() / p.max(1) as f64;
+    for (_, start) in st.table_layout() {
+        ne.add_smoothness(start, g, SMOOTH * mean_diag.max(1e-30));
+    }
+    let theta = ne.solve(1e-9)?;
+    let mse = ne.rss(&theta) / ne.wsum.max(1e-300);
+    Some(LinearFit { theta, mse })
+}
+
+/// Prediction of one run.
+pub fn predict(st: &Structure, theta: &[f64], s: &Series) -> Vec<f64> {
+    let d = st.design(s);
+    (0..d.n)
+        .map(|i| d.fixed[i] + d.cols[i * d.p..(i + 1) * d.p].iter().zip(theta).map(|(a, b)| a * b).sum::<f64>())
+        .collect()
+}
+
+/// Weighted residuals (sqrt(1/n_run) each) of the training runs: the vector a nonlinear
+/// least-squares search minimises.
+pub fn residual_vector(st: &Structure, theta: &[f64], series: &[Series], runs: &[usize]) -> Vec<f64> {
+    let parts: Vec<Vec<f64>> = runs
+        .par_iter()
+        .map(|&ri| {
+            let s = &series[ri];
+            let pr = predict(st, theta, s);
+            let w = (1.0 / s.len() as f64).sqrt();
+            s.y.iter().zip(&pr).map(|(y, p)| w * (y - p)).collect()
+        })
+        .collect();
+    parts.concat()
+}
