@@ -16,8 +16,7 @@ pub fn model_json(d: &Diagnosis) -> Value {
     let st = &d.final_scored.structure;
     let th = &d.final_scored.theta;
     let layout = st.table_layout();
-    let g = st.grid.len();
-    let table = |start: usize| th[start..start + g].to_vec();
+    let table = |start: usize, len: usize| th[start..start + len].to_vec();
     let effects: Vec<Value> = st
         .effects
         .iter()
@@ -52,7 +51,7 @@ pub fn model_json(d: &Diagnosis) -> Value {
             v
         })
         .collect();
-    let tables: serde_json::Map<String, Value> = layout.iter().map(|(name, start)| (name.clone(), json!(table(*start)))).collect();
+    let tables: serde_json::Map<String, Value> = layout.iter().map(|(name, start, len)| (name.clone(), json!(table(*start, *len)))).collect();
     json!({
         "format": "model/1",
         "model": final_model_name(d),
@@ -102,8 +101,9 @@ pub fn model_rs(d: &Diagnosis) -> String {
     o.push_str(&arr("STATIC_ALPHA_RAD", &st.c_static.grid.nodes, "Abscissa of the static table (rad)."));
     o.push_str(&arr("C_STATIC", &st.c_static.values, "Static coefficient C_st(alpha)."));
     o.push_str(&arr("GRID_ALPHA_RAD", &st.grid.nodes, "Abscissa of the damping and increment tables (rad)."));
-    for (name, start) in st.table_layout() {
-        o.push_str(&arr(&ident(&name), &th[start..start + g], &format!("Table `{name}` on GRID_ALPHA_RAD.")));
+    for (name, start, len) in st.table_layout() {
+        let doc = if len == g { format!("Table `{name}` on GRID_ALPHA_RAD.") } else { format!("Coefficients `{name}`.") };
+        o.push_str(&arr(&ident(&name), &th[start..start + len], &doc));
     }
     for e in &st.effects {
         match e {

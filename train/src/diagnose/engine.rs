@@ -14,11 +14,11 @@ use std::collections::BTreeMap;
 const DEG: f64 = std::f64::consts::PI / 180.0;
 
 /// The significance rule for adding an extension.
-pub const MIN_STEP_GAIN: f64 = 0.10;
+pub const MIN_STEP_GAIN: f64 = 0.20;
 /// Held-out RMSE within this factor of the noise floor: nothing left to explain.
 pub const NOISE_FLOOR_FACTOR: f64 = 1.15;
 /// The significance rule, in words, for the report.
-pub const SIGNIFICANCE_RULE: &str = "an extension is added when (1) the held-out RMSE is at least 1.15 x the noise floor (estimated from second differences of the measured coefficient in the held-out runs), (2) it cuts the held-out RMSE by at least 10 % against the current model (and, for the first finding, also against the quasi-steady model with its damping refitted by least squares, so that a better damping fit alone never counts as a finding), and (3) the cut is consistent over runs: among held-out runs whose MSE changes by more than 4 %, at least three in four improve";
+pub const SIGNIFICANCE_RULE: &str = "an extension is added when (1) the held-out RMSE is at least 1.15 x the noise floor (estimated from second differences of the measured coefficient in the held-out runs), (2) it cuts the held-out RMSE by at least 20 % against the current model (and, for the first finding, also against the quasi-steady model with its damping refitted by least squares, so that a better damping fit alone never counts as a finding), and (3) the cut is consistent over runs: among held-out runs whose MSE changes by more than 4 %, at least three in four improve";
 
 /// Options of a diagnosis.
 #[derive(Debug, Clone)]
@@ -152,28 +152,36 @@ fn condition_candidates(series: &[Series], train: &[usize], val: &[usize]) -> Ve
     let mut out = Vec::new();
     let cats = categorical_keys(series);
     for key in &cats {
-        let mut counts: BTreeMap<String, usize> = BTreeMap::new();
+        let level_of = |i: usize| series[i].conditions.get(key).map(level_name).unwrap_or_default();
+        let mut counts: BTreeMap<String, (usize, usize)> = BTreeMap::new();
         for &i in train {
-            *counts.entry(series[i].conditions.get(key).map(level_name).unwrap_or_default()).or_default() += 1;
+            let e = counts.entry(level_of(i)).or_default();
+            e.1 += 1;
+            if is_static_source(&series[i]) {
+                e.0 += 1;
+            }
         }
         if counts.len() < 2 {
             continue;
         }
-        let unseen = val.iter().any(|&i| {
-            !counts.contains_key(&series[i].conditions.get(key).map(level_name).unwrap_or_default())
-        });
-        if unseen {
+        if val.iter().any(|&i| !counts.contains_key(&level_of(i))) {
             continue;
         }
+        // Reference: the level the static table rests on most (then the most common).
         let reference = counts
             .iter()
             .max_by(|a, b| a.1.cmp(b.1).then(b.0.cmp(a.0)))
             .map(|x| x.0.clone())
             .unwrap_or_default();
+        let w_ref = counts[&reference].0 as f64;
         let levels: Vec<String> = counts.keys().filter(|l| **l != reference).cloned().collect();
+        let weights = levels
+            .iter()
+            .map(|l| if w_ref > 0.0 { counts[l].0 as f64 / w_ref } else { 0.0 })
+            .collect();
         out.push(Effect::ConditionEffect {
             key: key.clone(),
-            coding: ConditionCoding::Levels { reference, levels },
+            coding: ConditionCoding::Levels { reference, levels, weights },
         });
     }
     let mut keys: Vec<&String> = series.iter().flat_map(|s| s.conditions.keys()).collect();
@@ -197,9 +205,12 @@ fn condition_candidates(series: &[Series], train: &[usize], val: &[usize]) -> Ve
         if u.len() <= 4 || u.len() == vals.len() {
             continue;
         }
-        let tv: Vec<f64> = train.iter().map(|&i| vals[i]).collect();
+        // Centred on the runs the static table rests on, so that the increment is zero there.
+        let src: Vec<usize> = train.iter().copied().filter(|&i| is_static_source(&series[i])).collect();
+        let src = if src.is_empty() { train.to_vec() } else { src };
+        let tv: Vec<f64> = src.iter().map(|&i| vals[i]).collect();
         let mean = tv.iter().sum::<f64>() / tv.len() as f64;
-        let sd = (tv.iter().map(|v| (v - mean) * (v - mean)).sum::<f64>() / tv.len() as f64).sqrt();
+        let sd = (train.iter().map(|&i| (vals[i] - mean).powi(2)).sum::<f64>() / train.len() as f64).sqrt();
         if sd > 0.0 {
             out.push(Effect::ConditionEffect {
                 key: key.clone(),
@@ -208,6 +219,10 @@ fn condition_candidates(series: &[Series], train: &[usize], val: &[usize]) -> Ve
         }
     }
     out
+}
+
+fn is_static_source(s: &Series) -> bool {
+    matches!(s.kind, RunKind::Static | RunKind::Sweep)
 }
 
 fn control_candidates(series: &[Series], train: &[usize]) -> Vec<Effect> {

@@ -47,7 +47,7 @@ pub fn parameters(e: &Effect, se: &[f64]) -> (Map<String, Value>, Map<String, Va
         Effect::ConditionEffect { key, coding } => {
             p.insert("condition".into(), json!(key));
             match coding {
-                ConditionCoding::Levels { reference, levels } => {
+                ConditionCoding::Levels { reference, levels, .. } => {
                     p.insert("reference_level".into(), json!(reference));
                     p.insert("levels".into(), json!(levels));
                 }

@@ -48,6 +48,24 @@ impl Normal {
         self.wsum += w;
     }
 
+    /// Adds one sparse row: entries `v` at columns `ix` (repeated columns add up).
+    pub fn add_sparse(&mut self, ix: &[u32], v: &[f64], b: f64, w: f64) {
+        for (a, &i) in ix.iter().enumerate() {
+            let wai = w * v[a];
+            if wai == 0.0 {
+                continue;
+            }
+            let i = i as usize;
+            self.atb[i] += wai * b;
+            let row = i * self.p;
+            for (c, &j) in ix.iter().enumerate() {
+                self.ata[row + j as usize] += wai * v[c];
+            }
+        }
+        self.btb += w * b * b;
+        self.wsum += w;
+    }
+
     /// Adds another set of equations (same `p`), for parallel accumulation.
     pub fn merge(mut self, other: &Normal) -> Self {
         for (a, b) in self.ata.iter_mut().zip(&other.ata) {

@@ -38,6 +38,11 @@ pub struct Series {
     pub conditions: BTreeMap<String, ConditionValue>,
     /// Robust estimate of the measurement noise (standard deviation) of `y`.
     pub noise_sd: f64,
+    /// For oscillations: the run with whole periods of its own samples prepended (times
+    /// shifted back), and how many samples were prepended. Dynamic states are simulated
+    /// through that warm-up so that they enter the record in periodic steady state, as the
+    /// tunnel's were, instead of starting from rest.
+    pub warm: Option<(Box<Series>, usize)>,
 }
 
 /// A run's motion, measured from its samples.
@@ -150,7 +155,51 @@ fn prepare_run(r: &Run, index: usize, coef: &str, chord: f64) -> anyhow::Result<
         motion,
         conditions: r.conditions.clone(),
         noise_sd,
+        warm: None,
     })
+    .map(|mut s| {
+        s.warm = warm_up(&s);
+        s
+    })
+}
+
+/// Seconds of warm-up wanted before an oscillation record (whole periods, at least one).
+const WARM_UP_S: f64 = 0.5;
+
+fn warm_up(s: &Series) -> Option<(Box<Series>, usize)> {
+    let f = s.motion.frequency_hz?;
+    let n = s.len();
+    let t0 = s.t_s[0];
+    let period = 1.0 / f;
+    let span = s.t_s[n - 1] - t0;
+    let whole = (span / period).floor();
+    if whole < 1.0 {
+        return None;
+    }
+    let w = (WARM_UP_S / period).ceil().clamp(1.0, whole);
+    let shift = whole * period;
+    let (from, to) = (t0 + shift - w * period, t0 + shift);
+    let pre: Vec<usize> = (0..n).filter(|&i| s.t_s[i] >= from && s.t_s[i] < to).collect();
+    if pre.is_empty() {
+        return None;
+    }
+    let m = pre.len();
+    let cat = |v: &Vec<f64>| -> Vec<f64> { pre.iter().map(|&i| v[i]).chain(v.iter().copied()).collect() };
+    let mut e = s.clone();
+    e.t_s = pre.iter().map(|&i| s.t_s[i] - shift).chain(s.t_s.iter().copied()).collect();
+    e.alpha_rad = cat(&s.alpha_rad);
+    e.alpha_dot_rad_s = cat(&s.alpha_dot_rad_s);
+    e.q_hat = cat(&s.q_hat);
+    e.airspeed_m_s = cat(&s.airspeed_m_s);
+    e.c_over_v_s = cat(&s.c_over_v_s);
+    e.y = cat(&s.y);
+    e.controls_rad = s.controls_rad.iter().map(|(k, v)| (k.clone(), cat(v))).collect();
+    e.warm = None;
+    // The seam must still go forward in time.
+    if e.t_s.windows(2).any(|w| w[1] <= w[0]) {
+        return None;
+    }
+    Some((Box::new(e), m))
 }
 
 /// Central differences (one-sided at the ends).

@@ -240,7 +240,7 @@ fn curvature_se(data: &Data, st: &Structure, h: &[f64]) -> Vec<f64> {
     let sigma2 = c0 * n_runs / n.max(1) as f64;
     (0..p0.len())
         .map(|k| {
-            let mut at = |d: f64| {
+            let at = |d: f64| {
                 let mut p = p0.clone();
                 p[k] += d;
                 let mut s = st.clone();

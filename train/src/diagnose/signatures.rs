@@ -221,7 +221,7 @@ pub fn measure(series: &[Series], resid: &[Vec<f64>]) -> Signatures {
     sig.up_down_split = if split_n > 0 { split_sum / split_n as f64 } else { 0.0 };
 
     // Groups.
-    let mut group = |label: String, members: Vec<usize>, sig: &mut Signatures| {
+    let group = |label: String, members: Vec<usize>, sig: &mut Signatures| {
         if members.is_empty() {
             return;
         }

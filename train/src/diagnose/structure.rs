@@ -88,6 +88,9 @@ pub enum ConditionCoding {
         reference: String,
         /// The other levels, one table each.
         levels: Vec<String>,
+        /// For each listed level, its weight in the static table relative to the reference
+        /// (w_level / w_reference, from the static-table runs); 0 when it has none there.
+        weights: Vec<f64>,
     },
     /// One table times (value - mean) / scale.
     Numeric {
@@ -280,6 +283,18 @@ pub fn second_order_zoh(w: f64, z: f64, h: f64) -> ([f64; 4], [f64; 2]) {
     (phi, gamma)
 }
 
+/// Exact first-order-hold discretisation (input linear over the step) of the same system:
+/// x1 = Phi x0 + G0 u0 + G1 (u1 - u0). Returns (Phi, G0, G1).
+///
+/// G0 = A^-1 (Phi - I) B is the zero-order-hold gain; the ramp part is
+/// G1 = (1/h) int_0^h e^{A(h - s)} B s ds = A^-1 (G0 / h - B).
+pub fn second_order_foh(w: f64, z: f64, h: f64) -> ([f64; 4], [f64; 2], [f64; 2]) {
+    let (phi, g0) = second_order_zoh(w, z, h);
+    let (v0, v1) = (g0[0] / h, g0[1] / h - w * w);
+    let g1 = [-2.0 * z / w * v0 - v1 / (w * w), v0];
+    (phi, g0, g1)
+}
+
 /// The model structure: effects in the order they were added.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Structure {
@@ -291,49 +306,97 @@ pub struct Structure {
     pub effects: Vec<Effect>,
 }
 
-/// The linear part of a design: for each sample, `y ~ fixed + cols . theta`.
+/// The linear part of a design: for each sample, `y ~ fixed + row . theta`.
+///
+/// Rows are sparse (`k` entries each: hat tables touch two nodes) unless a measurement filter
+/// smears them over all columns, then dense (`k == p`, `idx` empty).
 #[derive(Debug, Clone)]
 pub struct Design {
     /// Number of samples.
     pub n: usize,
     /// Number of linear unknowns.
     pub p: usize,
+    /// Entries per row.
+    pub k: usize,
     /// The part that does not depend on the linear unknowns.
     pub fixed: Vec<f64>,
-    /// Row-major n x p.
-    pub cols: Vec<f64>,
+    /// Column index of each entry (n x k), empty when dense.
+    pub idx: Vec<u32>,
+    /// Entry values (n x k), or the dense n x p matrix.
+    pub val: Vec<f64>,
+}
+
+impl Design {
+    /// Row `i` as (indices or None for dense, values).
+    pub fn row(&self, i: usize) -> (Option<&[u32]>, &[f64]) {
+        let v = &self.val[i * self.k..(i + 1) * self.k];
+        if self.idx.is_empty() {
+            (None, v)
+        } else {
+            (Some(&self.idx[i * self.k..(i + 1) * self.k]), v)
+        }
+    }
+    /// Prediction at row `i`.
+    pub fn predict(&self, i: usize, theta: &[f64]) -> f64 {
+        let (ix, v) = self.row(i);
+        self.fixed[i]
+            + match ix {
+                Some(ix) => ix.iter().zip(v).map(|(j, x)| theta[*j as usize] * x).sum::<f64>(),
+                None => v.iter().zip(theta).map(|(a, b)| a * b).sum::<f64>(),
+            }
+    }
+}
+
+/// How a linear table enters: hat functions on the grid, or a line over a band.
+#[derive(Debug, Clone, Copy)]
+enum Basis {
+    /// Piecewise-linear table on the coarse grid.
+    Hat,
+    /// d0 + d1 (alpha - mid) / half (two unknowns).
+    Line { mid: f64, half: f64 },
+}
+
+/// One linear table's signal z(t) and where its unknowns start.
+struct Slot {
+    start: usize,
+    basis: Basis,
+    z: Vec<f64>,
 }
 
 impl Structure {
     /// Number of linear unknowns: C_q plus every effect's tables.
     pub fn n_linear(&self) -> usize {
-        self.grid.len() * (1 + self.effects.iter().map(Effect::n_tables).sum::<usize>())
+        self.table_layout().iter().map(|t| t.2).sum()
     }
 
-    /// Offsets of each table in the linear vector: (label, start).
-    pub fn table_layout(&self) -> Vec<(String, usize)> {
+    /// Each linear table: (label, start, length).
+    pub fn table_layout(&self) -> Vec<(String, usize, usize)> {
         let g = self.grid.len();
-        let mut out = vec![("c_q".to_string(), 0)];
+        let mut out = vec![("c_q".to_string(), 0, g)];
         let mut at = g;
         for e in &self.effects {
             match e {
                 Effect::ConditionEffect { key, coding: ConditionCoding::Levels { levels, .. } } => {
                     for l in levels {
-                        out.push((format!("condition {key}={l}"), at));
+                        out.push((format!("condition {key}={l}"), at, g));
                         at += g;
                     }
                 }
                 Effect::ConditionEffect { key, .. } => {
-                    out.push((format!("condition {key} (per sd)"), at));
+                    out.push((format!("condition {key} (per sd)"), at, g));
                     at += g;
                 }
                 Effect::ControlEffect { column } => {
-                    out.push((format!("control {column} (per rad)"), at));
+                    out.push((format!("control {column} (per rad)"), at, g));
                     at += g;
+                }
+                Effect::StaticHysteresis { .. } => {
+                    out.push(("static_hysteresis jump (d0, d1)".to_string(), at, 2));
+                    at += 2;
                 }
                 Effect::TimeDelay { .. } | Effect::MeasurementDynamics { .. } => {}
                 other => {
-                    out.push((format!("{} c_delta", other.name()), at));
+                    out.push((format!("{} c_delta", other.name()), at, g));
                     at += g;
                 }
             }
@@ -341,69 +404,80 @@ impl Structure {
         out
     }
 
-    /// The design of one run.
+    /// The design of one run (with its warm-up, if any, simulated and cut off).
     pub fn design(&self, s: &Series) -> Design {
+        match &s.warm {
+            Some((ext, m)) => {
+                let d = self.design_raw(ext);
+                let m = *m;
+                Design {
+                    n: d.n - m,
+                    p: d.p,
+                    k: d.k,
+                    fixed: d.fixed[m..].to_vec(),
+                    idx: if d.idx.is_empty() { Vec::new() } else { d.idx[m * d.k..].to_vec() },
+                    val: d.val[m * d.k..].to_vec(),
+                }
+            }
+            None => self.design_raw(s),
+        }
+    }
+
+    fn slots(&self, s: &Series) -> Vec<Slot> {
         let n = s.len();
         let g = self.grid.len();
-        let p = self.n_linear();
-        let mut fixed: Vec<f64> = s.alpha_rad.iter().map(|a| self.c_static.eval(*a)).collect();
-        let mut cols = vec![0.0; n * p];
-        let put = |cols: &mut Vec<f64>, i: usize, start: usize, a: f64, z: f64| {
-            if z != 0.0 {
-                let (k, f) = self.grid.locate(a);
-                cols[i * p + start + k] += z * (1.0 - f);
-                cols[i * p + start + k + 1] += z * f;
-            }
-        };
-        for i in 0..n {
-            put(&mut cols, i, 0, s.alpha_rad[i], s.q_hat[i]);
-        }
+        let mut slots = vec![Slot { start: 0, basis: Basis::Hat, z: s.q_hat.clone() }];
         let mut start = g;
         for e in &self.effects {
             match e {
                 Effect::SeparationLag { tau1, tau2, alpha_star_rad, width_rad } => {
                     let x = lag_state(s, *tau1, *tau2, *alpha_star_rad, *width_rad);
-                    for i in 0..n {
-                        let z = x[i] - x0_logistic(s.alpha_rad[i], *alpha_star_rad, *width_rad);
-                        put(&mut cols, i, start, s.alpha_rad[i], z);
-                    }
+                    let z = (0..n).map(|i| x[i] - x0_logistic(s.alpha_rad[i], *alpha_star_rad, *width_rad)).collect();
+                    slots.push(Slot { start, basis: Basis::Hat, z });
                     start += g;
                 }
                 Effect::SecondOrderStall { tau, zeta, tau2, alpha_star_rad, width_rad } => {
                     let x = second_order_state(s, *tau, *zeta, *tau2, *alpha_star_rad, *width_rad);
-                    for i in 0..n {
-                        let z = x[i] - x0_logistic(s.alpha_rad[i], *alpha_star_rad, *width_rad);
-                        put(&mut cols, i, start, s.alpha_rad[i], z);
-                    }
+                    let z = (0..n).map(|i| x[i] - x0_logistic(s.alpha_rad[i], *alpha_star_rad, *width_rad)).collect();
+                    slots.push(Slot { start, basis: Basis::Hat, z });
                     start += g;
                 }
                 Effect::StaticHysteresis { alpha_up_rad, alpha_down_rad } => {
                     let br = hysteresis_branch(&s.alpha_rad, *alpha_up_rad, *alpha_down_rad);
-                    for i in 0..n {
-                        let a = s.alpha_rad[i];
-                        if a >= *alpha_down_rad && a <= *alpha_up_rad {
-                            put(&mut cols, i, start, a, br[i] - 0.5);
-                        }
-                    }
-                    start += g;
+                    let z = (0..n)
+                        .map(|i| {
+                            let a = s.alpha_rad[i];
+                            if a >= *alpha_down_rad && a <= *alpha_up_rad {
+                                br[i] - 0.5
+                            } else {
+                                0.0
+                            }
+                        })
+                        .collect();
+                    let mid = 0.5 * (alpha_up_rad + alpha_down_rad);
+                    let half = (0.5 * (alpha_up_rad - alpha_down_rad)).max(1e-6);
+                    slots.push(Slot { start, basis: Basis::Line { mid, half }, z });
+                    start += 2;
                 }
                 Effect::ControlEffect { column } => {
-                    if let Some(d) = s.controls_rad.get(column) {
-                        for i in 0..n {
-                            put(&mut cols, i, start, s.alpha_rad[i], d[i]);
-                        }
-                    }
+                    let z = s.controls_rad.get(column).cloned().unwrap_or_else(|| vec![0.0; n]);
+                    slots.push(Slot { start, basis: Basis::Hat, z });
                     start += g;
                 }
                 Effect::ConditionEffect { key, coding } => match coding {
-                    ConditionCoding::Levels { levels, .. } => {
+                    ConditionCoding::Levels { reference, levels, weights } => {
                         let lv = s.conditions.get(key).map(super::split::level_name).unwrap_or_default();
                         for (j, l) in levels.iter().enumerate() {
-                            if *l == lv {
-                                for i in 0..n {
-                                    put(&mut cols, i, start + j * g, s.alpha_rad[i], 1.0);
-                                }
-                            }
+                            // Contrast coding against the static table's own mix of levels:
+                            // the reference level carries -w_l / w_ref of each level's table.
+                            let v = if *l == lv {
+                                1.0
+                            } else if lv == *reference {
+                                -weights[j]
+                            } else {
+                                0.0
+                            };
+                            slots.push(Slot { start: start + j * g, basis: Basis::Hat, z: vec![v; n] });
                         }
                         start += g * levels.len();
                     }
@@ -412,33 +486,126 @@ impl Structure {
                             Some(crate::campaign::ConditionValue::Number(v)) => (v - mean) / scale,
                             _ => 0.0,
                         };
-                        for i in 0..n {
-                            put(&mut cols, i, start, s.alpha_rad[i], v);
-                        }
+                        slots.push(Slot { start, basis: Basis::Hat, z: vec![v; n] });
                         start += g;
                     }
                 },
                 Effect::TimeDelay { .. } | Effect::MeasurementDynamics { .. } => {}
             }
         }
-        if !s.is_static() {
-            for e in &self.effects {
-                match e {
-                    Effect::TimeDelay { delay_s } => {
-                        delay_in_place(&s.t_s, &mut fixed, 1, *delay_s);
-                        delay_in_place(&s.t_s, &mut cols, p, *delay_s);
+        slots
+    }
+
+    fn design_raw(&self, s: &Series) -> Design {
+        let n = s.len();
+        let p = self.n_linear();
+        let slots = self.slots(s);
+        let k0 = 2 * slots.len();
+        let mut fixed: Vec<f64> = s.alpha_rad.iter().map(|a| self.c_static.eval(*a)).collect();
+        let mut idx = vec![0u32; n * k0];
+        let mut val = vec![0.0; n * k0];
+        for i in 0..n {
+            let a = s.alpha_rad[i];
+            let (kk, f) = self.grid.locate(a);
+            for (j, sl) in slots.iter().enumerate() {
+                let z = sl.z[i];
+                let o = i * k0 + 2 * j;
+                match sl.basis {
+                    Basis::Hat => {
+                        idx[o] = (sl.start + kk) as u32;
+                        idx[o + 1] = (sl.start + kk + 1) as u32;
+                        val[o] = z * (1.0 - f);
+                        val[o + 1] = z * f;
                     }
-                    Effect::MeasurementDynamics { natural_frequency_hz, damping_ratio } => {
-                        let w = 2.0 * std::f64::consts::PI * natural_frequency_hz;
-                        filter_in_place(&s.t_s, &mut fixed, 1, w, *damping_ratio);
-                        filter_in_place(&s.t_s, &mut cols, p, w, *damping_ratio);
+                    Basis::Line { mid, half } => {
+                        idx[o] = sl.start as u32;
+                        idx[o + 1] = (sl.start + 1) as u32;
+                        val[o] = z;
+                        val[o + 1] = z * (a - mid) / half;
                     }
-                    _ => {}
                 }
             }
         }
-        Design { n, p, fixed, cols }
+        let mut d = Design { n, p, k: k0, fixed: Vec::new(), idx, val };
+        if s.is_static() {
+            d.fixed = fixed;
+            return d;
+        }
+        for e in &self.effects {
+            if let Effect::TimeDelay { delay_s } = e {
+                delay_sparse(&s.t_s, &mut fixed, &mut d, *delay_s);
+            }
+        }
+        for e in &self.effects {
+            if let Effect::MeasurementDynamics { natural_frequency_hz, damping_ratio } = e {
+                densify(&mut d);
+                let w = 2.0 * std::f64::consts::PI * natural_frequency_hz;
+                filter_in_place(&s.t_s, &mut fixed, 1, w, *damping_ratio);
+                filter_in_place(&s.t_s, &mut d.val, p, w, *damping_ratio);
+            }
+        }
+        d.fixed = fixed;
+        d
     }
+}
+
+/// Converts sparse rows to a dense n x p matrix.
+fn densify(d: &mut Design) {
+    if d.idx.is_empty() {
+        return;
+    }
+    let mut dense = vec![0.0; d.n * d.p];
+    for i in 0..d.n {
+        for e in 0..d.k {
+            dense[i * d.p + d.idx[i * d.k + e] as usize] += d.val[i * d.k + e];
+        }
+    }
+    d.val = dense;
+    d.idx = Vec::new();
+    d.k = d.p;
+}
+
+/// Delays the design by `dl` s: each row becomes the interpolation, at t - dl, of two rows
+/// (before the first sample, the first row: a steady start).
+fn delay_sparse(t: &[f64], fixed: &mut [f64], d: &mut Design, dl: f64) {
+    let n = t.len();
+    if dl <= 0.0 || n < 2 {
+        return;
+    }
+    if d.idx.is_empty() {
+        delay_in_place(t, fixed, 1, dl);
+        delay_in_place(t, &mut d.val, d.p, dl);
+        return;
+    }
+    let k = d.k;
+    let (src_i, src_v, src_f) = (d.idx.clone(), d.val.clone(), fixed.to_vec());
+    let k2 = 2 * k;
+    let mut idx = vec![0u32; n * k2];
+    let mut val = vec![0.0; n * k2];
+    let mut j = 0usize;
+    for i in 0..n {
+        let tt = t[i] - dl;
+        let (a, b, f) = if tt <= t[0] {
+            (0, 0, 0.0)
+        } else {
+            while j + 1 < n && t[j + 1] < tt {
+                j += 1;
+            }
+            let jb = (j + 1).min(n - 1);
+            let f = if jb > j { (tt - t[j]) / (t[jb] - t[j]) } else { 0.0 };
+            (j, jb, f)
+        };
+        fixed[i] = src_f[a] * (1.0 - f) + src_f[b] * f;
+        for e in 0..k {
+            idx[i * k2 + e] = src_i[a * k + e];
+            val[i * k2 + e] = src_v[a * k + e] * (1.0 - f);
+            idx[i * k2 + k + e] = src_i[b * k + e];
+            val[i * k2 + k + e] = src_v[b * k + e] * f;
+        }
+    }
+    d.idx = idx;
+    d.val = val;
+    d.k = k2;
 }
 
 /// Separation state x(t) of a first-order lag over a run (steady at the first sample).
@@ -474,10 +641,10 @@ pub fn second_order_state(s: &Series, tau: f64, zeta: f64, tau2: f64, a_star: f6
     for i in 1..n {
         let h = s.t_s[i] - s.t_s[i - 1];
         let om = 1.0 / (tau * s.c_over_v_s[i]).max(1e-9);
-        let (phi, gam) = second_order_zoh(om, zeta, h);
-        let um = 0.5 * (u[i - 1] + u[i]);
-        let xn = phi[0] * x + phi[1] * v + gam[0] * um;
-        let vn = phi[2] * x + phi[3] * v + gam[1] * um;
+        let (phi, g0, g1) = second_order_foh(om, zeta, h);
+        let du = u[i] - u[i - 1];
+        let xn = phi[0] * x + phi[1] * v + g0[0] * u[i - 1] + g1[0] * du;
+        let vn = phi[2] * x + phi[3] * v + g0[1] * u[i - 1] + g1[1] * du;
         x = xn;
         v = vn;
         out[i] = x;
@@ -538,22 +705,22 @@ fn filter_in_place(t: &[f64], v: &mut [f64], m: usize, w: f64, z: f64) {
     let mut x: Vec<f64> = v[0..m].to_vec();
     let mut xd = vec![0.0; m];
     let mut prev_u: Vec<f64> = v[0..m].to_vec();
-    let mut cache: Option<(f64, [f64; 4], [f64; 2])> = None;
+    let mut cache: Option<(f64, [f64; 4], [f64; 2], [f64; 2])> = None;
     for i in 1..n {
         let h = t[i] - t[i - 1];
-        let (phi, gam) = match cache {
-            Some((hh, p, g)) if (hh - h).abs() <= 1e-12 * h.abs() => (p, g),
+        let (phi, g0, g1) = match cache {
+            Some((hh, p, a, b)) if (hh - h).abs() <= 1e-12 * h.abs() => (p, a, b),
             _ => {
-                let (p, g) = second_order_zoh(w, z, h);
-                cache = Some((h, p, g));
-                (p, g)
+                let (p, a, b) = second_order_foh(w, z, h);
+                cache = Some((h, p, a, b));
+                (p, a, b)
             }
         };
         for c in 0..m {
             let u = v[i * m + c];
-            let um = 0.5 * (prev_u[c] + u);
-            let xn = phi[0] * x[c] + phi[1] * xd[c] + gam[0] * um;
-            let vn = phi[2] * x[c] + phi[3] * xd[c] + gam[1] * um;
+            let du = u - prev_u[c];
+            let xn = phi[0] * x[c] + phi[1] * xd[c] + g0[0] * prev_u[c] + g1[0] * du;
+            let vn = phi[2] * x[c] + phi[3] * xd[c] + g0[1] * prev_u[c] + g1[1] * du;
             x[c] = xn;
             xd[c] = vn;
             prev_u[c] = u;
@@ -586,7 +753,11 @@ pub fn fit_linear(st: &Structure, series: &[Series], train: &[usize]) -> Option<
             let mut ne = Normal::new(p);
             let mut nz = Vec::new();
             for i in 0..d.n {
-                ne.add_row(&d.cols[i * p..(i + 1) * p], s.y[i] - d.fixed[i], w, &mut nz);
+                let b = s.y[i] - d.fixed[i];
+                match d.row(i) {
+                    (Some(ix), v) => ne.add_sparse(ix, v, b, w),
+                    (None, v) => ne.add_row(v, b, w, &mut nz),
+                }
             }
             ne
         })
@@ -594,8 +765,10 @@ pub fn fit_linear(st: &Structure, series: &[Series], train: &[usize]) -> Option<
     let mut ne = ne;
     let g = st.grid.len();
     let mean_diag = (0..p).map(|i| ne.ata[i * p + i]).sum::<f64>() / p.max(1) as f64;
-    for (_, start) in st.table_layout() {
-        ne.add_smoothness(start, g, SMOOTH * mean_diag.max(1e-30));
+    for (_, start, len) in st.table_layout() {
+        if len == g {
+            ne.add_smoothness(start, g, SMOOTH * mean_diag.max(1e-30));
+        }
     }
     let theta = ne.solve(1e-9)?;
     let mse = ne.rss(&theta) / ne.wsum.max(1e-300);
@@ -605,9 +778,7 @@ pub fn fit_linear(st: &Structure, series: &[Series], train: &[usize]) -> Option<
 /// Prediction of one run.
 pub fn predict(st: &Structure, theta: &[f64], s: &Series) -> Vec<f64> {
     let d = st.design(s);
-    (0..d.n)
-        .map(|i| d.fixed[i] + d.cols[i * d.p..(i + 1) * d.p].iter().zip(theta).map(|(a, b)| a * b).sum::<f64>())
-        .collect()
+    (0..d.n).map(|i| d.predict(i, theta)).collect()
 }
 
 /// Weighted residuals (sqrt(1/n_run) each) of the training runs: the vector a nonlinear

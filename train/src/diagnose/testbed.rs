@@ -345,6 +345,7 @@ fn simulate(p: &Plan, h: &Hidden, chord: f64, rng: &mut Rng) -> Run {
             controls_deg,
             coefficients,
             extra: BTreeMap::new(),
+            ..RunData::default()
         },
     }
 }
