@@ -12,7 +12,9 @@ use super::{NnError, TrainedMlp};
 
 impl MlpWeights {
     /// The core's `Mlp<f64, IN, H, 1>` with these weights; errors when the sizes differ.
-    pub fn to_core_mlp<const IN: usize, const H: usize>(&self) -> Result<Mlp<f64, IN, H, 1>, NnError> {
+    pub fn to_core_mlp<const IN: usize, const H: usize>(
+        &self,
+    ) -> Result<Mlp<f64, IN, H, 1>, NnError> {
         if self.n_inputs != IN || self.n_hidden != H {
             return Err(NnError::Dimension(format!(
                 "network is {}-{}-1, requested Mlp<f64, {IN}, {H}, 1>",
@@ -34,7 +36,9 @@ impl MlpWeights {
 
 impl TrainedMlp {
     /// See [`MlpWeights::to_core_mlp`].
-    pub fn to_core_mlp<const IN: usize, const H: usize>(&self) -> Result<Mlp<f64, IN, H, 1>, NnError> {
+    pub fn to_core_mlp<const IN: usize, const H: usize>(
+        &self,
+    ) -> Result<Mlp<f64, IN, H, 1>, NnError> {
         self.weights.to_core_mlp::<IN, H>()
     }
 }
@@ -42,7 +46,9 @@ impl TrainedMlp {
 impl TrainedNarx {
     /// The core's `Narx<f64, IN, H>` (IN = n_features input_taps + output_taps); errors when
     /// the sizes differ or the delay lines exceed the core's capacity.
-    pub fn to_core_narx<const IN: usize, const H: usize>(&self) -> Result<Narx<f64, IN, H>, NnError> {
+    pub fn to_core_narx<const IN: usize, const H: usize>(
+        &self,
+    ) -> Result<Narx<f64, IN, H>, NnError> {
         let s = &self.spec;
         if s.input_taps > NARX_MAX_INPUT_TAPS || s.output_taps > NARX_MAX_OUTPUT_TAPS {
             return Err(NnError::Dimension(format!(

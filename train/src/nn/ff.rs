@@ -245,13 +245,7 @@ impl LmProblem for MlpProblem<'_> {
                 sc.t.copy_from_slice(&cache.t[k * nh..(k + 1) * nh]);
                 cache.y[k]
             } else {
-                mlp::eval_scratch::<mlp::FastTanh>(
-                    &v,
-                    self.input_scaling,
-                    self.output_scaling,
-                    x,
-                    &mut sc,
-                )
+                mlp::eval_scratch(&v, self.input_scaling, self.output_scaling, x, &mut sc)
             };
             let g = &mut acc.groups[self.data.groups[s]];
             mlp::jacobian_row(
@@ -276,7 +270,7 @@ impl LmProblem for MlpProblem<'_> {
         cache.t.resize(len * nh, 0.0);
         cache.y.resize(len, 0.0);
         for (k, s) in self.range(c).enumerate() {
-            let y = mlp::eval_scratch::<mlp::FastTanh>(
+            let y = mlp::eval_scratch(
                 &v,
                 self.input_scaling,
                 self.output_scaling,

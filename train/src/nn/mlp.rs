@@ -4,7 +4,7 @@
 //! ```text
 //! s_i = (x_i - in_offset_i) * in_scale_i                 scaled input, i = 0..IN
 //! a_h = b1_h + sum_i w1[h][i] s_i                        hidden pre-activation, h = 0..H
-//! t_h = tanh(a_h)                                        (libm tanh, via the core's Real)
+//! t_h = tanh_approx(a_h)                                 (the core's activation)
 //! z   = b2 + sum_h w2[h] t_h                             scaled output
 //! y   = z * out_gain + out_offset                        output, physical units
 //! ```
@@ -13,9 +13,11 @@
 //!
 //! Jacobian row dy/dtheta of one sample (backpropagation of the single output):
 //! dy/db2 = out_gain, dy/dw2_h = out_gain t_h, d_h = out_gain w2_h (1 - t_h^2),
-//! dy/db1_h = d_h, dy/dw1_hi = d_h s_i. The input sensitivity used by the recurrent training
+//! dy/db1_h = d_h, dy/dw1_hi = d_h s_i. (1 - t^2 is the derivative of the exact tanh;
+//! `tanh_approx` is within 6e-11 of it, so the Jacobian is accurate far beyond what LM needs.) The input sensitivity used by the recurrent training
 //! is dy/dx_i = sum_h d_h w1[h][i] in_scale_i.
 
+use hialpha_core::nn::activation::tanh_approx;
 use hialpha_core::real::Real;
 use serde::{Deserialize, Serialize};
 
@@ -176,7 +178,7 @@ impl MlpWeights {
             &self.w2,
             self.b2,
         );
-        eval::<CoreTanh>(&view, &self.input_scaling, self.output_scaling, x, None)
+        eval(&view, &self.input_scaling, self.output_scaling, x, None)
     }
 }
 
@@ -223,39 +225,36 @@ impl<'a> ThetaView<'a> {
     }
 }
 
-/// The tanh used by a forward pass: the core's (for predictions) or the fast one
-/// (inside training loops; see [`super::fast_tanh`]).
-pub(crate) trait Activation {
-    fn tanh(x: f64) -> f64;
-    /// tanh of every element in place.
-    fn tanh_slice(v: &mut [f64]) {
-        for x in v.iter_mut() {
-            *x = Self::tanh(*x);
+/// The hidden-layer activation: the core's `tanh_approx` (a rational approximation within
+/// 6e-11 of tanh; `hialpha_core::nn::activation`). Training and prediction use exactly the
+/// function the core evaluates, so trained weights behave in the core as they did here.
+#[inline(always)]
+pub fn activation(x: f64) -> f64 {
+    tanh_approx(x)
+}
+
+/// [`activation`] of every element, in place. With AVX available the same loop is compiled
+/// for 256-bit vectors: only the vector width changes, not the per-element operations
+/// (no fused multiply-add, no reassociation), so the bits are those of the scalar function.
+pub fn activation_in_place(v: &mut [f64]) {
+    #[cfg(target_arch = "x86_64")]
+    {
+        if std::arch::is_x86_feature_detected!("avx") {
+            // SAFETY: the CPU supports AVX (checked just above).
+            unsafe { activation_avx(v) };
+            return;
         }
     }
-}
-
-/// `Real::tanh` (libm), exactly what the core evaluates.
-#[derive(Debug)]
-pub(crate) struct CoreTanh;
-impl Activation for CoreTanh {
-    #[inline(always)]
-    fn tanh(x: f64) -> f64 {
-        Real::tanh(x)
+    for x in v.iter_mut() {
+        *x = tanh_approx(*x);
     }
 }
 
-/// [`super::fast_tanh::tanh`], for training loops.
-#[derive(Debug)]
-pub(crate) struct FastTanh;
-impl Activation for FastTanh {
-    #[inline(always)]
-    fn tanh(x: f64) -> f64 {
-        super::fast_tanh::tanh(x)
-    }
-    #[inline(always)]
-    fn tanh_slice(v: &mut [f64]) {
-        super::fast_tanh::tanh_in_place(v)
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx")]
+unsafe fn activation_avx(v: &mut [f64]) {
+    for x in v.iter_mut() {
+        *x = tanh_approx(*x);
     }
 }
 
@@ -263,7 +262,7 @@ impl Activation for FastTanh {
 /// The summation order (bias first, then inputs in order; output bias first, then hidden
 /// units in order) is the one the core uses.
 #[inline]
-pub(crate) fn eval<A: Activation>(
+pub(crate) fn eval(
     v: &ThetaView<'_>,
     input_scaling: &[Scaling],
     output_scaling: OutputScaling,
@@ -275,11 +274,11 @@ pub(crate) fn eval<A: Activation>(
     if n_in > STACK || n_h > STACK {
         let mut s = vec![0.0; n_in];
         let mut t = vec![0.0; n_h];
-        return eval_into::<A>(v, input_scaling, output_scaling, x, &mut s, &mut t, hidden);
+        return eval_into(v, input_scaling, output_scaling, x, &mut s, &mut t, hidden);
     }
     let mut s = [0.0f64; STACK];
     let mut t = [0.0f64; STACK];
-    eval_into::<A>(
+    eval_into(
         v,
         input_scaling,
         output_scaling,
@@ -308,14 +307,14 @@ impl Scratch {
 
 /// Forward pass into `sc` (afterwards `sc.t` holds the hidden activations).
 #[inline]
-pub(crate) fn eval_scratch<A: Activation>(
+pub(crate) fn eval_scratch(
     v: &ThetaView<'_>,
     input_scaling: &[Scaling],
     output_scaling: OutputScaling,
     x: &[f64],
     sc: &mut Scratch,
 ) -> f64 {
-    eval_into::<A>(
+    eval_into(
         v,
         input_scaling,
         output_scaling,
@@ -327,7 +326,7 @@ pub(crate) fn eval_scratch<A: Activation>(
 }
 
 #[inline(always)]
-fn eval_into<A: Activation>(
+fn eval_into(
     v: &ThetaView<'_>,
     input_scaling: &[Scaling],
     output_scaling: OutputScaling,
@@ -348,7 +347,7 @@ fn eval_into<A: Activation>(
         }
         *th = a;
     }
-    A::tanh_slice(t);
+    activation_in_place(t);
     let mut z = v.b2;
     for (w, th) in v.w2.iter().zip(t.iter()) {
         z += *w * *th;
@@ -410,7 +409,7 @@ pub fn analytic_jacobian_row(weights: &MlpWeights, x: &[f64]) -> Vec<f64> {
         weights.b2,
     );
     let mut t = vec![0.0; weights.n_hidden];
-    eval::<CoreTanh>(
+    eval(
         &v,
         &weights.input_scaling,
         weights.output_scaling,

@@ -50,7 +50,7 @@
 //! Conventional single-beta training for the seed's comparison: `Regularization::Conventional`.
 
 mod accumulate;
-pub mod fast_tanh;
+mod core_conv;
 pub mod ff;
 pub mod linalg;
 pub mod lm;

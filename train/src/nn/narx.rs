@@ -352,7 +352,7 @@ impl LmProblem for ClosedLoop<'_> {
         let g = &mut acc.groups[run.group];
         for k in w..run.len() {
             spec.regressor(&run.inputs, &y, k, &mut r);
-            let yk = mlp::eval::<mlp::FastTanh>(&v, is, os, &r, Some(&mut t));
+            let yk = mlp::eval(&v, is, os, &r, Some(&mut t));
             mlp::jacobian_row(&v, is, os, &r, &t, &mut row, Some(&mut dydx));
             for j in 1..=ny {
                 let d = dydx[base + j - 1];
@@ -381,7 +381,7 @@ impl LmProblem for ClosedLoop<'_> {
         let mut s = 0.0;
         for k in w..run.len() {
             spec.regressor(&run.inputs, &y, k, &mut r);
-            let yk = mlp::eval::<mlp::FastTanh>(&v, is, os, &r, None);
+            let yk = mlp::eval(&v, is, os, &r, None);
             let e = yk - run.outputs[k];
             s += e * e;
             y[k] = yk;
@@ -409,7 +409,7 @@ pub fn closed_loop_jacobian(net: &TrainedNarx, run: &Sequence) -> Vec<f64> {
     let mut row = vec![0.0; n];
     for k in w..run.len() {
         spec.regressor(&run.inputs, &y, k, &mut r);
-        y[k] = mlp::eval::<mlp::CoreTanh>(&v, is, os, &r, Some(&mut t));
+        y[k] = mlp::eval(&v, is, os, &r, Some(&mut t));
         mlp::jacobian_row(&v, is, os, &r, &t, &mut row, Some(&mut dydx));
         for j in 1..=ny {
             if k >= w + j {
