@@ -44,7 +44,7 @@ def main(out_dir, max_nfev):
         w1, b1, w2, b2 = unpack(th)
         t = np.tanh(s @ w1.T + b1)
         r = (b2 + t @ w2) * gain + offset - target
-        log.append((time.perf_counter() - t0, float(np.mean(r * r))))
+        log.append((time.perf_counter() - t0, time.process_time() - c0, float(np.mean(r * r))))
         return r
 
     def jacobian(th):
@@ -57,8 +57,9 @@ def main(out_dir, max_nfev):
     res = least_squares(residual, theta0, jac=jacobian, method="lm", max_nfev=max_nfev)
     total = time.perf_counter() - t0
     cpu = time.process_time() - c0
-    hit = next((t for t, m in log if m <= target_mse), None)
-    best = min(m for _, m in log)
+    hit = next((t for t, _, m in log if m <= target_mse), None)
+    hit_cpu = next((c for _, c, m in log if m <= target_mse), None)
+    best = min(m for _, _, m in log)
     peer = {
         "peer": "scipy.optimize.least_squares(method='lm'), analytic Jacobian",
         "scipy": __import__("scipy").__version__,
@@ -69,6 +70,7 @@ def main(out_dir, max_nfev):
         "cpu_s": cpu,
         "best_mse": best,
         "time_to_target_s": hit,
+        "cpu_to_target_s": hit_cpu,
         "status": int(res.status),
     }
     print(json.dumps(peer))
@@ -79,13 +81,15 @@ def main(out_dir, max_nfev):
     )
     print(
         f"hialpha LM-BR : {rust['epochs']} epochs, {rust['threads']} threads, "
-        f"target reached at {r_t} s, stopped ({rust['stop']}) at {rust['wall_s']:.3f} s "
+        f"target reached at {r_t} s (CPU {rust['cpu_to_target_s']} s, epoch "
+        f"{rust['target_epoch']}), stopped ({rust['stop']}) at {rust['wall_s']:.3f} s "
         f"(CPU {rust['cpu_s']} s), "
         f"final MSE {rust['final_mse']:.6e}"
     )
     print(
         f"scipy LM      : {len(log)} residual + {peer['njev']} Jacobian evaluations in "
         f"{total:.3f} s (CPU {cpu:.2f} s), best MSE {best:.6e}, target reached at {hit} s"
+        f" (CPU {hit_cpu} s)"
     )
     if r_t is None:
         print("ratio: hialpha did not reach the target")
@@ -93,7 +97,10 @@ def main(out_dir, max_nfev):
         print(f"ratio (time to noise floor, scipy / hialpha): > {total / r_t:.1f} "
               f"(scipy had not reached it after {total:.1f} s)")
     else:
-        print(f"ratio (time to noise floor, scipy / hialpha): {hit / r_t:.1f}")
+        print(f"ratio (wall time to noise floor, scipy / hialpha): {hit / r_t:.1f}")
+        if rust.get("cpu_to_target_s") and hit_cpu:
+            print(f"ratio (CPU time to noise floor, scipy / hialpha): "
+                  f"{hit_cpu / rust['cpu_to_target_s']:.1f}")
     json.dump({"rust": rust, "peer": peer}, open(f"{out_dir}/comparison.json", "w"))
 
 

@@ -15,7 +15,7 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 use hialpha_train::nn::synthetic::{bench_function, bench_set};
-use hialpha_train::nn::{train_mlp_from_weights, LmConfig, MlpWeights, Regularization};
+use hialpha_train::nn::{train_mlp_observed, LmConfig, MlpWeights, Regularization};
 
 /// Within 1 % of the realised noise variance counts as "at the noise floor".
 const FLOOR_FACTOR: f64 = 1.01;
@@ -68,7 +68,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         / data.len() as f64;
     let target_mse = FLOOR_FACTOR * floor_mse;
     let (is, os) = data.scalings();
-    let init = MlpWeights::nguyen_widrow(3, hidden, is, os, seed ^ 0x5EED);
+    let init_seed = seed ^ 0x5EED;
+    // The same initial weights train_mlp_observed draws from cfg.seed (written for the peer).
+    let init = MlpWeights::nguyen_widrow(3, hidden, is, os, init_seed);
     if let Some(dir) = &out {
         std::fs::create_dir_all(dir)?;
         let mut csv = String::from("x0,x1,x2,y\n");
@@ -97,6 +99,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     }
     let cfg = LmConfig {
         hidden,
+        seed: init_seed,
         max_epochs,
         gain_ratio_mu: std::env::var("LM_CLASSIC_MU").is_err(),
         regularization: Regularization::Conventional,
@@ -104,19 +107,27 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     };
     let cpu0 = cpu_time_s();
     let t0 = Instant::now();
-    let net = train_mlp_from_weights(&data, init, &cfg)?;
+    let mut cpu_at_epoch = Vec::new();
+    let net = train_mlp_observed(&data, &cfg, &mut |_| {
+        cpu_at_epoch.push(cpu_time_s().zip(cpu0).map(|(b, a)| b - a))
+    })?;
+    if net.weights.to_theta().len() != init.to_theta().len() {
+        return Err("initial weights differ from the training's".into());
+    }
     let wall = t0.elapsed().as_secs_f64();
     let cpu = cpu_time_s().zip(cpu0).map(|(b, a)| b - a);
     let r = &net.report;
     let n_f = data.len() as f64;
     // MSE at the start of epoch k is that of the weights accepted in epoch k-1; its time is
     // taken as the end of epoch k (an upper bound: includes epoch k's step).
-    let time_to_target = r
+    let hit = r
         .epochs
         .iter()
-        .find(|e| e.e_d.iter().sum::<f64>() / n_f <= target_mse)
-        .map(|e| e.elapsed_s)
+        .position(|e| e.e_d.iter().sum::<f64>() / n_f <= target_mse);
+    let time_to_target = hit
+        .map(|k| r.epochs[k].elapsed_s)
         .or_else(|| (r.rmse * r.rmse <= target_mse).then_some(wall));
+    let cpu_to_target = hit.and_then(|k| cpu_at_epoch[k]).or(cpu);
     let history: Vec<serde_json::Value> = r
         .epochs
         .iter()
@@ -129,7 +140,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         "n": n, "hidden": hidden, "noise_std": noise,
         "threads": rayon::current_num_threads(),
         "wall_s": wall, "cpu_s": cpu, "floor_mse": floor_mse, "target_mse": target_mse,
-        "time_to_target_s": time_to_target, "epochs": r.epochs.len(), "stop": format!("{:?}", r.stop_reason),
+        "time_to_target_s": time_to_target, "cpu_to_target_s": cpu_to_target,
+        "target_epoch": hit, "epochs": r.epochs.len(), "stop": format!("{:?}", r.stop_reason),
         "final_mse": r.rmse * r.rmse, "gamma": r.gamma, "alpha": r.alpha,
         "noise_std_estimate": r.groups[0].noise_std,
         "history": history,

@@ -154,10 +154,15 @@ pub enum StopReason {
 pub struct EpochRecord {
     /// Epoch index, from 0.
     pub epoch: usize,
+    /// True for warm-start epochs (plain LM: alpha ~ 0 and beta = 1 are placeholders, not
+    /// estimates; see [`LmConfig::warmup_tol`]).
+    pub warmup: bool,
     /// Weight-decay precision alpha used for this epoch's step.
     pub alpha: f64,
     /// Noise precision beta_g of each group (conventional: all equal).
     pub betas: Vec<f64>,
+    /// Implied noise standard deviation of each group, 1 / sqrt(2 beta_g) (output units).
+    pub noise_std: Vec<f64>,
     /// Effective number of parameters gamma (sum of `gammas`).
     pub gamma: f64,
     /// gamma_g of each group.
@@ -510,8 +515,13 @@ pub(crate) fn train<P: LmProblem>(
         let objective_after = accepted.as_ref().map_or(objective, |(_, f)| *f);
         let record = EpochRecord {
             epoch,
+            warmup: warm,
             alpha,
             betas: class_of.iter().map(|&c| betas[c]).collect(),
+            noise_std: class_of
+                .iter()
+                .map(|&c| 1.0 / (2.0 * betas[c]).sqrt())
+                .collect(),
             gamma,
             gammas: gammas_g.clone(),
             e_d: e_d.clone(),
