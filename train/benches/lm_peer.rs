@@ -4,7 +4,7 @@
 //! timings and per-epoch history.
 //!
 //! Usage: cargo bench -p hialpha-train --bench lm_peer -- [--out DIR] [--n N] [--hidden H]
-//!        [--noise SIGMA] [--seed S]      (env LM_MAX_EPOCHS caps the epochs)
+//!        [--noise SIGMA] [--seed S] [--init-seed S]      (env LM_MAX_EPOCHS caps the epochs)
 //!
 //! Data: `hialpha_train::nn::synthetic::bench_set` (documented formula, SplitMix64 noise),
 //! 50 000 samples, sigma = 0.02, a 3-16-1 network (81 weights), conventional (single-beta)
@@ -47,6 +47,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .ok()
         .and_then(|v| v.parse().ok())
         .unwrap_or(LmConfig::default().max_epochs);
+    let mut init_seed: Option<u64> = None;
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
         match a.as_str() {
@@ -55,6 +56,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             "--hidden" => hidden = args.next().ok_or("--hidden needs a value")?.parse()?,
             "--noise" => noise = args.next().ok_or("--noise needs a value")?.parse()?,
             "--seed" => seed = args.next().ok_or("--seed needs a value")?.parse()?,
+            "--init-seed" => {
+                init_seed = Some(args.next().ok_or("--init-seed needs a value")?.parse()?)
+            }
             "--bench" => {} // cargo bench passes this
             other => return Err(format!("unknown argument {other}").into()),
         }
@@ -68,7 +72,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         / data.len() as f64;
     let target_mse = FLOOR_FACTOR * floor_mse;
     let (is, os) = data.scalings();
-    let init_seed = seed ^ 0x5EED;
+    let init_seed = init_seed.unwrap_or(seed ^ 0x5EED);
     // The same initial weights train_mlp_observed draws from cfg.seed (written for the peer).
     let init = MlpWeights::nguyen_widrow(3, hidden, is, os, init_seed);
     if let Some(dir) = &out {

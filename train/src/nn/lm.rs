@@ -328,7 +328,11 @@ pub(crate) fn train<P: LmProblem>(
 
     let mut mu = cfg.mu_init;
     let mut nu = 2.0;
-    let mut hyper: Option<Hyper> = start.filter(|h| h.betas.len() == n_classes);
+    // Handed-over hyperparameters are used only if they are real estimates (a previous run
+    // that ended inside its warm-up has none).
+    let mut hyper: Option<Hyper> = start.filter(|h| {
+        h.betas.len() == n_classes && h.alpha > 0.0 && h.betas.iter().any(|b| *b > 0.0)
+    });
     let mut history = Vec::new();
     let mut calm = 0usize;
     let mut prev_gamma: Option<f64> = None;
