@@ -4,7 +4,9 @@
 //! timings and per-epoch history.
 //!
 //! Usage: cargo bench -p hialpha-train --bench lm_peer -- [--out DIR] [--n N] [--hidden H]
-//!        [--noise SIGMA] [--seed S] [--init-seed S]      (env LM_MAX_EPOCHS caps the epochs)
+//!        [--noise SIGMA] [--seed S] [--init-seed S]
+//! Environment: LM_MAX_EPOCHS caps the epochs; LM_CLASSIC_MU=1 uses the trainbr mu rule,
+//! LM_DIAGONAL_DAMPING=1 the mu diag(H) damping (for comparing the library's options).
 //!
 //! Data: `hialpha_train::nn::synthetic::bench_set` (documented formula, SplitMix64 noise),
 //! 50 000 samples, sigma = 0.02, a 3-16-1 network (81 weights), conventional (single-beta)
@@ -106,6 +108,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         seed: init_seed,
         max_epochs,
         gain_ratio_mu: std::env::var("LM_CLASSIC_MU").is_err(),
+        diagonal_damping: std::env::var("LM_DIAGONAL_DAMPING").is_ok(),
         regularization: Regularization::Conventional,
         ..LmConfig::default()
     };
