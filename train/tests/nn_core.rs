@@ -98,9 +98,9 @@ fn core_narx_stepped_at_its_period_reproduces_the_closed_loop_simulation() {
     }
     st.u_last = feat(w - 1);
     let mut worst: f64 = 0.0;
-    for k in w..run.len() {
+    for (k, &want) in sim.iter().enumerate().skip(w) {
         let (y, _) = core.advance(&mut st, &feat(k), spec.sample_period_s);
-        worst = worst.max((y - sim[k]).abs());
+        worst = worst.max((y - want).abs());
     }
     // The core interpolates the features inside a step (u_last + (u - u_last) * 1), which
     // may differ from u by one rounding; the loop then carries that forward.
