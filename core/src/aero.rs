@@ -535,7 +535,7 @@ mod tests {
 
     #[test]
     fn serialization_round_trips_bit_exactly_and_resumes_identically() {
-        for kind in [ModelKind::QuasiSteady, ModelKind::StateSpace] {
+        for kind in ModelKind::ALL {
             let mut m = AeroModel::new(aero_set_f64(), kind).unwrap();
             m.reset(&input(0.5)).unwrap();
             run(&mut m, 300, 0.0);
@@ -664,5 +664,25 @@ mod tests {
         assert_eq!(o.x_sep, lag.x0.eval(0.6).value);
         assert_eq!(ModelKind::from_index(3), Some(ModelKind::Recurrent));
         assert_eq!(ModelKind::from_index(5), None);
+    }
+
+    #[test]
+    fn f32_tracks_f64_for_every_kind() {
+        for kind in ModelKind::ALL {
+            let mut a = AeroModel::new(aero_set_f64(), kind).unwrap();
+            let mut b = AeroModel::new(aero_set_f32(), kind).unwrap();
+            run(&mut a, 1000, 0.0);
+            run(&mut b, 1000, 0.0);
+            let (oa, ob) = (a.output(), b.output());
+            for (x, y) in [
+                (oa.cl, ob.cl),
+                (oa.cd, ob.cd),
+                (oa.cm, ob.cm),
+                (oa.x_sep, ob.x_sep),
+            ] {
+                assert!((x - f64::from(y)).abs() < 2e-4, "{kind:?}: {oa:?} {ob:?}");
+            }
+            assert!(oa.cl.is_finite() && oa.flags.is_empty(), "{kind:?}: {oa:?}");
+        }
     }
 }

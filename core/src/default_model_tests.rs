@@ -126,3 +126,63 @@ fn pitch_break_and_lag_hysteresis() {
     let (up, down) = (up.unwrap(), down.unwrap());
     assert!(up > down + 0.05, "up {up} down {down}");
 }
+
+#[test]
+fn networks_in_the_core_are_the_generator_networks() {
+    use crate::default_model_gen::{ff_net, narx_net};
+    for (c, (ff, narx)) in [
+        (&CL_FF_F64, &CL_NARX_F64),
+        (&CD_FF_F64, &CD_NARX_F64),
+        (&CM_FF_F64, &CM_NARX_F64),
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        let (g_ff, g_narx) = (ff_net(c), narx_net(c));
+        for i in 0..20 {
+            let t = i as f64 * 0.37;
+            let x3 = [0.1 + 0.05 * t, 0.003 * sin(t), -0.002 * cos(t)];
+            assert_eq!(ff.forward(&x3).0[0], g_ff.eval(&x3));
+            let x5 = [x3[0], x3[1], x3[0] - 0.01, x3[2], 0.4 * cos(t)];
+            assert_eq!(narx.mlp.forward(&x5).0[0], g_narx.eval(&x5));
+        }
+    }
+}
+
+#[test]
+fn recurrent_and_onera_models_follow_the_separation_lag_model() {
+    // The NARX was fitted to the state-space model at 30 m/s with a 5 ms period; flown closed
+    // loop through an oscillation it did not see, it must stay within its documented error.
+    let set = aero_set_f64();
+    let mut ss = AeroModel::new(set, ModelKind::StateSpace).unwrap();
+    let mut rnn = AeroModel::new(set, ModelKind::Recurrent).unwrap();
+    let mut on = AeroModel::new(set, ModelKind::Onera).unwrap();
+    let input = |t: f64| AeroInput {
+        alpha_rad: (30.0 + 20.0 * sin(2.0 * core::f64::consts::PI * 0.8 * t)) * DEG,
+        q_rad_s: 0.0,
+        airspeed_m_s: 30.0,
+        canard_rad: 0.0,
+    };
+    for m in [&mut ss, &mut rnn, &mut on] {
+        m.reset(&input(0.0)).unwrap();
+    }
+    let (mut se, mut loop_area_onera) = (0.0, 0.0);
+    let n = 800;
+    let mut prev_alpha = input(0.0).alpha_rad;
+    for k in 1..=n {
+        let i = input(k as f64 * 0.005);
+        let a = ss.step(&i, 0.005).unwrap();
+        let b = rnn.step(&i, 0.005).unwrap();
+        let o = on.step(&i, 0.005).unwrap();
+        se += (a.cl - b.cl) * (a.cl - b.cl);
+        // Signed area of the cl(alpha) loop: nonzero for a model with memory.
+        loop_area_onera += o.cl * (i.alpha_rad - prev_alpha);
+        prev_alpha = i.alpha_rad;
+    }
+    let rmse = libm::sqrt(se / n as f64);
+    assert!(rmse < 0.03, "NARX closed-loop RMSE {rmse}");
+    assert!(
+        loop_area_onera.abs() > 1e-3,
+        "ONERA loop area {loop_area_onera}"
+    );
+}

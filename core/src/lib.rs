@@ -24,6 +24,8 @@ pub mod nn;
 pub mod onera;
 pub mod quasi_steady;
 pub mod real;
+#[cfg(test)]
+mod robustness_tests;
 pub mod second_order;
 pub mod separation_lag;
 pub mod serial;

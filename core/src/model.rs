@@ -660,4 +660,117 @@ mod tests {
         assert!(o.flags.contains(Flags::LOW_AIRSPEED | Flags::TABLE_CLAMPED));
         assert!(o.value.is_finite() && o.x_sep.is_finite());
     }
+
+    use crate::blocks::control::ControlIncrement;
+    use crate::blocks::delay::DelayParams;
+    use crate::blocks::filter::FilterParams;
+    use crate::blocks::hysteresis::HysteresisParams;
+    use crate::table::Table2;
+
+    static AX: [f64; 2] = [-1.0, 2.0];
+    static ST: [f64; 2] = [-1.0, 2.0]; // C_st = alpha
+    static ZERO: [f64; 2] = [0.0, 0.0];
+    static INC: [f64; 2] = [-0.3, -0.3];
+    static DX: [f64; 2] = [-1.0, 1.0];
+    static DZ: [f64; 4] = [-0.5, 0.5, -0.5, 0.5]; // dC = 0.5 delta
+    static CONTROLS: [ControlIncrement<'static, f64>; 1] = [ControlIncrement {
+        control_index: 2,
+        table: Table2::<f64>::from_const(&AX, &DX, &DZ),
+    }];
+
+    fn linear_qs() -> CoefficientModel<'static, f64> {
+        CoefficientModel::new(Dynamics::QuasiSteady(QuasiSteadyParams {
+            c_static: Table1::<f64>::from_const(&AX, &ST),
+            c_q: Table1::<f64>::from_const(&AX, &ZERO),
+            c_alpha_dot: Table1::<f64>::from_const(&AX, &ZERO),
+        }))
+    }
+
+    fn sample(alpha: f64, delta: f64) -> FlowSample<f64> {
+        let mut s = FlowSample::pitch(alpha, 0.0, 30.0);
+        s.controls_rad[2] = delta;
+        s
+    }
+
+    #[test]
+    fn hysteresis_and_controls_compose() {
+        let m = linear_qs()
+            .with_hysteresis(HysteresisParams {
+                alpha_up_rad: 0.5,
+                alpha_down_rad: 0.3,
+                increment: Table1::<f64>::from_const(&AX, &INC),
+            })
+            .with_controls(&CONTROLS);
+        assert!(m.check().is_ok());
+        let mut st = m.initial_state(&sample(0.4, 0.2), 0.3).unwrap();
+        assert!((st.output().value - (0.4 + 0.1)).abs() < 1e-15);
+        assert_eq!(st.output().x_sep, 1.0);
+        for (a, sep) in [(0.45, false), (0.5, true), (0.4, true), (0.3, false)] {
+            let o = m.step(&mut st, &sample(a, 0.2), 0.3, 0.01).unwrap();
+            let expect = a + 0.1 + if sep { -0.3 } else { 0.0 };
+            assert!((o.value - expect).abs() < 1e-15, "alpha {a}: {o:?}");
+            assert_eq!(o.x_sep, if sep { 0.0 } else { 1.0 });
+        }
+        // A deflection beyond the control table is clamped and flagged.
+        let o = m.step(&mut st, &sample(0.3, 3.0), 0.3, 0.01).unwrap();
+        assert!(o.flags.contains(Flags::TABLE_CLAMPED));
+    }
+
+    #[test]
+    fn delay_then_filter() {
+        let delayed = linear_qs().with_delay(DelayParams { delay_s: 0.05 });
+        let mut st = delayed.initial_state(&sample(0.0, 0.0), 0.3).unwrap();
+        // Ramp alpha = t: delayed output is t - 0.05 once past the delay, 0 before.
+        for i in 1..=100 {
+            let t = i as f64 * 0.01;
+            let o = delayed.step(&mut st, &sample(t, 0.0), 0.3, 0.01).unwrap();
+            let expect = (t - 0.05).max(0.0);
+            assert!((o.value - expect).abs() < 1e-12, "t {t}: {}", o.value);
+        }
+        let filt = FilterParams {
+            natural_frequency_hz: 2.0,
+            damping_ratio: 0.7,
+        };
+        let both = delayed.with_filter(filt);
+        let mut st = both.initial_state(&sample(0.0, 0.0), 0.3).unwrap();
+        let mut fs = filt.initial(0.0);
+        let mut ds = DelayParams { delay_s: 0.05 }.initial(0.0);
+        for i in 1..=100 {
+            let t = i as f64 * 0.01;
+            let o = both.step(&mut st, &sample(t, 0.0), 0.3, 0.01).unwrap();
+            let (d, _) = DelayParams { delay_s: 0.05 }.step(&mut ds, t, 0.01);
+            assert!((o.value - filt.step(&mut fs, d, 0.01)).abs() < 1e-15);
+        }
+    }
+
+    #[test]
+    fn invalid_blocks_are_reported() {
+        let bad_h = linear_qs().with_hysteresis(HysteresisParams {
+            alpha_up_rad: 0.3,
+            alpha_down_rad: 0.5,
+            increment: Table1::<f64>::from_const(&AX, &INC),
+        });
+        assert_eq!(bad_h.check(), Err(ModelError::Hysteresis));
+        let bad_d = linear_qs().with_delay(DelayParams { delay_s: -1.0 });
+        assert_eq!(bad_d.check(), Err(ModelError::Delay));
+        let bad_f = linear_qs().with_filter(FilterParams {
+            natural_frequency_hz: 0.0,
+            damping_ratio: 0.5,
+        });
+        assert_eq!(bad_f.check(), Err(ModelError::Filter));
+        static BAD: [ControlIncrement<'static, f64>; 1] = [ControlIncrement {
+            control_index: 9,
+            table: Table2::<f64>::from_const(&AX, &DX, &DZ),
+        }];
+        let bad_c = linear_qs().with_controls(&BAD);
+        assert_eq!(bad_c.check(), Err(ModelError::Control));
+        // Even unchecked, a step with it does not panic (the increment is skipped).
+        let mut st = bad_c.initial_state(&sample(0.1, 0.0), 0.3).unwrap();
+        assert!(bad_c.step(&mut st, &sample(0.2, 0.0), 0.3, 0.01).is_ok());
+        let mut lag = lag_model(4.9);
+        if let Dynamics::SeparationLag(p) = &mut lag.dynamics {
+            p.tau1 = -2.0;
+        }
+        assert_eq!(lag.check(), Err(ModelError::SeparationLag));
+    }
 }

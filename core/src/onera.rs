@@ -210,3 +210,147 @@ impl<F: Real> OneraParams<'_, F> {
         (self.output(st, alpha_dot_hat), i.clamped)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use libm::{cos, exp, sin, sqrt};
+
+    const X: [f64; 4] = [0.0, 0.2, 0.4, 1.0];
+    const LIN: [f64; 4] = [0.0, 1.2, 2.4, 6.0];
+    // Static curve = linear one until 0.2, then D = 0.5 below it from 0.4 on.
+    const ST: [f64; 4] = [0.0, 1.2, 1.9, 5.5];
+
+    fn params(a0: f64, r0: f64, e2: f64) -> OneraParams<'static, f64> {
+        OneraParams {
+            c_static: Table1::new(&X, &ST).unwrap(),
+            c_linear: Table1::new(&X, &LIN).unwrap(),
+            lambda: 0.17,
+            s: 1.5,
+            sigma: 0.3,
+            a0,
+            a2: 0.0,
+            r0,
+            r2: 0.0,
+            e2,
+        }
+    }
+
+    /// An alpha step from attached (dC = 0) to stalled (dC = D) over a tiny interval, then held:
+    /// C_g is a first-order step response, C2 the second-order one plus the impulse response of
+    /// the e dC' term (with e frozen at the mid-step dC, D/2).
+    #[test]
+    fn step_response_matches_the_analytic_solution() {
+        let (a, sr, e2, d) = (0.3, 0.5, -0.8, 0.5);
+        let p = params(a, sr, e2);
+        assert!(p.check().is_ok());
+        let r = sr * sr;
+        let (st0, c0, _) = p.steady(0.1, 0.0);
+        assert!((c0 - 0.6).abs() < 1e-15 && st0.c2 == 0.0);
+        let mut st = st0;
+        let eps = 1e-8;
+        p.step(&mut st, 0.5, 0.0, eps);
+        let (lin0, lin1) = (0.6, 3.0);
+        let (zw, wd) = (a / 2.0, sqrt(r - a * a / 4.0));
+        let e = e2 * (d / 2.0) * (d / 2.0);
+        let analytic = |t: f64| {
+            let cg = lin1 + (lin0 - lin1) * exp(-0.17 * t);
+            let step = 1.0 - exp(-zw * t) * (cos(wd * t) + zw / wd * sin(wd * t));
+            let impulse = exp(-zw * t) * sin(wd * t) / wd;
+            cg - d * step - e * d * impulse
+        };
+        let mut t = eps;
+        for i in 0..300 {
+            let h = [0.05, 0.3, 1.1][i % 3];
+            let (c, clamped) = p.step(&mut st, 0.5, 0.0, h);
+            assert!(!clamped);
+            t += h;
+            let expect = analytic(t - eps / 2.0);
+            assert!((c - expect).abs() < 1e-7, "tau {t}: {c} vs {expect}");
+        }
+        // Long after: the static value.
+        assert!((st.c_gamma + st.c2 - 2.5).abs() < 1e-6);
+    }
+
+    /// The full nonlinear model (a, r, e functions of dC) under a sinusoidal alpha converges to
+    /// a fine RK4 solution of its differential equations as the step shrinks.
+    #[test]
+    fn sinusoidal_motion_converges_to_fine_rk4() {
+        let mut p = params(0.25, 0.2, -0.6);
+        p.a2 = 0.4;
+        p.r2 = 0.3;
+        let (a0, amp, k) = (0.3, 0.15, 0.12);
+        let alpha = |t: f64| a0 + amp * sin(k * t);
+        let alpha_d = |t: f64| amp * k * cos(k * t);
+        let t_end = 60.0;
+        // RK4 on (C_g, C2, C2') with dC' = (slope_lin - slope_st) alpha'.
+        let rhs = |t: f64, y: [f64; 3]| {
+            let (al, ad) = (alpha(t), alpha_d(t));
+            let (lin, st) = (p.c_linear.eval(al), p.c_static.eval(al));
+            let dc = lin.value - st.value;
+            let dc_d = (lin.slope - st.slope) * ad;
+            let (a, r, e) = p.coefficients(dc);
+            [
+                p.lambda * (lin.value + p.sigma * ad - y[0]),
+                y[2],
+                -a * y[2] - r * y[1] - (r * dc + e * dc_d),
+            ]
+        };
+        let (s0, _, _) = p.steady(alpha(0.0), alpha_d(0.0));
+        let mut y = [s0.c_gamma, s0.c2, s0.c2_dot];
+        let n = 600_000;
+        let h = t_end / n as f64;
+        for i in 0..n {
+            let t = i as f64 * h;
+            let add = |y: [f64; 3], k: [f64; 3], f: f64| {
+                [y[0] + f * k[0], y[1] + f * k[1], y[2] + f * k[2]]
+            };
+            let k1 = rhs(t, y);
+            let k2 = rhs(t + h / 2.0, add(y, k1, h / 2.0));
+            let k3 = rhs(t + h / 2.0, add(y, k2, h / 2.0));
+            let k4 = rhs(t + h, add(y, k3, h));
+            for j in 0..3 {
+                y[j] += h / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]);
+            }
+        }
+        let reference = p.s * alpha_d(t_end) + y[0] + y[1];
+        // Second order until the kinks of the piecewise-linear tables dominate (~1e-7).
+        let mut prev = f64::INFINITY;
+        let mut first = None;
+        for &steps in &[200usize, 400, 800, 1600] {
+            let h = t_end / steps as f64;
+            let mut st = s0;
+            let mut c = 0.0;
+            for i in 1..=steps {
+                let t = i as f64 * h;
+                c = p.step(&mut st, alpha(t), alpha_d(t), h).0;
+            }
+            let err = (c - reference).abs();
+            assert!(err < prev, "{steps} steps: err {err} prev {prev}");
+            first.get_or_insert(err);
+            prev = err;
+        }
+        assert!(prev < first.unwrap() / 20.0 && prev < 5e-7, "{prev}");
+    }
+
+    #[test]
+    fn steady_state_is_the_static_curve_and_stays_exactly() {
+        let p = params(0.3, 0.5, -0.8);
+        for al in [0.05, 0.3, 0.45, 0.9] {
+            let (mut st, c, _) = p.steady(al, 0.0);
+            assert!((c - p.c_static.eval(al).value).abs() < 1e-15);
+            for h in [0.01, 1.0, 1e6] {
+                assert_eq!(p.step(&mut st, al, 0.0, h).0, c);
+            }
+        }
+    }
+
+    #[test]
+    fn parameter_checks() {
+        let mut p = params(0.3, 0.5, -0.8);
+        p.lambda = -1.0;
+        assert_eq!(p.check(), Err(OneraParamError::Negative));
+        p.lambda = f64::NAN;
+        assert_eq!(p.check(), Err(OneraParamError::NonFinite));
+    }
+}

@@ -189,3 +189,78 @@ impl<F: Real, const IN: usize, const H: usize> RecurrentNet<F> for Narx<F, IN, H
             && self.sample_period_s > F::ZERO
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::default_model::CL_NARX_F64 as NET;
+
+    fn feats(t: f64) -> Features<f64> {
+        // alpha linear in time, alpha_dot_hat constant: features linear in time.
+        let mut f = [0.0; N_FEATURES];
+        f[0] = 0.3 + 0.8 * t;
+        f[1] = 0.8 * 0.273 / 60.0;
+        f
+    }
+
+    #[test]
+    fn one_period_per_step_is_the_plain_recursion() {
+        assert!(NET.is_valid());
+        let mut st = NarxState::default();
+        let (y0, _) = NET.settle(&mut st, &feats(0.0));
+        let t = NET.sample_period_s;
+        let (mut u_prev, mut y_prev) = (feats(0.0), y0);
+        for k in 1..50 {
+            let u = feats(k as f64 * t);
+            let (y, _) = NET.advance(&mut st, &u, t);
+            let x = [u[0], u[1], u_prev[0], u_prev[1], y_prev];
+            assert_eq!(y, NET.mlp.forward(&x).0[0], "k {k}");
+            (u_prev, y_prev) = (u, y);
+        }
+    }
+
+    #[test]
+    fn arbitrary_steps_sample_at_the_same_instants() {
+        let t = NET.sample_period_s;
+        let mut fine = NarxState::default();
+        let mut coarse = NarxState::default();
+        NET.settle(&mut fine, &feats(0.0));
+        NET.settle(&mut coarse, &feats(0.0));
+        // 0.5 T steps versus 3.5 T steps over 7 T: same sample instants, same inputs there.
+        let mut y_fine = 0.0;
+        for i in 1..=14 {
+            y_fine = NET
+                .advance(&mut fine, &feats(i as f64 * 0.5 * t), 0.5 * t)
+                .0;
+        }
+        let mut y_coarse = 0.0;
+        for i in 1..=2 {
+            y_coarse = NET
+                .advance(&mut coarse, &feats(i as f64 * 3.5 * t), 3.5 * t)
+                .0;
+        }
+        assert!((y_fine - y_coarse).abs() < 1e-12, "{y_fine} {y_coarse}");
+        assert!(fine.elapsed_s.abs() < 1e-15 && coarse.elapsed_s.abs() < 1e-15);
+        // Between instants the output is held.
+        let held = NET.advance(&mut fine, &feats(7.4 * t), 0.4 * t).0;
+        assert_eq!(held, y_fine);
+    }
+
+    #[test]
+    fn steady_state_is_kept_and_huge_steps_are_bounded() {
+        let mut st = NarxState::default();
+        let mut f = feats(0.0);
+        f[1] = 0.0;
+        let (y, _) = NET.settle(&mut st, &f);
+        let (y2, _) = NET.advance(&mut st, &f, 0.1);
+        assert!((y2 - y).abs() < 1e-12, "{y} {y2}");
+        let (y3, _) = NET.advance(&mut st, &f, 1e12);
+        assert!(y3.is_finite());
+        let mut bad = NET;
+        bad.output_taps = 2;
+        assert!(!bad.is_valid());
+        bad = NET;
+        bad.sample_period_s = 0.0;
+        assert!(!bad.is_valid());
+    }
+}
