@@ -28,7 +28,10 @@
 //! ## State
 //! [`AeroState`] is `Copy`, holds no pointers, and round-trips bit-exactly through
 //! [`AeroState::to_bytes`] / [`AeroState::from_bytes`]: little-endian, `SERIALIZED_LEN` bytes,
-//! header `b"HAAS"`, format version, float width (4 or 8), model kind, then the fields.
+//! header `b"HAAS"`, format version, float width (4 or 8), model kind, a reserved 0 byte, then
+//! the fields (alpha at the end of the last step, then the cl, cd, cm coefficient states). A
+//! state has exactly one byte form: reading checks every byte (floats finite, booleans 0/1,
+//! indices in range, reserved byte 0), so bytes that read back re-serialize identically.
 
 use crate::flow::{FlowSample, MAX_CONTROLS};
 use crate::model::{check_dt, CoefficientModel, CoefficientState, ModelError, Tuning};
@@ -265,6 +268,10 @@ impl<F: Real> AeroState<F> {
         }
         if head.get(5).copied() != Some(F::BYTES as u8) {
             return Err(StateBytesError::WrongFloatType);
+        }
+        if head.get(7) != Some(&0) {
+            // Reserved: always written as 0, so a state has exactly one byte form.
+            return Err(StateBytesError::InvalidContent);
         }
         let kind = head
             .get(6)
@@ -591,6 +598,12 @@ mod tests {
             Err(StateBytesError::UnsupportedVersion)
         );
         let mut b = buf;
+        b[7] = 1;
+        assert_eq!(
+            AeroState::<f64>::from_bytes(&b),
+            Err(StateBytesError::InvalidContent)
+        );
+        let mut b = buf;
         b[6] = 9;
         assert_eq!(
             AeroState::<f64>::from_bytes(&b),
@@ -664,6 +677,13 @@ mod tests {
         assert_eq!(o.x_sep, lag.x0.eval(0.6).value);
         assert_eq!(ModelKind::from_index(3), Some(ModelKind::Recurrent));
         assert_eq!(ModelKind::from_index(5), None);
+    }
+
+    #[test]
+    fn serialized_sizes() {
+        // Documented figures (README, C header): keep in sync when the state changes.
+        assert_eq!(AeroState::<f64>::SERIALIZED_LEN, 2323);
+        assert_eq!(AeroState::<f32>::SERIALIZED_LEN, 1179);
     }
 
     #[test]

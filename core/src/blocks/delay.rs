@@ -20,7 +20,7 @@ use crate::real::Real;
 use crate::serial::Codec;
 
 /// Number of committed samples the ring holds.
-pub const DELAY_CAPACITY: usize = 32;
+pub const DELAY_CAPACITY: usize = 16;
 
 /// Delay parameters.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -160,12 +160,12 @@ mod tests {
             }
         };
         let mut st = p.initial(u(0.0));
-        // Steps longer than the spacing (0.05/30): every sample kept; the delayed signal is the
+        // Steps longer than the spacing (0.05/14): every sample kept; the delayed signal is the
         // linear interpolant of the samples, which we rebuild independently.
         let mut times = std::vec![0.0];
         let mut t = 0.0;
         for i in 0..200 {
-            let dt = [0.002, 0.0031, 0.0047][i % 3];
+            let dt = [0.004, 0.0051, 0.0067][i % 3];
             t += dt;
             times.push(t);
             let (y, short) = p.step(&mut st, u(t), dt);
@@ -187,7 +187,7 @@ mod tests {
         let p = DelayParams { delay_s: 0.1 };
         let u = |t: f64| libm::sin(20.0 * t);
         let mut st = p.initial(0.0);
-        let dt = 1e-4; // 33 samples per spacing
+        let dt = 1e-4; // 71 samples per spacing
         let mut worst: f64 = 0.0;
         for i in 1..=5000 {
             let t = i as f64 * dt;
@@ -197,8 +197,9 @@ mod tests {
                 worst = worst.max((y - u(t - 0.1)).abs());
             }
         }
-        // spacing 3.3 ms, u'' <= 400: interpolation error <= 400 * 3.4e-3^2 / 8 ~ 6e-4.
-        assert!(worst < 1e-3, "{worst}");
+        // spacing 7.1 ms (knots up to 7.2 ms apart), u'' <= 400: interpolation error
+        // <= 400 * 7.2e-3^2 / 8 ~ 2.6e-3.
+        assert!(worst < 2.7e-3, "{worst}");
     }
 
     #[test]
