@@ -101,10 +101,10 @@
 #define HIALPHA_AERO_STORAGE_MAX_ALIGN 16
 
 // Size in bytes of a double-precision state snapshot (`hialpha_aero_get_snapshot`).
-#define HIALPHA_AERO_SNAPSHOT_SIZE 124
+#define HIALPHA_AERO_SNAPSHOT_SIZE 2323
 
 // Size in bytes of a single-precision state snapshot (`hialpha_aero_f32_get_snapshot`).
-#define HIALPHA_AERO_F32_SNAPSHOT_SIZE 72
+#define HIALPHA_AERO_F32_SNAPSHOT_SIZE 1179
 
 // An aerodynamic model instance in double precision: parameters, state and last outputs.
 // Opaque: create it with `hialpha_aero_create` (heap) or `hialpha_aero_init` (your storage),

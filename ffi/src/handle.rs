@@ -294,7 +294,7 @@ impl<F: Family> Handle<F> {
     /// not written by this library).
     pub(crate) fn restore(&mut self, buf: &[u8]) -> Result<(), Error> {
         let state = AeroState::<F>::from_bytes(buf).map_err(|_| Error::InvalidSnapshot)?;
-        let mut canonical = [0u8; 512];
+        let mut canonical = [0u8; crate::limits::HIALPHA_AERO_SNAPSHOT_SIZE];
         let again = canonical
             .get_mut(..Self::SNAPSHOT_SIZE)
             .ok_or(Error::InvalidSnapshot)?;

@@ -11,9 +11,9 @@ pub const HIALPHA_AERO_STORAGE_MAX_SIZE: usize = 4096;
 /// Alignment that satisfies every model handle on every supported target (bytes).
 pub const HIALPHA_AERO_STORAGE_MAX_ALIGN: usize = 16;
 /// Size in bytes of a double-precision state snapshot (`hialpha_aero_get_snapshot`).
-pub const HIALPHA_AERO_SNAPSHOT_SIZE: usize = 124;
+pub const HIALPHA_AERO_SNAPSHOT_SIZE: usize = 2323;
 /// Size in bytes of a single-precision state snapshot (`hialpha_aero_f32_get_snapshot`).
-pub const HIALPHA_AERO_F32_SNAPSHOT_SIZE: usize = 72;
+pub const HIALPHA_AERO_F32_SNAPSHOT_SIZE: usize = 1179;
 
 const _: () = {
     assert!(Handle::<f64>::SIZE <= HIALPHA_AERO_STORAGE_MAX_SIZE);
@@ -22,6 +22,6 @@ const _: () = {
     assert!(Handle::<f32>::ALIGN <= HIALPHA_AERO_STORAGE_MAX_ALIGN);
     assert!(Handle::<f64>::SNAPSHOT_SIZE == HIALPHA_AERO_SNAPSHOT_SIZE);
     assert!(Handle::<f32>::SNAPSHOT_SIZE == HIALPHA_AERO_F32_SNAPSHOT_SIZE);
-    // The restore path re-serializes into a 512-byte stack buffer.
-    assert!(HIALPHA_AERO_SNAPSHOT_SIZE <= 512 && HIALPHA_AERO_F32_SNAPSHOT_SIZE <= 512);
+    // The restore path re-serializes into a stack buffer of HIALPHA_AERO_SNAPSHOT_SIZE bytes.
+    assert!(HIALPHA_AERO_F32_SNAPSHOT_SIZE <= HIALPHA_AERO_SNAPSHOT_SIZE);
 };
