@@ -4,7 +4,7 @@
 //! ```text
 //! s_i = (x_i - in_offset_i) * in_scale_i                 scaled input, i = 0..IN
 //! a_h = b1_h + sum_i w1[h][i] s_i                        hidden pre-activation, h = 0..H
-//! t_h = tanh(a_h)                                        (libm tanh, via the core's Real)
+//! t_h = tanh(a_h)            (the core's hialpha_core::nn::activation::tanh_approx)
 //! z   = b2 + sum_h w2[h] t_h                             scaled output
 //! y   = z * out_gain + out_offset                        output, physical units
 //! ```
@@ -235,13 +235,13 @@ pub(crate) trait Activation {
     }
 }
 
-/// `Real::tanh` (libm), exactly what the core evaluates.
+/// `hialpha_core::nn::activation::tanh_approx`, exactly what the core's `Mlp` evaluates.
 #[derive(Debug)]
 pub(crate) struct CoreTanh;
 impl Activation for CoreTanh {
     #[inline(always)]
     fn tanh(x: f64) -> f64 {
-        Real::tanh(x)
+        hialpha_core::nn::activation::tanh_approx(x)
     }
 }
 
