@@ -17,6 +17,11 @@ pub const MAX_CONTROLS: usize = 4;
 /// start-up), and a bounded, flagged result is more useful to a simulator than infinity.
 pub const MIN_AIRSPEED_M_S: f64 = 0.5;
 
+/// Largest magnitude of a reduced rate (`q c/2V`, `alphadot c/2V`) passed to a model; larger
+/// values are limited to it and [`Flags::RATE_LIMITED`] is raised. Real motions stay below
+/// about 0.1; the limit only keeps models finite for absurd (but finite) inputs.
+pub const MAX_REDUCED_RATE: f64 = 1e3;
+
 /// One sample of the flow about the model.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct FlowSample<F> {
@@ -64,7 +69,8 @@ impl<F: Real> FlowSample<F> {
     }
 
     /// The reduced rates for reference length `c_m` (m). Airspeed is taken as its magnitude
-    /// and limited below by [`MIN_AIRSPEED_M_S`] (flagged).
+    /// and limited below by [`MIN_AIRSPEED_M_S`] (flagged `LOW_AIRSPEED`); reduced rates are
+    /// limited to +-[`MAX_REDUCED_RATE`] (flagged `RATE_LIMITED`).
     #[inline]
     pub fn reduced(&self, c_m: F) -> (Reduced<F>, Flags) {
         let v_min = F::from_f64(MIN_AIRSPEED_M_S);
@@ -73,10 +79,17 @@ impl<F: Real> FlowSample<F> {
         flags.set_if(speed < v_min, Flags::LOW_AIRSPEED);
         let v = speed.max(v_min);
         let half_c_over_v = c_m / (F::TWO * v);
+        let limit = F::from_f64(MAX_REDUCED_RATE);
+        let q_hat = self.q_rad_s * half_c_over_v;
+        let alpha_dot_hat = self.alpha_dot_rad_s * half_c_over_v;
+        flags.set_if(
+            q_hat.abs() > limit || alpha_dot_hat.abs() > limit,
+            Flags::RATE_LIMITED,
+        );
         (
             Reduced {
-                q_hat: self.q_rad_s * half_c_over_v,
-                alpha_dot_hat: self.alpha_dot_rad_s * half_c_over_v,
+                q_hat: q_hat.clamp_to(-limit, limit),
+                alpha_dot_hat: alpha_dot_hat.clamp_to(-limit, limit),
                 c_over_v_s: c_m / v,
             },
             flags,
@@ -117,5 +130,18 @@ mod tests {
         assert!(FlowSample::pitch(f64::NAN, 0.0, 1.0)
             .check_finite()
             .is_err());
+    }
+
+    #[test]
+    fn absurd_rates_are_limited_and_flagged() {
+        let s = FlowSample::pitch(0.1_f64, 1e300, 30.0);
+        let (r, f) = s.reduced(0.5);
+        assert!(f.contains(Flags::RATE_LIMITED));
+        assert_eq!(r.alpha_dot_hat, MAX_REDUCED_RATE);
+        assert_eq!(r.q_hat, MAX_REDUCED_RATE);
+        assert!(FlowSample::pitch(0.1_f64, 1.0, 30.0)
+            .reduced(0.5)
+            .1
+            .is_empty());
     }
 }

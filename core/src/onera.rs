@@ -125,8 +125,9 @@ impl<F: Real> OneraParams<'_, F> {
     }
 
     fn inputs(&self, alpha_rad: F, alpha_dot_hat: F) -> Inputs<F> {
-        let st = self.c_static.eval(alpha_rad);
-        let lin = self.c_linear.eval(alpha_rad);
+        let p = self.c_static.position(alpha_rad);
+        let st = self.c_static.at(&p);
+        let lin = self.c_linear.eval_at(&self.c_static, &p, alpha_rad);
         Inputs {
             forcing: lin.value + self.sigma * alpha_dot_hat,
             dc: lin.value - st.value,

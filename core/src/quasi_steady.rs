@@ -27,9 +27,11 @@ impl<F: Real> QuasiSteadyParams<'_, F> {
     /// is true when alpha lay outside a table (each table was then evaluated at its end).
     #[inline]
     pub fn eval(&self, alpha_rad: F, q_hat: F, alpha_dot_hat: F) -> (F, bool) {
-        let st = self.c_static.eval(alpha_rad);
-        let cq = self.c_q.eval(alpha_rad);
-        let cad = self.c_alpha_dot.eval(alpha_rad);
+        // One search serves every table on the same abscissa.
+        let p = self.c_static.position(alpha_rad);
+        let st = self.c_static.at(&p);
+        let cq = self.c_q.eval_at(&self.c_static, &p, alpha_rad);
+        let cad = self.c_alpha_dot.eval_at(&self.c_static, &p, alpha_rad);
         (
             st.value + cq.value * q_hat + cad.value * alpha_dot_hat,
             st.clamped || cq.clamped || cad.clamped,

@@ -1,6 +1,6 @@
 //! Property tests: arbitrary inputs (NaN, infinities, zero and negative airspeed, absurd
 //! angles, any step size, any bytes) never panic; a refused step leaves the state exactly as it
-//! was; accepted steps with inputs of physical magnitude give finite outputs.
+//! was; accepted steps give finite outputs for any finite input.
 
 use crate::aero::{AeroInput, AeroModel, AeroState, ModelKind};
 use crate::default_model::{aero_set_f32, aero_set_f64};
@@ -23,10 +23,6 @@ fn any_input() -> impl Strategy<Value = (f64, f64, f64, f64, f64)> {
     (v.clone(), v.clone(), v.clone(), v, dt)
 }
 
-fn physical(x: f64) -> bool {
-    x.is_finite() && x.abs() <= 1e6
-}
-
 fn kinds() -> impl Strategy<Value = ModelKind> {
     (0u32..5).prop_map(|k| ModelKind::from_index(k).unwrap())
 }
@@ -46,9 +42,8 @@ proptest! {
             let before = m.state();
             match m.step(&input, dt) {
                 Ok(o) => {
-                    if [alpha, q, v, canard].iter().all(|&x| physical(x)) && dt >= 1e-6 {
-                        prop_assert!(o.cl.is_finite() && o.cd.is_finite() && o.cm.is_finite() && o.x_sep.is_finite(), "{o:?}");
-                    }
+                    // Every accepted step is finite, whatever the (finite) input magnitude.
+                    prop_assert!(o.cl.is_finite() && o.cd.is_finite() && o.cm.is_finite() && o.x_sep.is_finite(), "{o:?}");
                 }
                 Err(e) => {
                     prop_assert_eq!(m.state(), before);
@@ -64,8 +59,9 @@ proptest! {
                 alpha_rad: alpha as f32, q_rad_s: q as f32, airspeed_m_s: v as f32, canard_rad: canard as f32,
             };
             let before = m32.state();
-            if m32.step(&i32_, dt as f32).is_err() {
-                prop_assert_eq!(m32.state(), before);
+            match m32.step(&i32_, dt as f32) {
+                Ok(o) => prop_assert!(o.cl.is_finite() && o.cd.is_finite() && o.cm.is_finite(), "f32 {o:?}"),
+                Err(_) => prop_assert_eq!(m32.state(), before),
             }
             if m.reset(&input).is_err() {
                 prop_assert!(![alpha, q, v, canard].iter().all(|x| x.is_finite()));

@@ -75,10 +75,12 @@ impl<F: Real> SeparationLagParams<'_, F> {
     /// The coefficient for state `x` at `alpha_rad`, `q_hat`; and whether a table was clamped.
     #[inline]
     pub fn output(&self, x: F, alpha_rad: F, q_hat: F) -> (F, bool) {
-        let st = self.c_static.eval(alpha_rad);
-        let dc = self.c_delta.eval(alpha_rad);
-        let x0 = self.x0.eval(alpha_rad);
-        let cq = self.c_q.eval(alpha_rad);
+        // One search serves every table on the same abscissa.
+        let p = self.c_static.position(alpha_rad);
+        let st = self.c_static.at(&p);
+        let dc = self.c_delta.eval_at(&self.c_static, &p, alpha_rad);
+        let x0 = self.x0.eval_at(&self.c_static, &p, alpha_rad);
+        let cq = self.c_q.eval_at(&self.c_static, &p, alpha_rad);
         (
             st.value + dc.value * (x - x0.value) + cq.value * q_hat,
             st.clamped || dc.clamped || x0.clamped || cq.clamped,

@@ -17,6 +17,10 @@ impl Flags {
     pub const DELAY_HISTORY_SHORT: Flags = Flags(1 << 2);
     /// A network input lay outside the range seen in training (more than its scaling span).
     pub const NETWORK_EXTRAPOLATED: Flags = Flags(1 << 3);
+    /// A reduced rate (q c/2V or alphadot c/2V) exceeded [`crate::flow::MAX_REDUCED_RATE`] in
+    /// magnitude and was limited to it (no physical motion comes near; it keeps every model
+    /// finite for any finite input).
+    pub const RATE_LIMITED: Flags = Flags(1 << 4);
 
     /// True when every flag of `other` is set in `self`.
     #[inline]

@@ -32,10 +32,29 @@ pub struct Lookup<F> {
 }
 
 /// `y(x)`, piecewise linear through `(x[i], y[i])`, `x` strictly increasing.
+///
+/// An evenly spaced abscissa (every point within 1e-6 of a step of the uniform grid through
+/// its ends) is detected at construction and located by one multiplication instead of a binary
+/// search; the result is the same interval either way.
 #[derive(Clone, Copy, Debug)]
 pub struct Table1<'a, F> {
     x: &'a [F],
     y: &'a [F],
+    /// `(n - 1) / (x_last - x_first)` for an evenly spaced abscissa, 0 otherwise.
+    inv_step: F,
+}
+
+/// Where an argument lies on a table's abscissa: interval `index` (`x[index] <= t <=
+/// x[index + 1]` inside the range), the fraction in [0, 1] along it, and whether `t` was clamped.
+/// Tables that share one abscissa ([`Table1::same_axis`]) can share one position.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Position<F> {
+    /// Interval index.
+    pub index: usize,
+    /// Fraction along the interval, in [0, 1].
+    pub fraction: F,
+    /// True when the argument lay outside the abscissa range.
+    pub clamped: bool,
 }
 
 fn check_axis<F: Real>(x: &[F]) -> Result<(), TableError> {
@@ -83,6 +102,63 @@ fn locate<F: Real>(x: &[F], t: F) -> (usize, F, bool) {
     (lo, (t - x0) / (x1 - x0), false)
 }
 
+/// `(n - 1) / span` when `x` is evenly spaced to within 1e-6 of a step, else 0.
+fn uniform_inv_step<F: Real>(x: &[F]) -> F {
+    let (Some(&first), Some(&last)) = (x.first(), x.last()) else {
+        return F::ZERO;
+    };
+    let steps = F::from_f64(x.len().saturating_sub(1) as f64);
+    let h = (last - first) / steps;
+    let tol = F::from_f64(1e-6) * h;
+    let even = x
+        .iter()
+        .enumerate()
+        .all(|(i, &xi)| (xi - (first + h * F::from_f64(i as f64))).abs() <= tol);
+    if even && h > F::ZERO {
+        steps / (last - first)
+    } else {
+        F::ZERO
+    }
+}
+
+/// [`locate`] for an evenly spaced axis: the interval from one multiplication, then moved by
+/// at most a step or two to absorb rounding (so it is the interval `locate` finds).
+#[inline]
+fn locate_uniform<F: Real>(x: &[F], t: F, inv_step: F) -> (usize, F, bool) {
+    let n = x.len();
+    let (first, last) = match (x.first(), x.last()) {
+        (Some(a), Some(b)) => (*a, *b),
+        _ => return (0, F::ZERO, true),
+    };
+    if t.partial_cmp(&first) != Some(core::cmp::Ordering::Greater) {
+        return (0, F::ZERO, t != first);
+    }
+    if t >= last {
+        return (n.saturating_sub(2), F::ONE, t > last);
+    }
+    // t is strictly inside: the guess is in 0..n-1 after the min.
+    let mut i = (((t - first) * inv_step).to_f64() as usize).min(n - 2);
+    for _ in 0..2 {
+        match x.get(i) {
+            Some(&xi) if xi > t && i > 0 => i -= 1,
+            _ => break,
+        }
+    }
+    for _ in 0..2 {
+        match x.get(i + 1) {
+            Some(&xn) if xn <= t && i + 2 < n => i += 1,
+            _ => break,
+        }
+    }
+    let x0 = match x.get(i) {
+        Some(a) => *a,
+        None => return (0, F::ZERO, true),
+    };
+    // A multiplication by the inverse step instead of a division (the fraction may differ
+    // from the division's in the last bit); kept within [0, 1].
+    (i, ((t - x0) * inv_step).clamp_to(F::ZERO, F::ONE), false)
+}
+
 impl<'a, F: Real> Table1<'a, F> {
     /// A table through the points `(x[i], y[i])`; validates lengths, order and finiteness.
     pub fn new(x: &'a [F], y: &'a [F]) -> Result<Self, TableError> {
@@ -93,22 +169,40 @@ impl<'a, F: Real> Table1<'a, F> {
         if y.iter().any(|v| !v.is_finite()) {
             return Err(TableError::NonFinite);
         }
-        Ok(Table1 { x, y })
+        Ok(Table1 {
+            x,
+            y,
+            inv_step: uniform_inv_step(x),
+        })
     }
 
-    /// The abscissa.
-    pub fn x(&self) -> &'a [F] {
-        self.x
-    }
-    /// The ordinates.
-    pub fn y(&self) -> &'a [F] {
-        self.y
-    }
-
-    /// Linear interpolation at `t`, clamped to the end values outside the abscissa.
+    /// True when `other` has the same abscissa slice (same memory), so a [`Position`] found
+    /// on one is valid on the other.
     #[inline]
-    pub fn eval(&self, t: F) -> Lookup<F> {
-        let (i, s, clamped) = locate(self.x, t);
+    pub fn same_axis(&self, other: &Table1<'_, F>) -> bool {
+        core::ptr::eq(self.x, other.x)
+    }
+
+    /// Locates `t` on the abscissa (clamped outside; a NaN `t` clamps to the lower end).
+    #[inline]
+    pub fn position(&self, t: F) -> Position<F> {
+        let (index, fraction, clamped) = if self.inv_step > F::ZERO {
+            locate_uniform(self.x, t, self.inv_step)
+        } else {
+            locate(self.x, t)
+        };
+        Position {
+            index,
+            fraction,
+            clamped,
+        }
+    }
+
+    /// The lookup at a position found on this table's abscissa (or one with
+    /// [`Table1::same_axis`]). An index outside the table gives 0, flagged clamped.
+    #[inline]
+    pub fn at(&self, p: &Position<F>) -> Lookup<F> {
+        let (i, s, clamped) = (p.index, p.fraction, p.clamped);
         let (x0, x1, y0, y1) = match (
             self.x.get(i),
             self.x.get(i + 1),
@@ -126,6 +220,8 @@ impl<'a, F: Real> Table1<'a, F> {
         };
         let slope = if clamped {
             F::ZERO
+        } else if self.inv_step > F::ZERO {
+            (y1 - y0) * self.inv_step
         } else {
             (y1 - y0) / (x1 - x0)
         };
@@ -134,6 +230,31 @@ impl<'a, F: Real> Table1<'a, F> {
             slope,
             clamped,
         }
+    }
+
+    /// The lookup at `p` if it was found on this table's abscissa, else a fresh lookup at `t`.
+    #[inline]
+    pub fn eval_at(&self, other_axis: &Table1<'_, F>, p: &Position<F>, t: F) -> Lookup<F> {
+        if self.same_axis(other_axis) {
+            self.at(p)
+        } else {
+            self.eval(t)
+        }
+    }
+
+    /// The abscissa.
+    pub fn x(&self) -> &'a [F] {
+        self.x
+    }
+    /// The ordinates.
+    pub fn y(&self) -> &'a [F] {
+        self.y
+    }
+
+    /// Linear interpolation at `t`, clamped to the end values outside the abscissa.
+    #[inline]
+    pub fn eval(&self, t: F) -> Lookup<F> {
+        self.at(&self.position(t))
     }
 }
 
@@ -205,6 +326,29 @@ macro_rules! const_constructors {
             Ok(())
         }
 
+        /// `const` twin of `uniform_inv_step` (same arithmetic, same result).
+        const fn uniform_inv_step_const(x: &[$t]) -> $t {
+            let n = x.len();
+            let first = x[0];
+            let last = x[n - 1];
+            let steps = (n - 1) as $t;
+            let h = (last - first) / steps;
+            let tol = 1e-6 * h;
+            let mut i = 0;
+            while i < n {
+                let d = x[i] - (first + h * (i as $t));
+                if d > tol || d < -tol {
+                    return 0.0;
+                }
+                i += 1;
+            }
+            if h > 0.0 {
+                steps / (last - first)
+            } else {
+                0.0
+            }
+        }
+
         const fn check_finite_const(v: &[$t]) -> Result<(), TableError> {
             let mut i = 0;
             while i < v.len() {
@@ -228,7 +372,11 @@ macro_rules! const_constructors {
                 if let Err(e) = check_finite_const(y) {
                     return Err(e);
                 }
-                Ok(Table1 { x, y })
+                Ok(Table1 {
+                    x,
+                    y,
+                    inv_step: uniform_inv_step_const(x),
+                })
             }
             /// For `const`/`static` initializers: an invalid table fails the build.
             pub const fn from_const(x: &'a [$t], y: &'a [$t]) -> Self {
@@ -298,6 +446,36 @@ mod tests {
         assert!(c.clamped && c.value == 0.0);
         assert!(!t.eval(3.0).clamped && !t.eval(0.0).clamped);
         assert!(t.eval(f64::NAN).clamped);
+    }
+
+    #[test]
+    fn uniform_axis_finds_the_same_interval_as_the_search() {
+        let x: std::vec::Vec<f64> = (0..41)
+            .map(|i| (-10.0 + 2.5 * i as f64).to_radians())
+            .collect();
+        let y: std::vec::Vec<f64> = x.iter().map(|v| libm::sin(3.0 * v)).collect();
+        let t = Table1::new(&x, &y).unwrap();
+        assert!(t.inv_step > 0.0);
+        assert_eq!(
+            Table1::<f64>::new_const(&x, &y).unwrap().inv_step,
+            t.inv_step
+        );
+        for k in -300..2000 {
+            let a = k as f64 * 0.0009;
+            let fast = t.position(a);
+            let (i, s, c) = locate(&x, a);
+            assert_eq!((fast.index, fast.clamped), (i, c), "at {a}");
+            assert!((fast.fraction - s).abs() < 1e-14, "at {a}");
+        }
+        // Exactly on the nodes too.
+        for &a in &x {
+            let (i, s, c) = locate(&x, a);
+            let p = t.position(a);
+            assert_eq!((p.index, p.clamped), (i, c), "node {a}");
+            assert!((p.fraction - s).abs() < 1e-14, "node {a}");
+        }
+        let uneven = [0.0, 1.0, 3.0];
+        assert_eq!(Table1::new(&uneven, &[0.0; 3]).unwrap().inv_step, 0.0);
     }
 
     #[test]

@@ -46,14 +46,9 @@ pub const TANH_Q: [f64; 7] = [
 #[inline(always)]
 pub fn tanh_approx<F: Real>(x: F) -> F {
     let c = F::from_f64(TANH_CLAMP);
-    // min/max order makes a NaN input give NaN (not a clamped value), so it cannot hide.
-    let t = if x > c {
-        c
-    } else if x < -c {
-        -c
-    } else {
-        x
-    };
+    // Branch-free clamp (selects), so a layer of units vectorises; `Real::min`/`max` return
+    // `self` for a NaN comparison, so a NaN input stays NaN rather than being clamped.
+    let t = x.min(c).max(-c);
     let u = t * t;
     let p = F::from_f64(TANH_P[0])
         + u * (F::from_f64(TANH_P[1])

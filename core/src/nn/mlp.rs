@@ -6,12 +6,17 @@
 //!
 //! The trainer chooses the input scaling so that the training data map into [-1, 1]; an input
 //! whose scaled value lies outside that band is reported as extrapolated
-//! ([`crate::status::Flags::NETWORK_EXTRAPOLATED`]). All fields are public arrays so that
+//! ([`crate::status::Flags::NETWORK_EXTRAPOLATED`]), and scaled inputs are limited to
+//! +-[`SCALED_INPUT_LIMIT`] so that no finite input can overflow a sum. All fields are public arrays so that
 //! generated `model.rs` files can write a network as a `static` struct literal.
 
 use super::activation::tanh_approx;
 use super::network::{Features, FeedForwardNet, N_FEATURES};
 use crate::real::Real;
+
+/// Scaled inputs are limited to `[-SCALED_INPUT_LIMIT, SCALED_INPUT_LIMIT]` (the training range
+/// is [-1, 1]): this keeps every sum finite for any finite input, in f32 too.
+pub const SCALED_INPUT_LIMIT: f64 = 1e6;
 
 /// An `IN`-`H`-`OUT` network with `tanh_approx` hidden units and linear outputs.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -40,14 +45,18 @@ impl<F: Real, const IN: usize, const H: usize, const OUT: usize> Mlp<F, IN, H, O
     pub fn forward(&self, x: &[F; IN]) -> ([F; OUT], bool) {
         let mut s = [F::ZERO; IN];
         let mut extrapolated = false;
+        let limit = F::from_f64(SCALED_INPUT_LIMIT);
         for (((si, &xi), &o), &k) in s
             .iter_mut()
             .zip(x.iter())
             .zip(self.input_offset.iter())
             .zip(self.input_scale.iter())
         {
-            *si = (xi - o) * k;
-            extrapolated |= si.abs() > F::ONE;
+            let v = (xi - o) * k;
+            extrapolated |= v.abs() > F::ONE;
+            // Limited far outside any training range, so that no sum below can overflow to
+            // infinity (and then NaN) however large a finite input is.
+            *si = v.min(limit).max(-limit);
         }
         let mut h = [F::ZERO; H];
         for ((hj, row), &b) in h.iter_mut().zip(self.w1.iter()).zip(self.b1.iter()) {
