@@ -82,3 +82,47 @@ pub unsafe fn call(
 pub fn guard<T>(fallback: T, f: impl FnOnce() -> T) -> T {
     catch_unwind(AssertUnwindSafe(f)).unwrap_or(fallback)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::instance::{error, Version};
+    use crate::logger::{Logger, Sink};
+    use crate::resource::ResourceLocation;
+
+    fn boxed() -> *mut c_void {
+        let i = Instance::new(
+            Version::Fmi2,
+            Logger::new(Sink::None, "t", false),
+            ResourceLocation::Absent,
+        )
+        .unwrap();
+        Box::into_raw(Box::new(i)) as *mut c_void
+    }
+
+    #[test]
+    fn a_panic_becomes_fatal_and_only_free_remains() {
+        let c = boxed();
+        // SAFETY: `c` is a live instance from `boxed`.
+        unsafe {
+            assert_eq!(call(c, "t", |_| panic!("boom")), Status::Fatal);
+            assert_eq!(Instance::from_ptr(c).unwrap().v.mode, Mode::Failed);
+            assert_eq!(call(c, "t", |_| Ok(())), Status::Error);
+            crate::fmi2::free_instance(c);
+        }
+    }
+
+    #[test]
+    fn failures_map_to_their_status_and_null_is_an_error() {
+        let c = boxed();
+        // SAFETY: `c` is a live instance; NULL is handled.
+        unsafe {
+            assert_eq!(call(c, "t", |_| error("no")), Status::Error);
+            assert_eq!(call(c, "t", |_| Ok(())), Status::Ok);
+            assert_eq!(call(std::ptr::null_mut(), "t", |_| Ok(())), Status::Error);
+            crate::fmi2::free_instance(c);
+        }
+        assert_eq!(guard(7, || panic!("x")), 7);
+        assert_eq!(panic_message(&"m"), "m");
+    }
+}
