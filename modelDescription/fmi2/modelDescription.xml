@@ -3,7 +3,7 @@
 <fmiModelDescription
   fmiVersion="2.0"
   modelName="hialpha_aero"
-  guid="{4febd91a-4d31-68a1-7d39-975dbe55dc35}"
+  guid="{fb01e7af-09f2-5453-e582-fad3a6a0a3e7}"
   description="Unsteady aerodynamic coefficients (cl, cd, cm) at high angles of attack from hialpha-core: quasi-steady, Goman-Khrabrov separation lag, neural networks"
   generationTool="hialpha-fmu 0.1.0"
   variableNamingConvention="flat">
@@ -84,7 +84,7 @@
       <Integer/>
     </ScalarVariable>
     <!-- index 11 -->
-    <ScalarVariable name="model" valueReference="10" causality="parameter" variability="fixed" initial="exact" description="Model kind: 0 quasi-steady, 1 state-space (Goman-Khrabrov separation lag), 2 feed-forward network, 3 recurrent (NARX) network, 4 ONERA dynamic stall. Fixed before initialization; a kind the compiled-in model set lacks is refused with an error. This build (model set &quot;hialpha default canard configuration (analytic)&quot;) provides: 0, 1.">
+    <ScalarVariable name="model" valueReference="10" causality="parameter" variability="fixed" initial="exact" description="Model kind: 0 quasi-steady, 1 state-space (Goman-Khrabrov separation lag), 2 feed-forward network, 3 recurrent (NARX) network, 4 ONERA dynamic stall. Fixed before initialization; a kind the compiled-in model set lacks is refused with an error. This build (model set &quot;hialpha default canard configuration (analytic)&quot;) provides: 0, 1, 2, 3, 4.">
       <Integer min="0" max="4" start="1"/>
     </ScalarVariable>
     <!-- index 12 -->
