@@ -1,16 +1,35 @@
 //! FMI 2.0 and FMI 3.0 co-simulation FMUs (`hialpha_aero`) of the hialpha-core aerodynamic
 //! models.
 //!
-//! Semantics of a communication step `doStep(t, h)`: the inputs set before the call are the
-//! flow at the end of the step (held over `[t, t + h]`, FMI's zero-order hold); the core
-//! advances its state exactly over `h` with `alpha_dot` as the secant of alpha over the step;
-//! the outputs after the call are those at `t + h`. After exitInitializationMode the model is
-//! in its steady state at the inputs set during initialization.
+//! # Building
+//! `cargo xtask fmu` writes `<target>/fmu/hialpha_aero.fmu` (FMI 2.0) and
+//! `<target>/fmu/hialpha_aero-fmi3.fmu` (FMI 3.0) around the core's default model set;
+//! `cargo xtask fmu --model DIR/model.rs [--out DIR]` builds them around a model that
+//! `hialpha identify` wrote (its own GUID and start values follow). `libclang-dev` is needed
+//! (bindgen, through fmi-sys).
 //!
-//! Layout: [`variables`] (the one variable table), [`plant`] (the only code that calls the
-//! core), [`instance`] (state machine and values), [`snapshot`] (FMU states), [`boundary`]
-//! (the panic boundary), [`fmi2`] / [`fmi3`] (the exported C functions),
-//! [`model_description`] (XML generated from the table).
+//! # Variables
+//! Inputs `alpha_deg`, `q_deg_s`, `airspeed_m_s`, `canard_deg`; outputs `cl`, `cd`, `cm`,
+//! `x_sep` (1 attached, 0 separated) and `status_flags`; parameters `model` (0 quasi-steady,
+//! 1 state-space, 2 feed-forward network, 3 recurrent network, 4 ONERA; fixed),
+//! `reference_length_m` (fixed), `tau1`, `tau2` (tunable, units of c/V). See [`variables`].
+//!
+//! # Semantics of a communication step
+//! `doStep(t, h)`: the inputs set before the call are the flow at the end of the step (held
+//! over `[t, t + h]`, FMI's zero-order hold); the core advances its state exactly over `h`
+//! with `alpha_dot` the secant of alpha over the step; the outputs after the call are those
+//! at `t + h`. After exitInitializationMode the model is in its steady state at the inputs
+//! set during initialization. Steps may vary in size; `t` must equal the FMU's time within
+//! [`instance::COMM_POINT_RTOL`]. A refused call (wrong mode, bad argument, NaN input, unknown
+//! value reference, NULL pointer) returns fmiError with a logged reason and changes nothing;
+//! the instance stays usable. A panic (a bug) is caught at the boundary and returns fmiFatal.
+//!
+//! # Layout
+//! [`variables`] (the one variable table), [`plant`] (the only code that calls the core),
+//! [`model_set`] (default or user model), [`instance`] (state machine and values),
+//! [`snapshot`] (FMU states), [`boundary`] (the panic boundary), [`fmi2`] / [`fmi3`] (the
+//! exported C functions), [`model_description`] (XML generated from the table),
+//! [`reference`] (the core simulation the tests compare with).
 
 pub mod boundary;
 pub mod cargs;

@@ -26,7 +26,7 @@ export HIALPHA_FMU_DIR="$target/fmu"
 export HIALPHA_FMU_TOOL="$target/release/hialpha-fmu-tool"
 
 echo "30-fmu: Python tests (fmpy $("$py" -c 'import fmpy; print(fmpy.__version__)'))"
-(cd tests/fmu && "../../$py" -m unittest -v test_validate test_simulate test_instances_state test_c_api)
+(cd tests/fmu && "../../$py" -m unittest -v test_validate test_simulate test_instances_state test_c_api test_readme_example)
 
 echo "30-fmu: FMU of a user model.rs"
 (cd tests/fmu && HIALPHA_FMU_DIR="$user" HIALPHA_FMU_TOOL="$user/hialpha-fmu-tool" HIALPHA_USER_MODEL_TAU1="$tau1" \
