@@ -29,7 +29,7 @@
 //! [`model_set`] (default or user model), [`instance`] (state machine and values),
 //! [`snapshot`] (FMU states), [`boundary`] (the panic boundary), [`fmi2`] / [`fmi3`] (the
 //! exported C functions), [`model_description`] (XML generated from the table),
-//! [`reference`] (the core simulation the tests compare with).
+//! [`reference`](mod@reference) (the core simulation the tests compare with).
 
 pub mod boundary;
 pub mod cargs;

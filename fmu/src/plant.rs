@@ -177,14 +177,21 @@ impl Plant {
         Ok(plant)
     }
 
-    /// Change the tunable time constants (the state is kept).
+    /// Change the tunable time constants (finite and >= 0; the state is kept). Both are
+    /// checked before either is applied, so a refusal changes nothing.
     pub fn set_tau(&mut self, tau1: f64, tau2: f64) -> Result<(), String> {
-        self.model
-            .set_tau1(tau1)
-            .map_err(|_| format!("tau1 = {tau1} must be finite and >= 0"))?;
-        self.model
-            .set_tau2(tau2)
-            .map_err(|_| format!("tau2 = {tau2} must be finite"))?;
+        // The core accepts any finite tau2; the FMU documents tau2 >= 0 (a delay, not a lead).
+        for (name, t) in [("tau1", tau1), ("tau2", tau2)] {
+            if !(t.is_finite() && t >= 0.0) {
+                return Err(format!("{name} = {t} must be finite and >= 0"));
+            }
+        }
+        let mut m = self.model;
+        m.set_tau1(tau1)
+            .map_err(|e| format!("tau1 = {tau1}: {e}"))?;
+        m.set_tau2(tau2)
+            .map_err(|e| format!("tau2 = {tau2}: {e}"))?;
+        self.model = m;
         Ok(())
     }
 
