@@ -5,8 +5,8 @@
 //!    wrote; `cargo xtask fmu --model PATH` sets it). The chosen file is exposed to the crate
 //!    as `OUT_DIR/user_model.rs` (see `includable`) with the cfg `hialpha_user_model`.
 //! 2. Derives the FMU's GUID / instantiationToken from the content that defines the FMU's
-//!    behaviour: SHA-256 over the variable table source, the model source and the crate
-//!    version. Same model and table => same token; any change => a new token, so an importer
+//!    behaviour: SHA-256 over the sources that shape modelDescription.xml (variable table,
+//!    plant defaults, log categories, XML writer), the model source and the crate version. Same model and table => same token; any change => a new token, so an importer
 //!    never mixes a modelDescription.xml with a binary of another model.
 use sha2::{Digest, Sha256};
 use std::path::{Path, PathBuf};
@@ -15,12 +15,22 @@ fn main() {
     let manifest = PathBuf::from(std::env::var("CARGO_MANIFEST_DIR").expect("CARGO_MANIFEST_DIR"));
     println!("cargo::rustc-check-cfg=cfg(hialpha_user_model)");
     println!("cargo::rerun-if-env-changed=HIALPHA_FMU_MODEL_RS");
-    let variables = manifest.join("src/variables.rs");
-    println!("cargo::rerun-if-changed={}", variables.display());
-
+    // Everything that shapes modelDescription.xml besides the token: the variable table, the
+    // code that derives start values and descriptions from the model set, the log categories
+    // and the XML writer itself.
     let mut h = Sha256::new();
-    h.update(b"hialpha-fmu variable table\0");
-    h.update(read(&variables));
+    for rel in [
+        "src/variables.rs",
+        "src/plant.rs",
+        "src/logger.rs",
+        "src/model_description.rs",
+    ] {
+        let f = manifest.join(rel);
+        println!("cargo::rerun-if-changed={}", f.display());
+        h.update(rel.as_bytes());
+        h.update(b"\0");
+        h.update(read(&f));
+    }
     h.update(b"\0version\0");
     h.update(
         std::env::var("CARGO_PKG_VERSION")
