@@ -32,17 +32,17 @@ const fn deg_to_rad<const N: usize>(deg: [f32; N]) -> [f32; N] {
     out
 }
 
-const CL_ALPHA_RAD: [f32; 17] = deg_to_rad([
+pub(crate) const CL_ALPHA_RAD: [f32; 17] = deg_to_rad([
     -10.0, -7.5, -5.0, -2.5, 0.0, 2.5, 5.0, 7.5, 10.0, 12.0, 14.0, 16.0, 18.0, 21.0, 24.0, 27.0,
     30.0,
 ]);
-const CL_STATIC: [f32; 17] = [
+pub(crate) const CL_STATIC: [f32; 17] = [
     -0.98, -0.74, -0.49, -0.25, 0.0, 0.25, 0.49, 0.74, 0.98, 1.18, 1.12, 0.92, 0.78, 0.80, 0.86,
     0.93, 1.0,
 ];
-const DC_ALPHA_RAD: [f32; 5] = deg_to_rad([-10.0, 0.0, 10.0, 20.0, 30.0]);
-const DC_DELTA_RAD: [f32; 3] = deg_to_rad([-20.0, 0.0, 20.0]);
-const DC_GRID: [f32; 15] = {
+pub(crate) const DC_ALPHA_RAD: [f32; 5] = deg_to_rad([-10.0, 0.0, 10.0, 20.0, 30.0]);
+pub(crate) const DC_DELTA_RAD: [f32; 3] = deg_to_rad([-20.0, 0.0, 20.0]);
+pub(crate) const DC_GRID: [f32; 15] = {
     let mut z = [0.0; 15];
     let mut i = 0;
     while i < 5 {

@@ -19,6 +19,7 @@ use hialpha_core::table::TableError;
 use hialpha_core::StepError;
 
 pub mod aero_runs;
+pub mod block_runs;
 pub mod foundations;
 pub mod motion;
 pub mod network_runs;
@@ -79,6 +80,7 @@ pub fn run<W: Write>(out: &mut W) -> Result<Summary, ScenarioError> {
     aero_runs::run(&mut rec, "qs", ModelKind::QuasiSteady)?;
     aero_runs::run(&mut rec, "sl", ModelKind::StateSpace)?;
     network_runs::run(&mut rec)?;
+    block_runs::run(&mut rec)?;
     let (lines, checksum) = rec.finish().map_err(|_| ScenarioError {
         run: "total",
         step: 0,

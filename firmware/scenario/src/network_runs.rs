@@ -25,7 +25,8 @@ fn values(o: &CoefficientOutput<f32>) -> [(&'static str, f32); 2] {
     [("c", o.value), ("x", o.x_sep)]
 }
 
-fn run_model<W: Write>(
+/// Steps `model` through the motion under `tag` (shared with [`crate::block_runs`]).
+pub(crate) fn run_model<W: Write>(
     rec: &mut Recorder<'_, W>,
     tag: &'static str,
     model: &CoefficientModel<'_, f32>,
