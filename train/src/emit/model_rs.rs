@@ -92,12 +92,16 @@ pub fn render(set: &EmitSet) -> anyhow::Result<String> {
             .or_else(|| q.map(|q| q.c_q.clone()))
             .unwrap_or_default();
         let c_alpha_dot = q.map(|q| {
-            q.c_q
-                .iter()
-                .zip(&q.c_alpha_dot)
-                .zip(&c_q)
-                .map(|((qq, qa), sq)| qq + qa - sq)
-                .collect()
+            if q.c_q == c_q {
+                q.c_alpha_dot.clone()
+            } else {
+                q.c_q
+                    .iter()
+                    .zip(&q.c_alpha_dot)
+                    .zip(&c_q)
+                    .map(|((qq, qa), sq)| qq + qa - sq)
+                    .collect()
+            }
         });
         coefs.push(Coef {
             upper,

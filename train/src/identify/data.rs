@@ -17,8 +17,7 @@ pub struct Series {
     /// alpha (rad).
     pub alpha_rad: Vec<f64>,
     /// Secant alpha rate (rad/s) over the step ending at each sample (what `AeroModel::step`
-    /// uses); at the first sample the forward secant, so the initial steady state is the
-    /// quasi-steady one of the actual motion.
+    /// uses); 0 at the first sample, as `AeroModel::reset` starts from rest.
     pub alpha_dot_rad_s: Vec<f64>,
     /// Pitch rate (rad/s), from the campaign (measured or derived).
     pub q_rad_s: Vec<f64>,
@@ -51,7 +50,6 @@ pub fn series(c: &Campaign, index: usize, coefficients: &[String]) -> Option<Ser
     for k in 1..alpha.len() {
         ad[k] = (alpha[k] - alpha[k - 1]) / (t[k] - t[k - 1]);
     }
-    ad[0] = ad[1];
     Some(Series {
         run: index,
         id: r.id.clone(),

@@ -147,6 +147,22 @@ pub fn identify(
             &dynamic,
         )?);
     }
+    let mut qs = qs;
+    if let Some(ss) = &ss {
+        // One C_q for both models (the lag model's, as model.rs shares it): the quasi-steady
+        // model keeps its measured total damping, the rest going into its alpha-rate term.
+        for (q, s) in qs.model.coefficients.iter_mut().zip(&ss.model.coefficients) {
+            q.c_alpha_dot = q
+                .c_q
+                .iter()
+                .zip(&q.c_alpha_dot)
+                .zip(&s.c_q)
+                .map(|((a, b), c)| a + b - c)
+                .collect();
+            q.c_q = s.c_q.clone();
+        }
+        qs.model.lag = ss.model.lag.clone();
+    }
     Ok(Identification {
         coefficients: coefficients.to_vec(),
         train: train.to_vec(),
