@@ -6,6 +6,8 @@
 //! It is compiled here as a module whose `crate::aero`, `crate::model`, ... paths resolve to the
 //! core (the shims below), exactly as the core compiles its default_model.rs.
 
+#![allow(clippy::needless_range_loop)]
+
 mod aero {
     pub use hialpha_core::aero::*;
 }
