@@ -4,6 +4,8 @@
 //! `Copy` struct without lifetimes (easy to hand to an FMU or C handle). Curves are short
 //! (a handful of points), so a linear scan is as fast as a binary search.
 
+#![allow(clippy::neg_cmp_op_on_partial_ord)] // NaN-catching comparisons on purpose
+
 use crate::real::Real;
 
 /// `y(x)` through `len` points of fixed-capacity arrays; `x` strictly increasing.

@@ -124,6 +124,7 @@ fn horizontal<F: Real>(
     }
 }
 
+#[allow(clippy::too_many_arguments)]
 /// A vertical fin strip at (x, y, z), quarter-chord line swept back by `sweep` going up.
 fn vertical<F: Real>(
     x: f64,

@@ -14,6 +14,8 @@
 //! a whole number of steps (`round(tau0 / dt)`); a delay longer than the buffer is served from
 //! the oldest sample and flagged.
 
+#![allow(clippy::neg_cmp_op_on_partial_ord)] // NaN-catching comparisons on purpose
+
 use super::curve::Curve;
 use crate::real::Real;
 use crate::status::Flags;

@@ -5,6 +5,8 @@
 //! exact solution `x_end = u_end + (x - u_start) E - (u_end - u_start) (tau / dt) (1 - E)`,
 //! `E = exp(-dt / tau)`. Stable for any step; tau -> 0 gives `x_end = u_end`.
 
+#![allow(clippy::neg_cmp_op_on_partial_ord)] // NaN-catching comparisons on purpose
+
 use crate::real::Real;
 
 /// Exact first-order-hold update of `tau dx/dt + x = u` over `dt_s` (s); `tau_s` in seconds.

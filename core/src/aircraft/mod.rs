@@ -18,6 +18,9 @@
 //! exponential (first-order-hold) update over the same step, the section angle rate being
 //! the secant over the step (as for `crate::aero`).
 
+// `!(a > b)` is deliberate throughout: it is true for NaN, which is what the guards catch.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 pub mod atmosphere;
 pub mod curve;
 pub mod data;

@@ -111,6 +111,7 @@ pub fn newton<F: Real, const N: usize>(
 }
 
 /// Gaussian elimination with partial pivoting; `None` when singular.
+#[allow(clippy::needless_range_loop)]
 fn solve_linear<F: Real, const N: usize>(mut a: [[F; N]; N], mut b: [F; N]) -> Option<[F; N]> {
     for col in 0..N {
         let mut piv = col;
@@ -119,7 +120,7 @@ fn solve_linear<F: Real, const N: usize>(mut a: [[F; N]; N], mut b: [F; N]) -> O
                 piv = row;
             }
         }
-        if !(a[piv][col].abs() > F::from_f64(1e-300_f64.max(0.0))) || !a[piv][col].is_finite() {
+        if !(a[piv][col].abs() > F::ZERO) || !a[piv][col].is_finite() {
             return None;
         }
         a.swap(col, piv);

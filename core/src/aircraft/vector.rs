@@ -110,6 +110,7 @@ mod tests {
     use super::*;
 
     #[test]
+    #[allow(clippy::needless_range_loop)]
     fn inverse_times_matrix_is_identity() {
         let m = [[3.0, 0.1, -0.4], [0.1, 5.0, 0.2], [-0.4, 0.2, 7.0]];
         let inv = inverse(&m).unwrap();

@@ -293,7 +293,7 @@ impl Inputs {
     /// Checks lengths, finiteness and order; errors name the key (`prefix.column`).
     pub fn validate(&self, prefix: &str) -> Result<()> {
         for (i, w) in self.t_s.windows(2).enumerate() {
-            if !(w[1] > w[0]) {
+            if w[1].partial_cmp(&w[0]) != Some(std::cmp::Ordering::Greater) {
                 bail!("{prefix}.t_s: not strictly increasing at entry {}", i + 1);
             }
         }
