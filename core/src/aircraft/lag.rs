@@ -1,30 +1,16 @@
 //! The Goman-Khrabrov separation-lag update used by every strip.
 //!
-//! Contract (shared with `crate::separation_lag`): `tau dx/dt + x = u(t)` with `u` varying
+//! The core's `crate::separation_lag::lag_update`, re-exported. Contract: `tau dx/dt + x = u(t)` with `u` varying
 //! linearly from `u_start` to `u_end` over the step (first-order hold); the update is the
 //! exact solution `x_end = u_end + (x - u_start) E - (u_end - u_start) (tau / dt) (1 - E)`,
 //! `E = exp(-dt / tau)`. Stable for any step; tau -> 0 gives `x_end = u_end`.
 
-#![allow(clippy::neg_cmp_op_on_partial_ord)] // NaN-catching comparisons on purpose
 
-use crate::real::Real;
-
-/// Exact first-order-hold update of `tau dx/dt + x = u` over `dt_s` (s); `tau_s` in seconds.
-#[inline]
-pub fn lag_update<F: Real>(x: F, u_start: F, u_end: F, tau_s: F, dt_s: F) -> F {
-    if !(tau_s > F::ZERO) || !(dt_s > F::ZERO) {
-        return u_end;
-    }
-    let h = dt_s / tau_s;
-    // 1 - E computed as -expm1(-h) keeps precision when dt << tau.
-    let one_minus_e = -(-h).exp_m1();
-    let e = F::ONE - one_minus_e;
-    u_end + (x - u_start) * e - (u_end - u_start) * (one_minus_e / h)
-}
+pub use crate::separation_lag::lag_update;
 
 #[cfg(test)]
 mod tests {
-    use super::*;
+    use super::lag_update;
 
     #[test]
     fn matches_closed_form_for_a_ramp() {

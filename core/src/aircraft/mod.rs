@@ -530,7 +530,10 @@ impl<F: Real> Aircraft<F> {
             if st.in_downwash {
                 ang -= downwash;
             }
-            *o = (ang.cos(), ang.sin());
+            // Most strips have no incidence and no control: skip the trigonometry.
+            if ang != F::ZERO {
+                *o = (ang.cos(), ang.sin());
+            }
         }
         out
     }
