@@ -18,6 +18,9 @@
 //! exponential (first-order-hold) update over the same step, the section angle rate being
 //! the secant over the step (as for `crate::aero`).
 
+// `!(a > b)` is deliberate throughout: it is true for NaN, which is what the guards catch.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 pub mod atmosphere;
 pub mod curve;
 pub mod data;
@@ -527,7 +530,10 @@ impl<F: Real> Aircraft<F> {
             if st.in_downwash {
                 ang -= downwash;
             }
-            *o = (ang.cos(), ang.sin());
+            // Most strips have no incidence and no control: skip the trigonometry.
+            if ang != F::ZERO {
+                *o = (ang.cos(), ang.sin());
+            }
         }
         out
     }
