@@ -126,6 +126,16 @@ fn every_scenario_flies_without_nan_and_writes_its_files() {
                     .all(|v| v.is_finite()));
             }
         }
+        if name == "stall_accident.toml" {
+            // As in the seed's accident: the departure at 1200 m ends on the ground.
+            for f in &fl {
+                assert!(
+                    f.notes.iter().any(|n| n.contains("ground impact")),
+                    "{}: no ground impact",
+                    f.name
+                );
+            }
+        }
         if name == "store_release.toml" {
             assert_eq!(fl.len(), 10, "five cases, controlled and uncontrolled");
             // Controlled cases hold the attitude much better than uncontrolled ones.

@@ -173,7 +173,8 @@ pub fn inplane<F: Real>(strip: &Strip<F>, v_local: Vec3<F>) -> (F, F, F) {
 pub fn section_angle_sc<F: Real>(a: F, b: F, speed: F, cos_shift: F, sin_shift: F) -> (F, F) {
     let tiny = F::from_f64(1e-9);
     let (ca, sa) = if speed > tiny {
-        (a / speed, b / speed)
+        let inv = F::ONE / speed;
+        (a * inv, b * inv)
     } else {
         (F::ONE, F::ZERO)
     };

@@ -186,6 +186,36 @@ fn series(f: &Flight, g: Getter) -> Vec<(f64, f64)> {
     f.rows.iter().map(|r| (r.out.time_s, g(r))).collect()
 }
 
+/// Roll and yaw angles continued through +-180 deg (the CSV keeps them wrapped), so that a
+/// rolling or spinning aircraft plots as a ramp rather than a saw-tooth.
+fn unwrapped(mut pts: Vec<(f64, f64)>) -> Vec<(f64, f64)> {
+    let mut offset = 0.0;
+    let mut prev: Option<f64> = None;
+    for p in pts.iter_mut() {
+        let raw = p.1;
+        if let Some(q) = prev {
+            let d = raw - q;
+            if d > 180.0 {
+                offset -= 360.0;
+            } else if d < -180.0 {
+                offset += 360.0;
+            }
+        }
+        prev = Some(raw);
+        p.1 = raw + offset;
+    }
+    pts
+}
+
+fn series_of(f: &Flight, name: &str) -> Vec<(f64, f64)> {
+    let s = series(f, quantity(name));
+    if name == "phi" || name == "psi" {
+        unwrapped(s)
+    } else {
+        s
+    }
+}
+
 fn quantity(name: &str) -> Getter {
     QUANTITIES
         .iter()
@@ -209,7 +239,7 @@ pub fn flight_figures(title: &str, f: &Flight) -> Result<Vec<(String, String)>> 
             .iter()
             .map(|n| Panel {
                 y_label: label(n),
-                series: vec![(String::new(), series(f, quantity(n)))],
+                series: vec![(String::new(), series_of(f, n))],
             })
             .collect()
     };
@@ -217,7 +247,7 @@ pub fn flight_figures(title: &str, f: &Flight) -> Result<Vec<(String, String)>> 
         y_label: y.to_string(),
         series: names
             .iter()
-            .map(|(n, l)| (l.to_string(), series(f, quantity(n))))
+            .map(|(n, l)| (l.to_string(), series_of(f, n)))
             .collect(),
     };
     let t = |s: &str| format!("{title}: {s}");
