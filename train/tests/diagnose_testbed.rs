@@ -47,3 +47,59 @@ fn debug_filter() {
         println!("{} {} k={:?} n={} noise={:.4} base={:.4} final={:.4} val={}", s.id, s.kind.as_str(), s.motion.k, s.len(), s.noise_sd, b.rmse, f.rmse, d.val.contains(&i));
     }
 }
+
+#[test]
+#[ignore]
+fn debug_resid() {
+    use hialpha_train::diagnose::prep::harmonic_fit;
+    let (_h, d) = run(&["measurement_dynamics"], 1);
+    for (i, s) in d.series.iter().enumerate() {
+        if !s.id.starts_with("large-v25") { continue; }
+        let f = s.motion.frequency_hz.unwrap();
+        let r: Vec<f64> = s.y.iter().zip(&d.predictions[i].1).map(|(a, b)| a - b).collect();
+        let mut line = format!("{} ", s.id);
+        for h in 1..=5 {
+            let (_, a, b) = harmonic_fit(&s.t_s, &r, f * h as f64);
+            line += &format!("h{h}={:.4} ", a.hypot(b));
+        }
+        // first 10% vs rest
+        let n = r.len();
+        let e1 = (r[..n / 10].iter().map(|x| x * x).sum::<f64>() / (n / 10) as f64).sqrt();
+        let e2 = (r[n / 10..].iter().map(|x| x * x).sum::<f64>() / (n - n / 10) as f64).sqrt();
+        line += &format!("first10%={e1:.4} rest={e2:.4}");
+        println!("{line}");
+    }
+    println!("{:?}", d.final_scored.structure.effects);
+}
+
+#[test]
+#[ignore]
+fn debug_start() {
+    let (_h, d) = run(&["measurement_dynamics"], 1);
+    for (i, s) in d.series.iter().enumerate() {
+        if s.id != "large-v25-f0.4-A" { continue; }
+        println!("warm {:?}", s.warm.as_ref().map(|w| (w.1, w.0.t_s[0], w.0.t_s[w.1 - 1], w.0.t_s[w.1])));
+        for j in (0..120).step_by(6) {
+            println!("{:.3} a={:.2} y={:.4} p={:.4} base={:.4}", s.t_s[j], s.alpha_rad[j].to_degrees(), s.y[j], d.predictions[i].1[j], d.predictions[i].0[j]);
+        }
+    }
+}
+
+#[test]
+#[ignore]
+fn debug_seam() {
+    let (_h, d) = run(&["measurement_dynamics"], 1);
+    let st = &d.final_scored.structure;
+    for s in d.series.iter() {
+        if s.id != "large-v25-f0.4-A" { continue; }
+        let (e, m) = s.warm.as_ref().unwrap();
+        let des = st.design(e);
+        let th = &d.final_scored.theta;
+        for j in (m - 5)..(m + 5) {
+            println!("{j} t={:.4} a={:.3} adot={:.3} fixed={:.4} pred={:.4}", e.t_s[j], e.alpha_rad[j].to_degrees(), e.alpha_dot_rad_s[j], des.fixed[j], des.predict(j, th));
+        }
+        for j in (0..300).step_by(30) {
+            println!("{j} t={:.4} a={:.3} fixed={:.4} pred={:.4}", e.t_s[j], e.alpha_rad[j].to_degrees(), des.fixed[j], des.predict(j, th));
+        }
+    }
+}

@@ -177,9 +177,13 @@ fn warm_up(s: &Series) -> Option<(Box<Series>, usize)> {
         return None;
     }
     let w = (WARM_UP_S / period).ceil().clamp(1.0, whole);
-    let shift = whole * period;
-    let (from, to) = (t0 + shift - w * period, t0 + shift);
-    let pre: Vec<usize> = (0..n).filter(|&i| s.t_s[i] >= from && s.t_s[i] < to).collect();
+    // Shift by whole periods, rounded to a sample time so the seam step is a normal one.
+    let target = t0 + whole * period;
+    let j = s.t_s.partition_point(|v| *v < target).min(n - 1);
+    let j = if j > 0 && (s.t_s[j - 1] - target).abs() < (s.t_s[j] - target).abs() { j - 1 } else { j };
+    let shift = s.t_s[j] - t0;
+    let from = s.t_s[j] - w * period;
+    let pre: Vec<usize> = (0..j).filter(|&i| s.t_s[i] >= from).collect();
     if pre.is_empty() {
         return None;
     }
@@ -299,8 +303,23 @@ pub fn fourier_power(t: &[f64], x: &[f64], mean: f64, f: f64) -> f64 {
     s * s + c * c
 }
 
+/// Least-squares frequency: minimises the residual of x ~ c0 + a sin(2 pi f t) + b cos(...)
+/// over f near `f0` (a periodogram peak is biased for records of a few cycles; this is not).
 fn refine_frequency(t: &[f64], x: &[f64], mean: f64, f0: f64) -> f64 {
-    let (f, _) = super::linalg::scan_golden(|f| -fourier_power(t, x, mean, f), 0.9 * f0, 1.1 * f0, 21, 30);
+    let _ = mean;
+    let rss = |f: f64| {
+        let (c0, a, b) = harmonic_fit(t, x, f);
+        let w = 2.0 * std::f64::consts::PI * f;
+        t.iter()
+            .zip(x)
+            .map(|(ti, xi)| {
+                let (sn, cs) = (w * ti).sin_cos();
+                let e = xi - c0 - a * sn - b * cs;
+                e * e
+            })
+            .sum::<f64>()
+    };
+    let (f, _) = super::linalg::scan_golden(rss, 0.85 * f0, 1.15 * f0, 61, 40);
     f
 }
 

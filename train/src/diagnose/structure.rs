@@ -795,3 +795,35 @@ pub fn residual_vector(st: &Structure, theta: &[f64], series: &[Series], runs: &
         .collect();
     parts.concat()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The discrete filter against the analytic steady-state response to a sine.
+    #[test]
+    fn filter_matches_analytic_sine_response() {
+        let (fnat, z, fs) = (9.0, 0.26, 1.6);
+        let w = 2.0 * std::f64::consts::PI * fnat;
+        let ws = 2.0 * std::f64::consts::PI * fs;
+        let t: Vec<f64> = (0..4000).map(|i| i as f64 / 250.0).collect();
+        let mut v: Vec<f64> = t.iter().map(|t| (ws * t).sin()).collect();
+        filter_in_place(&t, &mut v, 1, w, z);
+        // H(jws) = w^2 / (w^2 - ws^2 + 2 j z w ws)
+        let re = w * w - ws * ws;
+        let im = 2.0 * z * w * ws;
+        let mag = w * w / re.hypot(im);
+        let ph = -im.atan2(re);
+        for i in 3000..4000 {
+            let exact = mag * (ws * t[i] + ph).sin();
+            assert!((v[i] - exact).abs() < 5e-4, "{} {} {}", t[i], v[i], exact);
+        }
+    }
+
+    #[test]
+    fn lag_update_matches_exponential() {
+        // Constant input: x -> u with exp(-dt/tau).
+        let x = lag_update(0.0, 1.0, 1.0, 2.0, 0.5);
+        assert!((x - (1.0 - (-0.25f64).exp())).abs() < 1e-15);
+    }
+}
