@@ -1,105 +1,137 @@
-//! The diagnosis against the independent testbed tunnel (`diagnose::testbed`): each hidden
-//! effect alone, a pair, and clean campaigns, several seeds.
+//! The diagnosis against the independent testbed tunnel (`diagnose::testbed`, a different
+//! truth, test matrix, naming and sampling from `hialpha generate`): each hidden effect alone
+//! at two seeds, two pairs, and clean campaigns. The diagnosis must name exactly the hidden
+//! effects, recover their parameters (tau1 15 %, tau2 25 %, delay 15 %, hysteresis angles
+//! 1.5 deg, balance frequency 10 %, the right column or condition), and gain >= 0.25 on
+//! held-out runs with each finding; on clean campaigns it must find nothing.
 
+use hialpha_train::diagnose::structure::{ConditionCoding, Effect};
 use hialpha_train::diagnose::testbed::{campaign, Hidden};
 use hialpha_train::diagnose::{diagnose, Diagnosis, Options};
-use hialpha_train::diagnose::structure::Effect;
 
 const DEG: f64 = std::f64::consts::PI / 180.0;
 
-fn run(names: &[&str], seed: u64) -> (Hidden, Diagnosis) {
-    let h = Hidden::draw(names, seed);
-    let c = campaign(&h, seed);
-    let d = diagnose(&c, &Options::default()).expect("diagnosis");
-    (h, d)
-}
-
 fn summary(d: &Diagnosis) -> String {
-    let mut s = format!("baseline {:.4} qsrefit {:.4} noise {:.4} final {:.4} unexplained {} time {:.2}s\n", d.baseline_scored.rmse_validation, d.qs_refit.rmse_validation, d.noise_rms_validation, d.final_scored.rmse_validation, d.unexplained, d.run_time_s);
+    let mut s = format!(
+        "baseline {:.4}, final {:.4}, noise {:.4}, unexplained {}\n",
+        d.baseline_scored.rmse_validation, d.final_scored.rmse_validation, d.noise_rms_validation, d.unexplained
+    );
     for f in &d.findings {
-        s.push_str(&format!("  {:?} se {:?} gain {:.3}\n", f.effect, f.se, 1.0 - f.rmse_after / f.rmse_before));
-    }
-    for (i, r) in d.rounds.iter().enumerate() {
-        for c in r {
-            s.push_str(&format!("   r{i} {} {:.4} {:.3} {}/{} {}\n", c.effect, c.rmse_validation, c.step_gain, c.runs_improved, c.runs_worsened, c.significant));
-        }
+        s.push_str(&format!("  finding {:?} gain {:.3}\n", f.effect, 1.0 - f.rmse_after / f.rmse_before));
     }
     s
 }
 
-#[test]
-fn explore() {
-    for names in [vec![], vec!["separation_lag"], vec!["time_delay"], vec!["static_hysteresis"], vec!["measurement_dynamics"], vec!["control_effect"], vec!["condition_effect"]] {
-        let (h, d) = run(&names, 1);
-        println!("=== {names:?} {h:?}\n{}", summary(&d));
-    }
-    let _ = DEG;
-    let _ = |e: &Effect| e.name();
+fn rel(a: f64, b: f64) -> f64 {
+    (a - b).abs() / b.abs()
 }
 
-#[test]
-#[ignore]
-fn debug_filter() {
-    let (h, d) = run(&["measurement_dynamics"], 1);
-    println!("{h:?}");
-    for (i, s) in d.series.iter().enumerate() {
-        let (b, f) = &d.run_errors[i];
-        println!("{} {} k={:?} n={} noise={:.4} base={:.4} final={:.4} val={}", s.id, s.kind.as_str(), s.motion.k, s.len(), s.noise_sd, b.rmse, f.rmse, d.val.contains(&i));
-    }
-}
-
-#[test]
-#[ignore]
-fn debug_resid() {
-    use hialpha_train::diagnose::prep::harmonic_fit;
-    let (_h, d) = run(&["measurement_dynamics"], 1);
-    for (i, s) in d.series.iter().enumerate() {
-        if !s.id.starts_with("large-v25") { continue; }
-        let f = s.motion.frequency_hz.unwrap();
-        let r: Vec<f64> = s.y.iter().zip(&d.predictions[i].1).map(|(a, b)| a - b).collect();
-        let mut line = format!("{} ", s.id);
-        for h in 1..=5 {
-            let (_, a, b) = harmonic_fit(&s.t_s, &r, f * h as f64);
-            line += &format!("h{h}={:.4} ", a.hypot(b));
+fn check(names: &[&str], seed: u64) {
+    let h = Hidden::draw(names, seed);
+    let c = campaign(&h, seed);
+    let d = diagnose(&c, &Options::default()).expect("diagnosis");
+    let why = format!("hidden {h:?}\n{}", summary(&d));
+    let mut found: Vec<&str> = d.findings.iter().map(|f| f.effect.name()).collect();
+    found.sort();
+    let mut want: Vec<&str> = names.to_vec();
+    want.sort();
+    assert_eq!(found, want, "named effects differ\n{why}");
+    for f in &d.findings {
+        let gain = 1.0 - f.rmse_after / f.rmse_before;
+        assert!(gain >= 0.25, "gain {gain:.3} of {:?} below 0.25\n{why}", f.effect);
+        match &f.effect {
+            Effect::SeparationLag { tau1, tau2, .. } => {
+                let (t1, t2) = h.separation_lag.expect("lag hidden");
+                assert!(rel(*tau1, t1) <= 0.15, "tau1 {tau1} vs {t1}\n{why}");
+                assert!(rel(*tau2, t2) <= 0.25, "tau2 {tau2} vs {t2}\n{why}");
+            }
+            Effect::TimeDelay { delay_s } => {
+                let d0 = h.time_delay_s.expect("delay hidden");
+                assert!(rel(*delay_s, d0) <= 0.15, "delay {delay_s} vs {d0}\n{why}");
+            }
+            Effect::StaticHysteresis { alpha_up_rad, alpha_down_rad } => {
+                let (up, down, _) = h.static_hysteresis.expect("hysteresis hidden");
+                assert!((alpha_up_rad / DEG - up).abs() <= 1.5, "alpha_up {} vs {up}\n{why}", alpha_up_rad / DEG);
+                assert!((alpha_down_rad / DEG - down).abs() <= 1.5, "alpha_down {} vs {down}\n{why}", alpha_down_rad / DEG);
+            }
+            Effect::MeasurementDynamics { natural_frequency_hz, .. } => {
+                let (fnat, _) = h.measurement_dynamics.expect("filter hidden");
+                assert!(rel(*natural_frequency_hz, fnat) <= 0.10, "f_n {natural_frequency_hz} vs {fnat}\n{why}");
+            }
+            Effect::ControlEffect { column } => assert_eq!(column, "canard_deg", "{why}"),
+            Effect::ConditionEffect { key, coding } => {
+                assert_eq!(key, "config", "{why}");
+                assert!(matches!(coding, ConditionCoding::Levels { .. }), "{why}");
+            }
+            other => panic!("unexpected finding {other:?}\n{why}"),
         }
-        // first 10% vs rest
-        let n = r.len();
-        let e1 = (r[..n / 10].iter().map(|x| x * x).sum::<f64>() / (n / 10) as f64).sqrt();
-        let e2 = (r[n / 10..].iter().map(|x| x * x).sum::<f64>() / (n - n / 10) as f64).sqrt();
-        line += &format!("first10%={e1:.4} rest={e2:.4}");
-        println!("{line}");
     }
-    println!("{:?}", d.final_scored.structure.effects);
-}
-
-#[test]
-#[ignore]
-fn debug_start() {
-    let (_h, d) = run(&["measurement_dynamics"], 1);
-    for (i, s) in d.series.iter().enumerate() {
-        if s.id != "large-v25-f0.4-A" { continue; }
-        println!("warm {:?}", s.warm.as_ref().map(|w| (w.1, w.0.t_s[0], w.0.t_s[w.1 - 1], w.0.t_s[w.1])));
-        for j in (0..120).step_by(6) {
-            println!("{:.3} a={:.2} y={:.4} p={:.4} base={:.4}", s.t_s[j], s.alpha_rad[j].to_degrees(), s.y[j], d.predictions[i].1[j], d.predictions[i].0[j]);
-        }
+    if names.is_empty() {
+        assert!(d.findings.is_empty(), "false alarm\n{why}");
     }
 }
 
 #[test]
-#[ignore]
-fn debug_seam() {
-    let (_h, d) = run(&["measurement_dynamics"], 1);
-    let st = &d.final_scored.structure;
-    for s in d.series.iter() {
-        if s.id != "large-v25-f0.4-A" { continue; }
-        let (e, m) = s.warm.as_ref().unwrap();
-        let des = st.design(e);
-        let th = &d.final_scored.theta;
-        for j in (m - 5)..(m + 5) {
-            println!("{j} t={:.4} a={:.3} adot={:.3} fixed={:.4} pred={:.4}", e.t_s[j], e.alpha_rad[j].to_degrees(), e.alpha_dot_rad_s[j], des.fixed[j], des.predict(j, th));
-        }
-        for j in (0..300).step_by(30) {
-            println!("{j} t={:.4} a={:.3} fixed={:.4} pred={:.4}", e.t_s[j], e.alpha_rad[j].to_degrees(), des.fixed[j], des.predict(j, th));
-        }
-    }
+fn clean_seed_1() {
+    check(&[], 1);
+}
+#[test]
+fn clean_seed_2() {
+    check(&[], 2);
+}
+#[test]
+fn separation_lag_seed_1() {
+    check(&["separation_lag"], 1);
+}
+#[test]
+fn separation_lag_seed_2() {
+    check(&["separation_lag"], 2);
+}
+#[test]
+fn time_delay_seed_1() {
+    check(&["time_delay"], 1);
+}
+#[test]
+fn time_delay_seed_2() {
+    check(&["time_delay"], 2);
+}
+#[test]
+fn static_hysteresis_seed_1() {
+    check(&["static_hysteresis"], 1);
+}
+#[test]
+fn static_hysteresis_seed_2() {
+    check(&["static_hysteresis"], 2);
+}
+#[test]
+fn measurement_dynamics_seed_1() {
+    check(&["measurement_dynamics"], 1);
+}
+#[test]
+fn measurement_dynamics_seed_2() {
+    check(&["measurement_dynamics"], 2);
+}
+#[test]
+fn control_effect_seed_1() {
+    check(&["control_effect"], 1);
+}
+#[test]
+fn control_effect_seed_2() {
+    check(&["control_effect"], 2);
+}
+#[test]
+fn condition_effect_seed_1() {
+    check(&["condition_effect"], 1);
+}
+#[test]
+fn condition_effect_seed_2() {
+    check(&["condition_effect"], 2);
+}
+#[test]
+fn pair_lag_and_control_seed_3() {
+    check(&["separation_lag", "control_effect"], 3);
+}
+#[test]
+fn pair_delay_and_condition_seed_4() {
+    check(&["time_delay", "condition_effect"], 4);
 }

@@ -12,8 +12,11 @@ use crate::campaign::RunKind;
 
 const DEG: f64 = std::f64::consts::PI / 180.0;
 
-/// Largest amplitude (deg) of a "small-amplitude" oscillation (damping runs).
-pub const SMALL_AMPLITUDE_DEG: f64 = 6.0;
+/// Largest amplitude (deg) of a "small-amplitude" oscillation, the runs damping derivatives
+/// come from. Derivative tests use 1-3 deg so that the static curve is close to linear over
+/// the swing; larger oscillations (5 deg and up) are dynamic-stall tests whose out-of-phase
+/// part is not a derivative.
+pub const SMALL_AMPLITUDE_DEG: f64 = 3.5;
 
 /// The identified baseline.
 #[derive(Debug, Clone)]

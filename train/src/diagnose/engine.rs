@@ -147,7 +147,7 @@ fn significance(data: &Data, reference: &[f64], cand: &Scored, ref_rmse: f64) ->
 
 /// Candidate condition effects: categorical keys seen at two or more levels in training and
 /// at no held-out level unseen in training; numeric keys with more than four distinct values
-/// (not one per run) as a linear trend.
+/// (not one per run) and a spread of at least 5 % of their mean, as a linear trend.
 fn condition_candidates(series: &[Series], train: &[usize], val: &[usize]) -> Vec<Effect> {
     let mut out = Vec::new();
     let cats = categorical_keys(series);
@@ -211,7 +211,9 @@ fn condition_candidates(series: &[Series], train: &[usize], val: &[usize]) -> Ve
         let tv: Vec<f64> = src.iter().map(|&i| vals[i]).collect();
         let mean = tv.iter().sum::<f64>() / tv.len() as f64;
         let sd = (train.iter().map(|&i| (vals[i] - mean).powi(2)).sum::<f64>() / train.len() as f64).sqrt();
-        if sd > 0.0 {
+        // A spread of a few per cent (Reynolds numbers of one nominal setting) is scatter
+        // between runs, not a covariate.
+        if sd > 0.05 * mean.abs() {
             out.push(Effect::ConditionEffect {
                 key: key.clone(),
                 coding: ConditionCoding::Numeric { mean, scale: sd },
@@ -406,6 +408,23 @@ pub fn diagnose(c: &Campaign, opts: &Options) -> anyhow::Result<Diagnosis> {
             before,
         });
         current = sc;
+    }
+    // With two or more findings, refit the earlier ones' nonlinear parameters jointly.
+    if findings.len() >= 2 {
+        let ses: Vec<Vec<f64>> = findings.iter().map(|f| f.se.clone()).collect();
+        let (pst, pses) = search::polish(&data, &current.structure, &ses);
+        if let Some(sc) = data.score(&pst) {
+            if sc.rmse_validation <= current.rmse_validation {
+                for (k, f) in findings.iter_mut().enumerate() {
+                    f.effect = pst.effects[k].clone();
+                    f.se = pses[k].clone();
+                }
+                if let Some(last) = findings.last_mut() {
+                    last.rmse_after = sc.rmse_validation;
+                }
+                current = sc;
+            }
+        }
     }
     let (base_pred, base_res) = residuals(&baseline_scored.structure, &baseline_scored.theta, &series);
     let (fin_pred, fin_res) = residuals(&current.structure, &current.theta, &series);

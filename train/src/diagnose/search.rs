@@ -56,7 +56,11 @@ impl Data<'_> {
     /// Solves the linear unknowns on training runs and scores on validation runs.
     pub fn score(&self, st: &Structure) -> Option<Scored> {
         let lf = fit_linear(st, self.series, &self.train)?;
-        Some(self.score_with(st.clone(), lf.theta, lf.mse))
+        if !lf.theta.iter().all(|v| v.is_finite()) {
+            return None;
+        }
+        let sc = self.score_with(st.clone(), lf.theta, lf.mse);
+        sc.rmse_validation.is_finite().then_some(sc)
     }
 
     /// Scores given linear unknowns.
@@ -75,7 +79,10 @@ impl Data<'_> {
 
     /// Training cost of `st` (weighted MSE), infinite when it cannot be solved.
     fn cost(&self, st: &Structure) -> f64 {
-        fit_linear(st, self.series, &self.train).map_or(f64::INFINITY, |f| f.mse)
+        fit_linear(st, self.series, &self.train)
+            .map(|f| f.mse)
+            .filter(|v| v.is_finite())
+            .unwrap_or(f64::INFINITY)
     }
 }
 
@@ -119,12 +126,17 @@ fn with_last(base: &Structure, e: Effect) -> Structure {
 /// Levenberg-Marquardt over the last effect's nonlinear parameters; returns the best
 /// structure and the standard errors of its nonlinear parameters.
 fn lm_last(data: &Data, start: &Structure, coords: &[Coord], steps: &[f64], max_iter: usize) -> (Structure, Vec<f64>) {
-    let last = start.effects.last().cloned().expect("an effect to fit");
+    lm_effect(data, start, start.effects.len() - 1, coords, steps, max_iter)
+}
+
+/// Levenberg-Marquardt over the nonlinear parameters of effect `which` (others fixed).
+fn lm_effect(data: &Data, start: &Structure, which: usize, coords: &[Coord], steps: &[f64], max_iter: usize) -> (Structure, Vec<f64>) {
+    let last = start.effects[which].clone();
     let q = coords.len();
     let build = |u: &[f64]| {
         let p: Vec<f64> = u.iter().zip(coords).map(|(v, c)| c.to_p(*v)).collect();
         let mut st = start.clone();
-        *st.effects.last_mut().expect("nonempty") = last.with_nonlinear(&p);
+        st.effects[which] = last.with_nonlinear(&p);
         st
     };
     let resid = |u: &[f64]| -> Option<Vec<f64>> {
@@ -258,6 +270,30 @@ fn curvature_se(data: &Data, st: &Structure, h: &[f64]) -> Vec<f64> {
         .collect()
 }
 
+fn best_n(data: &Data, base: &Structure, trials: Vec<Effect>, n: usize) -> Vec<Structure> {
+    let mut costs: Vec<(f64, Structure)> = trials
+        .into_iter()
+        .map(|e| {
+            let st = with_last(base, e);
+            (data.cost(&st), st)
+        })
+        .filter(|c| c.0.is_finite())
+        .collect();
+    costs.sort_by(|a, b| a.0.total_cmp(&b.0));
+    costs.into_iter().take(n).map(|c| c.1).collect()
+}
+
+/// LM from several starts; the one with the lowest training cost wins.
+fn multi_lm(data: &Data, starts: Vec<Structure>, coords: &[Coord], steps: &[f64], iters: usize) -> Option<(Structure, Vec<f64>)> {
+    starts
+        .iter()
+        .map(|st| lm_last(data, st, coords, steps, iters))
+        .map(|(st, se)| (data.cost(&st), st, se))
+        .filter(|c| c.0.is_finite())
+        .min_by(|a, b| a.0.total_cmp(&b.0))
+        .map(|c| (c.1, c.2))
+}
+
 fn best_of(data: &Data, base: &Structure, trials: Vec<Effect>) -> Option<Structure> {
     let costs: Vec<(f64, Structure)> = trials
         .into_iter()
@@ -320,9 +356,9 @@ pub fn fit_separation_lag(data: &Data, base: &Structure) -> Option<(Structure, V
             }
         }
     }
-    let start = best_of(data, base, trials)?;
+    let starts = best_n(data, base, trials, 3);
     let coords = [Coord::Log, Coord::Lin, Coord::Lin, Coord::Log];
-    Some(lm_last(data, &start, &coords, &[0.02, 0.05, 0.2 * DEG, 0.03], 30))
+    multi_lm(data, starts, &coords, &[0.02, 0.05, 0.2 * DEG, 0.03], 30)
 }
 
 /// Fits second-order separation dynamics added to `base`, starting from a fitted lag.
@@ -425,6 +461,39 @@ pub fn fit_measurement(data: &Data, base: &Structure) -> Option<(Structure, Vec<
     }
     let start = best_of(data, base, trials)?;
     Some(lm_last(data, &start, &[Coord::Log, Coord::Log], &[0.02, 0.03], 30))
+}
+
+/// Refits the nonlinear parameters of every earlier effect with the others in place (one
+/// coordinate pass): an effect fitted before a later one was known carries the later one's
+/// residual in its estimate. Returns the structure and each effect's standard errors.
+pub fn polish(data: &Data, st: &Structure, se: &[Vec<f64>]) -> (Structure, Vec<Vec<f64>>) {
+    let mut cur = st.clone();
+    let mut ses = se.to_vec();
+    for j in 0..cur.effects.len() {
+        let spec: Option<(Vec<Coord>, Vec<f64>)> = match &cur.effects[j] {
+            Effect::SeparationLag { .. } => Some((
+                vec![Coord::Log, Coord::Lin, Coord::Lin, Coord::Log],
+                vec![0.02, 0.05, 0.2 * DEG, 0.03],
+            )),
+            Effect::SecondOrderStall { .. } => Some((
+                vec![Coord::Log, Coord::Log, Coord::Lin, Coord::Lin, Coord::Log],
+                vec![0.02, 0.02, 0.05, 0.2 * DEG, 0.03],
+            )),
+            Effect::MeasurementDynamics { .. } => Some((vec![Coord::Log, Coord::Log], vec![0.02, 0.03])),
+            Effect::TimeDelay { .. } => Some((vec![Coord::Log], vec![0.02])),
+            _ => None,
+        };
+        if let Some((coords, steps)) = spec {
+            let (next, e) = lm_effect(data, &cur, j, &coords, &steps, 15);
+            if data.cost(&next) <= data.cost(&cur) {
+                cur = next;
+                if let Some(slot) = ses.get_mut(j) {
+                    *slot = e;
+                }
+            }
+        }
+    }
+    (cur, ses)
 }
 
 /// Adds an effect with no nonlinear parameters (control, condition).

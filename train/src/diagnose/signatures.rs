@@ -270,10 +270,10 @@ pub fn measure(series: &[Series], resid: &[Vec<f64>]) -> Signatures {
         let m: Vec<usize> = series.iter().enumerate().filter(|(_, s)| s.kind.as_str() == kind).map(|(i, _)| i).collect();
         group(format!("kind {kind}"), m, &mut sig);
     }
-    let small: Vec<usize> = osc.iter().filter(|x| series[x.1].motion.amplitude_deg <= 6.0).map(|x| x.1).collect();
-    let large: Vec<usize> = osc.iter().filter(|x| series[x.1].motion.amplitude_deg > 6.0).map(|x| x.1).collect();
-    group("amplitude <= 6 deg".into(), small, &mut sig);
-    group("amplitude > 6 deg".into(), large, &mut sig);
+    let small: Vec<usize> = osc.iter().filter(|x| series[x.1].motion.amplitude_deg <= super::baseline::SMALL_AMPLITUDE_DEG).map(|x| x.1).collect();
+    let large: Vec<usize> = osc.iter().filter(|x| series[x.1].motion.amplitude_deg > super::baseline::SMALL_AMPLITUDE_DEG).map(|x| x.1).collect();
+    group(format!("amplitude <= {} deg", super::baseline::SMALL_AMPLITUDE_DEG), small, &mut sig);
+    group(format!("amplitude > {} deg", super::baseline::SMALL_AMPLITUDE_DEG), large, &mut sig);
     let mut keys: BTreeMap<String, BTreeMap<String, Vec<usize>>> = BTreeMap::new();
     for (i, s) in series.iter().enumerate() {
         for (k, v) in &s.conditions {

@@ -3,9 +3,9 @@
 //! Runs are grouped into strata by kind, by every categorical run condition (numeric
 //! conditions with at most four distinct values count as categorical; a key whose value differs
 //! in every run is a label, not a covariate, and is ignored), by measured frequency (bins 20 %
-//! wide on a log scale) and by amplitude class (small <= 6 deg, large). Inside a stratum runs
+//! wide on a log scale) and by amplitude class (small <= 3.5 deg, large). Inside a stratum runs
 //! are ordered by the SHA-256 of their id, so neither file order nor id spelling conventions
-//! of a generator decide which runs are held out; the first quarter in that order (rounded
+//! of a generator decide which runs are held out; the first third in that order (rounded
 //! down, at least one when a stratum has two or more runs) is held out, and at least one run of every stratum
 //! stays in training. Static runs are held out only from strata with three or more of them,
 //! because the static table is the baseline's foundation.
@@ -16,7 +16,7 @@ use sha2::{Digest, Sha256};
 use std::collections::BTreeMap;
 
 /// The split rule's name, as written in the report.
-pub const SPLIT_RULE: &str = "stratified-by-run/1: strata = kind x categorical conditions x frequency bin (20 % log) x amplitude class (<= 6 deg); in each stratum runs ordered by SHA-256(id), first quarter held out (at least one of two or more), static runs only from strata of three or more";
+pub const SPLIT_RULE: &str = "stratified-by-run/1: strata = kind x categorical conditions x frequency bin (20 % log) x amplitude class (<= 3.5 deg); in each stratum runs ordered by SHA-256(id), first third held out (at least one of two or more), static runs only from strata of three or more";
 
 /// Keys of conditions that act as categories (for strata and condition effects), with the
 /// spelling of each run's level.
@@ -69,7 +69,7 @@ pub fn split(series: &[Series]) -> Vec<bool> {
             key.push_str(&format!("|f{}", (f.ln() / 1.2f64.ln()).round() as i64));
         }
         if !s.is_static() {
-            key.push_str(if s.motion.amplitude_deg <= 6.0 { "|small" } else { "|large" });
+            key.push_str(if s.motion.amplitude_deg <= super::baseline::SMALL_AMPLITUDE_DEG { "|small" } else { "|large" });
         }
         strata.entry(key).or_default().push(i);
     }
@@ -82,7 +82,7 @@ pub fn split(series: &[Series]) -> Vec<bool> {
         if n < min_n {
             continue;
         }
-        let n_val = (n / 4).max(1).min(n - 1);
+        let n_val = (n / 3).max(1).min(n - 1);
         for &i in members.iter().take(n_val) {
             held[i] = true;
         }
