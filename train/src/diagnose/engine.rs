@@ -18,7 +18,7 @@ pub const MIN_STEP_GAIN: f64 = 0.20;
 /// Held-out RMSE within this factor of the noise floor: nothing left to explain.
 pub const NOISE_FLOOR_FACTOR: f64 = 1.15;
 /// The significance rule, in words, for the report.
-pub const SIGNIFICANCE_RULE: &str = "an extension is added when (1) the held-out RMSE is at least 1.15 x the noise floor (estimated from second differences of the measured coefficient in the held-out runs), (2) it cuts the held-out RMSE by at least 20 % against the current model (and, for the first finding, also against the quasi-steady model with its damping refitted by least squares, so that a better damping fit alone never counts as a finding), and (3) the cut is consistent over runs: among held-out runs whose MSE changes by more than 4 %, at least three in four improve";
+pub const SIGNIFICANCE_RULE: &str = "an extension is added when (1) the held-out RMSE is at least 1.15 x the noise floor (estimated from second differences of the measured coefficient in the held-out runs), (2) it cuts the held-out RMSE by at least 20 % against the current model, and the first finding also by at least 10 % against the quasi-steady model with its damping refitted by least squares (so that a better damping fit alone never counts as a finding), and (3) the cut is consistent over runs: among held-out runs whose MSE changes by more than 4 %, at least three in four improve";
 
 /// Options of a diagnosis.
 #[derive(Debug, Clone)]
@@ -121,11 +121,14 @@ pub struct Diagnosis {
     pub run_time_s: f64,
 }
 
+/// Node spacing (deg) of the damping and increment tables.
+const GRID_STEP_DEG: f64 = 2.5;
+
 /// The coarse grid of the linear tables over the alpha range of the data.
 fn coarse_grid(series: &[Series]) -> Grid {
     let (lo, hi) = baseline::alpha_range(series);
     let span = (hi - lo).max(1e-3);
-    let n = ((span / (2.5 * DEG)).round() as usize + 1).clamp(5, 20);
+    let n = ((span / (GRID_STEP_DEG * DEG)).round() as usize + 1).clamp(5, 20);
     Grid::uniform(lo, lo + span, n)
 }
 
@@ -143,6 +146,14 @@ fn significance(data: &Data, reference: &[f64], cand: &Scored, ref_rmse: f64) ->
     let _ = data;
     let ok = step_gain >= MIN_STEP_GAIN && improved >= 1 && improved >= 3 * worse;
     (step_gain, improved, worse, ok)
+}
+
+/// The first finding must also beat the quasi-steady model with its damping refitted by least
+/// squares by this fraction (a better damping fit alone is not an effect).
+pub const MIN_GAIN_OVER_REFIT: f64 = 0.10;
+
+fn beats_refit(cand: &Scored, refit: &Scored) -> bool {
+    1.0 - cand.rmse_validation / refit.rmse_validation >= MIN_GAIN_OVER_REFIT
 }
 
 /// Candidate condition effects: categorical keys seen at two or more levels in training and
@@ -328,12 +339,8 @@ pub fn diagnose(c: &Campaign, opts: &Options) -> anyhow::Result<Diagnosis> {
         if current.rmse_validation < NOISE_FLOOR_FACTOR * noise_rms_validation {
             break;
         }
-        // The comparator: the current model; for the first finding also the refitted QS.
-        let (ref_rmse, ref_mse) = if findings.is_empty() && qs_refit.rmse_validation < current.rmse_validation {
-            (qs_refit.rmse_validation, qs_refit.val_mse.clone())
-        } else {
-            (current.rmse_validation, current.val_mse.clone())
-        };
+        let (ref_rmse, ref_mse) = (current.rmse_validation, current.val_mse.clone());
+        let first = findings.is_empty();
         let st = &current.structure;
         let has = |name: &str| st.effects.iter().any(|e| e.name() == name);
         let mut fits: Vec<(Structure, Vec<f64>)> = Vec::new();
@@ -367,6 +374,7 @@ pub fn diagnose(c: &Campaign, opts: &Options) -> anyhow::Result<Diagnosis> {
                 let mut sc = data.score(&s)?;
                 sc.se = se;
                 let (g, imp, wor, ok) = significance(&data, &ref_mse, &sc, ref_rmse);
+                let ok = ok && (!first || beats_refit(&sc, &qs_refit));
                 let eff = s.effects.last().expect("candidate effect");
                 // A second-order stall must beat the first-order lag clearly to be preferred
                 // (it contains the lag as a special case); checked below.
