@@ -14,10 +14,17 @@ const DEG: f64 = std::f64::consts::PI / 180.0;
 fn summary(d: &Diagnosis) -> String {
     let mut s = format!(
         "baseline {:.4}, final {:.4}, noise {:.4}, unexplained {}\n",
-        d.baseline_scored.rmse_validation, d.final_scored.rmse_validation, d.noise_rms_validation, d.unexplained
+        d.baseline_scored.rmse_validation,
+        d.final_scored.rmse_validation,
+        d.noise_rms_validation,
+        d.unexplained
     );
     for f in &d.findings {
-        s.push_str(&format!("  finding {:?} gain {:.3}\n", f.effect, 1.0 - f.rmse_after / f.rmse_before));
+        s.push_str(&format!(
+            "  finding {:?} gain {:.3}\n",
+            f.effect,
+            1.0 - f.rmse_after / f.rmse_before
+        ));
     }
     s
 }
@@ -38,7 +45,11 @@ fn check(names: &[&str], seed: u64) {
     assert_eq!(found, want, "named effects differ\n{why}");
     for f in &d.findings {
         let gain = 1.0 - f.rmse_after / f.rmse_before;
-        assert!(gain >= 0.25, "gain {gain:.3} of {:?} below 0.25\n{why}", f.effect);
+        assert!(
+            gain >= 0.25,
+            "gain {gain:.3} of {:?} below 0.25\n{why}",
+            f.effect
+        );
         match &f.effect {
             Effect::SeparationLag { tau1, tau2, .. } => {
                 let (t1, t2) = h.separation_lag.expect("lag hidden");
@@ -49,14 +60,31 @@ fn check(names: &[&str], seed: u64) {
                 let d0 = h.time_delay_s.expect("delay hidden");
                 assert!(rel(*delay_s, d0) <= 0.15, "delay {delay_s} vs {d0}\n{why}");
             }
-            Effect::StaticHysteresis { alpha_up_rad, alpha_down_rad } => {
+            Effect::StaticHysteresis {
+                alpha_up_rad,
+                alpha_down_rad,
+            } => {
                 let (up, down, _) = h.static_hysteresis.expect("hysteresis hidden");
-                assert!((alpha_up_rad / DEG - up).abs() <= 1.5, "alpha_up {} vs {up}\n{why}", alpha_up_rad / DEG);
-                assert!((alpha_down_rad / DEG - down).abs() <= 1.5, "alpha_down {} vs {down}\n{why}", alpha_down_rad / DEG);
+                assert!(
+                    (alpha_up_rad / DEG - up).abs() <= 1.5,
+                    "alpha_up {} vs {up}\n{why}",
+                    alpha_up_rad / DEG
+                );
+                assert!(
+                    (alpha_down_rad / DEG - down).abs() <= 1.5,
+                    "alpha_down {} vs {down}\n{why}",
+                    alpha_down_rad / DEG
+                );
             }
-            Effect::MeasurementDynamics { natural_frequency_hz, .. } => {
+            Effect::MeasurementDynamics {
+                natural_frequency_hz,
+                ..
+            } => {
                 let (fnat, _) = h.measurement_dynamics.expect("filter hidden");
-                assert!(rel(*natural_frequency_hz, fnat) <= 0.10, "f_n {natural_frequency_hz} vs {fnat}\n{why}");
+                assert!(
+                    rel(*natural_frequency_hz, fnat) <= 0.10,
+                    "f_n {natural_frequency_hz} vs {fnat}\n{why}"
+                );
             }
             Effect::ControlEffect { column } => assert_eq!(column, "canard_deg", "{why}"),
             Effect::ConditionEffect { key, coding } => {

@@ -48,7 +48,11 @@ impl Data<'_> {
             .map(|&i| {
                 let s = &self.series[i];
                 let p = predict(st, theta, s);
-                s.y.iter().zip(&p).map(|(a, b)| (a - b) * (a - b)).sum::<f64>() / s.len() as f64
+                s.y.iter()
+                    .zip(&p)
+                    .map(|(a, b)| (a - b) * (a - b))
+                    .sum::<f64>()
+                    / s.len() as f64
             })
             .collect()
     }
@@ -125,12 +129,32 @@ fn with_last(base: &Structure, e: Effect) -> Structure {
 
 /// Levenberg-Marquardt over the last effect's nonlinear parameters; returns the best
 /// structure and the standard errors of its nonlinear parameters.
-fn lm_last(data: &Data, start: &Structure, coords: &[Coord], steps: &[f64], max_iter: usize) -> (Structure, Vec<f64>) {
-    lm_effect(data, start, start.effects.len() - 1, coords, steps, max_iter)
+fn lm_last(
+    data: &Data,
+    start: &Structure,
+    coords: &[Coord],
+    steps: &[f64],
+    max_iter: usize,
+) -> (Structure, Vec<f64>) {
+    lm_effect(
+        data,
+        start,
+        start.effects.len() - 1,
+        coords,
+        steps,
+        max_iter,
+    )
 }
 
 /// Levenberg-Marquardt over the nonlinear parameters of effect `which` (others fixed).
-fn lm_effect(data: &Data, start: &Structure, which: usize, coords: &[Coord], steps: &[f64], max_iter: usize) -> (Structure, Vec<f64>) {
+fn lm_effect(
+    data: &Data,
+    start: &Structure,
+    which: usize,
+    coords: &[Coord],
+    steps: &[f64],
+    max_iter: usize,
+) -> (Structure, Vec<f64>) {
     let last = start.effects[which].clone();
     let q = coords.len();
     let build = |u: &[f64]| {
@@ -144,7 +168,12 @@ fn lm_effect(data: &Data, start: &Structure, which: usize, coords: &[Coord], ste
         let lf = fit_linear(&st, data.series, &data.train)?;
         Some(residual_vector(&st, &lf.theta, data.series, &data.train))
     };
-    let mut u: Vec<f64> = last.nonlinear().iter().zip(coords).map(|(p, c)| c.to_u(*p)).collect();
+    let mut u: Vec<f64> = last
+        .nonlinear()
+        .iter()
+        .zip(coords)
+        .map(|(p, c)| c.to_u(*p))
+        .collect();
     let Some(mut r) = resid(&u) else {
         return (start.clone(), vec![f64::NAN; q]);
     };
@@ -218,7 +247,11 @@ fn lm_effect(data: &Data, start: &Structure, which: usize, coords: &[Coord], ste
             b[a * q + c] = (0..r.len()).map(|i| j[a][i] * j[c][i] * r[i] * r[i]).sum();
         }
     }
-    let rho = autocorrelation(&r, 1).first().copied().unwrap_or(0.0).clamp(0.0, 0.99);
+    let rho = autocorrelation(&r, 1)
+        .first()
+        .copied()
+        .unwrap_or(0.0)
+        .clamp(0.0, 0.99);
     let inflate = (1.0 + rho) / (1.0 - rho);
     let se = match spd_inverse(&m, q) {
         Some(mi) => {
@@ -234,7 +267,9 @@ fn lm_effect(data: &Data, start: &Structure, which: usize, coords: &[Coord], ste
                     cov[a * q + c] = s * inflate;
                 }
             }
-            (0..q).map(|a| cov[a * q + a].max(0.0).sqrt() * coords[a].deriv(u[a]).abs()).collect()
+            (0..q)
+                .map(|a| cov[a * q + a].max(0.0).sqrt() * coords[a].deriv(u[a]).abs())
+                .collect()
         }
         None => vec![f64::NAN; q],
     };
@@ -284,7 +319,13 @@ fn best_n(data: &Data, base: &Structure, trials: Vec<Effect>, n: usize) -> Vec<S
 }
 
 /// LM from several starts; the one with the lowest training cost wins.
-fn multi_lm(data: &Data, starts: Vec<Structure>, coords: &[Coord], steps: &[f64], iters: usize) -> Option<(Structure, Vec<f64>)> {
+fn multi_lm(
+    data: &Data,
+    starts: Vec<Structure>,
+    coords: &[Coord],
+    steps: &[f64],
+    iters: usize,
+) -> Option<(Structure, Vec<f64>)> {
     starts
         .iter()
         .map(|st| lm_last(data, st, coords, steps, iters))
@@ -362,10 +403,19 @@ pub fn fit_separation_lag(data: &Data, base: &Structure) -> Option<(Structure, V
 }
 
 /// Fits second-order separation dynamics added to `base`, starting from a fitted lag.
-pub fn fit_second_order(data: &Data, base: &Structure, lag: Option<&Effect>) -> Option<(Structure, Vec<f64>)> {
+pub fn fit_second_order(
+    data: &Data,
+    base: &Structure,
+    lag: Option<&Effect>,
+) -> Option<(Structure, Vec<f64>)> {
     let ((lo, hi), _) = dynamic_range(data);
     let (t1, t2, a_s, w) = match lag {
-        Some(Effect::SeparationLag { tau1, tau2, alpha_star_rad, width_rad }) => (*tau1, *tau2, *alpha_star_rad, *width_rad),
+        Some(Effect::SeparationLag {
+            tau1,
+            tau2,
+            alpha_star_rad,
+            width_rad,
+        }) => (*tau1, *tau2, *alpha_star_rad, *width_rad),
         _ => (3.0, 1.0, 0.5 * (lo + hi), 3.0 * DEG),
     };
     let mut trials = Vec::new();
@@ -382,7 +432,13 @@ pub fn fit_second_order(data: &Data, base: &Structure, lag: Option<&Effect>) -> 
     }
     let start = best_of(data, base, trials)?;
     let coords = [Coord::Log, Coord::Log, Coord::Lin, Coord::Lin, Coord::Log];
-    Some(lm_last(data, &start, &coords, &[0.02, 0.02, 0.05, 0.2 * DEG, 0.03], 30))
+    Some(lm_last(
+        data,
+        &start,
+        &coords,
+        &[0.02, 0.02, 0.05, 0.2 * DEG, 0.03],
+        30,
+    ))
 }
 
 /// Fits a pure time delay added to `base` (scan plus golden section on the delay).
@@ -460,7 +516,13 @@ pub fn fit_measurement(data: &Data, base: &Structure) -> Option<(Structure, Vec<
         }
     }
     let start = best_of(data, base, trials)?;
-    Some(lm_last(data, &start, &[Coord::Log, Coord::Log], &[0.02, 0.03], 30))
+    Some(lm_last(
+        data,
+        &start,
+        &[Coord::Log, Coord::Log],
+        &[0.02, 0.03],
+        30,
+    ))
 }
 
 /// Refits the nonlinear parameters of every earlier effect with the others in place (one
@@ -479,7 +541,9 @@ pub fn polish(data: &Data, st: &Structure, se: &[Vec<f64>]) -> (Structure, Vec<V
                 vec![Coord::Log, Coord::Log, Coord::Lin, Coord::Lin, Coord::Log],
                 vec![0.02, 0.02, 0.05, 0.2 * DEG, 0.03],
             )),
-            Effect::MeasurementDynamics { .. } => Some((vec![Coord::Log, Coord::Log], vec![0.02, 0.03])),
+            Effect::MeasurementDynamics { .. } => {
+                Some((vec![Coord::Log, Coord::Log], vec![0.02, 0.03]))
+            }
             Effect::TimeDelay { .. } => Some((vec![Coord::Log], vec![0.02])),
             _ => None,
         };
