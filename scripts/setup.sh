@@ -25,6 +25,13 @@ for comp in rustfmt clippy; do
   rustup component list --installed | grep -q "^$comp" || rustup component add "$comp"
 done
 
+# cargo-fuzz (from crates.io) for the C ABI's bounded fuzz run (scripts/test.d/20-ffi.sh); it
+# drives the machine's nightly toolchain.
+if ! command -v cargo-fuzz >/dev/null 2>&1; then
+  echo "setup: installing cargo-fuzz"
+  cargo install --locked cargo-fuzz
+fi
+
 venv="$here/.venv"
 if [ ! -x "$venv/bin/python" ]; then
   echo "setup: creating Python venv $venv"

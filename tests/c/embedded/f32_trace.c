@@ -60,8 +60,12 @@ static void run_kind(int kind) {
     int k;
     HialphaStatus s;
 
-    expect(hialpha_aero_f32_init(kind, storage.bytes, sizeof storage.bytes, &m), HIALPHA_OK,
-           "init", kind, 0);
+    s = hialpha_aero_f32_init(kind, storage.bytes, sizeof storage.bytes, &m);
+    if (s == HIALPHA_ERR_MODEL_UNAVAILABLE) {
+        printf("%d unavailable\n", kind);
+        return;
+    }
+    expect(s, HIALPHA_OK, "init", kind, 0);
     if (m == NULL) return;
     expect(hialpha_aero_f32_set_tau1(m, 2.5f), HIALPHA_OK, "set_tau1", kind, 0);
     expect(hialpha_aero_f32_set_tau2(m, 0.75f), HIALPHA_OK, "set_tau2", kind, 0);
