@@ -28,10 +28,13 @@
 //! ## State
 //! [`AeroState`] is `Copy`, holds no pointers, and round-trips bit-exactly through
 //! [`AeroState::to_bytes`] / [`AeroState::from_bytes`]: little-endian, `SERIALIZED_LEN` bytes,
-//! header `b"HAAS"`, format version, float width (4 or 8), model kind, then the fields.
+//! header `b"HAAS"`, format version, float width (4 or 8), model kind, a reserved 0 byte, then
+//! the fields (alpha at the end of the last step, then the cl, cd, cm coefficient states). A
+//! state has exactly one byte form: reading checks every byte (floats finite, booleans 0/1,
+//! indices in range, reserved byte 0), so bytes that read back re-serialize identically.
 
 use crate::flow::{FlowSample, MAX_CONTROLS};
-use crate::model::{check_dt, CoefficientModel, CoefficientState, Tuning};
+use crate::model::{check_dt, CoefficientModel, CoefficientState, ModelError, Tuning};
 use crate::real::Real;
 use crate::serial::{Codec, Decoder, Encoder, StateBytesError};
 use crate::status::{Flags, StepError};
@@ -266,6 +269,10 @@ impl<F: Real> AeroState<F> {
         if head.get(5).copied() != Some(F::BYTES as u8) {
             return Err(StateBytesError::WrongFloatType);
         }
+        if head.get(7) != Some(&0) {
+            // Reserved: always written as 0, so a state has exactly one byte form.
+            return Err(StateBytesError::InvalidContent);
+        }
         let kind = head
             .get(6)
             .and_then(|&k| ModelKind::from_index(u32::from(k)))
@@ -298,6 +305,8 @@ pub enum AeroError {
     InvalidParameter,
     /// The state belongs to another model kind.
     StateMismatch,
+    /// A coefficient model's parameters are unusable (see [`ModelError`]).
+    InvalidModel(ModelError),
 }
 
 impl core::fmt::Display for AeroError {
@@ -306,6 +315,7 @@ impl core::fmt::Display for AeroError {
             AeroError::KindUnavailable => "the model set does not provide this model kind",
             AeroError::InvalidParameter => "parameter out of range",
             AeroError::StateMismatch => "the state belongs to another model kind",
+            AeroError::InvalidModel(_) => "a coefficient model's parameters are unusable",
         })
     }
 }
@@ -328,9 +338,13 @@ pub struct AeroModel<'a, F> {
 impl<'a, F: Real> AeroModel<'a, F> {
     /// The `kind` models of `set`, in the steady state at alpha = 0, q = 0, airspeed 0 (call
     /// [`AeroModel::reset`] with the real initial input). `Err(KindUnavailable)` when the set
-    /// lacks the kind; `Err(InvalidParameter)` when the set's reference length is not > 0.
+    /// lacks the kind; `Err(InvalidParameter)` when the set's reference length is not > 0;
+    /// `Err(InvalidModel)` when a coefficient model fails [`CoefficientModel::check`].
     pub fn new(set: &'a AeroModelSet<'a, F>, kind: ModelKind) -> Result<Self, AeroError> {
         let models = set.get(kind).ok_or(AeroError::KindUnavailable)?;
+        for m in [&models.cl, &models.cd, &models.cm].into_iter().flatten() {
+            m.check().map_err(AeroError::InvalidModel)?;
+        }
         let c = set.reference_length_m;
         if !(c.is_finite() && c > F::ZERO) {
             return Err(AeroError::InvalidParameter);
@@ -528,7 +542,7 @@ mod tests {
 
     #[test]
     fn serialization_round_trips_bit_exactly_and_resumes_identically() {
-        for kind in [ModelKind::QuasiSteady, ModelKind::StateSpace] {
+        for kind in ModelKind::ALL {
             let mut m = AeroModel::new(aero_set_f64(), kind).unwrap();
             m.reset(&input(0.5)).unwrap();
             run(&mut m, 300, 0.0);
@@ -582,6 +596,12 @@ mod tests {
         assert_eq!(
             AeroState::<f64>::from_bytes(&b),
             Err(StateBytesError::UnsupportedVersion)
+        );
+        let mut b = buf;
+        b[7] = 1;
+        assert_eq!(
+            AeroState::<f64>::from_bytes(&b),
+            Err(StateBytesError::InvalidContent)
         );
         let mut b = buf;
         b[6] = 9;
@@ -657,5 +677,32 @@ mod tests {
         assert_eq!(o.x_sep, lag.x0.eval(0.6).value);
         assert_eq!(ModelKind::from_index(3), Some(ModelKind::Recurrent));
         assert_eq!(ModelKind::from_index(5), None);
+    }
+
+    #[test]
+    fn serialized_sizes() {
+        // Documented figures (README, C header): keep in sync when the state changes.
+        assert_eq!(AeroState::<f64>::SERIALIZED_LEN, 2323);
+        assert_eq!(AeroState::<f32>::SERIALIZED_LEN, 1179);
+    }
+
+    #[test]
+    fn f32_tracks_f64_for_every_kind() {
+        for kind in ModelKind::ALL {
+            let mut a = AeroModel::new(aero_set_f64(), kind).unwrap();
+            let mut b = AeroModel::new(aero_set_f32(), kind).unwrap();
+            run(&mut a, 1000, 0.0);
+            run(&mut b, 1000, 0.0);
+            let (oa, ob) = (a.output(), b.output());
+            for (x, y) in [
+                (oa.cl, ob.cl),
+                (oa.cd, ob.cd),
+                (oa.cm, ob.cm),
+                (oa.x_sep, ob.x_sep),
+            ] {
+                assert!((x - f64::from(y)).abs() < 2e-4, "{kind:?}: {oa:?} {ob:?}");
+            }
+            assert!(oa.cl.is_finite() && oa.flags.is_empty(), "{kind:?}: {oa:?}");
+        }
     }
 }

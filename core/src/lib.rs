@@ -15,6 +15,8 @@ pub mod blocks;
 #[allow(clippy::approx_constant, clippy::excessive_precision, clippy::unreadable_literal)]
 pub mod default_model;
 #[cfg(test)]
+mod default_model_gen;
+#[cfg(test)]
 mod default_model_tests;
 pub mod flow;
 pub mod model;
@@ -22,6 +24,9 @@ pub mod nn;
 pub mod onera;
 pub mod quasi_steady;
 pub mod real;
+#[cfg(test)]
+mod robustness_tests;
+pub mod second_order;
 pub mod separation_lag;
 pub mod serial;
 pub mod status;
