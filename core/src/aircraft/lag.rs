@@ -5,7 +5,6 @@
 //! exact solution `x_end = u_end + (x - u_start) E - (u_end - u_start) (tau / dt) (1 - E)`,
 //! `E = exp(-dt / tau)`. Stable for any step; tau -> 0 gives `x_end = u_end`.
 
-
 pub use crate::separation_lag::lag_update;
 
 #[cfg(test)]

@@ -323,6 +323,9 @@ struct Held<F> {
     fuel_delayed_kg_s: F,
     norm_gain: F,
     shield_sines: (F, F),
+    /// Strip positions relative to the cg and span axes (constant over a step).
+    arm: [Vec3<F>; MAX_STRIPS],
+    span_axis: [Vec3<F>; MAX_STRIPS],
 }
 
 /// Forces and moments at one state.
@@ -577,10 +580,25 @@ impl<F: Real> Aircraft<F> {
         self.wing_downwash(x, &shifts, None, mass)
     }
 
-    fn held(&self, x: &[F; STATE_LEN], c: &Controls<F>, downwash: F, fuel_delayed: F) -> Held<F> {
+    fn held(
+        &self,
+        x: &[F; STATE_LEN],
+        c: &Controls<F>,
+        downwash: F,
+        fuel_delayed: F,
+        mass: &MassProperties<F>,
+    ) -> Held<F> {
         let atm = atmosphere::isa(-x[eom::POS + 2]);
         let rho = atm.density_kg_m3;
+        let mut arm = [[F::ZERO; 3]; MAX_STRIPS];
+        let mut span_axis = [[F::ZERO; 3]; MAX_STRIPS];
+        for (i, st) in self.strips().iter().enumerate() {
+            arm[i] = vector::sub(st.position_m, mass.cg_m);
+            span_axis[i] = vector::cross(st.normal_axis, st.chord_axis);
+        }
         Held {
+            arm,
+            span_axis,
             half_rho: F::HALF * rho,
             speed_of_sound: atm.speed_of_sound_m_s,
             density_factor: EngineParams::density_factor(rho / F::from_f64(atmosphere::RHO0_KG_M3)),
@@ -603,7 +621,7 @@ impl<F: Real> Aircraft<F> {
         let v_min = F::from_f64(MIN_AIRSPEED_M_S);
         let shield = self.data.fin_shielding.factor(v, h.shield_sines);
         for (i, st) in self.strips().iter().enumerate() {
-            let r = vector::sub(st.position_m, mass.cg_m);
+            let r = h.arm[i];
             let vl = vector::add(v, vector::cross(w, r));
             let (a, b, sp) = strip::inplane(st, vl);
             low_speed |= sp < v_min;
@@ -619,7 +637,7 @@ impl<F: Real> Aircraft<F> {
             } else {
                 h.half_rho
             };
-            let (f, m, _) = strip::load(st, r, a, b, sp, sa, ca, xs, hr);
+            let (f, m, _) = strip::load(st, r, h.span_axis[i], a, b, sp, sa, ca, xs, hr);
             force = vector::add(force, f);
             moment = vector::add(moment, m);
         }
@@ -735,7 +753,7 @@ impl<F: Real> Aircraft<F> {
         s.fuel_delay.push(eng.fuel_flow(c.throttle));
         let (fuel_delayed, f_delay) = s.fuel_delay.delayed(engine::delay_steps(eng.tau0_s, dt_s));
         flags |= f_delay;
-        let mut h = self.held(&s.x, &c, s.downwash_rad, fuel_delayed);
+        let mut h = self.held(&s.x, &c, s.downwash_rad, fuel_delayed, &s.mass);
         h.quasi = self.mode == AeroMode::QuasiSteady;
         h.separation = s.separation;
         h.norm_gain = F::from_f64(QUAT_NORM_GAIN_PER_STEP) / dt_s;
@@ -866,7 +884,7 @@ impl<F: Real> Aircraft<F> {
     pub fn outputs(&self, state: &AircraftState<F>, controls: &Controls<F>) -> AircraftOutputs<F> {
         let c = self.limit_controls(controls);
         let (fuel_delayed, _) = state.fuel_delay.delayed(0);
-        let mut h = self.held(&state.x, &c, state.downwash_rad, fuel_delayed);
+        let mut h = self.held(&state.x, &c, state.downwash_rad, fuel_delayed, &state.mass);
         h.quasi = self.mode == AeroMode::QuasiSteady;
         h.separation = state.separation;
         let l = self.loads(&state.x, &h, &state.mass);
@@ -928,7 +946,7 @@ impl<F: Real> Aircraft<F> {
     ) -> [F; STATE_LEN] {
         let c = self.limit_controls(controls);
         let eps = self.steady_downwash(x, &c, mass);
-        let h = self.held(x, &c, eps, self.data.engine.fuel_flow(c.throttle));
+        let h = self.held(x, &c, eps, self.data.engine.fuel_flow(c.throttle), mass);
         let mut out = [F::ZERO; STATE_LEN];
         self.derivative(x, &h, mass, attached, &mut out);
         out
@@ -955,7 +973,7 @@ impl<F: Real> Aircraft<F> {
         let v = eom::velocity_from_air_data(speed, alpha, beta);
         x[eom::VEL..eom::VEL + 3].copy_from_slice(&v);
         let eps = self.steady_downwash(&x, &c, &mass);
-        let mut h = self.held(&x, &c, eps, F::ZERO);
+        let mut h = self.held(&x, &c, eps, F::ZERO, &mass);
         h.half_rho = F::HALF * F::from_f64(atmosphere::RHO0_KG_M3);
         let l = self.loads(&x, &h, &mass);
         let qs = h.half_rho * speed * speed * self.data.reference_area_m2;

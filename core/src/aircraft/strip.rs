@@ -186,13 +186,15 @@ pub fn section_angle_sc<F: Real>(a: F, b: F, speed: F, cos_shift: F, sin_shift: 
 
 /// Force (body axes, N) and moment about the centre of gravity (N m) of one strip.
 ///
-/// `r_m` is the strip position relative to the cg, `v_local` the strip's velocity through
-/// the air (body axes), `half_rho` = rho / 2, `x` the separation state to use.
+/// `r_m` is the strip position relative to the cg, `(a, b, speed)` its in-plane flow
+/// ([`inplane`]), `e_s = e_z x e_c` its span axis (precomputed by the caller), `half_rho` =
+/// rho / 2, `x` the separation state to use.
 #[inline]
 #[allow(clippy::too_many_arguments)]
 pub fn load<F: Real>(
     strip: &Strip<F>,
     r_m: Vec3<F>,
+    e_s: Vec3<F>,
     a: F,
     b: F,
     speed: F,
@@ -210,7 +212,6 @@ pub fn load<F: Real>(
     let fc = qa_over_v * (cl * b - cd * a);
     let fz = qa_over_v * (-cl * a - cd * b);
     let force = vector::add(vector::scale(e_c, fc), vector::scale(e_z, fz));
-    let e_s = vector::cross(e_z, e_c);
     let m_section = vector::scale(e_s, qa_over_v * speed * strip.chord_m * cm);
     let moment = vector::add(vector::cross(r_m, force), m_section);
     (force, moment, cl)
@@ -273,7 +274,8 @@ mod tests {
         let (a, b, s) = inplane(&strip, v);
         let (sn, cs) = section_angle_sc(a, b, s, 1.0, 0.0);
         assert!((sn - alpha.sin()).abs() < 1e-15 && (cs - alpha.cos()).abs() < 1e-15);
-        let (f, m, cl) = load(&strip, strip.position_m, a, b, s, sn, cs, 1.0, 0.6);
+        let e_s = vector::cross(strip.normal_axis, strip.chord_axis);
+        let (f, m, cl) = load(&strip, strip.position_m, e_s, a, b, s, sn, cs, 1.0, 0.6);
         let q = 0.6 * 100.0 * 100.0;
         let (l, d) = (
             -f[2] * alpha.cos() + f[0] * alpha.sin(),
