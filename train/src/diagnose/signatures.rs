@@ -332,16 +332,24 @@ pub fn measure(series: &[Series], resid: &[Vec<f64>]) -> Signatures {
     }
     let small: Vec<usize> = osc
         .iter()
-        .filter(|x| series[x.1].motion.amplitude_deg <= 6.0)
+        .filter(|x| series[x.1].motion.amplitude_deg <= super::baseline::SMALL_AMPLITUDE_DEG)
         .map(|x| x.1)
         .collect();
     let large: Vec<usize> = osc
         .iter()
-        .filter(|x| series[x.1].motion.amplitude_deg > 6.0)
+        .filter(|x| series[x.1].motion.amplitude_deg > super::baseline::SMALL_AMPLITUDE_DEG)
         .map(|x| x.1)
         .collect();
-    group("amplitude <= 6 deg".into(), small, &mut sig);
-    group("amplitude > 6 deg".into(), large, &mut sig);
+    group(
+        format!("amplitude <= {} deg", super::baseline::SMALL_AMPLITUDE_DEG),
+        small,
+        &mut sig,
+    );
+    group(
+        format!("amplitude > {} deg", super::baseline::SMALL_AMPLITUDE_DEG),
+        large,
+        &mut sig,
+    );
     let mut keys: BTreeMap<String, BTreeMap<String, Vec<usize>>> = BTreeMap::new();
     for (i, s) in series.iter().enumerate() {
         for (k, v) in &s.conditions {
