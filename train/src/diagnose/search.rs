@@ -12,6 +12,9 @@ use rayon::prelude::*;
 
 const DEG: f64 = std::f64::consts::PI / 180.0;
 
+/// Smallest width of the x0 transition searched (rad).
+const MIN_WIDTH: f64 = 0.5 * DEG;
+
 /// Runs of the campaign, split.
 #[derive(Debug)]
 pub struct Data<'a> {
@@ -97,6 +100,9 @@ enum Coord {
     Lin,
     /// p = exp(u), for positive parameters.
     Log,
+    /// p = min + exp(u), for parameters with a lower bound (an x0 width of zero is a step,
+    /// a degenerate corner of the search).
+    LogMin(f64),
 }
 
 impl Coord {
@@ -104,19 +110,21 @@ impl Coord {
         match self {
             Coord::Lin => u,
             Coord::Log => u.clamp(-30.0, 30.0).exp(),
+            Coord::LogMin(m) => m + u.clamp(-30.0, 30.0).exp(),
         }
     }
     fn to_u(self, p: f64) -> f64 {
         match self {
             Coord::Lin => p,
             Coord::Log => p.max(1e-12).ln(),
+            Coord::LogMin(m) => (p - m).max(1e-12).ln(),
         }
     }
     /// dp/du.
     fn deriv(self, u: f64) -> f64 {
         match self {
             Coord::Lin => 1.0,
-            Coord::Log => u.clamp(-30.0, 30.0).exp(),
+            Coord::Log | Coord::LogMin(_) => u.clamp(-30.0, 30.0).exp(),
         }
     }
 }
@@ -383,10 +391,10 @@ fn dynamic_range(data: &Data) -> ((f64, f64), f64) {
 pub fn fit_separation_lag(data: &Data, base: &Structure) -> Option<(Structure, Vec<f64>)> {
     let ((lo, hi), _) = dynamic_range(data);
     let mut trials = Vec::new();
-    for frac in [0.2, 0.35, 0.5, 0.65, 0.8] {
+    for frac in [0.15, 0.25, 0.35, 0.45, 0.55, 0.65, 0.75, 0.85] {
         for tau1 in [1.0, 3.0, 8.0, 20.0] {
             for w_deg in [1.5, 4.0] {
-                for tau2 in [0.0, 0.5 * tau1] {
+                for tau2 in [0.0, 0.5 * tau1, 1.5 * tau1] {
                     trials.push(Effect::SeparationLag {
                         tau1,
                         tau2,
@@ -398,7 +406,7 @@ pub fn fit_separation_lag(data: &Data, base: &Structure) -> Option<(Structure, V
         }
     }
     let starts = best_n(data, base, trials, 3);
-    let coords = [Coord::Log, Coord::Lin, Coord::Lin, Coord::Log];
+    let coords = [Coord::Log, Coord::Lin, Coord::Lin, Coord::LogMin(MIN_WIDTH)];
     multi_lm(data, starts, &coords, &[0.02, 0.05, 0.2 * DEG, 0.03], 30)
 }
 
@@ -431,7 +439,7 @@ pub fn fit_second_order(
         }
     }
     let start = best_of(data, base, trials)?;
-    let coords = [Coord::Log, Coord::Log, Coord::Lin, Coord::Lin, Coord::Log];
+    let coords = [Coord::Log, Coord::Log, Coord::Lin, Coord::Lin, Coord::LogMin(MIN_WIDTH)];
     Some(lm_last(
         data,
         &start,
@@ -534,11 +542,11 @@ pub fn polish(data: &Data, st: &Structure, se: &[Vec<f64>]) -> (Structure, Vec<V
     for j in 0..cur.effects.len() {
         let spec: Option<(Vec<Coord>, Vec<f64>)> = match &cur.effects[j] {
             Effect::SeparationLag { .. } => Some((
-                vec![Coord::Log, Coord::Lin, Coord::Lin, Coord::Log],
+                vec![Coord::Log, Coord::Lin, Coord::Lin, Coord::LogMin(MIN_WIDTH)],
                 vec![0.02, 0.05, 0.2 * DEG, 0.03],
             )),
             Effect::SecondOrderStall { .. } => Some((
-                vec![Coord::Log, Coord::Log, Coord::Lin, Coord::Lin, Coord::Log],
+                vec![Coord::Log, Coord::Log, Coord::Lin, Coord::Lin, Coord::LogMin(MIN_WIDTH)],
                 vec![0.02, 0.02, 0.05, 0.2 * DEG, 0.03],
             )),
             Effect::MeasurementDynamics { .. } => {

@@ -2,12 +2,12 @@
 //!
 //! Runs are grouped into strata by kind, by every categorical run condition (numeric
 //! conditions with at most four distinct values count as categorical; a key whose value differs
-//! in every run is a label, not a covariate, and is ignored), by measured frequency (bins 20 %
-//! wide on a log scale) and by amplitude class (small <= 3.5 deg, large). Inside a stratum runs
-//! are ordered by the SHA-256 of their id, so neither file order nor id spelling conventions
-//! of a generator decide which runs are held out; the first third in that order (rounded
-//! down, at least one when a stratum has two or more runs) is held out, and at least one run of every stratum
-//! stays in training. Static runs are held out only from strata with three or more of them,
+//! in every run is a label, not a covariate, and is ignored) and by amplitude class (small
+//! <= 3.5 deg, large). Inside a stratum runs are ordered by their measured frequency, mean
+//! angle and airspeed (ties by the SHA-256 of the id), so neither file order nor id spelling
+//! of a generator decides which runs are held out; every third run from the second on is held
+//! out, which spreads the held-out runs over the frequencies and keeps the slowest and the
+//! fastest in training. Static runs are held out only from strata with three or more of them,
 //! because the static table is the baseline's foundation.
 
 use super::prep::Series;
@@ -16,7 +16,7 @@ use sha2::{Digest, Sha256};
 use std::collections::BTreeMap;
 
 /// The split rule's name, as written in the report.
-pub const SPLIT_RULE: &str = "stratified-by-run/1: strata = kind x categorical conditions x frequency bin (20 % log) x amplitude class (<= 3.5 deg); in each stratum runs ordered by SHA-256(id), first third held out (at least one of two or more), static runs only from strata of three or more";
+pub const SPLIT_RULE: &str = "stratified-by-run/2: strata = kind x categorical conditions x amplitude class (<= 3.5 deg); in each stratum runs ordered by measured frequency, mean angle, airspeed (ties: SHA-256 of the id); positions 2, 5, 8, ... held out; static runs only from strata of three or more";
 
 /// Keys of conditions that act as categories (for strata and condition effects), with the
 /// spelling of each run's level.
@@ -65,32 +65,38 @@ pub fn split(series: &[Series]) -> Vec<bool> {
             key.push('|');
             key.push_str(&s.conditions.get(c).map(level_name).unwrap_or_default());
         }
-        if let Some(f) = s.motion.frequency_hz {
-            key.push_str(&format!("|f{}", (f.ln() / 1.2f64.ln()).round() as i64));
-        }
         if !s.is_static() {
-            key.push_str(
-                if s.motion.amplitude_deg <= super::baseline::SMALL_AMPLITUDE_DEG {
-                    "|small"
-                } else {
-                    "|large"
-                },
-            );
+            key.push_str(if s.motion.amplitude_deg <= super::baseline::SMALL_AMPLITUDE_DEG {
+                "|small"
+            } else {
+                "|large"
+            });
         }
         strata.entry(key).or_default().push(i);
     }
     let mut held = vec![false; series.len()];
     for members in strata.values_mut() {
-        members.sort_by_key(|&i| hash_id(&series[i].id));
+        // Systematic sampling along frequency (then mean angle, airspeed, and the id's hash
+        // for ties): every third run from the second on, so held-out runs spread over the
+        // frequencies and the lowest and highest stay in training (no extrapolation).
+        members.sort_by(|&a, &b| {
+            let (sa, sb) = (&series[a], &series[b]);
+            let fa = sa.motion.frequency_hz.unwrap_or(0.0);
+            let fb = sb.motion.frequency_hz.unwrap_or(0.0);
+            fa.total_cmp(&fb)
+                .then(sa.motion.mean_deg.total_cmp(&sb.motion.mean_deg))
+                .then(sa.motion.airspeed_m_s.total_cmp(&sb.motion.airspeed_m_s))
+                .then(hash_id(&sa.id).cmp(&hash_id(&sb.id)))
+        });
         let n = members.len();
         let is_static = series[members[0]].is_static();
-        let min_n = if is_static { 3 } else { 2 };
-        if n < min_n {
+        if n < if is_static { 3 } else { 2 } {
             continue;
         }
-        let n_val = (n / 3).max(1).min(n - 1);
-        for &i in members.iter().take(n_val) {
-            held[i] = true;
+        for (pos, &i) in members.iter().enumerate() {
+            if pos % 3 == 1 {
+                held[i] = true;
+            }
         }
     }
     held
