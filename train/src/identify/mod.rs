@@ -10,6 +10,7 @@
 pub mod data;
 pub mod grid;
 pub mod linalg;
+pub mod networks;
 pub mod quasi_steady;
 pub mod select;
 pub mod state_space;
