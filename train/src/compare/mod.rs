@@ -47,6 +47,9 @@ pub struct Args {
     pub hidden: usize,
 }
 
+/// One curve of a loop plot: (model, alpha_deg, value).
+pub type Curve = (String, Vec<f64>, Vec<f64>);
+
 /// One model's score.
 #[derive(Debug, Clone)]
 pub struct Score {
@@ -71,8 +74,8 @@ pub struct Comparison {
     pub models: Vec<Score>,
     /// conventional, per_experiment (rnn).
     pub regularization: Vec<Score>,
-    /// Predictions for the plots: per validation run, (model, alpha_deg, value).
-    pub curves: Vec<(String, Vec<(String, Vec<f64>, Vec<f64>)>)>,
+    /// Predictions for the plots: per validation run, its curves.
+    pub curves: Vec<(String, Vec<Curve>)>,
     /// Identified lag parameters.
     pub lag: Option<identify::state_space::LagParameters>,
 }
@@ -109,7 +112,14 @@ fn pooled(parts: &[(Vec<f64>, Vec<f64>)]) -> f64 {
 }
 
 /// Runs the comparison on `runs` (indices), validation `val` (a subset of them).
-pub fn compare(c: &Campaign, runs: &[usize], val: &[usize], coefficient: &str, seed: u64, hidden: usize) -> anyhow::Result<Comparison> {
+pub fn compare(
+    c: &Campaign,
+    runs: &[usize],
+    val: &[usize],
+    coefficient: &str,
+    seed: u64,
+    hidden: usize,
+) -> anyhow::Result<Comparison> {
     if !c.coefficients.iter().any(|k| k == coefficient) {
         bail!("coefficient {coefficient:?} is not in the campaign");
     }
@@ -120,7 +130,11 @@ pub fn compare(c: &Campaign, runs: &[usize], val: &[usize], coefficient: &str, s
     let coefs = vec![coefficient.to_string()];
     let vseries: Vec<data::Series> = val
         .iter()
-        .map(|&i| data::series(c, i, &coefs).ok_or_else(|| anyhow::anyhow!("validation run {} has no time column", c.runs[i].id)))
+        .map(|&i| {
+            data::series(c, i, &coefs).ok_or_else(|| {
+                anyhow::anyhow!("validation run {} has no time column", c.runs[i].id)
+            })
+        })
         .collect::<anyhow::Result<_>>()?;
     let bar = if std::io::stderr().is_terminal() {
         let b = indicatif::ProgressBar::new(6);
@@ -135,22 +149,67 @@ pub fn compare(c: &Campaign, runs: &[usize], val: &[usize], coefficient: &str, s
             b.set_message(msg);
         }
     };
-    let qs_only = identify::identify(c, &train, &coefs, Which { quasi_steady: true, state_space: false })?;
+    let qs_only = identify::identify(
+        c,
+        &train,
+        &coefs,
+        Which {
+            quasi_steady: true,
+            state_space: false,
+        },
+    )?;
     step("state_space");
-    let all = identify::identify(c, &train, &coefs, Which { quasi_steady: true, state_space: true })?;
-    let ss = all.state_space.as_ref().map(|s| s.model.clone()).ok_or_else(|| anyhow::anyhow!("no state-space fit"))?;
+    let all = identify::identify(
+        c,
+        &train,
+        &coefs,
+        Which {
+            quasi_steady: true,
+            state_space: true,
+        },
+    )?;
+    let ss = all
+        .state_space
+        .as_ref()
+        .map(|s| s.model.clone())
+        .ok_or_else(|| anyhow::anyhow!("no state-space fit"))?;
     step("ff");
-    let ff = networks::train_ff(c, &train, coefficient, Regularization::PerGroup, hidden, seed)?;
+    let ff = networks::train_ff(
+        c,
+        &train,
+        coefficient,
+        Regularization::PerGroup,
+        hidden,
+        seed,
+    )?;
     step("rnn (per experiment)");
-    let rnn_pg = networks::train_rnn(c, &train, coefficient, Regularization::PerGroup, hidden, seed)?;
+    let rnn_pg = networks::train_rnn(
+        c,
+        &train,
+        coefficient,
+        Regularization::PerGroup,
+        hidden,
+        seed,
+    )?;
     step("rnn (conventional)");
-    let rnn_cv = networks::train_rnn(c, &train, coefficient, Regularization::Conventional, hidden, seed)?;
+    let rnn_cv = networks::train_rnn(
+        c,
+        &train,
+        coefficient,
+        Regularization::Conventional,
+        hidden,
+        seed,
+    )?;
     step("scoring");
     let cm = c.reference_length_m;
     let mut parts: Vec<Vec<(Vec<f64>, Vec<f64>)>> = vec![Vec::new(); 5];
     let mut curves = Vec::new();
     for s in &vseries {
-        let alpha_deg: Vec<f64> = s.alpha_rad.iter().map(|a| a / identify::grid::D2R).collect();
+        let alpha_deg: Vec<f64> = s
+            .alpha_rad
+            .iter()
+            .map(|a| a / identify::grid::D2R)
+            .collect();
         let pq = qs_only.quasi_steady.model.predict(0, s)?;
         let ps = ss.predict(0, s)?;
         let pf = networks::predict_ff(&ff, s, cm);
@@ -226,9 +285,26 @@ pub fn compare_md(c: &Campaign, r: &Comparison) -> String {
     if let Some(p) = &r.lag {
         let _ = writeln!(s, "\nState-space fit: tau1 = {:.3} +- {:.3}, tau2 = {:.3} +- {:.3} (c/V), alpha* = {:.2} +- {:.2} deg.", p.tau1, p.tau1_se, p.tau2, p.tau2_se, p.alpha_star_deg, p.alpha_star_deg_se);
     }
-    let _ = writeln!(s, "\n## Per validation run\n\n| run | {} |\n|---|{}", r.models.iter().map(|m| m.name.as_str()).collect::<Vec<_>>().join(" | "), "---|".repeat(r.models.len()));
+    let _ = writeln!(
+        s,
+        "\n## Per validation run\n\n| run | {} |\n|---|{}",
+        r.models
+            .iter()
+            .map(|m| m.name.as_str())
+            .collect::<Vec<_>>()
+            .join(" | "),
+        "---|".repeat(r.models.len())
+    );
     for (k, id) in r.validation_runs.iter().enumerate() {
-        let _ = writeln!(s, "| {id} | {} |", r.models.iter().map(|m| format!("{:.5}", m.per_run[k].1)).collect::<Vec<_>>().join(" | "));
+        let _ = writeln!(
+            s,
+            "| {id} | {} |",
+            r.models
+                .iter()
+                .map(|m| format!("{:.5}", m.per_run[k].1))
+                .collect::<Vec<_>>()
+                .join(" | ")
+        );
     }
     let _ = writeln!(s, "\nScores: RMSE over every sample of each validation run, each model simulated from the run's first sample; the RNN closed loop at its resampled period after its warm-up. Loops: loop_<run>.svg.");
     s
@@ -240,7 +316,12 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let runs = select::select(&c, &args.select)?;
     let coefficient = match args.coefficient {
         Some(k) => k,
-        None => c.coefficients.iter().find(|k| *k == "cm").unwrap_or(&c.coefficients[0]).clone(),
+        None => c
+            .coefficients
+            .iter()
+            .find(|k| *k == "cm")
+            .unwrap_or(&c.coefficients[0])
+            .clone(),
     };
     let val: Vec<usize> = if args.validation.is_empty() {
         default_split(&c, &runs, args.seed)
@@ -252,20 +333,29 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                     .iter()
                     .position(|r| &r.id == id)
                     .filter(|i| runs.contains(i))
-                    .ok_or_else(|| anyhow::anyhow!("--validation: run {id:?} is not among the selected runs"))
+                    .ok_or_else(|| {
+                        anyhow::anyhow!("--validation: run {id:?} is not among the selected runs")
+                    })
             })
             .collect::<anyhow::Result<_>>()?
     };
     let r = compare(&c, &runs, &val, &coefficient, args.seed, args.hidden)?;
-    std::fs::create_dir_all(&args.out).with_context(|| format!("creating {}", args.out.display()))?;
-    crate::emit::write_atomic(&args.out.join("compare.json"), serde_json::to_string_pretty(&compare_json(&r))?.as_bytes())?;
+    std::fs::create_dir_all(&args.out)
+        .with_context(|| format!("creating {}", args.out.display()))?;
+    crate::emit::write_atomic(
+        &args.out.join("compare.json"),
+        serde_json::to_string_pretty(&compare_json(&r))?.as_bytes(),
+    )?;
     crate::emit::write_atomic(&args.out.join("compare.md"), compare_md(&c, &r).as_bytes())?;
     for (id, curves) in r.curves.iter().take(6) {
         let svg = plot::loops_svg(id, &r.coefficient, curves)?;
         crate::emit::write_atomic(&args.out.join(format!("loop_{id}.svg")), svg.as_bytes())?;
     }
     for m in r.models.iter().chain(&r.regularization) {
-        eprintln!("hialpha compare: {:<16} rmse_validation {:.5}", m.name, m.rmse_validation);
+        eprintln!(
+            "hialpha compare: {:<16} rmse_validation {:.5}",
+            m.name, m.rmse_validation
+        );
     }
     Ok(())
 }

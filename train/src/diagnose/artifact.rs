@@ -24,13 +24,24 @@ pub fn model_json(d: &Diagnosis) -> Value {
             let (p, _) = super::evidence::parameters(e, &[]);
             let mut v = json!({"effect": e.name(), "parameters": p});
             match e {
-                Effect::SeparationLag { tau1, tau2, alpha_star_rad, width_rad } => {
+                Effect::SeparationLag {
+                    tau1,
+                    tau2,
+                    alpha_star_rad,
+                    width_rad,
+                } => {
                     v["tau1"] = json!(tau1);
                     v["tau2"] = json!(tau2);
                     v["alpha_star_rad"] = json!(alpha_star_rad);
                     v["x0_width_rad"] = json!(width_rad);
                 }
-                Effect::SecondOrderStall { tau, zeta, tau2, alpha_star_rad, width_rad } => {
+                Effect::SecondOrderStall {
+                    tau,
+                    zeta,
+                    tau2,
+                    alpha_star_rad,
+                    width_rad,
+                } => {
                     v["tau"] = json!(tau);
                     v["zeta"] = json!(zeta);
                     v["tau2"] = json!(tau2);
@@ -38,11 +49,17 @@ pub fn model_json(d: &Diagnosis) -> Value {
                     v["x0_width_rad"] = json!(width_rad);
                 }
                 Effect::TimeDelay { delay_s } => v["delay_s"] = json!(delay_s),
-                Effect::StaticHysteresis { alpha_up_rad, alpha_down_rad } => {
+                Effect::StaticHysteresis {
+                    alpha_up_rad,
+                    alpha_down_rad,
+                } => {
                     v["alpha_up_rad"] = json!(alpha_up_rad);
                     v["alpha_down_rad"] = json!(alpha_down_rad);
                 }
-                Effect::MeasurementDynamics { natural_frequency_hz, damping_ratio } => {
+                Effect::MeasurementDynamics {
+                    natural_frequency_hz,
+                    damping_ratio,
+                } => {
                     v["natural_frequency_hz"] = json!(natural_frequency_hz);
                     v["damping_ratio"] = json!(damping_ratio);
                 }
@@ -51,7 +68,10 @@ pub fn model_json(d: &Diagnosis) -> Value {
             v
         })
         .collect();
-    let tables: serde_json::Map<String, Value> = layout.iter().map(|(name, start, len)| (name.clone(), json!(table(*start, *len)))).collect();
+    let tables: serde_json::Map<String, Value> = layout
+        .iter()
+        .map(|(name, start, len)| (name.clone(), json!(table(*start, *len))))
+        .collect();
     json!({
         "format": "model/1",
         "model": final_model_name(d),
@@ -75,11 +95,23 @@ pub fn model_json(d: &Diagnosis) -> Value {
 
 fn arr(name: &str, v: &[f64], doc: &str) -> String {
     let body: Vec<String> = v.iter().map(|x| format!("{x:?}")).collect();
-    format!("/// {doc}\npub const {name}: [f64; {}] = [{}];\n", v.len(), body.join(", "))
+    format!(
+        "/// {doc}\npub const {name}: [f64; {}] = [{}];\n",
+        v.len(),
+        body.join(", ")
+    )
 }
 
 fn ident(s: &str) -> String {
-    s.chars().map(|c| if c.is_ascii_alphanumeric() { c.to_ascii_uppercase() } else { '_' }).collect()
+    s.chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() {
+                c.to_ascii_uppercase()
+            } else {
+                '_'
+            }
+        })
+        .collect()
 }
 
 /// model.rs: the tables and constants of the final model.
@@ -97,33 +129,93 @@ pub fn model_rs(d: &Diagnosis) -> String {
         final_model_name(d),
         d.final_scored.rmse_validation
     );
-    let _ = writeln!(o, "/// Reference length c (m).\npub const REFERENCE_LENGTH_M: f64 = {:?};\n", d.reference_length_m);
-    o.push_str(&arr("STATIC_ALPHA_RAD", &st.c_static.grid.nodes, "Abscissa of the static table (rad)."));
-    o.push_str(&arr("C_STATIC", &st.c_static.values, "Static coefficient C_st(alpha)."));
-    o.push_str(&arr("GRID_ALPHA_RAD", &st.grid.nodes, "Abscissa of the damping and increment tables (rad)."));
+    let _ = writeln!(
+        o,
+        "/// Reference length c (m).\npub const REFERENCE_LENGTH_M: f64 = {:?};\n",
+        d.reference_length_m
+    );
+    o.push_str(&arr(
+        "STATIC_ALPHA_RAD",
+        &st.c_static.grid.nodes,
+        "Abscissa of the static table (rad).",
+    ));
+    o.push_str(&arr(
+        "C_STATIC",
+        &st.c_static.values,
+        "Static coefficient C_st(alpha).",
+    ));
+    o.push_str(&arr(
+        "GRID_ALPHA_RAD",
+        &st.grid.nodes,
+        "Abscissa of the damping and increment tables (rad).",
+    ));
     for (name, start, len) in st.table_layout() {
-        let doc = if len == g { format!("Table `{name}` on GRID_ALPHA_RAD.") } else { format!("Coefficients `{name}`.") };
+        let doc = if len == g {
+            format!("Table `{name}` on GRID_ALPHA_RAD.")
+        } else {
+            format!("Coefficients `{name}`.")
+        };
         o.push_str(&arr(&ident(&name), &th[start..start + len], &doc));
     }
     for e in &st.effects {
         match e {
-            Effect::SeparationLag { tau1, tau2, alpha_star_rad, width_rad } => {
+            Effect::SeparationLag {
+                tau1,
+                tau2,
+                alpha_star_rad,
+                width_rad,
+            } => {
                 let _ = writeln!(o, "/// Separation lag relaxation time (c/V).\npub const SEPARATION_LAG_TAU1: f64 = {tau1:?};\n/// Separation lag convective delay (c/V).\npub const SEPARATION_LAG_TAU2: f64 = {tau2:?};");
-                let x0: Vec<f64> = st.c_static.grid.nodes.iter().map(|a| x0_logistic(*a, *alpha_star_rad, *width_rad)).collect();
-                o.push_str(&arr("SEPARATION_LAG_X0", &x0, "Steady separation point x0(alpha) on STATIC_ALPHA_RAD."));
+                let x0: Vec<f64> = st
+                    .c_static
+                    .grid
+                    .nodes
+                    .iter()
+                    .map(|a| x0_logistic(*a, *alpha_star_rad, *width_rad))
+                    .collect();
+                o.push_str(&arr(
+                    "SEPARATION_LAG_X0",
+                    &x0,
+                    "Steady separation point x0(alpha) on STATIC_ALPHA_RAD.",
+                ));
             }
-            Effect::SecondOrderStall { tau, zeta, tau2, alpha_star_rad, width_rad } => {
+            Effect::SecondOrderStall {
+                tau,
+                zeta,
+                tau2,
+                alpha_star_rad,
+                width_rad,
+            } => {
                 let _ = writeln!(o, "/// Second-order stall time scale (c/V).\npub const SECOND_ORDER_STALL_TAU: f64 = {tau:?};\n/// Damping ratio.\npub const SECOND_ORDER_STALL_ZETA: f64 = {zeta:?};\n/// Convective delay (c/V).\npub const SECOND_ORDER_STALL_TAU2: f64 = {tau2:?};");
-                let x0: Vec<f64> = st.c_static.grid.nodes.iter().map(|a| x0_logistic(*a, *alpha_star_rad, *width_rad)).collect();
-                o.push_str(&arr("SECOND_ORDER_STALL_X0", &x0, "Steady separation point x0(alpha) on STATIC_ALPHA_RAD."));
+                let x0: Vec<f64> = st
+                    .c_static
+                    .grid
+                    .nodes
+                    .iter()
+                    .map(|a| x0_logistic(*a, *alpha_star_rad, *width_rad))
+                    .collect();
+                o.push_str(&arr(
+                    "SECOND_ORDER_STALL_X0",
+                    &x0,
+                    "Steady separation point x0(alpha) on STATIC_ALPHA_RAD.",
+                ));
             }
             Effect::TimeDelay { delay_s } => {
-                let _ = writeln!(o, "/// Pure time delay (s).\npub const DELAY_S: f64 = {delay_s:?};");
+                let _ = writeln!(
+                    o,
+                    "/// Pure time delay (s).\npub const DELAY_S: f64 = {delay_s:?};"
+                );
             }
-            Effect::StaticHysteresis { alpha_up_rad, alpha_down_rad } => {
+            Effect::StaticHysteresis {
+                alpha_up_rad,
+                alpha_down_rad,
+            } => {
                 let _ = writeln!(o, "/// Hysteresis switch, alpha rising (rad).\npub const HYSTERESIS_ALPHA_UP_RAD: f64 = {alpha_up_rad:?};\n/// Hysteresis switch back, alpha falling (rad).\npub const HYSTERESIS_ALPHA_DOWN_RAD: f64 = {alpha_down_rad:?};");
             }
-            Effect::MeasurementDynamics { natural_frequency_hz, damping_ratio } => {
+            Effect::MeasurementDynamics {
+                natural_frequency_hz,
+                damping_ratio,
+            } => {
                 let _ = writeln!(o, "/// Measurement filter natural frequency (Hz).\npub const FILTER_NATURAL_FREQUENCY_HZ: f64 = {natural_frequency_hz:?};\n/// Measurement filter damping ratio.\npub const FILTER_DAMPING_RATIO: f64 = {damping_ratio:?};");
             }
             Effect::ControlEffect { column } => {

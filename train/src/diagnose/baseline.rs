@@ -35,7 +35,9 @@ pub fn alpha_range(series: &[Series]) -> (f64, f64) {
     series
         .iter()
         .flat_map(|s| s.alpha_rad.iter())
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(*v), b.max(*v)))
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+            (a.min(*v), b.max(*v))
+        })
 }
 
 /// Fits the static table on the runs `train`.
@@ -57,7 +59,9 @@ pub fn static_table(series: &[Series], train: &[usize]) -> (Table, String) {
         osc.sort_by(|a, b| a.0.total_cmp(&b.0));
         let n = (osc.len() / 3).max(1).min(osc.len());
         sources = osc.iter().take(n).map(|x| x.1).collect();
-        what = "the slowest third of the oscillations (the campaign has no static points or sweeps)".into();
+        what =
+            "the slowest third of the oscillations (the campaign has no static points or sweeps)"
+                .into();
     }
     if sources.is_empty() {
         sources = train.to_vec();
@@ -117,7 +121,12 @@ pub fn identify(series: &[Series], train: &[usize], grid: &Grid) -> Baseline {
         if s.kind != RunKind::Oscillation || s.motion.amplitude_deg > SMALL_AMPLITUDE_DEG {
             continue;
         }
-        let r: Vec<f64> = s.alpha_rad.iter().zip(&s.y).map(|(a, y)| y - c_static.eval(*a)).collect();
+        let r: Vec<f64> = s
+            .alpha_rad
+            .iter()
+            .zip(&s.y)
+            .map(|(a, y)| y - c_static.eval(*a))
+            .collect();
         if let Some((_, o, amp, k)) = phase_parts(s, &r) {
             if k > 0.0 {
                 // q_hat = A k cos(wt + phi) on a pure-pitch rig, so the out-of-phase part is C_q A k.
@@ -127,7 +136,8 @@ pub fn identify(series: &[Series], train: &[usize], grid: &Grid) -> Baseline {
     }
     let damping_source;
     let c_q = if pts.is_empty() {
-        damping_source = "none: the training runs hold no small-amplitude oscillation, so C_q = 0".to_string();
+        damping_source =
+            "none: the training runs hold no small-amplitude oscillation, so C_q = 0".to_string();
         vec![0.0; grid.len()]
     } else {
         damping_source = format!(
@@ -159,7 +169,10 @@ pub fn identify(series: &[Series], train: &[usize], grid: &Grid) -> Baseline {
                 if a >= xs[xs.len() - 1] {
                     return ys[ys.len() - 1];
                 }
-                let j = xs.partition_point(|x| *x <= a).saturating_sub(1).min(xs.len() - 2);
+                let j = xs
+                    .partition_point(|x| *x <= a)
+                    .saturating_sub(1)
+                    .min(xs.len() - 2);
                 let f = (a - xs[j]) / (xs[j + 1] - xs[j]);
                 ys[j] * (1.0 - f) + ys[j + 1] * f
             })

@@ -129,7 +129,12 @@ fn coarse_grid(series: &[Series]) -> Grid {
     Grid::uniform(lo, lo + span, n)
 }
 
-fn significance(data: &Data, reference: &[f64], cand: &Scored, ref_rmse: f64) -> (f64, usize, usize, bool) {
+fn significance(
+    data: &Data,
+    reference: &[f64],
+    cand: &Scored,
+    ref_rmse: f64,
+) -> (f64, usize, usize, bool) {
     let step_gain = 1.0 - cand.rmse_validation / ref_rmse;
     let mut improved = 0;
     let mut worse = 0;
@@ -152,7 +157,13 @@ fn condition_candidates(series: &[Series], train: &[usize], val: &[usize]) -> Ve
     let mut out = Vec::new();
     let cats = categorical_keys(series);
     for key in &cats {
-        let level_of = |i: usize| series[i].conditions.get(key).map(level_name).unwrap_or_default();
+        let level_of = |i: usize| {
+            series[i]
+                .conditions
+                .get(key)
+                .map(level_name)
+                .unwrap_or_default()
+        };
         let mut counts: BTreeMap<String, (usize, usize)> = BTreeMap::new();
         for &i in train {
             let e = counts.entry(level_of(i)).or_default();
@@ -174,14 +185,28 @@ fn condition_candidates(series: &[Series], train: &[usize], val: &[usize]) -> Ve
             .map(|x| x.0.clone())
             .unwrap_or_default();
         let w_ref = counts[&reference].0 as f64;
-        let levels: Vec<String> = counts.keys().filter(|l| **l != reference).cloned().collect();
+        let levels: Vec<String> = counts
+            .keys()
+            .filter(|l| **l != reference)
+            .cloned()
+            .collect();
         let weights = levels
             .iter()
-            .map(|l| if w_ref > 0.0 { counts[l].0 as f64 / w_ref } else { 0.0 })
+            .map(|l| {
+                if w_ref > 0.0 {
+                    counts[l].0 as f64 / w_ref
+                } else {
+                    0.0
+                }
+            })
             .collect();
         out.push(Effect::ConditionEffect {
             key: key.clone(),
-            coding: ConditionCoding::Levels { reference, levels, weights },
+            coding: ConditionCoding::Levels {
+                reference,
+                levels,
+                weights,
+            },
         });
     }
     let mut keys: Vec<&String> = series.iter().flat_map(|s| s.conditions.keys()).collect();
@@ -206,11 +231,17 @@ fn condition_candidates(series: &[Series], train: &[usize], val: &[usize]) -> Ve
             continue;
         }
         // Centred on the runs the static table rests on, so that the increment is zero there.
-        let src: Vec<usize> = train.iter().copied().filter(|&i| is_static_source(&series[i])).collect();
+        let src: Vec<usize> = train
+            .iter()
+            .copied()
+            .filter(|&i| is_static_source(&series[i]))
+            .collect();
         let src = if src.is_empty() { train.to_vec() } else { src };
         let tv: Vec<f64> = src.iter().map(|&i| vals[i]).collect();
         let mean = tv.iter().sum::<f64>() / tv.len() as f64;
-        let sd = (train.iter().map(|&i| (vals[i] - mean).powi(2)).sum::<f64>() / train.len() as f64).sqrt();
+        let sd = (train.iter().map(|&i| (vals[i] - mean).powi(2)).sum::<f64>()
+            / train.len() as f64)
+            .sqrt();
         if sd > 0.0 {
             out.push(Effect::ConditionEffect {
                 key: key.clone(),
@@ -226,7 +257,10 @@ fn is_static_source(s: &Series) -> bool {
 }
 
 fn control_candidates(series: &[Series], train: &[usize]) -> Vec<Effect> {
-    let mut cols: Vec<&String> = train.iter().flat_map(|&i| series[i].controls_rad.keys()).collect();
+    let mut cols: Vec<&String> = train
+        .iter()
+        .flat_map(|&i| series[i].controls_rad.keys())
+        .collect();
     cols.sort();
     cols.dedup();
     cols.into_iter()
@@ -237,7 +271,8 @@ fn control_candidates(series: &[Series], train: &[usize]) -> Vec<Effect> {
                 .flat_map(|d| d.iter().copied())
                 .collect();
             let m = v.iter().sum::<f64>() / v.len().max(1) as f64;
-            let sd = (v.iter().map(|x| (x - m) * (x - m)).sum::<f64>() / v.len().max(1) as f64).sqrt();
+            let sd =
+                (v.iter().map(|x| (x - m) * (x - m)).sum::<f64>() / v.len().max(1) as f64).sqrt();
             sd > 0.05 * DEG
         })
         .map(|c| Effect::ControlEffect { column: c.clone() })
@@ -307,15 +342,19 @@ pub fn diagnose(c: &Campaign, opts: &Options) -> anyhow::Result<Diagnosis> {
         val: val.clone(),
     };
     let baseline_scored = data.score_with(base_st.clone(), base.c_q.clone(), f64::NAN);
-    let qs_refit = data
-        .score(&base_st)
-        .ok_or_else(|| anyhow::anyhow!("campaign {}: the quasi-steady least-squares problem is singular", c.name))?;
+    let qs_refit = data.score(&base_st).ok_or_else(|| {
+        anyhow::anyhow!(
+            "campaign {}: the quasi-steady least-squares problem is singular",
+            c.name
+        )
+    })?;
     let noise_vals: Vec<f64> = val
         .iter()
         .map(|&i| series[i].noise_sd)
         .filter(|v| v.is_finite())
         .collect();
-    let noise_rms_validation = (noise_vals.iter().map(|v| v * v).sum::<f64>() / noise_vals.len().max(1) as f64).sqrt();
+    let noise_rms_validation =
+        (noise_vals.iter().map(|v| v * v).sum::<f64>() / noise_vals.len().max(1) as f64).sqrt();
 
     let mut current = baseline_scored.clone();
     let mut findings: Vec<Finding> = Vec::new();
@@ -327,11 +366,12 @@ pub fn diagnose(c: &Campaign, opts: &Options) -> anyhow::Result<Diagnosis> {
             break;
         }
         // The comparator: the current model; for the first finding also the refitted QS.
-        let (ref_rmse, ref_mse) = if findings.is_empty() && qs_refit.rmse_validation < current.rmse_validation {
-            (qs_refit.rmse_validation, qs_refit.val_mse.clone())
-        } else {
-            (current.rmse_validation, current.val_mse.clone())
-        };
+        let (ref_rmse, ref_mse) =
+            if findings.is_empty() && qs_refit.rmse_validation < current.rmse_validation {
+                (qs_refit.rmse_validation, qs_refit.val_mse.clone())
+            } else {
+                (current.rmse_validation, current.val_mse.clone())
+            };
         let st = &current.structure;
         let has = |name: &str| st.effects.iter().any(|e| e.name() == name);
         let mut fits: Vec<(Structure, Vec<f64>)> = Vec::new();
@@ -382,10 +422,15 @@ pub fn diagnose(c: &Campaign, opts: &Options) -> anyhow::Result<Diagnosis> {
         scored.sort_by(|a, b| a.0.rmse_validation.total_cmp(&b.0.rmse_validation));
         // Parsimony: prefer the first-order lag unless the second-order model is clearly better.
         if let (Some(i2), Some(i1)) = (
-            scored.iter().position(|x| x.1.effect == "second_order_stall"),
+            scored
+                .iter()
+                .position(|x| x.1.effect == "second_order_stall"),
             scored.iter().position(|x| x.1.effect == "separation_lag"),
         ) {
-            if i2 < i1 && scored[i2].0.rmse_validation > (1.0 - MIN_STEP_GAIN) * scored[i1].0.rmse_validation {
+            if i2 < i1
+                && scored[i2].0.rmse_validation
+                    > (1.0 - MIN_STEP_GAIN) * scored[i1].0.rmse_validation
+            {
                 let x = scored.remove(i2);
                 scored.insert(i1, x);
             }
@@ -407,21 +452,46 @@ pub fn diagnose(c: &Campaign, opts: &Options) -> anyhow::Result<Diagnosis> {
         });
         current = sc;
     }
-    let (base_pred, base_res) = residuals(&baseline_scored.structure, &baseline_scored.theta, &series);
+    let (base_pred, base_res) =
+        residuals(&baseline_scored.structure, &baseline_scored.theta, &series);
     let (fin_pred, fin_res) = residuals(&current.structure, &current.theta, &series);
     let run_errors = series
         .iter()
         .enumerate()
-        .map(|(i, s)| (run_error(&s.y, &base_pred[i]), run_error(&s.y, &fin_pred[i])))
+        .map(|(i, s)| {
+            (
+                run_error(&s.y, &base_pred[i]),
+                run_error(&s.y, &fin_pred[i]),
+            )
+        })
         .collect();
-    let dyn_val: Vec<usize> = val.iter().copied().filter(|&i| series[i].kind != RunKind::Static).collect();
-    let wb = whiteness(&dyn_val.iter().map(|&i| base_res[i].as_slice()).collect::<Vec<_>>());
-    let wf = whiteness(&dyn_val.iter().map(|&i| fin_res[i].as_slice()).collect::<Vec<_>>());
+    let dyn_val: Vec<usize> = val
+        .iter()
+        .copied()
+        .filter(|&i| series[i].kind != RunKind::Static)
+        .collect();
+    let wb = whiteness(
+        &dyn_val
+            .iter()
+            .map(|&i| base_res[i].as_slice())
+            .collect::<Vec<_>>(),
+    );
+    let wf = whiteness(
+        &dyn_val
+            .iter()
+            .map(|&i| fin_res[i].as_slice())
+            .collect::<Vec<_>>(),
+    );
     let baseline_signatures = measure(&series, &base_res);
     let final_signatures = measure(&series, &fin_res);
     let near_noise = current.rmse_validation < 1.3 * noise_rms_validation;
     let unexplained = !near_noise && wf.fraction_outside > 0.3;
-    let residual_description = describe_residual(&final_signatures, &wf, current.rmse_validation, noise_rms_validation);
+    let residual_description = describe_residual(
+        &final_signatures,
+        &wf,
+        current.rmse_validation,
+        noise_rms_validation,
+    );
     let predictions = base_pred.into_iter().zip(fin_pred).collect();
     let mut d = Diagnosis {
         campaign: c.name.clone(),
@@ -460,7 +530,11 @@ fn describe_residual(sig: &Signatures, w: &Whiteness, rmse: f64, noise: f64) -> 
         .bands
         .iter()
         .filter(|b| b.rms_rising.is_finite() || b.rms_falling.is_finite())
-        .max_by(|a, b| a.rms_rising.max(a.rms_falling).total_cmp(&b.rms_rising.max(b.rms_falling)));
+        .max_by(|a, b| {
+            a.rms_rising
+                .max(a.rms_falling)
+                .total_cmp(&b.rms_rising.max(b.rms_falling))
+        });
     let mut s = format!(
         "Held-out RMSE {rmse:.4} against a noise floor of {noise:.4} (ratio {:.2}); {:.0} % of residual autocorrelations at lags 1-20 lie outside the 95 % band of white noise (about 5 % for white residuals), mean lag-1 autocorrelation {:.2}.",
         rmse / noise.max(1e-300),

@@ -19,25 +19,58 @@ pub fn parameters(e: &Effect, se: &[f64]) -> (Map<String, Value>, Map<String, Va
         }
     };
     match e {
-        Effect::SeparationLag { tau1, tau2, alpha_star_rad, width_rad } => {
+        Effect::SeparationLag {
+            tau1,
+            tau2,
+            alpha_star_rad,
+            width_rad,
+        } => {
             put("tau1", *tau1, se_at(0));
             put("tau2", *tau2, se_at(1));
-            put("alpha_star_deg", alpha_star_rad / DEG, se_at(2).map(|v| v / DEG));
+            put(
+                "alpha_star_deg",
+                alpha_star_rad / DEG,
+                se_at(2).map(|v| v / DEG),
+            );
             put("x0_width_deg", width_rad / DEG, se_at(3).map(|v| v / DEG));
         }
-        Effect::SecondOrderStall { tau, zeta, tau2, alpha_star_rad, width_rad } => {
+        Effect::SecondOrderStall {
+            tau,
+            zeta,
+            tau2,
+            alpha_star_rad,
+            width_rad,
+        } => {
             put("tau", *tau, se_at(0));
             put("zeta", *zeta, se_at(1));
             put("tau2", *tau2, se_at(2));
-            put("alpha_star_deg", alpha_star_rad / DEG, se_at(3).map(|v| v / DEG));
+            put(
+                "alpha_star_deg",
+                alpha_star_rad / DEG,
+                se_at(3).map(|v| v / DEG),
+            );
             put("x0_width_deg", width_rad / DEG, se_at(4).map(|v| v / DEG));
         }
         Effect::TimeDelay { delay_s } => put("delay_s", *delay_s, se_at(0)),
-        Effect::StaticHysteresis { alpha_up_rad, alpha_down_rad } => {
-            put("alpha_up_deg", alpha_up_rad / DEG, se_at(0).map(|v| v / DEG));
-            put("alpha_down_deg", alpha_down_rad / DEG, se_at(1).map(|v| v / DEG));
+        Effect::StaticHysteresis {
+            alpha_up_rad,
+            alpha_down_rad,
+        } => {
+            put(
+                "alpha_up_deg",
+                alpha_up_rad / DEG,
+                se_at(0).map(|v| v / DEG),
+            );
+            put(
+                "alpha_down_deg",
+                alpha_down_rad / DEG,
+                se_at(1).map(|v| v / DEG),
+            );
         }
-        Effect::MeasurementDynamics { natural_frequency_hz, damping_ratio } => {
+        Effect::MeasurementDynamics {
+            natural_frequency_hz,
+            damping_ratio,
+        } => {
             put("natural_frequency_hz", *natural_frequency_hz, se_at(0));
             put("damping_ratio", *damping_ratio, se_at(1));
         }
@@ -47,7 +80,9 @@ pub fn parameters(e: &Effect, se: &[f64]) -> (Map<String, Value>, Map<String, Va
         Effect::ConditionEffect { key, coding } => {
             p.insert("condition".into(), json!(key));
             match coding {
-                ConditionCoding::Levels { reference, levels, .. } => {
+                ConditionCoding::Levels {
+                    reference, levels, ..
+                } => {
                     p.insert("reference_level".into(), json!(reference));
                     p.insert("levels".into(), json!(levels));
                 }

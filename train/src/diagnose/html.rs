@@ -14,18 +14,23 @@ const BASE: RGBColor = RGBColor(214, 96, 77);
 const FINAL: RGBColor = RGBColor(33, 102, 172);
 
 fn esc(s: &str) -> String {
-    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;")
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
 }
 
 fn bounds(v: impl Iterator<Item = f64>) -> (f64, f64) {
-    let (lo, hi) = v.filter(|x| x.is_finite()).fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| (a.min(x), b.max(x)));
+    let (lo, hi) = v
+        .filter(|x| x.is_finite())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
+            (a.min(x), b.max(x))
+        });
     if !lo.is_finite() {
         return (0.0, 1.0);
     }
     let pad = ((hi - lo) * 0.05).max(1e-6);
     (lo - pad, hi + pad)
 }
-
 
 /// Measured, baseline and final loops of one run, against alpha.
 fn loop_svg(d: &Diagnosis, i: usize) -> Result<String, Box<dyn std::error::Error>> {
@@ -41,24 +46,48 @@ fn loop_svg(d: &Diagnosis, i: usize) -> Result<String, Box<dyn std::error::Error
         let (be, fe) = &d.run_errors[i];
         let mut ch = ChartBuilder::on(&root)
             .caption(
-                format!("{}  (k {}, RMSE {:.3} -> {:.3})", s.id, s.motion.k.map_or("-".into(), |k| format!("{k:.3}")), be.rmse, fe.rmse),
+                format!(
+                    "{}  (k {}, RMSE {:.3} -> {:.3})",
+                    s.id,
+                    s.motion.k.map_or("-".into(), |k| format!("{k:.3}")),
+                    be.rmse,
+                    fe.rmse
+                ),
                 ("sans-serif", 15),
             )
             .margin(8)
             .x_label_area_size(36)
             .y_label_area_size(54)
             .build_cartesian_2d(x0..x1, y0..y1)?;
-        ch.configure_mesh().x_desc("alpha (deg)").y_desc(d.coefficient.as_str()).light_line_style(WHITE.mix(0.0)).draw()?;
-        ch.draw_series(a.iter().zip(&s.y).map(|(x, y)| Circle::new((*x, *y), 1, MEASURED.mix(0.5).filled())))?
-            .label("measured")
-            .legend(|(x, y)| Circle::new((x + 10, y), 3, MEASURED.filled()));
-        ch.draw_series(LineSeries::new(a.iter().copied().zip(bp.iter().copied()), BASE.stroke_width(2)))?
-            .label("quasi-steady baseline")
-            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BASE.stroke_width(2)));
-        ch.draw_series(LineSeries::new(a.iter().copied().zip(fp.iter().copied()), FINAL.stroke_width(2)))?
-            .label("extended model")
-            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], FINAL.stroke_width(2)));
-        ch.configure_series_labels().background_style(WHITE.mix(0.85)).border_style(BLACK.mix(0.3)).position(SeriesLabelPosition::UpperLeft).draw()?;
+        ch.configure_mesh()
+            .x_desc("alpha (deg)")
+            .y_desc(d.coefficient.as_str())
+            .light_line_style(WHITE.mix(0.0))
+            .draw()?;
+        ch.draw_series(
+            a.iter()
+                .zip(&s.y)
+                .map(|(x, y)| Circle::new((*x, *y), 1, MEASURED.mix(0.5).filled())),
+        )?
+        .label("measured")
+        .legend(|(x, y)| Circle::new((x + 10, y), 3, MEASURED.filled()));
+        ch.draw_series(LineSeries::new(
+            a.iter().copied().zip(bp.iter().copied()),
+            BASE.stroke_width(2),
+        ))?
+        .label("quasi-steady baseline")
+        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BASE.stroke_width(2)));
+        ch.draw_series(LineSeries::new(
+            a.iter().copied().zip(fp.iter().copied()),
+            FINAL.stroke_width(2),
+        ))?
+        .label("extended model")
+        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], FINAL.stroke_width(2)));
+        ch.configure_series_labels()
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK.mix(0.3))
+            .position(SeriesLabelPosition::UpperLeft)
+            .draw()?;
         root.present()?;
     }
     Ok(out)
@@ -72,14 +101,22 @@ fn residual_svg(d: &Diagnosis, use_final: bool) -> Result<String, Box<dyn std::e
     let stride = (total / 4000).max(1);
     let mut c = 0usize;
     for (i, s) in d.series.iter().enumerate() {
-        let p = if use_final { &d.predictions[i].1 } else { &d.predictions[i].0 };
+        let p = if use_final {
+            &d.predictions[i].1
+        } else {
+            &d.predictions[i].0
+        };
         for j in 0..s.len() {
             c += 1;
             if c % stride != 0 && !s.is_static() {
                 continue;
             }
             let dir = if s.is_static() {
-                if j > 0 { s.alpha_rad[j] - s.alpha_rad[j - 1] } else { 0.0 }
+                if j > 0 {
+                    s.alpha_rad[j] - s.alpha_rad[j - 1]
+                } else {
+                    0.0
+                }
             } else {
                 s.alpha_dot_rad_s[j]
             };
@@ -97,21 +134,38 @@ fn residual_svg(d: &Diagnosis, use_final: bool) -> Result<String, Box<dyn std::e
         root.fill(&WHITE)?;
         let (x0, x1) = bounds(rise.iter().chain(&fall).map(|p| p.0));
         let (y0, y1) = bounds(rise.iter().chain(&fall).map(|p| p.1));
-        let title = if use_final { "Residual of the extended model" } else { "Residual of the quasi-steady baseline" };
+        let title = if use_final {
+            "Residual of the extended model"
+        } else {
+            "Residual of the quasi-steady baseline"
+        };
         let mut ch = ChartBuilder::on(&root)
             .caption(title, ("sans-serif", 15))
             .margin(8)
             .x_label_area_size(36)
             .y_label_area_size(54)
             .build_cartesian_2d(x0..x1, y0..y1)?;
-        ch.configure_mesh().x_desc("alpha (deg)").y_desc("measured - model").light_line_style(WHITE.mix(0.0)).draw()?;
-        ch.draw_series(rise.iter().map(|p| Circle::new(*p, 1, BASE.mix(0.5).filled())))?
-            .label("alpha rising")
-            .legend(|(x, y)| Circle::new((x + 10, y), 3, BASE.filled()));
-        ch.draw_series(fall.iter().map(|p| Circle::new(*p, 1, FINAL.mix(0.5).filled())))?
-            .label("alpha falling")
-            .legend(|(x, y)| Circle::new((x + 10, y), 3, FINAL.filled()));
-        ch.configure_series_labels().background_style(WHITE.mix(0.85)).border_style(BLACK.mix(0.3)).draw()?;
+        ch.configure_mesh()
+            .x_desc("alpha (deg)")
+            .y_desc("measured - model")
+            .light_line_style(WHITE.mix(0.0))
+            .draw()?;
+        ch.draw_series(
+            rise.iter()
+                .map(|p| Circle::new(*p, 1, BASE.mix(0.5).filled())),
+        )?
+        .label("alpha rising")
+        .legend(|(x, y)| Circle::new((x + 10, y), 3, BASE.filled()));
+        ch.draw_series(
+            fall.iter()
+                .map(|p| Circle::new(*p, 1, FINAL.mix(0.5).filled())),
+        )?
+        .label("alpha falling")
+        .legend(|(x, y)| Circle::new((x + 10, y), 3, FINAL.filled()));
+        ch.configure_series_labels()
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK.mix(0.3))
+            .draw()?;
         root.present()?;
     }
     Ok(out)
@@ -121,21 +175,38 @@ fn residual_svg(d: &Diagnosis, use_final: bool) -> Result<String, Box<dyn std::e
 /// against k or against f, one colour per airspeed class.
 fn derivative_svg(d: &Diagnosis, against_f: bool) -> Result<String, Box<dyn std::error::Error>> {
     let ph = &d.baseline_signatures.phases;
-    let mut speeds: Vec<f64> = ph.iter().map(|p| (p.airspeed_m_s / 2.0).round() * 2.0).collect();
+    let mut speeds: Vec<f64> = ph
+        .iter()
+        .map(|p| (p.airspeed_m_s / 2.0).round() * 2.0)
+        .collect();
     speeds.sort_by(f64::total_cmp);
     speeds.dedup();
-    let palette = [RGBColor(33, 102, 172), RGBColor(214, 96, 77), RGBColor(27, 120, 55), RGBColor(118, 42, 131), RGBColor(140, 81, 10), RGBColor(90, 90, 90)];
+    let palette = [
+        RGBColor(33, 102, 172),
+        RGBColor(214, 96, 77),
+        RGBColor(27, 120, 55),
+        RGBColor(118, 42, 131),
+        RGBColor(140, 81, 10),
+        RGBColor(90, 90, 90),
+    ];
     let mut out = String::new();
     {
         let root = SVGBackend::with_string(&mut out, (560, 380)).into_drawing_area();
         root.fill(&WHITE)?;
-        let xs: Vec<f64> = ph.iter().map(|p| if against_f { p.frequency_hz } else { p.k }).collect();
+        let xs: Vec<f64> = ph
+            .iter()
+            .map(|p| if against_f { p.frequency_hz } else { p.k })
+            .collect();
         let ys: Vec<f64> = ph.iter().map(|p| p.residual_out_of_phase).collect();
         let (x0, x1) = bounds(xs.iter().copied().chain(std::iter::once(0.0)));
         let (y0, y1) = bounds(ys.iter().copied().chain(std::iter::once(0.0)));
         let mut ch = ChartBuilder::on(&root)
             .caption(
-                if against_f { "Out-of-phase residual vs frequency f (Hz)" } else { "Out-of-phase residual vs reduced frequency k" },
+                if against_f {
+                    "Out-of-phase residual vs frequency f (Hz)"
+                } else {
+                    "Out-of-phase residual vs reduced frequency k"
+                },
                 ("sans-serif", 15),
             )
             .margin(8)
@@ -143,7 +214,11 @@ fn derivative_svg(d: &Diagnosis, against_f: bool) -> Result<String, Box<dyn std:
             .y_label_area_size(54)
             .build_cartesian_2d(x0..x1, y0..y1)?;
         ch.configure_mesh()
-            .x_desc(if against_f { "f (Hz)" } else { "k = pi f c / V" })
+            .x_desc(if against_f {
+                "f (Hz)"
+            } else {
+                "k = pi f c / V"
+            })
             .y_desc("residual out of phase / amplitude")
             .light_line_style(WHITE.mix(0.0))
             .draw()?;
@@ -159,7 +234,10 @@ fn derivative_svg(d: &Diagnosis, against_f: bool) -> Result<String, Box<dyn std:
                 .label(format!("V ~ {sp:.0} m/s"))
                 .legend(move |(x, y)| Circle::new((x + 10, y), 3, col.filled()));
         }
-        ch.configure_series_labels().background_style(WHITE.mix(0.85)).border_style(BLACK.mix(0.3)).draw()?;
+        ch.configure_series_labels()
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK.mix(0.3))
+            .draw()?;
         root.present()?;
     }
     Ok(out)
@@ -175,13 +253,23 @@ fn cq_svg(d: &Diagnosis) -> Result<String, Box<dyn std::error::Error>> {
         let (x0, x1) = bounds(ph.iter().map(|p| p.k).chain(std::iter::once(0.0)));
         let (y0, y1) = bounds(ph.iter().map(|p| p.c_q_equivalent));
         let mut ch = ChartBuilder::on(&root)
-            .caption("Equivalent damping of the measured loops vs k", ("sans-serif", 15))
+            .caption(
+                "Equivalent damping of the measured loops vs k",
+                ("sans-serif", 15),
+            )
             .margin(8)
             .x_label_area_size(36)
             .y_label_area_size(54)
             .build_cartesian_2d(x0..x1, y0..y1)?;
-        ch.configure_mesh().x_desc("k").y_desc("C_q equivalent (out of phase)").light_line_style(WHITE.mix(0.0)).draw()?;
-        ch.draw_series(ph.iter().map(|p| Circle::new((p.k, p.c_q_equivalent), 3, FINAL.filled())))?;
+        ch.configure_mesh()
+            .x_desc("k")
+            .y_desc("C_q equivalent (out of phase)")
+            .light_line_style(WHITE.mix(0.0))
+            .draw()?;
+        ch.draw_series(
+            ph.iter()
+                .map(|p| Circle::new((p.k, p.c_q_equivalent), 3, FINAL.filled())),
+        )?;
         root.present()?;
     }
     Ok(out)
@@ -193,7 +281,11 @@ fn push_plot(h: &mut String, r: Result<String, Box<dyn std::error::Error>>) {
             let _ = write!(h, "<figure>{svg}</figure>");
         }
         Err(e) => {
-            let _ = write!(h, "<p class=\"err\">plot failed: {}</p>", esc(&e.to_string()));
+            let _ = write!(
+                h,
+                "<p class=\"err\">plot failed: {}</p>",
+                esc(&e.to_string())
+            );
         }
     }
 }
@@ -213,7 +305,12 @@ figure{{display:inline-block;margin:6px}} .finding{{border:1px solid #ddd;paddin
 .small{{color:#666;font-size:0.88em}} .err{{color:#b00}}</style></head><body>",
         esc(&d.campaign)
     );
-    let _ = write!(h, "<h1>What the quasi-steady model gets wrong: {} ({})</h1>", esc(&d.campaign), esc(&d.coefficient));
+    let _ = write!(
+        h,
+        "<h1>What the quasi-steady model gets wrong: {} ({})</h1>",
+        esc(&d.campaign),
+        esc(&d.coefficient)
+    );
     let _ = write!(h, "<p class=\"headline\">{}</p>", esc(&headline(d)));
     let _ = write!(
         h,
@@ -221,7 +318,12 @@ figure{{display:inline-block;margin:6px}} .finding{{border:1px solid #ddd;paddin
         d.baseline_scored.rmse_validation
     );
     for f in &d.findings {
-        let _ = write!(h, "<tr><td>+ {}</td><td>{:.4}</td></tr>", esc(&effect_label(&f.effect)), f.rmse_after);
+        let _ = write!(
+            h,
+            "<tr><td>+ {}</td><td>{:.4}</td></tr>",
+            esc(&effect_label(&f.effect)),
+            f.rmse_after
+        );
     }
     let _ = write!(
         h,
@@ -233,7 +335,9 @@ figure{{display:inline-block;margin:6px}} .finding{{border:1px solid #ddd;paddin
     );
     h.push_str("<h2>Findings</h2>");
     if d.findings.is_empty() {
-        h.push_str("<p>None: no effect of the catalogue improved the held-out error significantly.</p>");
+        h.push_str(
+            "<p>None: no effect of the catalogue improved the held-out error significantly.</p>",
+        );
     }
     for (i, f) in d.findings.iter().enumerate() {
         let (p, se) = parameters(&f.effect, &f.se);
@@ -263,7 +367,12 @@ figure{{display:inline-block;margin:6px}} .finding{{border:1px solid #ddd;paddin
         esc(&d.residual_description)
     );
     h.push_str("<h2>Measured against simulated loops (worst held-out runs)</h2><p class=\"small\">Grey dots: measurement. Red: quasi-steady baseline. Blue: the extended model.</p>");
-    let mut worst: Vec<usize> = d.val.iter().copied().filter(|&i| !d.series[i].is_static()).collect();
+    let mut worst: Vec<usize> = d
+        .val
+        .iter()
+        .copied()
+        .filter(|&i| !d.series[i].is_static())
+        .collect();
     worst.sort_by(|a, b| d.run_errors[*b].0.rmse.total_cmp(&d.run_errors[*a].0.rmse));
     for &i in worst.iter().take(4) {
         push_plot(&mut h, loop_svg(d, i));
@@ -279,7 +388,14 @@ figure{{display:inline-block;margin:6px}} .finding{{border:1px solid #ddd;paddin
     push_plot(&mut h, cq_svg(d));
     h.push_str("<h2>Where the baseline errs, by group</h2><table><tr><th>group</th><th>runs</th><th>mean residual</th><th>RMS</th></tr>");
     for g in &d.baseline_signatures.groups {
-        let _ = write!(h, "<tr><td>{}</td><td>{}</td><td>{:.4}</td><td>{:.4}</td></tr>", esc(&g.label), g.runs, g.mean, g.rms);
+        let _ = write!(
+            h,
+            "<tr><td>{}</td><td>{}</td><td>{:.4}</td><td>{:.4}</td></tr>",
+            esc(&g.label),
+            g.runs,
+            g.mean,
+            g.rms
+        );
     }
     h.push_str("</table>");
     if !d.baseline_signatures.control_correlation.is_empty() {

@@ -35,7 +35,12 @@ impl Normal {
     /// Adds one row `a` (length p) with target `b` and weight `w`; zero entries are skipped.
     pub fn add_row(&mut self, a: &[f64], b: f64, w: f64, nz: &mut Vec<usize>) {
         nz.clear();
-        nz.extend(a.iter().enumerate().filter(|(_, v)| **v != 0.0).map(|(i, _)| i));
+        nz.extend(
+            a.iter()
+                .enumerate()
+                .filter(|(_, v)| **v != 0.0)
+                .map(|(i, _)| i),
+        );
         for &i in nz.iter() {
             let wai = w * a[i];
             self.atb[i] += wai * b;
@@ -189,11 +194,19 @@ pub fn spd_inverse(m: &[f64], p: usize) -> Option<Vec<f64>> {
 /// Golden-section minimisation of `f` over `[a, b]` after a coarse scan of `n_scan` points
 /// (the scan guards against the local minima that 1-D profiles of simulated responses have).
 /// Returns (argmin, min).
-pub fn scan_golden<F: FnMut(f64) -> f64>(mut f: F, a: f64, b: f64, n_scan: usize, iters: usize) -> (f64, f64) {
+pub fn scan_golden<F: FnMut(f64) -> f64>(
+    mut f: F,
+    a: f64,
+    b: f64,
+    n_scan: usize,
+    iters: usize,
+) -> (f64, f64) {
     let n = n_scan.max(3);
     let mut best = (a, f64::INFINITY);
     let mut best_i = 0;
-    let xs: Vec<f64> = (0..n).map(|i| a + (b - a) * i as f64 / (n - 1) as f64).collect();
+    let xs: Vec<f64> = (0..n)
+        .map(|i| a + (b - a) * i as f64 / (n - 1) as f64)
+        .collect();
     for (i, &x) in xs.iter().enumerate() {
         let v = f(x);
         if v < best.1 {

@@ -37,7 +37,10 @@ pub fn autocorrelation(r: &[f64], max_lag: usize) -> Vec<f64> {
             if l >= n || c0 <= 0.0 {
                 return 0.0;
             }
-            (0..n - l).map(|i| (r[i] - mean) * (r[i + l] - mean)).sum::<f64>() / c0
+            (0..n - l)
+                .map(|i| (r[i] - mean) * (r[i + l] - mean))
+                .sum::<f64>()
+                / c0
         })
         .collect()
 }
@@ -68,7 +71,11 @@ pub fn whiteness(series: &[&[f64]]) -> Whiteness {
         nl1 += 1;
     }
     Whiteness {
-        fraction_outside: if total > 0 { out as f64 / total as f64 } else { 0.0 },
+        fraction_outside: if total > 0 {
+            out as f64 / total as f64
+        } else {
+            0.0
+        },
         lag1: if nl1 > 0 { l1 / nl1 as f64 } else { 0.0 },
     }
 }

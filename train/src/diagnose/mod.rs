@@ -42,10 +42,16 @@ pub struct Args {
 /// Writes `bytes` to `path` via a temporary file in the same folder and a rename.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
     use std::io::Write;
-    let dir = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
-    let mut tmp = tempfile::NamedTempFile::new_in(dir).map_err(|e| anyhow::anyhow!("{}: {e}", dir.display()))?;
-    tmp.write_all(bytes).map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
-    tmp.persist(path).map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
+    let dir = path
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    let mut tmp = tempfile::NamedTempFile::new_in(dir)
+        .map_err(|e| anyhow::anyhow!("{}: {e}", dir.display()))?;
+    tmp.write_all(bytes)
+        .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
+    tmp.persist(path)
+        .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
     Ok(())
 }
 
@@ -54,7 +60,10 @@ pub fn write_outputs(d: &Diagnosis, dir: &Path) -> anyhow::Result<()> {
     std::fs::create_dir_all(dir).map_err(|e| anyhow::anyhow!("{}: {e}", dir.display()))?;
     let json = serde_json::to_string_pretty(&report::json_report(d))?;
     write_atomic(&dir.join("report.json"), json.as_bytes())?;
-    write_atomic(&dir.join("report.md"), report::markdown_report(d).as_bytes())?;
+    write_atomic(
+        &dir.join("report.md"),
+        report::markdown_report(d).as_bytes(),
+    )?;
     write_atomic(&dir.join("report.html"), html::html_report(d).as_bytes())?;
     let mj = serde_json::to_string_pretty(&artifact::model_json(d))?;
     write_atomic(&dir.join("model.json"), mj.as_bytes())?;
@@ -65,7 +74,13 @@ pub fn write_outputs(d: &Diagnosis, dir: &Path) -> anyhow::Result<()> {
 fn default_out(campaign: &Path, name: &str) -> anyhow::Result<PathBuf> {
     let slug: String = name
         .chars()
-        .map(|c| if c.is_ascii_alphanumeric() { c.to_ascii_lowercase() } else { '-' })
+        .map(|c| {
+            if c.is_ascii_alphanumeric() {
+                c.to_ascii_lowercase()
+            } else {
+                '-'
+            }
+        })
         .collect::<String>()
         .split('-')
         .filter(|s| !s.is_empty())
@@ -74,7 +89,10 @@ fn default_out(campaign: &Path, name: &str) -> anyhow::Result<PathBuf> {
     let cwd = std::env::current_dir()?;
     let camp = std::fs::canonicalize(campaign).unwrap_or_else(|_| campaign.to_path_buf());
     for n in 1..10_000 {
-        let p = cwd.join(format!("diagnosis-{}-{n}", if slug.is_empty() { "campaign" } else { &slug }));
+        let p = cwd.join(format!(
+            "diagnosis-{}-{n}",
+            if slug.is_empty() { "campaign" } else { &slug }
+        ));
         if !p.exists() && !p.starts_with(&camp) {
             return Ok(p);
         }
@@ -96,7 +114,10 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         Some(o) => o,
         None => default_out(&args.campaign, &campaign.name)?,
     };
-    if let (Ok(a), Ok(b)) = (std::fs::canonicalize(&args.campaign), std::fs::canonicalize(out.parent().unwrap_or(Path::new(".")))) {
+    if let (Ok(a), Ok(b)) = (
+        std::fs::canonicalize(&args.campaign),
+        std::fs::canonicalize(out.parent().unwrap_or(Path::new("."))),
+    ) {
         anyhow::ensure!(
             !b.join(out.file_name().unwrap_or_default()).starts_with(&a),
             "--out {} lies inside the campaign folder; the campaign is never written to",

@@ -101,7 +101,12 @@ fn prepare_run(r: &Run, index: usize, coef: &str, chord: f64) -> anyhow::Result<
         .get(coef)
         .ok_or_else(|| anyhow::anyhow!("run {}: no column {coef}", r.id))?
         .clone();
-    anyhow::ensure!(y.len() == n, "run {}: column {coef} has {} rows, alpha_deg {n}", r.id, y.len());
+    anyhow::ensure!(
+        y.len() == n,
+        "run {}: column {coef} has {} rows, alpha_deg {n}",
+        r.id,
+        y.len()
+    );
     let is_static = r.kind == RunKind::Static;
     let t_s: Vec<f64> = match (&d.t_s, is_static) {
         (Some(t), false) => t.clone(),
@@ -131,15 +136,31 @@ fn prepare_run(r: &Run, index: usize, coef: &str, chord: f64) -> anyhow::Result<
         (ad, q)
     };
     let c_over_v_s: Vec<f64> = airspeed_m_s.iter().map(|v| chord / v).collect();
-    let q_hat: Vec<f64> = q_rad_s.iter().zip(&c_over_v_s).map(|(q, cv)| 0.5 * q * cv).collect();
+    let q_hat: Vec<f64> = q_rad_s
+        .iter()
+        .zip(&c_over_v_s)
+        .map(|(q, cv)| 0.5 * q * cv)
+        .collect();
     let controls_rad = d
         .controls_deg
         .iter()
         .map(|(k, v)| (k.clone(), v.iter().map(|x| x * DEG).collect()))
         .collect();
     let v_mean = airspeed_m_s.iter().sum::<f64>() / n as f64;
-    let motion = measure_motion(r, &t_s, &d.alpha_deg, v_mean, chord, &alpha_dot_rad_s, &c_over_v_s);
-    let noise_sd = if is_static { f64::NAN } else { noise_estimate(&y) };
+    let motion = measure_motion(
+        r,
+        &t_s,
+        &d.alpha_deg,
+        v_mean,
+        chord,
+        &alpha_dot_rad_s,
+        &c_over_v_s,
+    );
+    let noise_sd = if is_static {
+        f64::NAN
+    } else {
+        noise_estimate(&y)
+    };
     Ok(Series {
         id: r.id.clone(),
         index,
@@ -179,21 +200,32 @@ fn warm_up(s: &Series) -> Option<(Box<Series>, usize)> {
     let w = (WARM_UP_S / period).ceil().clamp(1.0, whole);
     let shift = whole * period;
     let (from, to) = (t0 + shift - w * period, t0 + shift);
-    let pre: Vec<usize> = (0..n).filter(|&i| s.t_s[i] >= from && s.t_s[i] < to).collect();
+    let pre: Vec<usize> = (0..n)
+        .filter(|&i| s.t_s[i] >= from && s.t_s[i] < to)
+        .collect();
     if pre.is_empty() {
         return None;
     }
     let m = pre.len();
-    let cat = |v: &Vec<f64>| -> Vec<f64> { pre.iter().map(|&i| v[i]).chain(v.iter().copied()).collect() };
+    let cat =
+        |v: &Vec<f64>| -> Vec<f64> { pre.iter().map(|&i| v[i]).chain(v.iter().copied()).collect() };
     let mut e = s.clone();
-    e.t_s = pre.iter().map(|&i| s.t_s[i] - shift).chain(s.t_s.iter().copied()).collect();
+    e.t_s = pre
+        .iter()
+        .map(|&i| s.t_s[i] - shift)
+        .chain(s.t_s.iter().copied())
+        .collect();
     e.alpha_rad = cat(&s.alpha_rad);
     e.alpha_dot_rad_s = cat(&s.alpha_dot_rad_s);
     e.q_hat = cat(&s.q_hat);
     e.airspeed_m_s = cat(&s.airspeed_m_s);
     e.c_over_v_s = cat(&s.c_over_v_s);
     e.y = cat(&s.y);
-    e.controls_rad = s.controls_rad.iter().map(|(k, v)| (k.clone(), cat(v))).collect();
+    e.controls_rad = s
+        .controls_rad
+        .iter()
+        .map(|(k, v)| (k.clone(), cat(v)))
+        .collect();
     e.warm = None;
     // The seam must still go forward in time.
     if e.t_s.windows(2).any(|w| w[1] <= w[0]) {
@@ -229,7 +261,10 @@ pub fn noise_estimate(y: &[f64]) -> f64 {
     if y.len() < 5 {
         return f64::NAN;
     }
-    let mut d: Vec<f64> = y.windows(3).map(|w| (w[2] - 2.0 * w[1] + w[0]).abs()).collect();
+    let mut d: Vec<f64> = y
+        .windows(3)
+        .map(|w| (w[2] - 2.0 * w[1] + w[0]).abs())
+        .collect();
     d.sort_by(f64::total_cmp);
     let med = d[d.len() / 2];
     med / 0.6745 / 6f64.sqrt()
@@ -248,7 +283,9 @@ fn measure_motion(
     let mean = alpha_deg.iter().sum::<f64>() / n as f64;
     let (lo, hi) = alpha_deg
         .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(*v), b.max(*v)));
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+            (a.min(*v), b.max(*v))
+        });
     let max_rate_hat = alpha_dot
         .iter()
         .zip(c_over_v)
@@ -263,7 +300,10 @@ fn measure_motion(
         max_rate_hat,
     };
     if r.kind == RunKind::Oscillation && n >= 8 {
-        let f0 = r.frequency_hz.filter(|f| *f > 0.0).or_else(|| zero_crossing_frequency(t, alpha_deg, mean));
+        let f0 = r
+            .frequency_hz
+            .filter(|f| *f > 0.0)
+            .or_else(|| zero_crossing_frequency(t, alpha_deg, mean));
         if let Some(f0) = f0 {
             let f = refine_frequency(t, alpha_deg, mean, f0);
             m.frequency_hz = Some(f);
@@ -300,7 +340,13 @@ pub fn fourier_power(t: &[f64], x: &[f64], mean: f64, f: f64) -> f64 {
 }
 
 fn refine_frequency(t: &[f64], x: &[f64], mean: f64, f0: f64) -> f64 {
-    let (f, _) = super::linalg::scan_golden(|f| -fourier_power(t, x, mean, f), 0.9 * f0, 1.1 * f0, 21, 30);
+    let (f, _) = super::linalg::scan_golden(
+        |f| -fourier_power(t, x, mean, f),
+        0.9 * f0,
+        1.1 * f0,
+        21,
+        30,
+    );
     f
 }
 

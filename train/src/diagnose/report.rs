@@ -18,7 +18,11 @@ pub fn final_model_name(d: &Diagnosis) -> String {
 
 /// The JSON report.
 pub fn json_report(d: &Diagnosis) -> Value {
-    let ids = |v: &[usize]| v.iter().map(|&i| d.series[i].id.clone()).collect::<Vec<_>>();
+    let ids = |v: &[usize]| {
+        v.iter()
+            .map(|&i| d.series[i].id.clone())
+            .collect::<Vec<_>>()
+    };
     let findings: Vec<Value> = d
         .findings
         .iter()
@@ -109,7 +113,10 @@ pub fn markdown_report(d: &Diagnosis) -> String {
     );
     let _ = writeln!(m, "## Findings\n");
     if d.findings.is_empty() {
-        let _ = writeln!(m, "None: no extension from the catalogue met the significance rule.\n");
+        let _ = writeln!(
+            m,
+            "None: no extension from the catalogue met the significance rule.\n"
+        );
     }
     for (i, f) in d.findings.iter().enumerate() {
         let (p, se) = parameters(&f.effect, &f.se);
@@ -148,21 +155,38 @@ pub fn markdown_report(d: &Diagnosis) -> String {
             let _ = writeln!(
                 m,
                 "| {} | {:.4} | {:.3} | {}/{} | {} |",
-                c.effect, c.rmse_validation, c.step_gain, c.runs_improved, c.runs_worsened, if c.significant { "yes" } else { "no" }
+                c.effect,
+                c.rmse_validation,
+                c.step_gain,
+                c.runs_improved,
+                c.runs_worsened,
+                if c.significant { "yes" } else { "no" }
             );
         }
         let _ = writeln!(m);
     }
-    let _ = writeln!(m, "## Where the baseline errs\n\n| group | runs | mean residual | RMS |\n|---|---|---|---|");
+    let _ = writeln!(
+        m,
+        "## Where the baseline errs\n\n| group | runs | mean residual | RMS |\n|---|---|---|---|"
+    );
     for g in &d.baseline_signatures.groups {
-        let _ = writeln!(m, "| {} | {} | {:.4} | {:.4} |", g.label, g.runs, g.mean, g.rms);
+        let _ = writeln!(
+            m,
+            "| {} | {} | {:.4} | {:.4} |",
+            g.label, g.runs, g.mean, g.rms
+        );
     }
     let _ = writeln!(m, "\n| alpha band (deg) | mean rising | mean falling | RMS rising | RMS falling |\n|---|---|---|---|---|");
     for bd in &d.baseline_signatures.bands {
         let _ = writeln!(
             m,
             "| {:.1} - {:.1} | {:.4} | {:.4} | {:.4} | {:.4} |",
-            bd.alpha_lo_deg, bd.alpha_hi_deg, bd.mean_rising, bd.mean_falling, bd.rms_rising, bd.rms_falling
+            bd.alpha_lo_deg,
+            bd.alpha_hi_deg,
+            bd.mean_rising,
+            bd.mean_falling,
+            bd.rms_rising,
+            bd.rms_falling
         );
     }
     let _ = writeln!(m, "\n## Runs\n\n| run | set | kind | k | f (Hz) | baseline RMSE | Theil U | final RMSE | Theil U |\n|---|---|---|---|---|---|---|---|---|");
@@ -171,10 +195,16 @@ pub fn markdown_report(d: &Diagnosis) -> String {
             m,
             "| {} | {} | {} | {} | {} | {:.4} | {:.3} | {:.4} | {:.3} |",
             s.id,
-            if d.val.contains(&i) { "validation" } else { "training" },
+            if d.val.contains(&i) {
+                "validation"
+            } else {
+                "training"
+            },
             s.kind.as_str(),
             s.motion.k.map_or("-".into(), |k| format!("{k:.3}")),
-            s.motion.frequency_hz.map_or("-".into(), |f| format!("{f:.2}")),
+            s.motion
+                .frequency_hz
+                .map_or("-".into(), |f| format!("{f:.2}")),
             be.rmse,
             be.theil_u,
             fe.rmse,

@@ -48,7 +48,11 @@ impl Data<'_> {
             .map(|&i| {
                 let s = &self.series[i];
                 let p = predict(st, theta, s);
-                s.y.iter().zip(&p).map(|(a, b)| (a - b) * (a - b)).sum::<f64>() / s.len() as f64
+                s.y.iter()
+                    .zip(&p)
+                    .map(|(a, b)| (a - b) * (a - b))
+                    .sum::<f64>()
+                    / s.len() as f64
             })
             .collect()
     }
@@ -118,7 +122,13 @@ fn with_last(base: &Structure, e: Effect) -> Structure {
 
 /// Levenberg-Marquardt over the last effect's nonlinear parameters; returns the best
 /// structure and the standard errors of its nonlinear parameters.
-fn lm_last(data: &Data, start: &Structure, coords: &[Coord], steps: &[f64], max_iter: usize) -> (Structure, Vec<f64>) {
+fn lm_last(
+    data: &Data,
+    start: &Structure,
+    coords: &[Coord],
+    steps: &[f64],
+    max_iter: usize,
+) -> (Structure, Vec<f64>) {
     let last = start.effects.last().cloned().expect("an effect to fit");
     let q = coords.len();
     let build = |u: &[f64]| {
@@ -132,7 +142,12 @@ fn lm_last(data: &Data, start: &Structure, coords: &[Coord], steps: &[f64], max_
         let lf = fit_linear(&st, data.series, &data.train)?;
         Some(residual_vector(&st, &lf.theta, data.series, &data.train))
     };
-    let mut u: Vec<f64> = last.nonlinear().iter().zip(coords).map(|(p, c)| c.to_u(*p)).collect();
+    let mut u: Vec<f64> = last
+        .nonlinear()
+        .iter()
+        .zip(coords)
+        .map(|(p, c)| c.to_u(*p))
+        .collect();
     let Some(mut r) = resid(&u) else {
         return (start.clone(), vec![f64::NAN; q]);
     };
@@ -206,7 +221,11 @@ fn lm_last(data: &Data, start: &Structure, coords: &[Coord], steps: &[f64], max_
             b[a * q + c] = (0..r.len()).map(|i| j[a][i] * j[c][i] * r[i] * r[i]).sum();
         }
     }
-    let rho = autocorrelation(&r, 1).first().copied().unwrap_or(0.0).clamp(0.0, 0.99);
+    let rho = autocorrelation(&r, 1)
+        .first()
+        .copied()
+        .unwrap_or(0.0)
+        .clamp(0.0, 0.99);
     let inflate = (1.0 + rho) / (1.0 - rho);
     let se = match spd_inverse(&m, q) {
         Some(mi) => {
@@ -222,7 +241,9 @@ fn lm_last(data: &Data, start: &Structure, coords: &[Coord], steps: &[f64], max_
                     cov[a * q + c] = s * inflate;
                 }
             }
-            (0..q).map(|a| cov[a * q + a].max(0.0).sqrt() * coords[a].deriv(u[a]).abs()).collect()
+            (0..q)
+                .map(|a| cov[a * q + a].max(0.0).sqrt() * coords[a].deriv(u[a]).abs())
+                .collect()
         }
         None => vec![f64::NAN; q],
     };
@@ -322,14 +343,29 @@ pub fn fit_separation_lag(data: &Data, base: &Structure) -> Option<(Structure, V
     }
     let start = best_of(data, base, trials)?;
     let coords = [Coord::Log, Coord::Lin, Coord::Lin, Coord::Log];
-    Some(lm_last(data, &start, &coords, &[0.02, 0.05, 0.2 * DEG, 0.03], 30))
+    Some(lm_last(
+        data,
+        &start,
+        &coords,
+        &[0.02, 0.05, 0.2 * DEG, 0.03],
+        30,
+    ))
 }
 
 /// Fits second-order separation dynamics added to `base`, starting from a fitted lag.
-pub fn fit_second_order(data: &Data, base: &Structure, lag: Option<&Effect>) -> Option<(Structure, Vec<f64>)> {
+pub fn fit_second_order(
+    data: &Data,
+    base: &Structure,
+    lag: Option<&Effect>,
+) -> Option<(Structure, Vec<f64>)> {
     let ((lo, hi), _) = dynamic_range(data);
     let (t1, t2, a_s, w) = match lag {
-        Some(Effect::SeparationLag { tau1, tau2, alpha_star_rad, width_rad }) => (*tau1, *tau2, *alpha_star_rad, *width_rad),
+        Some(Effect::SeparationLag {
+            tau1,
+            tau2,
+            alpha_star_rad,
+            width_rad,
+        }) => (*tau1, *tau2, *alpha_star_rad, *width_rad),
         _ => (3.0, 1.0, 0.5 * (lo + hi), 3.0 * DEG),
     };
     let mut trials = Vec::new();
@@ -346,7 +382,13 @@ pub fn fit_second_order(data: &Data, base: &Structure, lag: Option<&Effect>) -> 
     }
     let start = best_of(data, base, trials)?;
     let coords = [Coord::Log, Coord::Log, Coord::Lin, Coord::Lin, Coord::Log];
-    Some(lm_last(data, &start, &coords, &[0.02, 0.02, 0.05, 0.2 * DEG, 0.03], 30))
+    Some(lm_last(
+        data,
+        &start,
+        &coords,
+        &[0.02, 0.02, 0.05, 0.2 * DEG, 0.03],
+        30,
+    ))
 }
 
 /// Fits a pure time delay added to `base` (scan plus golden section on the delay).
@@ -424,7 +466,13 @@ pub fn fit_measurement(data: &Data, base: &Structure) -> Option<(Structure, Vec<
         }
     }
     let start = best_of(data, base, trials)?;
-    Some(lm_last(data, &start, &[Coord::Log, Coord::Log], &[0.02, 0.03], 30))
+    Some(lm_last(
+        data,
+        &start,
+        &[Coord::Log, Coord::Log],
+        &[0.02, 0.03],
+        30,
+    ))
 }
 
 /// Adds an effect with no nonlinear parameters (control, condition).

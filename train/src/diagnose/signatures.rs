@@ -135,10 +135,15 @@ fn rms(v: &[f64]) -> f64 {
 pub fn measure(series: &[Series], resid: &[Vec<f64>]) -> Signatures {
     let mut sig = Signatures::default();
     let run_rms: Vec<f64> = resid.iter().map(|r| rms(r)).collect();
-    let run_mean: Vec<f64> = resid.iter().map(|r| r.iter().sum::<f64>() / r.len().max(1) as f64).collect();
+    let run_mean: Vec<f64> = resid
+        .iter()
+        .map(|r| r.iter().sum::<f64>() / r.len().max(1) as f64)
+        .collect();
     for (i, s) in series.iter().enumerate() {
         if let (Some(k), Some(f)) = (s.motion.k, s.motion.frequency_hz) {
-            if let (Some((py, oy, amp, _)), Some((pr, or, _, _))) = (phase_parts(s, &s.y), phase_parts(s, &resid[i])) {
+            if let (Some((py, oy, amp, _)), Some((pr, or, _, _))) =
+                (phase_parts(s, &s.y), phase_parts(s, &resid[i]))
+            {
                 sig.phases.push(RunPhase {
                     id: s.id.clone(),
                     k,
@@ -155,7 +160,11 @@ pub fn measure(series: &[Series], resid: &[Vec<f64>]) -> Signatures {
             }
         }
     }
-    let mags: Vec<f64> = sig.phases.iter().map(|p| p.residual_out_of_phase.abs()).collect();
+    let mags: Vec<f64> = sig
+        .phases
+        .iter()
+        .map(|p| p.residual_out_of_phase.abs())
+        .collect();
     let ks: Vec<f64> = sig.phases.iter().map(|p| p.k).collect();
     let fs: Vec<f64> = sig.phases.iter().map(|p| p.frequency_hz).collect();
     sig.spearman_k = spearman(&mags, &ks);
@@ -165,7 +174,9 @@ pub fn measure(series: &[Series], resid: &[Vec<f64>]) -> Signatures {
     let (lo, hi) = series
         .iter()
         .flat_map(|s| s.alpha_rad.iter())
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(*v), b.max(*v)));
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+            (a.min(*v), b.max(*v))
+        });
     let nb = 10usize;
     let width = (hi - lo).max(1e-6) / nb as f64;
     // Per band: [sum w r, sum w r^2, sum w, count] for rising, then the same for falling.
@@ -175,8 +186,16 @@ pub fn measure(series: &[Series], resid: &[Vec<f64>]) -> Signatures {
         for j in 0..n {
             let dir = if s.is_static() {
                 // Steady points: the direction of travel through the test order.
-                let prv = if j > 0 { s.alpha_rad[j] - s.alpha_rad[j - 1] } else { 0.0 };
-                let nxt = if j + 1 < n { s.alpha_rad[j + 1] - s.alpha_rad[j] } else { 0.0 };
+                let prv = if j > 0 {
+                    s.alpha_rad[j] - s.alpha_rad[j - 1]
+                } else {
+                    0.0
+                };
+                let nxt = if j + 1 < n {
+                    s.alpha_rad[j + 1] - s.alpha_rad[j]
+                } else {
+                    0.0
+                };
                 if prv != 0.0 {
                     prv
                 } else {
@@ -207,8 +226,16 @@ pub fn measure(series: &[Series], resid: &[Vec<f64>]) -> Signatures {
             alpha_hi_deg: (lo + (b + 1) as f64 * width) / DEG,
             mean_rising: if wr > 0.0 { acc[b][0] / wr } else { f64::NAN },
             mean_falling: if wf > 0.0 { acc[b][4] / wf } else { f64::NAN },
-            rms_rising: if wr > 0.0 { (acc[b][1] / wr).sqrt() } else { f64::NAN },
-            rms_falling: if wf > 0.0 { (acc[b][5] / wf).sqrt() } else { f64::NAN },
+            rms_rising: if wr > 0.0 {
+                (acc[b][1] / wr).sqrt()
+            } else {
+                f64::NAN
+            },
+            rms_falling: if wf > 0.0 {
+                (acc[b][5] / wf).sqrt()
+            } else {
+                f64::NAN
+            },
             n_rising: acc[b][3] as usize,
             n_falling: acc[b][7] as usize,
         };
@@ -218,29 +245,54 @@ pub fn measure(series: &[Series], resid: &[Vec<f64>]) -> Signatures {
         }
         sig.bands.push(band);
     }
-    sig.up_down_split = if split_n > 0 { split_sum / split_n as f64 } else { 0.0 };
+    sig.up_down_split = if split_n > 0 {
+        split_sum / split_n as f64
+    } else {
+        0.0
+    };
 
     // Groups.
     let group = |label: String, members: Vec<usize>, sig: &mut Signatures| {
         if members.is_empty() {
             return;
         }
-        let r = (members.iter().map(|&i| run_rms[i] * run_rms[i]).sum::<f64>() / members.len() as f64).sqrt();
+        let r = (members
+            .iter()
+            .map(|&i| run_rms[i] * run_rms[i])
+            .sum::<f64>()
+            / members.len() as f64)
+            .sqrt();
         let m = members.iter().map(|&i| run_mean[i]).sum::<f64>() / members.len() as f64;
-        sig.groups.push(Group { label, runs: members.len(), rms: r, mean: m });
+        sig.groups.push(Group {
+            label,
+            runs: members.len(),
+            rms: r,
+            mean: m,
+        });
     };
-    let mut osc: Vec<(f64, usize)> = series.iter().enumerate().filter_map(|(i, s)| s.motion.k.map(|k| (k, i))).collect();
+    let mut osc: Vec<(f64, usize)> = series
+        .iter()
+        .enumerate()
+        .filter_map(|(i, s)| s.motion.k.map(|k| (k, i)))
+        .collect();
     osc.sort_by(|a, b| a.0.total_cmp(&b.0));
     let third = osc.len() / 3;
     let slow: Vec<usize> = series
         .iter()
         .enumerate()
-        .filter(|(_, s)| matches!(s.kind, crate::campaign::RunKind::Static | crate::campaign::RunKind::Sweep))
+        .filter(|(_, s)| {
+            matches!(
+                s.kind,
+                crate::campaign::RunKind::Static | crate::campaign::RunKind::Sweep
+            )
+        })
         .map(|(i, _)| i)
         .chain(osc.iter().take(third).map(|x| x.1))
         .collect();
     let fast: Vec<usize> = osc.iter().skip(osc.len() - third).map(|x| x.1).collect();
-    let rms_of = |m: &[usize]| (m.iter().map(|&i| run_rms[i] * run_rms[i]).sum::<f64>() / m.len().max(1) as f64).sqrt();
+    let rms_of = |m: &[usize]| {
+        (m.iter().map(|&i| run_rms[i] * run_rms[i]).sum::<f64>() / m.len().max(1) as f64).sqrt()
+    };
     sig.rms_slow = rms_of(&slow);
     sig.rms_fast = rms_of(&fast);
     if third > 0 {
@@ -253,7 +305,10 @@ pub fn measure(series: &[Series], resid: &[Vec<f64>]) -> Signatures {
                 group(lbl(t), t.iter().map(|x| x.1).collect(), &mut sig);
             }
         }
-        let mut byf: Vec<(f64, usize)> = osc.iter().map(|&(_, i)| (series[i].motion.frequency_hz.unwrap_or(0.0), i)).collect();
+        let mut byf: Vec<(f64, usize)> = osc
+            .iter()
+            .map(|&(_, i)| (series[i].motion.frequency_hz.unwrap_or(0.0), i))
+            .collect();
         byf.sort_by(|a, b| a.0.total_cmp(&b.0));
         let n = byf.len();
         for t in [&byf[..third], &byf[third..n - third], &byf[n - third..]] {
@@ -267,17 +322,34 @@ pub fn measure(series: &[Series], resid: &[Vec<f64>]) -> Signatures {
         }
     }
     for kind in ["static", "sweep", "oscillation", "free"] {
-        let m: Vec<usize> = series.iter().enumerate().filter(|(_, s)| s.kind.as_str() == kind).map(|(i, _)| i).collect();
+        let m: Vec<usize> = series
+            .iter()
+            .enumerate()
+            .filter(|(_, s)| s.kind.as_str() == kind)
+            .map(|(i, _)| i)
+            .collect();
         group(format!("kind {kind}"), m, &mut sig);
     }
-    let small: Vec<usize> = osc.iter().filter(|x| series[x.1].motion.amplitude_deg <= 6.0).map(|x| x.1).collect();
-    let large: Vec<usize> = osc.iter().filter(|x| series[x.1].motion.amplitude_deg > 6.0).map(|x| x.1).collect();
+    let small: Vec<usize> = osc
+        .iter()
+        .filter(|x| series[x.1].motion.amplitude_deg <= 6.0)
+        .map(|x| x.1)
+        .collect();
+    let large: Vec<usize> = osc
+        .iter()
+        .filter(|x| series[x.1].motion.amplitude_deg > 6.0)
+        .map(|x| x.1)
+        .collect();
     group("amplitude <= 6 deg".into(), small, &mut sig);
     group("amplitude > 6 deg".into(), large, &mut sig);
     let mut keys: BTreeMap<String, BTreeMap<String, Vec<usize>>> = BTreeMap::new();
     for (i, s) in series.iter().enumerate() {
         for (k, v) in &s.conditions {
-            keys.entry(k.clone()).or_default().entry(level_name(v)).or_default().push(i);
+            keys.entry(k.clone())
+                .or_default()
+                .entry(level_name(v))
+                .or_default()
+                .push(i);
         }
     }
     for (k, levels) in keys {
@@ -295,7 +367,9 @@ pub fn measure(series: &[Series], resid: &[Vec<f64>]) -> Signatures {
     for c in cols {
         let (mut sx, mut sy, mut sxx, mut syy, mut sxy, mut n) = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
         for (i, s) in series.iter().enumerate() {
-            let Some(d) = s.controls_rad.get(c) else { continue };
+            let Some(d) = s.controls_rad.get(c) else {
+                continue;
+            };
             for (x, y) in d.iter().zip(&resid[i]) {
                 sx += x;
                 sy += y;
@@ -308,7 +382,11 @@ pub fn measure(series: &[Series], resid: &[Vec<f64>]) -> Signatures {
         let cov = sxy / n - sx / n * sy / n;
         let vx = sxx / n - (sx / n).powi(2);
         let vy = syy / n - (sy / n).powi(2);
-        let r = if vx > 0.0 && vy > 0.0 { cov / (vx * vy).sqrt() } else { 0.0 };
+        let r = if vx > 0.0 && vy > 0.0 {
+            cov / (vx * vy).sqrt()
+        } else {
+            0.0
+        };
         sig.control_correlation.insert(c.clone(), r);
     }
     sig

@@ -69,7 +69,11 @@ pub fn split(series: &[Series]) -> Vec<bool> {
             key.push_str(&format!("|f{}", (f.ln() / 1.2f64.ln()).round() as i64));
         }
         if !s.is_static() {
-            key.push_str(if s.motion.amplitude_deg <= 6.0 { "|small" } else { "|large" });
+            key.push_str(if s.motion.amplitude_deg <= 6.0 {
+                "|small"
+            } else {
+                "|large"
+            });
         }
         strata.entry(key).or_default().push(i);
     }

@@ -32,7 +32,9 @@ impl Grid {
     pub fn uniform(lo: f64, hi: f64, n: usize) -> Self {
         let n = n.max(2);
         Grid {
-            nodes: (0..n).map(|i| lo + (hi - lo) * i as f64 / (n - 1) as f64).collect(),
+            nodes: (0..n)
+                .map(|i| lo + (hi - lo) * i as f64 / (n - 1) as f64)
+                .collect(),
         }
     }
     /// Number of nodes.
@@ -182,7 +184,10 @@ impl Effect {
     pub fn n_tables(&self) -> usize {
         match self {
             Effect::TimeDelay { .. } | Effect::MeasurementDynamics { .. } => 0,
-            Effect::ConditionEffect { coding: ConditionCoding::Levels { levels, .. }, .. } => levels.len(),
+            Effect::ConditionEffect {
+                coding: ConditionCoding::Levels { levels, .. },
+                ..
+            } => levels.len(),
             _ => 1,
         }
     }
@@ -190,15 +195,32 @@ impl Effect {
     /// The nonlinear parameters as a vector (the search space), and back.
     pub fn nonlinear(&self) -> Vec<f64> {
         match self {
-            Effect::SeparationLag { tau1, tau2, alpha_star_rad, width_rad } => {
+            Effect::SeparationLag {
+                tau1,
+                tau2,
+                alpha_star_rad,
+                width_rad,
+            } => {
                 vec![*tau1, *tau2, *alpha_star_rad, *width_rad]
             }
-            Effect::SecondOrderStall { tau, zeta, tau2, alpha_star_rad, width_rad } => {
+            Effect::SecondOrderStall {
+                tau,
+                zeta,
+                tau2,
+                alpha_star_rad,
+                width_rad,
+            } => {
                 vec![*tau, *zeta, *tau2, *alpha_star_rad, *width_rad]
             }
             Effect::TimeDelay { delay_s } => vec![*delay_s],
-            Effect::StaticHysteresis { alpha_up_rad, alpha_down_rad } => vec![*alpha_up_rad, *alpha_down_rad],
-            Effect::MeasurementDynamics { natural_frequency_hz, damping_ratio } => {
+            Effect::StaticHysteresis {
+                alpha_up_rad,
+                alpha_down_rad,
+            } => vec![*alpha_up_rad, *alpha_down_rad],
+            Effect::MeasurementDynamics {
+                natural_frequency_hz,
+                damping_ratio,
+            } => {
                 vec![*natural_frequency_hz, *damping_ratio]
             }
             _ => Vec::new(),
@@ -250,7 +272,11 @@ pub fn lag_update(x: f64, u0: f64, u1: f64, tau_s: f64, dt_s: f64) -> f64 {
     let h = dt_s / tau_s;
     let e = (-h).exp();
     // (1 - e)/h, computed without cancellation for small h.
-    let g = if h < 1e-6 { 1.0 - 0.5 * h } else { (1.0 - e) / h };
+    let g = if h < 1e-6 {
+        1.0 - 0.5 * h
+    } else {
+        (1.0 - e) / h
+    };
     e * x + (1.0 - e) * u0 + (u1 - u0) * (1.0 - g)
 }
 
@@ -341,7 +367,11 @@ impl Design {
         let (ix, v) = self.row(i);
         self.fixed[i]
             + match ix {
-                Some(ix) => ix.iter().zip(v).map(|(j, x)| theta[*j as usize] * x).sum::<f64>(),
+                Some(ix) => ix
+                    .iter()
+                    .zip(v)
+                    .map(|(j, x)| theta[*j as usize] * x)
+                    .sum::<f64>(),
                 None => v.iter().zip(theta).map(|(a, b)| a * b).sum::<f64>(),
             }
     }
@@ -376,7 +406,10 @@ impl Structure {
         let mut at = g;
         for e in &self.effects {
             match e {
-                Effect::ConditionEffect { key, coding: ConditionCoding::Levels { levels, .. } } => {
+                Effect::ConditionEffect {
+                    key,
+                    coding: ConditionCoding::Levels { levels, .. },
+                } => {
                     for l in levels {
                         out.push((format!("condition {key}={l}"), at, g));
                         at += g;
@@ -415,7 +448,11 @@ impl Structure {
                     p: d.p,
                     k: d.k,
                     fixed: d.fixed[m..].to_vec(),
-                    idx: if d.idx.is_empty() { Vec::new() } else { d.idx[m * d.k..].to_vec() },
+                    idx: if d.idx.is_empty() {
+                        Vec::new()
+                    } else {
+                        d.idx[m * d.k..].to_vec()
+                    },
                     val: d.val[m * d.k..].to_vec(),
                 }
             }
@@ -426,23 +463,53 @@ impl Structure {
     fn slots(&self, s: &Series) -> Vec<Slot> {
         let n = s.len();
         let g = self.grid.len();
-        let mut slots = vec![Slot { start: 0, basis: Basis::Hat, z: s.q_hat.clone() }];
+        let mut slots = vec![Slot {
+            start: 0,
+            basis: Basis::Hat,
+            z: s.q_hat.clone(),
+        }];
         let mut start = g;
         for e in &self.effects {
             match e {
-                Effect::SeparationLag { tau1, tau2, alpha_star_rad, width_rad } => {
+                Effect::SeparationLag {
+                    tau1,
+                    tau2,
+                    alpha_star_rad,
+                    width_rad,
+                } => {
                     let x = lag_state(s, *tau1, *tau2, *alpha_star_rad, *width_rad);
-                    let z = (0..n).map(|i| x[i] - x0_logistic(s.alpha_rad[i], *alpha_star_rad, *width_rad)).collect();
-                    slots.push(Slot { start, basis: Basis::Hat, z });
+                    let z = (0..n)
+                        .map(|i| x[i] - x0_logistic(s.alpha_rad[i], *alpha_star_rad, *width_rad))
+                        .collect();
+                    slots.push(Slot {
+                        start,
+                        basis: Basis::Hat,
+                        z,
+                    });
                     start += g;
                 }
-                Effect::SecondOrderStall { tau, zeta, tau2, alpha_star_rad, width_rad } => {
+                Effect::SecondOrderStall {
+                    tau,
+                    zeta,
+                    tau2,
+                    alpha_star_rad,
+                    width_rad,
+                } => {
                     let x = second_order_state(s, *tau, *zeta, *tau2, *alpha_star_rad, *width_rad);
-                    let z = (0..n).map(|i| x[i] - x0_logistic(s.alpha_rad[i], *alpha_star_rad, *width_rad)).collect();
-                    slots.push(Slot { start, basis: Basis::Hat, z });
+                    let z = (0..n)
+                        .map(|i| x[i] - x0_logistic(s.alpha_rad[i], *alpha_star_rad, *width_rad))
+                        .collect();
+                    slots.push(Slot {
+                        start,
+                        basis: Basis::Hat,
+                        z,
+                    });
                     start += g;
                 }
-                Effect::StaticHysteresis { alpha_up_rad, alpha_down_rad } => {
+                Effect::StaticHysteresis {
+                    alpha_up_rad,
+                    alpha_down_rad,
+                } => {
                     let br = hysteresis_branch(&s.alpha_rad, *alpha_up_rad, *alpha_down_rad);
                     let z = (0..n)
                         .map(|i| {
@@ -456,17 +523,37 @@ impl Structure {
                         .collect();
                     let mid = 0.5 * (alpha_up_rad + alpha_down_rad);
                     let half = (0.5 * (alpha_up_rad - alpha_down_rad)).max(1e-6);
-                    slots.push(Slot { start, basis: Basis::Line { mid, half }, z });
+                    slots.push(Slot {
+                        start,
+                        basis: Basis::Line { mid, half },
+                        z,
+                    });
                     start += 2;
                 }
                 Effect::ControlEffect { column } => {
-                    let z = s.controls_rad.get(column).cloned().unwrap_or_else(|| vec![0.0; n]);
-                    slots.push(Slot { start, basis: Basis::Hat, z });
+                    let z = s
+                        .controls_rad
+                        .get(column)
+                        .cloned()
+                        .unwrap_or_else(|| vec![0.0; n]);
+                    slots.push(Slot {
+                        start,
+                        basis: Basis::Hat,
+                        z,
+                    });
                     start += g;
                 }
                 Effect::ConditionEffect { key, coding } => match coding {
-                    ConditionCoding::Levels { reference, levels, weights } => {
-                        let lv = s.conditions.get(key).map(super::split::level_name).unwrap_or_default();
+                    ConditionCoding::Levels {
+                        reference,
+                        levels,
+                        weights,
+                    } => {
+                        let lv = s
+                            .conditions
+                            .get(key)
+                            .map(super::split::level_name)
+                            .unwrap_or_default();
                         for (j, l) in levels.iter().enumerate() {
                             // Contrast coding against the static table's own mix of levels:
                             // the reference level carries -w_l / w_ref of each level's table.
@@ -477,7 +564,11 @@ impl Structure {
                             } else {
                                 0.0
                             };
-                            slots.push(Slot { start: start + j * g, basis: Basis::Hat, z: vec![v; n] });
+                            slots.push(Slot {
+                                start: start + j * g,
+                                basis: Basis::Hat,
+                                z: vec![v; n],
+                            });
                         }
                         start += g * levels.len();
                     }
@@ -486,7 +577,11 @@ impl Structure {
                             Some(crate::campaign::ConditionValue::Number(v)) => (v - mean) / scale,
                             _ => 0.0,
                         };
-                        slots.push(Slot { start, basis: Basis::Hat, z: vec![v; n] });
+                        slots.push(Slot {
+                            start,
+                            basis: Basis::Hat,
+                            z: vec![v; n],
+                        });
                         start += g;
                     }
                 },
@@ -526,7 +621,14 @@ impl Structure {
                 }
             }
         }
-        let mut d = Design { n, p, k: k0, fixed: Vec::new(), idx, val };
+        let mut d = Design {
+            n,
+            p,
+            k: k0,
+            fixed: Vec::new(),
+            idx,
+            val,
+        };
         if s.is_static() {
             d.fixed = fixed;
             return d;
@@ -537,7 +639,11 @@ impl Structure {
             }
         }
         for e in &self.effects {
-            if let Effect::MeasurementDynamics { natural_frequency_hz, damping_ratio } = e {
+            if let Effect::MeasurementDynamics {
+                natural_frequency_hz,
+                damping_ratio,
+            } = e
+            {
                 densify(&mut d);
                 let w = 2.0 * std::f64::consts::PI * natural_frequency_hz;
                 filter_in_place(&s.t_s, &mut fixed, 1, w, *damping_ratio);
@@ -592,7 +698,11 @@ fn delay_sparse(t: &[f64], fixed: &mut [f64], d: &mut Design, dl: f64) {
                 j += 1;
             }
             let jb = (j + 1).min(n - 1);
-            let f = if jb > j { (tt - t[j]) / (t[jb] - t[j]) } else { 0.0 };
+            let f = if jb > j {
+                (tt - t[j]) / (t[jb] - t[j])
+            } else {
+                0.0
+            };
             (j, jb, f)
         };
         fixed[i] = src_f[a] * (1.0 - f) + src_f[b] * f;
@@ -612,10 +722,18 @@ fn delay_sparse(t: &[f64], fixed: &mut [f64], d: &mut Design, dl: f64) {
 pub fn lag_state(s: &Series, tau1: f64, tau2: f64, a_star: f64, w: f64) -> Vec<f64> {
     let n = s.len();
     let u: Vec<f64> = (0..n)
-        .map(|i| x0_logistic(s.alpha_rad[i] - tau2 * s.c_over_v_s[i] * s.alpha_dot_rad_s[i], a_star, w))
+        .map(|i| {
+            x0_logistic(
+                s.alpha_rad[i] - tau2 * s.c_over_v_s[i] * s.alpha_dot_rad_s[i],
+                a_star,
+                w,
+            )
+        })
         .collect();
     if s.is_static() {
-        return (0..n).map(|i| x0_logistic(s.alpha_rad[i], a_star, w)).collect();
+        return (0..n)
+            .map(|i| x0_logistic(s.alpha_rad[i], a_star, w))
+            .collect();
     }
     let mut x = vec![0.0; n];
     x[0] = u[0];
@@ -627,13 +745,28 @@ pub fn lag_state(s: &Series, tau1: f64, tau2: f64, a_star: f64, w: f64) -> Vec<f
 }
 
 /// Separation state of the second-order dynamics over a run (steady at the first sample).
-pub fn second_order_state(s: &Series, tau: f64, zeta: f64, tau2: f64, a_star: f64, w: f64) -> Vec<f64> {
+pub fn second_order_state(
+    s: &Series,
+    tau: f64,
+    zeta: f64,
+    tau2: f64,
+    a_star: f64,
+    w: f64,
+) -> Vec<f64> {
     let n = s.len();
     if s.is_static() {
-        return (0..n).map(|i| x0_logistic(s.alpha_rad[i], a_star, w)).collect();
+        return (0..n)
+            .map(|i| x0_logistic(s.alpha_rad[i], a_star, w))
+            .collect();
     }
     let u: Vec<f64> = (0..n)
-        .map(|i| x0_logistic(s.alpha_rad[i] - tau2 * s.c_over_v_s[i] * s.alpha_dot_rad_s[i], a_star, w))
+        .map(|i| {
+            x0_logistic(
+                s.alpha_rad[i] - tau2 * s.c_over_v_s[i] * s.alpha_dot_rad_s[i],
+                a_star,
+                w,
+            )
+        })
         .collect();
     let mut out = vec![0.0; n];
     let (mut x, mut v) = (u[0], 0.0);
@@ -655,7 +788,11 @@ pub fn second_order_state(s: &Series, tau: f64, zeta: f64, tau2: f64, a_star: f6
 /// Branch (0 attached, 1 separated) of a two-branch static hysteresis along a path of alpha.
 /// The first sample takes the branch nearest to it (attached below the middle of the band).
 pub fn hysteresis_branch(alpha: &[f64], up: f64, down: f64) -> Vec<f64> {
-    let mut s = if alpha.first().copied().unwrap_or(0.0) > 0.5 * (up + down) { 1.0 } else { 0.0 };
+    let mut s = if alpha.first().copied().unwrap_or(0.0) > 0.5 * (up + down) {
+        1.0
+    } else {
+        0.0
+    };
     alpha
         .iter()
         .map(|&a| {
@@ -783,7 +920,12 @@ pub fn predict(st: &Structure, theta: &[f64], s: &Series) -> Vec<f64> {
 
 /// Weighted residuals (sqrt(1/n_run) each) of the training runs: the vector a nonlinear
 /// least-squares search minimises.
-pub fn residual_vector(st: &Structure, theta: &[f64], series: &[Series], runs: &[usize]) -> Vec<f64> {
+pub fn residual_vector(
+    st: &Structure,
+    theta: &[f64],
+    series: &[Series],
+    runs: &[usize],
+) -> Vec<f64> {
     let parts: Vec<Vec<f64>> = runs
         .par_iter()
         .map(|&ri| {

@@ -75,13 +75,18 @@ impl Hidden {
         let mut h = Hidden::default();
         for n in names {
             match *n {
-                "separation_lag" => h.separation_lag = Some((r.range(3.0, 12.0), r.range(1.0, 5.0))),
+                "separation_lag" => {
+                    h.separation_lag = Some((r.range(3.0, 12.0), r.range(1.0, 5.0)))
+                }
                 "time_delay" => h.time_delay_s = Some(r.range(0.02, 0.07)),
                 "static_hysteresis" => {
                     let down = r.range(14.0, 18.0);
-                    h.static_hysteresis = Some((down + r.range(4.0, 8.0), down, r.range(0.08, 0.15)));
+                    h.static_hysteresis =
+                        Some((down + r.range(4.0, 8.0), down, r.range(0.08, 0.15)));
                 }
-                "measurement_dynamics" => h.measurement_dynamics = Some((r.range(6.0, 14.0), r.range(0.2, 0.5))),
+                "measurement_dynamics" => {
+                    h.measurement_dynamics = Some((r.range(6.0, 14.0), r.range(0.2, 0.5)))
+                }
                 "control_effect" => h.control_effect = true,
                 "condition_effect" => h.condition_effect = true,
                 other => panic!("testbed: no effect {other}"),
@@ -175,7 +180,10 @@ pub fn campaign(hidden: &Hidden, seed: u64) -> Campaign {
         }
     }
     let mut rng = Rng::new(seed);
-    let runs = plans.iter().map(|p| simulate(p, hidden, chord, &mut rng)).collect();
+    let runs = plans
+        .iter()
+        .map(|p| simulate(p, hidden, chord, &mut rng))
+        .collect();
     Campaign {
         name: format!("testbed seed {seed}"),
         description: Some("diagnosis testbed (independent of hialpha generate)".into()),
@@ -188,7 +196,15 @@ pub fn campaign(hidden: &Hidden, seed: u64) -> Campaign {
 }
 
 /// The truth aerodynamic response at one instant, given the separation state and the branch.
-fn truth_aero(h: &Hidden, a: f64, q_hat: f64, x: f64, branch: f64, canard_deg: f64, config: &str) -> f64 {
+fn truth_aero(
+    h: &Hidden,
+    a: f64,
+    q_hat: f64,
+    x: f64,
+    branch: f64,
+    canard_deg: f64,
+    config: &str,
+) -> f64 {
     let mut c = x * c_att(a) + (1.0 - x) * c_sep(a) - 3.0 * q_hat;
     if let Some((_, _, hh)) = h.static_hysteresis {
         c += hh * (1.0 - 2.0 * branch);
@@ -204,7 +220,10 @@ fn truth_aero(h: &Hidden, a: f64, q_hat: f64, x: f64, branch: f64, canard_deg: f
 
 fn simulate(p: &Plan, h: &Hidden, chord: f64, rng: &mut Rng) -> Run {
     let mut conditions = BTreeMap::new();
-    conditions.insert("config".to_string(), ConditionValue::Text(p.config.to_string()));
+    conditions.insert(
+        "config".to_string(),
+        ConditionValue::Text(p.config.to_string()),
+    );
     let (t_s, alpha_deg, y) = if p.kind == RunKind::Static {
         // Up from -2 to 36 deg in 1-deg steps and back down.
         let mut a: Vec<f64> = (-2..=36).map(|v| v as f64).collect();
@@ -222,7 +241,8 @@ fn simulate(p: &Plan, h: &Hidden, chord: f64, rng: &mut Rng) -> Run {
                     }
                 }
                 let ar = ad * DEG;
-                truth_aero(h, ar, 0.0, x0_truth(ar), branch, p.canard_deg, p.config) + p.noise * rng.normal()
+                truth_aero(h, ar, 0.0, x0_truth(ar), branch, p.canard_deg, p.config)
+                    + p.noise * rng.normal()
             })
             .collect();
         (None, a, y)
@@ -245,7 +265,12 @@ fn simulate(p: &Plan, h: &Hidden, chord: f64, rng: &mut Rng) -> Run {
         let steps_pre = ((-t_start) / h_sub).round() as usize;
         let mut t = t_start;
         let mut x = x0_truth(alpha(t));
-        let mut branch = if alpha(t) > 0.5 * (h.static_hysteresis.map_or(0.0, |v| (v.0 + v.1) * DEG)) { 1.0 } else { 0.0 };
+        let mut branch =
+            if alpha(t) > 0.5 * (h.static_hysteresis.map_or(0.0, |v| (v.0 + v.1) * DEG)) {
+                1.0
+            } else {
+                0.0
+            };
         // Filter state on the aerodynamic output.
         let mut fy = f64::NAN;
         let mut fyd = 0.0;
@@ -253,7 +278,17 @@ fn simulate(p: &Plan, h: &Hidden, chord: f64, rng: &mut Rng) -> Run {
         let mut out_a = Vec::with_capacity(n);
         let mut out_y = Vec::with_capacity(n);
         let total = steps_pre + n * sub;
-        let aero_at = |t: f64, x: f64, br: f64| truth_aero(h, alpha(t), 0.5 * adot(t) * cv, x, br, p.canard_deg, p.config);
+        let aero_at = |t: f64, x: f64, br: f64| {
+            truth_aero(
+                h,
+                alpha(t),
+                0.5 * adot(t) * cv,
+                x,
+                br,
+                p.canard_deg,
+                p.config,
+            )
+        };
         let lag_rhs = |t: f64, x: f64| -> f64 {
             match h.separation_lag {
                 Some((t1, t2)) => (x0_truth(alpha(t) - t2 * cv * adot(t)) - x) / (t1 * cv),
@@ -285,7 +320,15 @@ fn simulate(p: &Plan, h: &Hidden, chord: f64, rng: &mut Rng) -> Run {
             // Delay: the aerodynamic response of (t - d), evaluated on the exact motion with the
             // lag state frozen (the delay cases hide no lag).
             let c_aero = match h.time_delay_s {
-                Some(d) => aero_at(t - d, if h.separation_lag.is_some() { x } else { x0_truth(alpha(t - d)) }, branch),
+                Some(d) => aero_at(
+                    t - d,
+                    if h.separation_lag.is_some() {
+                        x
+                    } else {
+                        x0_truth(alpha(t - d))
+                    },
+                    branch,
+                ),
                 None => aero_at(t, x, branch),
             };
             let c_meas = match h.measurement_dynamics {

@@ -10,10 +10,19 @@ use super::data::{series, Series};
 use super::grid::D2R;
 use super::quasi_steady::fourier;
 use crate::campaign::{Campaign, RunKind};
-use crate::nn::{train_mlp, train_narx, LmConfig, NarxConfig, NarxSpec, Regularization, Sequence, TrainedMlp, TrainedNarx, TrainingSet};
+use crate::nn::{
+    train_mlp, train_narx, LmConfig, NarxConfig, NarxSpec, Regularization, Sequence, TrainedMlp,
+    TrainedNarx, TrainingSet,
+};
 
 /// Experiment group names.
-pub const GROUPS: [&str; 5] = ["static", "sweep", "small_amplitude", "large_amplitude", "free"];
+pub const GROUPS: [&str; 5] = [
+    "static",
+    "sweep",
+    "small_amplitude",
+    "large_amplitude",
+    "free",
+];
 
 /// The experiment group of a run.
 pub fn group_of(c: &Campaign, i: usize) -> usize {
@@ -23,9 +32,9 @@ pub fn group_of(c: &Campaign, i: usize) -> usize {
         RunKind::Sweep => 1,
         RunKind::Free => 4,
         RunKind::Oscillation => {
-            let amp = r.amplitude_deg.or_else(|| {
-                series(c, i, &[]).and_then(|s| fourier(c, &s)).map(|h| h.1)
-            });
+            let amp = r
+                .amplitude_deg
+                .or_else(|| series(c, i, &[]).and_then(|s| fourier(c, &s)).map(|h| h.1));
             if amp.is_some_and(|a| a <= super::quasi_steady::SMALL_AMPLITUDE_DEG) {
                 2
             } else {
@@ -43,7 +52,14 @@ pub fn features(s: &Series, k: usize, c_m: f64) -> [f64; 3] {
 }
 
 /// Trains the feed-forward network on coefficient `name` of the training runs.
-pub fn train_ff(c: &Campaign, train: &[usize], name: &str, reg: Regularization, hidden: usize, seed: u64) -> anyhow::Result<TrainedMlp> {
+pub fn train_ff(
+    c: &Campaign,
+    train: &[usize],
+    name: &str,
+    reg: Regularization,
+    hidden: usize,
+    seed: u64,
+) -> anyhow::Result<TrainedMlp> {
     let mut set = TrainingSet::new(3, GROUPS.iter().map(|s| s.to_string()).collect());
     for &i in train {
         let r = &c.runs[i];
@@ -73,7 +89,9 @@ pub fn train_ff(c: &Campaign, train: &[usize], name: &str, reg: Regularization, 
 
 /// FF prediction over a series.
 pub fn predict_ff(net: &TrainedMlp, s: &Series, c_m: f64) -> Vec<f64> {
-    (0..s.len()).map(|k| net.predict(&features(s, k, c_m))).collect()
+    (0..s.len())
+        .map(|k| net.predict(&features(s, k, c_m)))
+        .collect()
 }
 
 /// The NARX sample period for a campaign: the median sample period of the training runs,
@@ -119,7 +137,11 @@ pub fn resample(s: &Series, period: f64, c_m: f64, group: usize, j: usize) -> (S
     let mut inputs = Vec::with_capacity(3 * n);
     for k in 0..n {
         let h = c_m / (2.0 * v[k].abs().max(0.5));
-        let ad = if k == 0 { 0.0 } else { (alpha[k] - alpha[k - 1]) / period };
+        let ad = if k == 0 {
+            0.0
+        } else {
+            (alpha[k] - alpha[k - 1]) / period
+        };
         inputs.extend_from_slice(&[alpha[k], ad * h, q[k] * h]);
     }
     (
@@ -133,17 +155,33 @@ pub fn resample(s: &Series, period: f64, c_m: f64, group: usize, j: usize) -> (S
     )
 }
 
-/// Trains the NARX network on coefficient `name` of the dynamic training runs.
-pub fn train_rnn(c: &Campaign, train: &[usize], name: &str, reg: Regularization, hidden: usize, seed: u64) -> anyhow::Result<TrainedNarx> {
+fn training_sequences(c: &Campaign, train: &[usize], name: &str) -> anyhow::Result<Vec<Sequence>> {
     let period = narx_period(c, train);
     let seqs: Vec<Sequence> = train
         .iter()
-        .filter_map(|&i| series(c, i, &[name.to_string()]).map(|s| resample(&s, period, c.reference_length_m, group_of(c, i), 0).0))
+        .filter_map(|&i| {
+            series(c, i, &[name.to_string()])
+                .map(|s| resample(&s, period, c.reference_length_m, group_of(c, i), 0).0)
+        })
         .filter(|s| s.len() > 8)
         .collect();
     if seqs.is_empty() {
         anyhow::bail!("rnn: no dynamic training run");
     }
+    Ok(seqs)
+}
+
+/// Trains the NARX network on coefficient `name` of the dynamic training runs.
+pub fn train_rnn(
+    c: &Campaign,
+    train: &[usize],
+    name: &str,
+    reg: Regularization,
+    hidden: usize,
+    seed: u64,
+) -> anyhow::Result<TrainedNarx> {
+    let period = narx_period(c, train);
+    let seqs = training_sequences(c, train, name)?;
     let cfg = NarxConfig {
         spec: NarxSpec {
             n_features: 3,
@@ -167,7 +205,11 @@ pub fn train_rnn(c: &Campaign, train: &[usize], name: &str, reg: Regularization,
 /// Closed-loop RNN prediction of a run: simulated at the network's period, then interpolated
 /// linearly back to the run's own samples; returns (predicted, measured) at the run's samples
 /// after the warm-up (which is given the measured outputs).
-pub fn predict_rnn(net: &TrainedNarx, s: &Series, c_m: f64) -> anyhow::Result<(Vec<f64>, Vec<f64>, Vec<f64>)> {
+pub fn predict_rnn(
+    net: &TrainedNarx,
+    s: &Series,
+    c_m: f64,
+) -> anyhow::Result<(Vec<f64>, Vec<f64>, Vec<f64>)> {
     let period = net.spec.sample_period_s;
     let (seq, _) = resample(s, period, c_m, 0, 0);
     let w = net.spec.warmup();
