@@ -12,6 +12,9 @@ use rayon::prelude::*;
 
 const DEG: f64 = std::f64::consts::PI / 180.0;
 
+/// Smallest width of the x0 transition searched (rad).
+const MIN_WIDTH: f64 = 0.5 * DEG;
+
 /// Runs of the campaign, split.
 #[derive(Debug)]
 pub struct Data<'a> {
@@ -48,7 +51,11 @@ impl Data<'_> {
             .map(|&i| {
                 let s = &self.series[i];
                 let p = predict(st, theta, s);
-                s.y.iter().zip(&p).map(|(a, b)| (a - b) * (a - b)).sum::<f64>() / s.len() as f64
+                s.y.iter()
+                    .zip(&p)
+                    .map(|(a, b)| (a - b) * (a - b))
+                    .sum::<f64>()
+                    / s.len() as f64
             })
             .collect()
     }
@@ -56,7 +63,11 @@ impl Data<'_> {
     /// Solves the linear unknowns on training runs and scores on validation runs.
     pub fn score(&self, st: &Structure) -> Option<Scored> {
         let lf = fit_linear(st, self.series, &self.train)?;
-        Some(self.score_with(st.clone(), lf.theta, lf.mse))
+        if !lf.theta.iter().all(|v| v.is_finite()) {
+            return None;
+        }
+        let sc = self.score_with(st.clone(), lf.theta, lf.mse);
+        sc.rmse_validation.is_finite().then_some(sc)
     }
 
     /// Scores given linear unknowns.
@@ -75,7 +86,10 @@ impl Data<'_> {
 
     /// Training cost of `st` (weighted MSE), infinite when it cannot be solved.
     fn cost(&self, st: &Structure) -> f64 {
-        fit_linear(st, self.series, &self.train).map_or(f64::INFINITY, |f| f.mse)
+        fit_linear(st, self.series, &self.train)
+            .map(|f| f.mse)
+            .filter(|v| v.is_finite())
+            .unwrap_or(f64::INFINITY)
     }
 }
 
@@ -86,6 +100,9 @@ enum Coord {
     Lin,
     /// p = exp(u), for positive parameters.
     Log,
+    /// p = min + exp(u), for parameters with a lower bound (an x0 width of zero is a step,
+    /// a degenerate corner of the search).
+    LogMin(f64),
 }
 
 impl Coord {
@@ -93,19 +110,21 @@ impl Coord {
         match self {
             Coord::Lin => u,
             Coord::Log => u.clamp(-30.0, 30.0).exp(),
+            Coord::LogMin(m) => m + u.clamp(-30.0, 30.0).exp(),
         }
     }
     fn to_u(self, p: f64) -> f64 {
         match self {
             Coord::Lin => p,
             Coord::Log => p.max(1e-12).ln(),
+            Coord::LogMin(m) => (p - m).max(1e-12).ln(),
         }
     }
     /// dp/du.
     fn deriv(self, u: f64) -> f64 {
         match self {
             Coord::Lin => 1.0,
-            Coord::Log => u.clamp(-30.0, 30.0).exp(),
+            Coord::Log | Coord::LogMin(_) => u.clamp(-30.0, 30.0).exp(),
         }
     }
 }
@@ -118,13 +137,38 @@ fn with_last(base: &Structure, e: Effect) -> Structure {
 
 /// Levenberg-Marquardt over the last effect's nonlinear parameters; returns the best
 /// structure and the standard errors of its nonlinear parameters.
-fn lm_last(data: &Data, start: &Structure, coords: &[Coord], steps: &[f64], max_iter: usize) -> (Structure, Vec<f64>) {
-    let last = start.effects.last().cloned().expect("an effect to fit");
+fn lm_last(
+    data: &Data,
+    start: &Structure,
+    coords: &[Coord],
+    steps: &[f64],
+    max_iter: usize,
+) -> (Structure, Vec<f64>) {
+    lm_effect(
+        data,
+        start,
+        start.effects.len() - 1,
+        coords,
+        steps,
+        max_iter,
+    )
+}
+
+/// Levenberg-Marquardt over the nonlinear parameters of effect `which` (others fixed).
+fn lm_effect(
+    data: &Data,
+    start: &Structure,
+    which: usize,
+    coords: &[Coord],
+    steps: &[f64],
+    max_iter: usize,
+) -> (Structure, Vec<f64>) {
+    let last = start.effects[which].clone();
     let q = coords.len();
     let build = |u: &[f64]| {
         let p: Vec<f64> = u.iter().zip(coords).map(|(v, c)| c.to_p(*v)).collect();
         let mut st = start.clone();
-        *st.effects.last_mut().expect("nonempty") = last.with_nonlinear(&p);
+        st.effects[which] = last.with_nonlinear(&p);
         st
     };
     let resid = |u: &[f64]| -> Option<Vec<f64>> {
@@ -132,7 +176,12 @@ fn lm_last(data: &Data, start: &Structure, coords: &[Coord], steps: &[f64], max_
         let lf = fit_linear(&st, data.series, &data.train)?;
         Some(residual_vector(&st, &lf.theta, data.series, &data.train))
     };
-    let mut u: Vec<f64> = last.nonlinear().iter().zip(coords).map(|(p, c)| c.to_u(*p)).collect();
+    let mut u: Vec<f64> = last
+        .nonlinear()
+        .iter()
+        .zip(coords)
+        .map(|(p, c)| c.to_u(*p))
+        .collect();
     let Some(mut r) = resid(&u) else {
         return (start.clone(), vec![f64::NAN; q]);
     };
@@ -206,7 +255,11 @@ fn lm_last(data: &Data, start: &Structure, coords: &[Coord], steps: &[f64], max_
             b[a * q + c] = (0..r.len()).map(|i| j[a][i] * j[c][i] * r[i] * r[i]).sum();
         }
     }
-    let rho = autocorrelation(&r, 1).first().copied().unwrap_or(0.0).clamp(0.0, 0.99);
+    let rho = autocorrelation(&r, 1)
+        .first()
+        .copied()
+        .unwrap_or(0.0)
+        .clamp(0.0, 0.99);
     let inflate = (1.0 + rho) / (1.0 - rho);
     let se = match spd_inverse(&m, q) {
         Some(mi) => {
@@ -222,7 +275,9 @@ fn lm_last(data: &Data, start: &Structure, coords: &[Coord], steps: &[f64], max_
                     cov[a * q + c] = s * inflate;
                 }
             }
-            (0..q).map(|a| cov[a * q + a].max(0.0).sqrt() * coords[a].deriv(u[a]).abs()).collect()
+            (0..q)
+                .map(|a| cov[a * q + a].max(0.0).sqrt() * coords[a].deriv(u[a]).abs())
+                .collect()
         }
         None => vec![f64::NAN; q],
     };
@@ -256,6 +311,36 @@ fn curvature_se(data: &Data, st: &Structure, h: &[f64]) -> Vec<f64> {
             }
         })
         .collect()
+}
+
+fn best_n(data: &Data, base: &Structure, trials: Vec<Effect>, n: usize) -> Vec<Structure> {
+    let mut costs: Vec<(f64, Structure)> = trials
+        .into_iter()
+        .map(|e| {
+            let st = with_last(base, e);
+            (data.cost(&st), st)
+        })
+        .filter(|c| c.0.is_finite())
+        .collect();
+    costs.sort_by(|a, b| a.0.total_cmp(&b.0));
+    costs.into_iter().take(n).map(|c| c.1).collect()
+}
+
+/// LM from several starts; the one with the lowest training cost wins.
+fn multi_lm(
+    data: &Data,
+    starts: Vec<Structure>,
+    coords: &[Coord],
+    steps: &[f64],
+    iters: usize,
+) -> Option<(Structure, Vec<f64>)> {
+    starts
+        .iter()
+        .map(|st| lm_last(data, st, coords, steps, iters))
+        .map(|(st, se)| (data.cost(&st), st, se))
+        .filter(|c| c.0.is_finite())
+        .min_by(|a, b| a.0.total_cmp(&b.0))
+        .map(|c| (c.1, c.2))
 }
 
 fn best_of(data: &Data, base: &Structure, trials: Vec<Effect>) -> Option<Structure> {
@@ -306,10 +391,10 @@ fn dynamic_range(data: &Data) -> ((f64, f64), f64) {
 pub fn fit_separation_lag(data: &Data, base: &Structure) -> Option<(Structure, Vec<f64>)> {
     let ((lo, hi), _) = dynamic_range(data);
     let mut trials = Vec::new();
-    for frac in [0.2, 0.35, 0.5, 0.65, 0.8] {
+    for frac in [0.15, 0.25, 0.35, 0.45, 0.55, 0.65, 0.75, 0.85] {
         for tau1 in [1.0, 3.0, 8.0, 20.0] {
             for w_deg in [1.5, 4.0] {
-                for tau2 in [0.0, 0.5 * tau1] {
+                for tau2 in [0.0, 0.5 * tau1, 1.5 * tau1] {
                     trials.push(Effect::SeparationLag {
                         tau1,
                         tau2,
@@ -320,16 +405,25 @@ pub fn fit_separation_lag(data: &Data, base: &Structure) -> Option<(Structure, V
             }
         }
     }
-    let start = best_of(data, base, trials)?;
-    let coords = [Coord::Log, Coord::Lin, Coord::Lin, Coord::Log];
-    Some(lm_last(data, &start, &coords, &[0.02, 0.05, 0.2 * DEG, 0.03], 30))
+    let starts = best_n(data, base, trials, 3);
+    let coords = [Coord::Log, Coord::Lin, Coord::Lin, Coord::LogMin(MIN_WIDTH)];
+    multi_lm(data, starts, &coords, &[0.02, 0.05, 0.2 * DEG, 0.03], 30)
 }
 
 /// Fits second-order separation dynamics added to `base`, starting from a fitted lag.
-pub fn fit_second_order(data: &Data, base: &Structure, lag: Option<&Effect>) -> Option<(Structure, Vec<f64>)> {
+pub fn fit_second_order(
+    data: &Data,
+    base: &Structure,
+    lag: Option<&Effect>,
+) -> Option<(Structure, Vec<f64>)> {
     let ((lo, hi), _) = dynamic_range(data);
     let (t1, t2, a_s, w) = match lag {
-        Some(Effect::SeparationLag { tau1, tau2, alpha_star_rad, width_rad }) => (*tau1, *tau2, *alpha_star_rad, *width_rad),
+        Some(Effect::SeparationLag {
+            tau1,
+            tau2,
+            alpha_star_rad,
+            width_rad,
+        }) => (*tau1, *tau2, *alpha_star_rad, *width_rad),
         _ => (3.0, 1.0, 0.5 * (lo + hi), 3.0 * DEG),
     };
     let mut trials = Vec::new();
@@ -345,8 +439,14 @@ pub fn fit_second_order(data: &Data, base: &Structure, lag: Option<&Effect>) -> 
         }
     }
     let start = best_of(data, base, trials)?;
-    let coords = [Coord::Log, Coord::Log, Coord::Lin, Coord::Lin, Coord::Log];
-    Some(lm_last(data, &start, &coords, &[0.02, 0.02, 0.05, 0.2 * DEG, 0.03], 30))
+    let coords = [Coord::Log, Coord::Log, Coord::Lin, Coord::Lin, Coord::LogMin(MIN_WIDTH)];
+    Some(lm_last(
+        data,
+        &start,
+        &coords,
+        &[0.02, 0.02, 0.05, 0.2 * DEG, 0.03],
+        30,
+    ))
 }
 
 /// Fits a pure time delay added to `base` (scan plus golden section on the delay).
@@ -424,7 +524,48 @@ pub fn fit_measurement(data: &Data, base: &Structure) -> Option<(Structure, Vec<
         }
     }
     let start = best_of(data, base, trials)?;
-    Some(lm_last(data, &start, &[Coord::Log, Coord::Log], &[0.02, 0.03], 30))
+    Some(lm_last(
+        data,
+        &start,
+        &[Coord::Log, Coord::Log],
+        &[0.02, 0.03],
+        30,
+    ))
+}
+
+/// Refits the nonlinear parameters of every earlier effect with the others in place (one
+/// coordinate pass): an effect fitted before a later one was known carries the later one's
+/// residual in its estimate. Returns the structure and each effect's standard errors.
+pub fn polish(data: &Data, st: &Structure, se: &[Vec<f64>]) -> (Structure, Vec<Vec<f64>>) {
+    let mut cur = st.clone();
+    let mut ses = se.to_vec();
+    for j in 0..cur.effects.len() {
+        let spec: Option<(Vec<Coord>, Vec<f64>)> = match &cur.effects[j] {
+            Effect::SeparationLag { .. } => Some((
+                vec![Coord::Log, Coord::Lin, Coord::Lin, Coord::LogMin(MIN_WIDTH)],
+                vec![0.02, 0.05, 0.2 * DEG, 0.03],
+            )),
+            Effect::SecondOrderStall { .. } => Some((
+                vec![Coord::Log, Coord::Log, Coord::Lin, Coord::Lin, Coord::LogMin(MIN_WIDTH)],
+                vec![0.02, 0.02, 0.05, 0.2 * DEG, 0.03],
+            )),
+            Effect::MeasurementDynamics { .. } => {
+                Some((vec![Coord::Log, Coord::Log], vec![0.02, 0.03]))
+            }
+            Effect::TimeDelay { .. } => Some((vec![Coord::Log], vec![0.02])),
+            _ => None,
+        };
+        if let Some((coords, steps)) = spec {
+            let (next, e) = lm_effect(data, &cur, j, &coords, &steps, 15);
+            if data.cost(&next) <= data.cost(&cur) {
+                cur = next;
+                if let Some(slot) = ses.get_mut(j) {
+                    *slot = e;
+                }
+            }
+        }
+    }
+    (cur, ses)
 }
 
 /// Adds an effect with no nonlinear parameters (control, condition).
