@@ -103,8 +103,8 @@ fn static_points(lo: f64, hi: f64) -> Vec<f64> {
 }
 
 /// The matrix for one seed. `controls`: canard settings vary between runs; `configs`: both
-/// configurations are tested.
-pub fn test_matrix(rng: &mut Rng, controls: bool, configs: bool) -> Vec<RunSpec> {
+/// configurations are tested; `repeats`: how often each dynamic test point is flown.
+pub fn test_matrix(rng: &mut Rng, controls: bool, configs: bool, repeats: usize) -> Vec<RunSpec> {
     let v1 = rng.range(28.0, 32.0);
     let v2 = rng.range(38.0, 45.0);
     let canards = [-10.0, 0.0, 10.0];
@@ -189,6 +189,12 @@ pub fn test_matrix(rng: &mut Rng, controls: bool, configs: bool) -> Vec<RunSpec>
         12.0,
         rng.range(1.4, 1.6),
     ));
+    // repeated test points (tunnels repeat runs): each dynamic point `repeats` times
+    let dynamic: Vec<_> = dynamic
+        .iter()
+        .flat_map(|d| std::iter::repeat_n(*d, repeats.max(1)))
+        .collect();
+    let mut dynamic = dynamic;
     rng.shuffle(&mut dynamic);
     for (i, (exp, v, mean, amp, f)) in dynamic.into_iter().enumerate() {
         let (rate_hz, min_cycles, min_s) = match exp {

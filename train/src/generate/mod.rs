@@ -38,6 +38,9 @@ pub struct Args {
     /// Campaign name (default: derived from the seed and effects).
     #[arg(long)]
     pub name: Option<String>,
+    /// Fly every dynamic test point this many times (repeat runs, each with its own noise).
+    #[arg(long, default_value_t = 1)]
+    pub repeats: usize,
 }
 
 /// The effects of the catalogue, with their parameter names.
@@ -126,6 +129,17 @@ pub fn generate(
     effects: &[EffectSpec],
     coefficients: &[String],
     name: Option<&str>,
+) -> anyhow::Result<Generated> {
+    generate_repeated(seed, effects, coefficients, name, 1)
+}
+
+/// As [`generate`], every dynamic test point flown `repeats` times (with its own noise).
+pub fn generate_repeated(
+    seed: u64,
+    effects: &[EffectSpec],
+    coefficients: &[String],
+    name: Option<&str>,
+    repeats: usize,
 ) -> anyhow::Result<Generated> {
     let mut seen = Vec::new();
     for e in effects {
@@ -284,6 +298,7 @@ pub fn generate(
         &mut mrng,
         truth.effects.control_effect,
         truth.effects.condition_effect,
+        repeats,
     );
 
     let mut counters: BTreeMap<&str, usize> = BTreeMap::new();
@@ -472,11 +487,12 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         .iter()
         .map(|s| s.parse())
         .collect::<anyhow::Result<_>>()?;
-    let g = generate(
+    let g = generate_repeated(
         args.seed,
         &effects,
         &args.coefficients,
         args.name.as_deref(),
+        args.repeats,
     )?;
     write_generated(&g, &args.out)?;
     let n: usize = g.campaign.runs.iter().map(|r| r.data.len()).sum();
