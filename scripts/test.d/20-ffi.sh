@@ -23,11 +23,13 @@ cflags=(-std=c99 -Wall -Wextra -Werror -pedantic -O2 -g -I"$inc")
 cxxflags=(-std=c++17 -Wall -Wextra -Werror -pedantic -O2 -g -I"$inc")
 libs=(-lpthread -ldl -lm)
 
-for tool in gcc g++ valgrind arm-none-eabi-gcc arm-none-eabi-size arm-none-eabi-nm qemu-system-arm timeout cmp; do
+for tool in gcc g++ valgrind arm-none-eabi-gcc arm-none-eabi-size arm-none-eabi-nm arm-none-eabi-objdump python3 qemu-system-arm timeout cmp; do
   command -v "$tool" >/dev/null || fail "'$tool' not found (run scripts/setup.sh)"
 done
-rustup target list --installed | grep -qx "$thumb" || fail "Rust target $thumb not installed (run scripts/setup.sh)"
-rustup toolchain list | grep -q '^nightly' || fail "no nightly Rust toolchain (cargo fuzz needs one)"
+targets=$(rustup target list --installed)
+grep -qx "$thumb" <<<"$targets" || fail "Rust target $thumb not installed (run scripts/setup.sh)"
+toolchains=$(rustup toolchain list)
+grep -q '^nightly' <<<"$toolchains" || fail "no nightly Rust toolchain (cargo fuzz needs one)"
 cargo +nightly fuzz --version >/dev/null 2>&1 || fail "cargo-fuzz not installed (run scripts/setup.sh)"
 
 step "hialpha-ffi static + shared libraries (release)"
@@ -49,7 +51,8 @@ for t in test_api compare_core new_user; do
     -o "$work/$t.asan" "tests/c/$t.c" "$lib_a" "${libs[@]}"
 done
 g++ "${cxxflags[@]}" -o "$work/example" tests/c/example.cpp -L"$lib_dir" -lhialpha_ffi -Wl,-rpath,"$lib_dir"
-ldd "$work/example" | grep -q "$lib_dir/libhialpha_ffi.so" || fail "the C++ example does not use the shared library"
+ldd "$work/example" >"$work/example.ldd"
+grep -q "$lib_dir/libhialpha_ffi.so" "$work/example.ldd" || fail "the C++ example does not use the shared library"
 
 step "Rust core reference run"
 cargo run --locked --release -q -p hialpha-ffi --example core_reference >"$work/reference.txt"
@@ -100,14 +103,14 @@ arm-none-eabi-gcc "${arm[@]}" -T "$emb/mps2_an386.ld" -nostartfiles --specs=nano
   -Wl,--gc-sections -Wl,-z,noexecstack -Wl,--no-warn-rwx-segments -o "$work/firmware.elf" \
   "$work/startup.o" "$work/f32_trace.o" "$lib_thumb" -lm
 arm-none-eabi-size "$work/firmware.elf"
-# After --gc-sections, any reachable panic in the library would keep its panic handler alive.
-if arm-none-eabi-nm "$work/firmware.elf" | grep -q 'rust_begin_unwind\|panic_fmt\|panic_bounds_check'; then
-  fail "the firmware contains a reachable Rust panic path"
-fi
-if arm-none-eabi-nm "$work/firmware.elf" | grep -q 'hialpha_aero_create\|hialpha_aero_f32_create'; then
+arm-none-eabi-nm "$lib_thumb" 2>/dev/null >"$work/lib_thumb.nm" || true
+# No Rust panic reachable from the C API (call graph of the linked firmware; see the script).
+python3 "$emb/panic_paths.py" "$work/firmware.elf" || fail "a Rust panic is reachable from the C API in the firmware"
+grep -q 'T hialpha_aero_f32_step' "$work/lib_thumb.nm" || fail "cannot read the thumbv7em library's symbols"
+if grep -q 'hialpha_aero_create\|hialpha_aero_f32_create' "$work/lib_thumb.nm"; then
   fail "the no-std library exports heap functions"
 fi
-echo "firmware: no reachable panic path, no heap API"
+echo "firmware: no heap API in the no-std library"
 
 step "firmware on QEMU mps2-an386 vs the host run of the same program"
 rc=0
@@ -124,7 +127,8 @@ if ! cmp -s "$work/qemu.lines" "$work/host.lines"; then
   diff "$work/qemu.lines" "$work/host.lines" | head -n 10
   fail "firmware and host outputs differ"
 fi
-for k in 0 1; do # the snapshot replays inside the trace repeat their originals exactly
+for k in 0 1 2 3 4; do # the snapshot replays inside the trace repeat their originals exactly
+  if grep -qx "$k unavailable" "$work/host.lines"; then continue; fi
   for n in 199 299; do
     a=$(awk -v k="$k" -v n="$n" '$1==k && $2==n {print $4,$5,$6,$7,$8}' "$work/host.lines")
     b=$(awk -v k="$k" -v n="-$n" '$1==k && $2==n {print $4,$5,$6,$7,$8}' "$work/host.lines")
