@@ -289,9 +289,10 @@ impl<F: Family> Handle<F> {
     /// Replace the state by a snapshot. The core validates every byte before the state is
     /// replaced, so a rejected snapshot leaves the handle as it was.
     ///
-    /// Only canonical snapshots are accepted: the state must serialize back to exactly `buf`
-    /// (the core's reader ignores its reserved header byte; a snapshot with that byte set was
-    /// not written by this library).
+    /// Only canonical snapshots are accepted: the state must serialize back to exactly `buf`.
+    /// The core's reader checks every byte itself (since the fuzzer found it accepting a set
+    /// reserved byte); this re-check keeps the promise "restore then save gives the same bytes"
+    /// independent of the reader's details.
     pub(crate) fn restore(&mut self, buf: &[u8]) -> Result<(), Error> {
         let state = AeroState::<F>::from_bytes(buf).map_err(|_| Error::InvalidSnapshot)?;
         let mut canonical = [0u8; crate::limits::HIALPHA_AERO_SNAPSHOT_SIZE];
