@@ -1,8 +1,9 @@
 //! The diagnosis on measured data: the OSU S809 pitch-oscillation campaign (Ramsay, Hoffmann
-//! and Gregorek 1995), read where it lies (../shared/data/osu-s809, or $HIALPHA_SHARED_DIR).
+//! and Gregorek 1995, NREL/TP-442-7817), Cl, read where it lies (../shared/data/osu-s809 from
+//! the repository root, or $HIALPHA_SHARED_DIR/data/osu-s809).
 
 use hialpha_train::campaign::{read_campaign, Campaign, ConditionValue};
-use hialpha_train::diagnose::{diagnose, Options};
+use hialpha_train::diagnose::{diagnose, Diagnosis, Options};
 use std::path::PathBuf;
 
 fn osu() -> Campaign {
@@ -13,50 +14,60 @@ fn osu() -> Campaign {
     read_campaign(&dir).unwrap_or_else(|e| panic!("reading {}: {e}", dir.display()))
 }
 
-fn cl() -> Options {
-    Options {
+fn cl(c: &Campaign) -> Diagnosis {
+    let opts = Options {
         coefficient: Some("cl".into()),
         ..Options::default()
-    }
+    };
+    diagnose(c, &opts).expect("diagnosis")
 }
 
+fn summary(d: &Diagnosis) -> String {
+    let mut s = format!(
+        "baseline {:.4}, final {:.4}, noise {:.4}\n",
+        d.baseline_scored.rmse_validation, d.final_scored.rmse_validation, d.noise_rms_validation
+    );
+    for f in &d.findings {
+        s.push_str(&format!("  {:?} gain {:.3}\n", f.effect, 1.0 - f.rmse_after / f.rmse_before));
+    }
+    s
+}
+
+/// Clean leading edge, Re about 1.0e6: a dynamic-stall effect is named and the extended model
+/// halves the held-out error of the quasi-steady baseline.
 #[test]
-fn explore_osu() {
+fn clean_re_1e6_names_dynamic_stall_and_halves_the_error() {
     let mut c = osu();
-    let all = c.clone();
     c.runs.retain(|r| {
-        let clean =
-            matches!(r.conditions.get("surface"), Some(ConditionValue::Text(s)) if s == "clean");
+        let clean = matches!(r.conditions.get("surface"), Some(ConditionValue::Text(s)) if s == "clean");
         let re = match r.conditions.get("reynolds") {
             Some(ConditionValue::Number(v)) => *v,
             _ => 0.0,
         };
         clean && (0.9e6..1.1e6).contains(&re)
     });
-    println!("clean Re 1e6: {} runs", c.runs.len());
-    for (name, camp) in [("clean", &c), ("all", &all)] {
-        let d = diagnose(camp, &cl()).expect("diagnosis");
-        println!("== {name}: baseline {:.4} qsrefit {:.4} noise {:.4} final {:.4} unexplained {} time {:.2}s val {:?}", d.baseline_scored.rmse_validation, d.qs_refit.rmse_validation, d.noise_rms_validation, d.final_scored.rmse_validation, d.unexplained, d.run_time_s, d.val.iter().map(|&i| d.series[i].id.clone()).collect::<Vec<_>>());
-        for f in &d.findings {
-            println!(
-                "  {:?} se {:?} gain {:.3}",
-                f.effect,
-                f.se,
-                1.0 - f.rmse_after / f.rmse_before
-            );
-        }
-        for (i, r) in d.rounds.iter().enumerate() {
-            for c in r {
-                println!(
-                    "   r{i} {} {:.4} {:.3} {}/{} {}",
-                    c.effect,
-                    c.rmse_validation,
-                    c.step_gain,
-                    c.runs_improved,
-                    c.runs_worsened,
-                    c.significant
-                );
-            }
-        }
-    }
+    assert!(c.runs.len() >= 10, "expected the clean Re 1e6 runs, got {}", c.runs.len());
+    let d = cl(&c);
+    let why = summary(&d);
+    let stall = d
+        .findings
+        .iter()
+        .any(|f| matches!(f.effect.name(), "separation_lag" | "second_order_stall"));
+    assert!(stall, "no dynamic-stall effect named\n{why}");
+    let cut = 1.0 - d.final_scored.rmse_validation / d.baseline_scored.rmse_validation;
+    assert!(cut >= 0.5, "held-out error cut by {cut:.3} only\n{why}");
+}
+
+/// All runs (clean and rough leading edge): the roughness is named as condition `surface`.
+/// Known to fail: the greedy search adds a separation lag and a measurement filter that absorb
+/// most of the clean/rough difference, and `condition_effect(surface)` then gains < 12 %.
+#[test]
+#[ignore = "known failure, see the diagnosis issue's closing note"]
+fn all_runs_also_name_the_surface_condition() {
+    let d = cl(&osu());
+    let why = summary(&d);
+    let surface = d.findings.iter().any(|f| {
+        matches!(&f.effect, hialpha_train::diagnose::structure::Effect::ConditionEffect { key, .. } if key == "surface")
+    });
+    assert!(surface, "condition surface not named\n{why}");
 }
