@@ -21,7 +21,9 @@
 //! or a tuned tau out of range). Degraded results set [`Flags`]: `TABLE_CLAMPED` (alpha or a
 //! deflection outside a table; its end value is used), `LOW_AIRSPEED` (reduced rates computed at
 //! [`crate::flow::MIN_AIRSPEED_M_S`]), `NETWORK_EXTRAPOLATED` (a network input outside its
-//! training range), `DELAY_HISTORY_SHORT` (see the delay block).
+//! training range), `DELAY_HISTORY_SHORT` (see the delay block), `RATE_LIMITED` (a reduced
+//! rate beyond [`crate::flow::MAX_REDUCED_RATE`] was limited). Every accepted step gives finite
+//! outputs and a finite state for any finite input.
 //!
 //! ## Separation output `x_sep`
 //! 1 attached, 0 separated: the separation-lag state `x` for [`Dynamics::SeparationLag`];

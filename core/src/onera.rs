@@ -22,7 +22,9 @@
 //! in reduced time uses the end-of-step airspeed. The first-order part is then solved exactly by
 //! [`crate::separation_lag::lag_update`] (lag `1 / lambda`), the second-order part exactly by
 //! [`crate::second_order::Propagator`] (the exponential of the augmented 4x4 matrix of
-//! `(C2, C2', p, p')`, `p` the forcing). Both are stable for any
+//! `(w, w', p, p')`) applied to the deviation `w = C2 + dC` from the quasi-steady stall part,
+//! which obeys `w'' + a w' + r w = (a - e) dC'` (constant over a step), so a steady state stays
+//! exactly steady. Both are stable for any
 //! step when `lambda >= 0`, `a >= 0`, `r >= 0` (guaranteed by [`OneraParams::check`]). A
 //! step so long that the matrix norm overflows is replaced by the limit of the exact solution
 //! for an infinitely long step: the steady state at the end sample.
