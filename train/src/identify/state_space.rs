@@ -439,7 +439,7 @@ pub fn identify(
     let mut starts: Vec<(f64, Vec<f64>)> = Vec::new();
     for ia in 0..7 {
         let astar = lo + (hi - lo) * (0.15 + 0.75 * ia as f64 / 6.0);
-        for &t1 in &[1.5, 4.0, 10.0] {
+        for &t1 in &[2.0, 6.0] {
             for &t2 in &[0.5, 3.0] {
                 let mut th = vec![0.0; p];
                 th[0] = astar;
@@ -454,11 +454,11 @@ pub fn identify(
         }
     }
     starts.sort_by(|a, b| a.0.total_cmp(&b.0));
-    // LM from the best start of each of the three best distinct alpha_star values: the
+    // LM from the best start of each of the two best distinct alpha_star values: the
     // separation state can also be placed where the data hardly see it (a local minimum).
     let mut chosen: Vec<(f64, Vec<f64>)> = Vec::new();
     for st in starts {
-        if chosen.len() == 3 {
+        if chosen.len() == 2 {
             break;
         }
         if chosen.iter().all(|c| c.1[0] != st.1[0]) {
