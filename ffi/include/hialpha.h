@@ -91,6 +91,11 @@
 // Output flag: a network input lay outside the range seen in training.
 #define HIALPHA_FLAG_NETWORK_EXTRAPOLATED 8
 
+// Output flag: a reduced rate (q c / (2 V) or alphadot c / (2 V)) was beyond the core's
+// limit in magnitude and was limited to it; no physical motion comes near it, it keeps every
+// model finite for any finite input.
+#define HIALPHA_FLAG_RATE_LIMITED 16
+
 // Storage that fits a model of either precision on every supported target: a static or
 // stack buffer of this many bytes, aligned to `HIALPHA_AERO_STORAGE_MAX_ALIGN`, can always be
 // passed to `hialpha_aero_init` / `hialpha_aero_f32_init`. The exact need of this build is

@@ -34,12 +34,17 @@ pub const HIALPHA_FLAG_LOW_AIRSPEED: u32 = 2;
 pub const HIALPHA_FLAG_DELAY_HISTORY_SHORT: u32 = 4;
 /// Output flag: a network input lay outside the range seen in training.
 pub const HIALPHA_FLAG_NETWORK_EXTRAPOLATED: u32 = 8;
+/// Output flag: a reduced rate (q c / (2 V) or alphadot c / (2 V)) was beyond the core's
+/// limit in magnitude and was limited to it; no physical motion comes near it, it keeps every
+/// model finite for any finite input.
+pub const HIALPHA_FLAG_RATE_LIMITED: u32 = 16;
 
 const _: () = {
     assert!(HIALPHA_FLAG_TABLE_CLAMPED == Flags::TABLE_CLAMPED.0);
     assert!(HIALPHA_FLAG_LOW_AIRSPEED == Flags::LOW_AIRSPEED.0);
     assert!(HIALPHA_FLAG_DELAY_HISTORY_SHORT == Flags::DELAY_HISTORY_SHORT.0);
     assert!(HIALPHA_FLAG_NETWORK_EXTRAPOLATED == Flags::NETWORK_EXTRAPOLATED.0);
+    assert!(HIALPHA_FLAG_RATE_LIMITED == Flags::RATE_LIMITED.0);
 };
 
 /// A short lower-case name of a model kind ("quasi-steady", "state-space", "feed-forward",

@@ -262,7 +262,13 @@ static void SUFFIX(life)(MODEL *m, HialphaModelKind kind) {
     CHECK((out.flags & HIALPHA_FLAG_LOW_AIRSPEED) != 0);
     CHECK((out.flags & ~(uint32_t)(HIALPHA_FLAG_TABLE_CLAMPED | HIALPHA_FLAG_LOW_AIRSPEED |
                                    HIALPHA_FLAG_DELAY_HISTORY_SHORT |
-                                   HIALPHA_FLAG_NETWORK_EXTRAPOLATED)) == 0);
+                                   HIALPHA_FLAG_NETWORK_EXTRAPOLATED |
+                                   HIALPHA_FLAG_RATE_LIMITED)) == 0);
+    /* q c / (2 V) = 1e6 deg/s * c / 1 m/s is far beyond the core's reduced-rate limit. */
+    CHECK_STATUS(FN(step)(m, (REAL)0.01, 10, (REAL)1e6, (REAL)0.5, 0), HIALPHA_OK);
+    CHECK_STATUS(FN(get_output)(m, &out), HIALPHA_OK);
+    CHECK(SUFFIX(finite_output)(&out));
+    CHECK((out.flags & HIALPHA_FLAG_RATE_LIMITED) != 0);
     for (k = 0; k < 50; k++) {
         CHECK_STATUS(FN(step)(m, (REAL)1e3, (REAL)(-90 + 4 * k), 0, (REAL)300, 0), HIALPHA_OK);
     }
