@@ -23,7 +23,12 @@ fn main() {
         let t0 = std::time::Instant::now();
         let d = diagnose(&c, &Options::default()).expect("diagnosis");
         best = best.min(t0.elapsed().as_secs_f64());
-        findings = d.findings.iter().map(|f| f.effect.name()).collect::<Vec<_>>().join(", ");
+        findings = d
+            .findings
+            .iter()
+            .map(|f| f.effect.name())
+            .collect::<Vec<_>>()
+            .join(", ");
     }
     println!(
         "diagnose: {} runs, {samples} samples, best of 3: {best:.2} s (target <= 20 s; threads: {}); findings: [{findings}]",

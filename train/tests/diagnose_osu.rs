@@ -28,7 +28,11 @@ fn summary(d: &Diagnosis) -> String {
         d.baseline_scored.rmse_validation, d.final_scored.rmse_validation, d.noise_rms_validation
     );
     for f in &d.findings {
-        s.push_str(&format!("  {:?} gain {:.3}\n", f.effect, 1.0 - f.rmse_after / f.rmse_before));
+        s.push_str(&format!(
+            "  {:?} gain {:.3}\n",
+            f.effect,
+            1.0 - f.rmse_after / f.rmse_before
+        ));
     }
     s
 }
@@ -39,14 +43,19 @@ fn summary(d: &Diagnosis) -> String {
 fn clean_re_1e6_names_dynamic_stall_and_halves_the_error() {
     let mut c = osu();
     c.runs.retain(|r| {
-        let clean = matches!(r.conditions.get("surface"), Some(ConditionValue::Text(s)) if s == "clean");
+        let clean =
+            matches!(r.conditions.get("surface"), Some(ConditionValue::Text(s)) if s == "clean");
         let re = match r.conditions.get("reynolds") {
             Some(ConditionValue::Number(v)) => *v,
             _ => 0.0,
         };
         clean && (0.9e6..1.1e6).contains(&re)
     });
-    assert!(c.runs.len() >= 10, "expected the clean Re 1e6 runs, got {}", c.runs.len());
+    assert!(
+        c.runs.len() >= 10,
+        "expected the clean Re 1e6 runs, got {}",
+        c.runs.len()
+    );
     let d = cl(&c);
     let why = summary(&d);
     let stall = d

@@ -23,14 +23,29 @@ fn truth_param(truth: &Value, effect: &str, key: &str) -> f64 {
 fn summary(d: &Diagnosis) -> String {
     let mut s = format!(
         "baseline {:.5}, final {:.5}, noise {:.5}, unexplained {}\n",
-        d.baseline_scored.rmse_validation, d.final_scored.rmse_validation, d.noise_rms_validation, d.unexplained
+        d.baseline_scored.rmse_validation,
+        d.final_scored.rmse_validation,
+        d.noise_rms_validation,
+        d.unexplained
     );
     for f in &d.findings {
-        s.push_str(&format!("  finding {:?} gain {:.3}\n", f.effect, 1.0 - f.rmse_after / f.rmse_before));
+        s.push_str(&format!(
+            "  finding {:?} gain {:.3}\n",
+            f.effect,
+            1.0 - f.rmse_after / f.rmse_before
+        ));
     }
     for (i, r) in d.rounds.iter().enumerate() {
         for c in r {
-            s.push_str(&format!("   round {i}: {} {:.5} step {:.3} {}/{} {}\n", c.effect, c.rmse_validation, c.step_gain, c.runs_improved, c.runs_worsened, c.significant));
+            s.push_str(&format!(
+                "   round {i}: {} {:.5} step {:.3} {}/{} {}\n",
+                c.effect,
+                c.rmse_validation,
+                c.step_gain,
+                c.runs_improved,
+                c.runs_worsened,
+                c.significant
+            ));
         }
     }
     s
@@ -41,7 +56,10 @@ fn rel(a: f64, b: f64) -> f64 {
 }
 
 fn check(names: &[&str], seed: u64) {
-    let specs: Vec<EffectSpec> = names.iter().map(|n| n.parse().expect("effect spec")).collect();
+    let specs: Vec<EffectSpec> = names
+        .iter()
+        .map(|n| n.parse().expect("effect spec"))
+        .collect();
     let g = generate(seed, &specs, &["cm".to_string()], None).expect("generate");
     let t = &g.truth_json;
     let d = diagnose(&g.campaign, &Options::default()).expect("diagnosis");
@@ -53,10 +71,17 @@ fn check(names: &[&str], seed: u64) {
     assert_eq!(found, want, "named effects differ\n{why}");
     for f in &d.findings {
         let gain = 1.0 - f.rmse_after / f.rmse_before;
-        assert!(gain >= 0.25, "gain {gain:.3} of {:?} below 0.25\n{why}", f.effect);
+        assert!(
+            gain >= 0.25,
+            "gain {gain:.3} of {:?} below 0.25\n{why}",
+            f.effect
+        );
         match &f.effect {
             Effect::SeparationLag { tau1, tau2, .. } => {
-                let (t1, t2) = (truth_param(t, "separation_lag", "tau1"), truth_param(t, "separation_lag", "tau2"));
+                let (t1, t2) = (
+                    truth_param(t, "separation_lag", "tau1"),
+                    truth_param(t, "separation_lag", "tau2"),
+                );
                 assert!(rel(*tau1, t1) <= 0.15, "tau1 {tau1} vs {t1}\n{why}");
                 assert!(rel(*tau2, t2) <= 0.25, "tau2 {tau2} vs {t2}\n{why}");
             }
@@ -64,15 +89,32 @@ fn check(names: &[&str], seed: u64) {
                 let d0 = truth_param(t, "time_delay", "delay_s");
                 assert!(rel(*delay_s, d0) <= 0.15, "delay {delay_s} vs {d0}\n{why}");
             }
-            Effect::StaticHysteresis { alpha_up_rad, alpha_down_rad } => {
+            Effect::StaticHysteresis {
+                alpha_up_rad,
+                alpha_down_rad,
+            } => {
                 let up = truth_param(t, "static_hysteresis", "alpha_up_deg");
                 let down = truth_param(t, "static_hysteresis", "alpha_down_deg");
-                assert!((alpha_up_rad / DEG - up).abs() <= 1.5, "alpha_up {} vs {up}\n{why}", alpha_up_rad / DEG);
-                assert!((alpha_down_rad / DEG - down).abs() <= 1.5, "alpha_down {} vs {down}\n{why}", alpha_down_rad / DEG);
+                assert!(
+                    (alpha_up_rad / DEG - up).abs() <= 1.5,
+                    "alpha_up {} vs {up}\n{why}",
+                    alpha_up_rad / DEG
+                );
+                assert!(
+                    (alpha_down_rad / DEG - down).abs() <= 1.5,
+                    "alpha_down {} vs {down}\n{why}",
+                    alpha_down_rad / DEG
+                );
             }
-            Effect::MeasurementDynamics { natural_frequency_hz, .. } => {
+            Effect::MeasurementDynamics {
+                natural_frequency_hz,
+                ..
+            } => {
                 let f0 = truth_param(t, "measurement_dynamics", "natural_frequency_hz");
-                assert!(rel(*natural_frequency_hz, f0) <= 0.10, "f_n {natural_frequency_hz} vs {f0}\n{why}");
+                assert!(
+                    rel(*natural_frequency_hz, f0) <= 0.10,
+                    "f_n {natural_frequency_hz} vs {f0}\n{why}"
+                );
             }
             Effect::ControlEffect { column } => assert_eq!(column, "canard_deg", "{why}"),
             Effect::ConditionEffect { key, .. } => assert_eq!(key, "config", "{why}"),

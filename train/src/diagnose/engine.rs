@@ -323,7 +323,7 @@ pub fn diagnose(c: &Campaign, opts: &Options) -> anyhow::Result<Diagnosis> {
             .ok_or_else(|| anyhow::anyhow!("campaign {}: no coefficients", c.name))?,
     };
     anyhow::ensure!(
-        c.coefficients.iter().any(|x| *x == coefficient),
+        c.coefficients.contains(&coefficient),
         "campaign {}: no coefficient {coefficient} (it has {})",
         c.name,
         c.coefficients.join(", ")

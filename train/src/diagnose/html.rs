@@ -94,6 +94,7 @@ fn loop_svg(d: &Diagnosis, i: usize) -> Result<String, Box<dyn std::error::Error
 }
 
 /// Baseline residual against alpha, rising and falling apart (at most ~4000 points).
+#[allow(clippy::needless_range_loop)] // parallel arrays indexed together
 fn residual_svg(d: &Diagnosis, use_final: bool) -> Result<String, Box<dyn std::error::Error>> {
     let mut rise = Vec::new();
     let mut fall = Vec::new();

@@ -119,6 +119,7 @@ impl Normal {
     }
 
     /// Weighted residual sum of squares at `theta`: b'b - 2 theta'A'b + theta'A'A theta.
+    #[allow(clippy::needless_range_loop)] // parallel arrays indexed together
     pub fn rss(&self, theta: &[f64]) -> f64 {
         let p = self.p;
         let mut quad = 0.0;

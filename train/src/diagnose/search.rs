@@ -439,7 +439,13 @@ pub fn fit_second_order(
         }
     }
     let start = best_of(data, base, trials)?;
-    let coords = [Coord::Log, Coord::Log, Coord::Lin, Coord::Lin, Coord::LogMin(MIN_WIDTH)];
+    let coords = [
+        Coord::Log,
+        Coord::Log,
+        Coord::Lin,
+        Coord::Lin,
+        Coord::LogMin(MIN_WIDTH),
+    ];
     Some(lm_last(
         data,
         &start,
@@ -546,7 +552,13 @@ pub fn polish(data: &Data, st: &Structure, se: &[Vec<f64>]) -> (Structure, Vec<V
                 vec![0.02, 0.05, 0.2 * DEG, 0.03],
             )),
             Effect::SecondOrderStall { .. } => Some((
-                vec![Coord::Log, Coord::Log, Coord::Lin, Coord::Lin, Coord::LogMin(MIN_WIDTH)],
+                vec![
+                    Coord::Log,
+                    Coord::Log,
+                    Coord::Lin,
+                    Coord::Lin,
+                    Coord::LogMin(MIN_WIDTH),
+                ],
                 vec![0.02, 0.02, 0.05, 0.2 * DEG, 0.03],
             )),
             Effect::MeasurementDynamics { .. } => {

@@ -132,6 +132,7 @@ fn rms(v: &[f64]) -> f64 {
 }
 
 /// Measures the signatures on residuals `resid[i]` of `series[i]`.
+#[allow(clippy::needless_range_loop)] // parallel arrays indexed together
 pub fn measure(series: &[Series], resid: &[Vec<f64>]) -> Signatures {
     let mut sig = Signatures::default();
     let run_rms: Vec<f64> = resid.iter().map(|r| rms(r)).collect();

@@ -66,11 +66,13 @@ pub fn split(series: &[Series]) -> Vec<bool> {
             key.push_str(&s.conditions.get(c).map(level_name).unwrap_or_default());
         }
         if !s.is_static() {
-            key.push_str(if s.motion.amplitude_deg <= super::baseline::SMALL_AMPLITUDE_DEG {
-                "|small"
-            } else {
-                "|large"
-            });
+            key.push_str(
+                if s.motion.amplitude_deg <= super::baseline::SMALL_AMPLITUDE_DEG {
+                    "|small"
+                } else {
+                    "|large"
+                },
+            );
         }
         strata.entry(key).or_default().push(i);
     }

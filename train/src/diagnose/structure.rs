@@ -266,7 +266,10 @@ pub fn x0_logistic(a: f64, alpha_star: f64, width: f64) -> f64 {
 /// One step of tau dx/dt + x = u(t) with u linear between `u0` and `u1` over the step
 /// (first-order hold; exact for that input).
 pub fn lag_update(x: f64, u0: f64, u1: f64, tau_s: f64, dt_s: f64) -> f64 {
-    if !(tau_s > 0.0) || !(dt_s > 0.0) {
+    // Not a positive time constant or step (NaN included): the lag has no memory.
+    if tau_s.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater)
+        || dt_s.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater)
+    {
         return u1;
     }
     let h = dt_s / tau_s;
@@ -309,12 +312,15 @@ pub fn second_order_zoh(w: f64, z: f64, h: f64) -> ([f64; 4], [f64; 2]) {
     (phi, gamma)
 }
 
+/// (Phi, G0, G1) of one first-order-hold step of the second-order system.
+pub type FohStep = ([f64; 4], [f64; 2], [f64; 2]);
+
 /// Exact first-order-hold discretisation (input linear over the step) of the same system:
 /// x1 = Phi x0 + G0 u0 + G1 (u1 - u0). Returns (Phi, G0, G1).
 ///
 /// G0 = A^-1 (Phi - I) B is the zero-order-hold gain; the ramp part is
 /// G1 = (1/h) int_0^h e^{A(h - s)} B s ds = A^-1 (G0 / h - B).
-pub fn second_order_foh(w: f64, z: f64, h: f64) -> ([f64; 4], [f64; 2], [f64; 2]) {
+pub fn second_order_foh(w: f64, z: f64, h: f64) -> FohStep {
     let (phi, g0) = second_order_zoh(w, z, h);
     let (v0, v1) = (g0[0] / h, g0[1] / h - w * w);
     let g1 = [-2.0 * z / w * v0 - v1 / (w * w), v0];
@@ -836,21 +842,21 @@ fn delay_in_place(t: &[f64], v: &mut [f64], m: usize, d: f64) {
 /// Second-order low-pass of each of the `m` interleaved series (steady start).
 fn filter_in_place(t: &[f64], v: &mut [f64], m: usize, w: f64, z: f64) {
     let n = t.len();
-    if n < 2 || !(w > 0.0) {
+    if n < 2 || w.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
         return;
     }
     let mut x: Vec<f64> = v[0..m].to_vec();
     let mut xd = vec![0.0; m];
     let mut prev_u: Vec<f64> = v[0..m].to_vec();
-    let mut cache: Option<(f64, [f64; 4], [f64; 2], [f64; 2])> = None;
+    let mut cache: Option<(f64, FohStep)> = None;
     for i in 1..n {
         let h = t[i] - t[i - 1];
         let (phi, g0, g1) = match cache {
-            Some((hh, p, a, b)) if (hh - h).abs() <= 1e-12 * h.abs() => (p, a, b),
+            Some((hh, step)) if (hh - h).abs() <= 1e-12 * h.abs() => step,
             _ => {
-                let (p, a, b) = second_order_foh(w, z, h);
-                cache = Some((h, p, a, b));
-                (p, a, b)
+                let step = second_order_foh(w, z, h);
+                cache = Some((h, step));
+                step
             }
         };
         for c in 0..m {
