@@ -13,6 +13,16 @@ const MEASURED: RGBColor = RGBColor(40, 40, 40);
 const BASE: RGBColor = RGBColor(214, 96, 77);
 const FINAL: RGBColor = RGBColor(33, 102, 172);
 
+/// Four significant digits for people (the JSON keeps six).
+fn sig4(v: f64) -> String {
+    if v == 0.0 || !v.is_finite() {
+        return format!("{v}");
+    }
+    let mag = v.abs().log10().floor() as i32;
+    let decimals = (3 - mag).clamp(0, 8) as usize;
+    format!("{v:.decimals$}")
+}
+
 fn esc(s: &str) -> String {
     s.replace('&', "&amp;")
         .replace('<', "&lt;")
@@ -344,10 +354,13 @@ figure{{display:inline-block;margin:6px}} .finding{{border:1px solid #ddd;paddin
         let (p, se) = parameters(&f.effect, &f.se);
         let params: Vec<String> = p
             .iter()
-            .map(|(k, v)| match se.get(k) {
-                Some(e) => format!("{k} = {v} &plusmn; {e}"),
-                None => format!("{k} = {}", esc(&v.to_string())),
-            })
+            .map(
+                |(k, v)| match (v.as_f64(), se.get(k).and_then(|e| e.as_f64())) {
+                    (Some(x), Some(e)) => format!("{k} = {} &plusmn; {}", sig4(x), sig4(e)),
+                    (Some(x), None) => format!("{k} = {}", sig4(x)),
+                    _ => format!("{k} = {}", esc(&v.to_string())),
+                },
+            )
             .collect();
         let _ = write!(
             h,
