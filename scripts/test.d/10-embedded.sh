@@ -9,8 +9,9 @@ set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/../.."
 root=$(pwd)
 target=thumbv7em-none-eabihf
-fw_elf="$root/firmware/target/$target/release/hialpha-firmware"
+built_elf="$root/firmware/target/$target/release/hialpha-firmware"
 work=$(mktemp -d)
+fw_elf="$work/hialpha-firmware.elf"
 trap 'rm -rf "$work"' EXIT
 
 for tool in qemu-system-arm arm-none-eabi-size timeout; do
@@ -44,11 +45,16 @@ cargo build --locked --release -p hialpha-core --target "$target"
 
 echo "--- firmware: clippy and build"
 (cd firmware && cargo clippy --locked --release -- -D warnings && cargo build --locked --release)
+cp "$built_elf" "$fw_elf"
 
 echo "--- firmware on QEMU mps2-an386"
-t0=$(date +%s.%N)
-rc=0; run_qemu "$fw_elf" "$work/fw.out" "$work/fw.err" || rc=$?
-t1=$(date +%s.%N)
+# bash's `time`: wall, user and system seconds of QEMU (the wall time depends on the load).
+TIMEFORMAT='%R %U %S'
+set +e
+{ time run_qemu "$fw_elf" "$work/fw.out" "$work/fw.err"; } 2>"$work/qemu.time"
+rc=$?
+set -e
+read -r q_wall q_user q_sys <"$work/qemu.time"
 if [ "$rc" -ne 0 ]; then
   echo "10-embedded: FAIL: firmware exited with status $rc on QEMU (124 = timeout)" >&2
   cat "$work/fw.err" >&2; tail -5 "$work/fw.out" >&2; exit 1
@@ -64,17 +70,20 @@ fi
 grep '^sum ' "$work/fw.out"
 grep '^total ' "$work/fw.out"
 
-# The comparison itself must catch a single flipped bit of one output.
-awk 'NR==2 { sub(/=[0-9a-f]/, "=" ((substr($0, index($0, "=") + 1, 1) == "0") ? "1" : "0")) } { print }' \
-  "$work/host.out" >"$work/host.flipped"
+# The comparison itself must catch a single flipped bit: the lowest bit of the first output
+# of the second line (its 8th hex digit, mapped through its partner digit with bit 0 flipped).
+awk 'NR == 2 { i = index($0, "=") + 8; d = substr($0, i, 1)
+               p = index("0123456789abcdef", d); $0 = substr($0, 1, i - 1) substr("1032547698badcfe", p, 1) substr($0, i + 1) }
+     { print }' "$work/host.out" >"$work/host.flipped"
 if cmp -s "$work/host.out" "$work/host.flipped" || compare "$work/fw.out" "$work/host.flipped" >/dev/null; then
   echo "10-embedded: FAIL: the comparison did not catch a changed output" >&2; exit 1
 fi
 
 # A firmware that panics must make QEMU exit with failure (not hang, not succeed).
-(cd firmware && cargo build --locked --release -q --features panic-check --target-dir target/panic-check)
-rc=0; run_qemu "$root/firmware/target/panic-check/$target/release/hialpha-firmware" \
-  "$work/panic.out" "$work/panic.err" || rc=$?
+# (Same target dir: only the firmware crate itself is rebuilt with the feature.)
+(cd firmware && cargo build --locked --release -q --features panic-check)
+cp "$built_elf" "$work/panic.elf"
+rc=0; run_qemu "$work/panic.elf" "$work/panic.out" "$work/panic.err" || rc=$?
 if [ "$rc" -eq 0 ] || [ "$rc" -eq 124 ] || ! grep -q 'firmware panic' "$work/panic.err"; then
   echo "10-embedded: FAIL: a panicking firmware gave QEMU status $rc (want non-zero, no timeout)" >&2
   cat "$work/panic.err" >&2; exit 1
@@ -86,5 +95,5 @@ stack=$(sed -n 's/^# firmware: .*peak stack \([0-9]*\) bytes$/\1/p' "$work/fw.ou
 [ -n "$stack" ] || { echo "10-embedded: FAIL: firmware did not report its stack use" >&2; exit 1; }
 echo "firmware flash: $((text + data)) bytes (text $text + data $data)"
 echo "firmware RAM: $((data + bss + stack)) bytes (data $data + bss $bss + peak stack $stack)"
-echo "firmware lines: $(grep -vc '^#' "$work/fw.out"), QEMU run: $(awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.2f", b - a }') s"
+echo "firmware output: $(grep -c '^[a-z]* [0-9]* ' "$work/fw.out") model lines, QEMU run: ${q_wall} s wall, ${q_user} s user + ${q_sys} s system CPU"
 echo "10-embedded: ok (firmware on QEMU == host, bit for bit)"
