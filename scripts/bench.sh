@@ -33,7 +33,11 @@ for pkg_dir in core ffi fmu train; do
   ls "$pkg_dir"/benches/*.rs >/dev/null 2>&1 || continue
   pkg=$(sed -n 's/^name = "\(.*\)"$/\1/p' "$pkg_dir/Cargo.toml" | head -1)
   echo "--- $pkg"
-  if ! cargo bench --locked -p "$pkg" -- "${crit_args[@]}"; then
+  # Only the bench targets, named one by one (the library's unit-test harness, which
+  # `--benches` would include, rejects criterion's options).
+  targets=()
+  for f in "$pkg_dir"/benches/*.rs; do targets+=(--bench "$(basename "$f" .rs)"); done
+  if ! cargo bench --locked -p "$pkg" "${targets[@]}" -- "${crit_args[@]}"; then
     failed+=("criterion $pkg")
   fi
 done
@@ -67,8 +71,8 @@ while IFS= read -r est; do
 done < <(find "$root/target/criterion" -path '*/new/estimates.json' 2>/dev/null | sort)
 [ "$found" -eq 1 ] || echo "(no criterion results)"
 echo
-echo "peer lines:"
-grep -E '^(peer|ratio)' "$peer_out" || echo "(no peer results)"
+echo "peers:"
+if [ -s "$peer_out" ]; then cat "$peer_out"; else echo "(no peer results)"; fi
 
 if [ ${#failed[@]} -gt 0 ]; then
   echo "bench.sh: FAILED: ${failed[*]}" >&2
