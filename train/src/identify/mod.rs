@@ -3,8 +3,8 @@
 //!
 //! Models: `quasi_steady` (static tables and Fourier damping, [`quasi_steady`]),
 //! `state_space` (Goman-Khrabrov output-error fit, [`state_space`]), `all` (both, in one
-//! model.rs sharing the grid). `onera`, `ff` and `rnn` are refused with an error in this build
-//! (see the report of issue 3). Every prediction is made by the core's own step, so model.rs
+//! model.rs sharing the grid), `ff` and `rnn` (the networks of [`networks`], model.json with
+//! their weights; no model.rs yet); `onera` is refused with an error in this build. Every prediction is made by the core's own step, so model.rs
 //! compiled into the core reproduces them.
 
 pub mod data;
@@ -16,7 +16,7 @@ pub mod select;
 pub mod state_space;
 pub mod tables;
 
-use crate::campaign::{read_campaign, Campaign, RunKind};
+use crate::campaign::{read_campaign, Campaign};
 use crate::emit::{model_rs, write_atomic};
 use anyhow::{bail, Context};
 use grid::Grid;
@@ -29,7 +29,8 @@ use std::path::PathBuf;
 pub struct Args {
     /// Campaign folder (campaign/1).
     pub campaign: PathBuf,
-    /// Model: quasi_steady, state_space, all (onera, ff, rnn: not in this build).
+    /// Model: quasi_steady, state_space, all (model.json and model.rs); ff, rnn (model.json
+    /// only); onera: not in this build.
     #[arg(long)]
     pub model: String,
     /// Coefficient(s) to identify (default: cl, cd, cm as far as the campaign has them).
@@ -62,9 +63,10 @@ impl Which {
             "quasi_steady" => Which { quasi_steady: true, state_space: false },
             "state_space" => Which { quasi_steady: false, state_space: true },
             "all" => Which { quasi_steady: true, state_space: true },
-            "onera" | "ff" | "rnn" => bail!(
-                "--model {m}: not available in this build of hialpha identify (quasi_steady, state_space and all are)"
+            "onera" => bail!(
+                "--model onera: not available in this build of hialpha identify (quasi_steady, state_space, all, ff and rnn are)"
             ),
+            "ff" | "rnn" => bail!("--model {m}: handled by the network path"),
             other => bail!("--model {other:?}: unknown; expected quasi_steady, state_space or all"),
         })
     }
@@ -340,8 +342,78 @@ pub fn coefficients_for(c: &Campaign, asked: &[String]) -> anyhow::Result<Vec<St
     Ok(v)
 }
 
+/// `--model ff` / `rnn`: trains the network (per-experiment regularization) for each
+/// coefficient and writes model.json with its weights, scalings and training report. The
+/// core's model.rs form has no network tables yet, so no model.rs is written (said on stderr).
+fn run_network(args: &Args) -> anyhow::Result<()> {
+    let out = args
+        .out
+        .as_ref()
+        .ok_or_else(|| anyhow::anyhow!("--out DIR is required"))?;
+    let c = read_campaign(&args.campaign)?;
+    let runs = select::select(&c, &args.select)?;
+    let coefficients = coefficients_for(&c, &args.coefficients)?;
+    let mut nets = serde_json::Map::new();
+    let mut errors = serde_json::Map::new();
+    for name in &coefficients {
+        let (v, e) = if args.model == "ff" {
+            let net =
+                networks::train_ff(&c, &runs, name, crate::nn::Regularization::PerGroup, 10, 1)?;
+            let mut parts = Vec::new();
+            for s in dynamic_series(&c, &runs, std::slice::from_ref(name)) {
+                parts.push((
+                    networks::predict_ff(&net, &s, c.reference_length_m),
+                    s.y[0].clone(),
+                ));
+            }
+            (serde_json::to_value(&net)?, parts)
+        } else {
+            let net =
+                networks::train_rnn(&c, &runs, name, crate::nn::Regularization::PerGroup, 10, 1)?;
+            let mut parts = Vec::new();
+            for s in dynamic_series(&c, &runs, std::slice::from_ref(name)) {
+                let (p, m, _) = networks::predict_rnn(&net, &s, c.reference_length_m)?;
+                parts.push((p, m));
+            }
+            (serde_json::to_value(&net)?, parts)
+        };
+        let (mut s2, mut n) = (0.0, 0usize);
+        for (p, m) in &e {
+            s2 += p.iter().zip(m).map(|(a, b)| (a - b) * (a - b)).sum::<f64>();
+            n += p.len();
+        }
+        nets.insert(name.clone(), v);
+        errors.insert(name.clone(), json!((s2 / n.max(1) as f64).sqrt()));
+    }
+    let j = json!({
+        "format": "model/1",
+        "model": args.model,
+        "features": ["alpha_rad", "alpha_dot_hat", "q_hat"],
+        "experiment_groups": networks::GROUPS,
+        "provenance": {
+            "campaign": c.name,
+            "data_hash": c.data_hash,
+            "tool": format!("hialpha {}", env!("CARGO_PKG_VERSION")),
+            "coefficients": coefficients,
+            "training_runs": runs.iter().map(|&i| c.runs[i].id.clone()).collect::<Vec<_>>(),
+        },
+        "networks": nets,
+        "fit_errors": {"rmse_dynamic_runs": errors},
+    });
+    std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
+    write_atomic(
+        &out.join("model.json"),
+        serde_json::to_string_pretty(&j)?.as_bytes(),
+    )?;
+    eprintln!("hialpha identify: {} -> {}/model.json (model.rs: the core's model.rs form has no network tables in this build)", args.model, out.display());
+    Ok(())
+}
+
 /// Runs `hialpha identify`.
 pub fn run(args: Args) -> anyhow::Result<()> {
+    if args.model == "ff" || args.model == "rnn" {
+        return run_network(&args);
+    }
     let which = Which::parse(&args.model)?;
     if args.out.is_none() && args.emit_default.is_none() {
         bail!("--out DIR is required");
@@ -379,6 +451,5 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             text.ok_or_else(|| anyhow::anyhow!("--emit-default: only cl, cd, cm can be emitted"))?;
         write_atomic(p, t.as_bytes())?;
     }
-    let _ = RunKind::Static;
     Ok(())
 }
