@@ -31,6 +31,7 @@
 //! exported C functions), [`model_description`] (XML generated from the table),
 //! [`reference`](mod@reference) (the core simulation the tests compare with).
 
+pub mod aircraft_plant;
 pub mod boundary;
 pub mod cargs;
 pub mod fmi2;
