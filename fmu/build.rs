@@ -18,24 +18,42 @@ fn main() {
     // Everything that shapes modelDescription.xml besides the token: the variable table, the
     // code that derives start values and descriptions from the model set, the log categories
     // and the XML writer itself.
-    let mut h = Sha256::new();
-    for rel in [
-        "src/variables.rs",
-        "src/plant.rs",
-        "src/logger.rs",
-        "src/model_description.rs",
-    ] {
-        let f = manifest.join(rel);
+    let mut h = hash_sources(
+        &manifest,
+        &[
+            "src/variables.rs",
+            "src/plant.rs",
+            "src/fmu_plant.rs",
+            "src/logger.rs",
+            "src/model_description.rs",
+        ],
+    );
+    // The aircraft FMU: its table and plant, and the core's aircraft (data and dynamics).
+    let mut ha = hash_sources(
+        &manifest,
+        &[
+            "src/variables.rs",
+            "src/aircraft_variables.rs",
+            "src/aircraft_plant.rs",
+            "src/fmu_plant.rs",
+            "src/logger.rs",
+            "src/model_description.rs",
+        ],
+    );
+    let aircraft_dir = manifest.join("../core/src/aircraft");
+    println!("cargo::rerun-if-changed={}", aircraft_dir.display());
+    let mut core_files: Vec<PathBuf> = std::fs::read_dir(&aircraft_dir)
+        .map(|rd| rd.filter_map(|e| e.ok().map(|e| e.path())).collect())
+        .unwrap_or_default();
+    core_files.sort();
+    for f in &core_files {
         println!("cargo::rerun-if-changed={}", f.display());
-        h.update(rel.as_bytes());
-        h.update(b"\0");
-        h.update(read(&f));
+        ha.update(b"\0core\0");
+        ha.update(read(f));
     }
-    h.update(b"\0version\0");
-    h.update(
-        std::env::var("CARGO_PKG_VERSION")
-            .unwrap_or_default()
-            .as_bytes(),
+    println!(
+        "cargo::rustc-env=HIALPHA_AIRCRAFT_FMU_TOKEN={}",
+        guid(ha.finalize().as_slice())
     );
 
     let model_files: Vec<PathBuf> = match std::env::var_os("HIALPHA_FMU_MODEL_RS") {
@@ -63,17 +81,42 @@ fn main() {
         h.update(b"\0model\0");
         h.update(read(f));
     }
-    let d = h.finalize();
+    println!(
+        "cargo::rustc-env=HIALPHA_FMU_TOKEN={}",
+        guid(h.finalize().as_slice())
+    );
+}
+
+/// SHA-256 over the named crate sources (name, NUL, content each) and the crate version.
+fn hash_sources(manifest: &Path, rels: &[&str]) -> Sha256 {
+    let mut h = Sha256::new();
+    for rel in rels {
+        let f = manifest.join(rel);
+        println!("cargo::rerun-if-changed={}", f.display());
+        h.update(rel.as_bytes());
+        h.update(b"\0");
+        h.update(read(&f));
+    }
+    h.update(b"\0version\0");
+    h.update(
+        std::env::var("CARGO_PKG_VERSION")
+            .unwrap_or_default()
+            .as_bytes(),
+    );
+    h
+}
+
+/// `{xxxxxxxx-xxxx-xxxx-xxxx-xxxxxxxxxxxx}` of the first 128 bits of a digest.
+fn guid(d: &[u8]) -> String {
     let hex: String = d.iter().take(16).map(|b| format!("{b:02x}")).collect();
-    let guid = format!(
+    format!(
         "{{{}-{}-{}-{}-{}}}",
         &hex[0..8],
         &hex[8..12],
         &hex[12..16],
         &hex[16..20],
         &hex[20..32]
-    );
-    println!("cargo::rustc-env=HIALPHA_FMU_TOKEN={guid}");
+    )
 }
 
 /// The source files of the core's shipped default model (the file and, if the core splits

@@ -6,7 +6,7 @@
 //! # Integration of a communication step
 //! The core's `Aircraft::step` is one classical RK4 step (controls held, separation states
 //! advanced exactly over the step). A communication step of `h` seconds is integrated as
-//! `n = ceil(h / INTERNAL_STEP_S)` equal sub-steps of `h / n` (never longer than
+//! `n = ceil(h / INTERNAL_STEP_S)` (to a relative 1e-9) equal sub-steps of `h / n` (never longer than
 //! [`INTERNAL_STEP_S`] = 5 ms, the step of the README scenarios; the engine's 0.1 s
 //! fuel transport delay then fits the core's delay line, which holds 64 sub-steps), with the control inputs held over the whole communication step
 //! (FMI's zero-order hold). So the FMU always lands exactly on `t + h`: when `h` is an
@@ -140,13 +140,17 @@ pub struct Outputs {
     pub altitude_m: f64,
     /// Normal load factor (g, positive pulling up).
     pub nz: f64,
+    /// Elevator of the level trim (deg).
+    pub trim_elevator_deg: f64,
+    /// Throttle of the level trim.
+    pub trim_throttle: f64,
     /// Status flags of the last step (bits of `hialpha_core::Flags`).
     pub flags: u32,
 }
 
 impl Outputs {
-    /// The FMU's columns of the core's outputs, with `flags` of the step.
-    pub fn from_core(o: &AircraftOutputs<f64>, flags: Flags) -> Outputs {
+    /// The FMU's columns of the core's outputs, with `flags` of the step and the trim.
+    pub fn from_core(o: &AircraftOutputs<f64>, flags: Flags, trim: &Inputs) -> Outputs {
         Outputs {
             airspeed_m_s: o.airspeed_m_s,
             alpha_deg: o.alpha_rad.to_degrees(),
@@ -161,23 +165,29 @@ impl Outputs {
             east_m: o.east_m,
             altitude_m: o.altitude_m,
             nz: o.nz,
+            trim_elevator_deg: trim.elevator_deg,
+            trim_throttle: trim.throttle,
             flags: (o.flags | flags).0,
         }
     }
 }
 
 /// Number of equal RK4 sub-steps for a communication step `h_s` (> 0, finite): the smallest
-/// `n` with `h_s / n <= INTERNAL_STEP_S`, allowing a few ulps so that `h_s` = k * 5 ms gives
-/// exactly k sub-steps.
+/// `n` with `h_s / n <= INTERNAL_STEP_S * (1 + 1e-9)`. The tolerance makes `h_s` = k * 5 ms
+/// give exactly k sub-steps even when the master computes `h_s` as a difference of
+/// accumulated times (fmpy's steps differ from 10 ms by 1e-14 relative after 200 steps).
 pub fn substeps(h_s: f64) -> u64 {
     let r = h_s / INTERNAL_STEP_S;
-    let n = (r * (1.0 - 8.0 * f64::EPSILON)).ceil();
+    let n = (r * (1.0 - SUBSTEP_RTOL)).ceil();
     if n < 1.0 {
         1
     } else {
         n as u64
     }
 }
+
+/// Relative tolerance of [`substeps`].
+pub const SUBSTEP_RTOL: f64 = 1e-9;
 
 /// Upper bound on the sub-steps of one doStep: a longer communication step is refused
 /// rather than freezing the master (1e6 sub-steps = 5000 s of flight).
@@ -190,14 +200,13 @@ pub type State = AircraftState<f64>;
 #[derive(Clone, Copy, Debug)]
 pub struct Plant {
     aircraft: Aircraft<f64>,
-    params: Params,
     state: State,
+    trimmed: State,
     trim: Inputs,
 }
 
 impl Plant {
-    /// The aircraft for `p` (not yet trimmed: its state is the trim of the default
-    /// parameters only after [`Plant::trim`]).
+    /// The aircraft for `p`, trimmed in level flight at its trim parameters.
     pub fn new(p: &Params) -> Result<Plant, String> {
         for (name, x) in [
             ("trim_airspeed_m_s", p.trim_airspeed_m_s),
@@ -209,23 +218,7 @@ impl Plant {
         }
         let aircraft = Aircraft::new(generic_fighter(), p.mode()?)
             .map_err(|e| format!("aircraft data: {e}"))?;
-        let mut plant = Plant {
-            aircraft,
-            params: *p,
-            state: aircraft
-                .initial_state(&Default::default(), &Default::default())
-                .map_err(|e| format!("aircraft initial state: {e}"))?,
-            trim: Inputs::from_core(&Controls::default()),
-        };
-        plant.trim()?;
-        Ok(plant)
-    }
-
-    /// Trim at the parameters: the state becomes steady level flight.
-    fn trim(&mut self) -> Result<(), String> {
-        let p = &self.params;
-        let t = self
-            .aircraft
+        let t = aircraft
             .trim_level(
                 p.trim_airspeed_m_s,
                 p.trim_altitude_m,
@@ -238,9 +231,17 @@ impl Plant {
                     p.trim_airspeed_m_s, p.trim_altitude_m
                 )
             })?;
-        self.state = t.state;
-        self.trim = Inputs::from_core(&t.controls);
-        Ok(())
+        Ok(Plant {
+            aircraft,
+            state: t.state,
+            trimmed: t.state,
+            trim: Inputs::from_core(&t.controls),
+        })
+    }
+
+    /// Back to the trimmed state.
+    pub fn retrim(&mut self) {
+        self.state = self.trimmed;
     }
 
     /// The trim controls.
@@ -250,10 +251,8 @@ impl Plant {
 
     /// Outputs of the current state with controls `u` (no step).
     pub fn outputs(&self, u: &Inputs) -> Outputs {
-        Outputs::from_core(
-            &self.aircraft.outputs(&self.state, &u.to_core()),
-            Flags::NONE,
-        )
+        let o = self.aircraft.outputs(&self.state, &u.to_core());
+        Outputs::from_core(&o, Flags::NONE, &self.trim)
     }
 
     /// Advance by `h_s` with the controls `u` held; on error nothing changes.
@@ -270,7 +269,8 @@ impl Plant {
             flags |= self.aircraft.step(&mut s, &c, dt)?;
         }
         self.state = s;
-        Ok(Outputs::from_core(&self.aircraft.outputs(&s, &c), flags))
+        let o = self.aircraft.outputs(&s, &c);
+        Ok(Outputs::from_core(&o, flags, &self.trim))
     }
 
     /// A copy of the dynamic state.
@@ -396,6 +396,8 @@ mod tests {
         assert_eq!(substeps(0.1), 20);
         assert_eq!(substeps(0.0051), 2);
         assert_eq!(substeps(1e-9), 1);
+        assert_eq!(substeps(0.010000000000000231), 2);
+        assert_eq!(substeps(0.00999999999999978), 2);
         for k in 1..2000u64 {
             assert_eq!(substeps(k as f64 * 5e-3), k, "{k} x 5 ms");
             assert_eq!(substeps(k as f64 * 0.005), k, "{k} x 5 ms");
@@ -463,5 +465,234 @@ mod tests {
         assert!(p.step(&u, 0.01).is_err());
         assert!(p.step(&p.trim_inputs(), 0.0).is_err());
         assert_eq!(state_to_bytes(&p.state()), before);
+    }
+}
+
+/// The trim controls of the default parameters (the inputs' start values). Computed once:
+/// a pure function of compiled-in data, so caching it shares no instance state.
+pub fn default_trim_inputs() -> Result<Inputs, String> {
+    static TRIM: std::sync::OnceLock<Result<Inputs, String>> = std::sync::OnceLock::new();
+    TRIM.get_or_init(|| Plant::new(&Params::default()).map(|p| p.trim_inputs()))
+        .clone()
+}
+
+impl crate::fmu_plant::FmuPlant for Plant {
+    type Inputs = Inputs;
+    type Params = Params;
+    type Outputs = Outputs;
+    type State = State;
+
+    const MODEL_IDENTIFIER: &'static str = "hialpha_aircraft";
+    const DESCRIPTION: &'static str = "Six-degree-of-freedom agile fighter from hialpha-core (strip aerodynamics with Goman-Khrabrov separation lag or quasi-steady, fixed-step RK4 of at most 5 ms), trimmed in level flight at start";
+    const VARIABLES: &'static [crate::variables::Variable] = &crate::aircraft_variables::VARIABLES;
+    const UNITS: &'static [crate::variables::Unit] = &crate::aircraft_variables::UNITS;
+    const TOKEN: &'static str = crate::token::AIRCRAFT_TOKEN;
+    const DEFAULT_EXPERIMENT: (f64, f64) = (10.0, INTERNAL_STEP_S);
+    const STATE_MAGIC: [u8; 8] = *b"hiaACs01";
+
+    fn initial_inputs() -> Inputs {
+        // If the default trim failed, instantiation reports it (build of the defaults fails).
+        default_trim_inputs().unwrap_or(Inputs {
+            elevator_deg: 0.0,
+            aileron_deg: 0.0,
+            rudder_deg: 0.0,
+            throttle: 0.0,
+        })
+    }
+    fn default_params() -> Params {
+        Params::default()
+    }
+    fn build(p: &Params) -> Result<Plant, String> {
+        Plant::new(p)
+    }
+    fn update(&mut self, _: &Params, new: &Params) -> Result<(), String> {
+        *self = Plant::new(new)?;
+        Ok(())
+    }
+    fn initialize(&mut self, u: &Inputs) -> Result<Outputs, String> {
+        let c = u.to_core();
+        if ![c.elevator_rad, c.aileron_rad, c.rudder_rad, c.throttle]
+            .iter()
+            .all(|x| x.is_finite())
+        {
+            return Err("control inputs must be finite".into());
+        }
+        self.retrim();
+        Ok(self.outputs(u))
+    }
+    fn initial_outputs(&self, u: &Inputs) -> Result<Outputs, String> {
+        let mut p = *self;
+        p.initialize(u)
+    }
+    fn advance(&mut self, u: &Inputs, h_s: f64) -> Result<Outputs, String> {
+        if substeps(h_s) > MAX_SUBSTEPS {
+            return Err(format!(
+                "communicationStepSize = {h_s} s needs more than {MAX_SUBSTEPS} internal steps"
+            ));
+        }
+        self.step(u, h_s).map_err(|e| e.to_string())
+    }
+    fn flags(o: &Outputs) -> u32 {
+        o.flags
+    }
+    fn dynamic_state(&self) -> State {
+        self.state()
+    }
+    fn restore_state(&mut self, s: &State) -> Result<(), String> {
+        self.set_state(s);
+        Ok(())
+    }
+    fn get_real(u: &Inputs, p: &Params, o: &Outputs, r: u32) -> Option<f64> {
+        use crate::aircraft_variables::vr;
+        Some(match r {
+            vr::ELEVATOR_DEG => u.elevator_deg,
+            vr::AILERON_DEG => u.aileron_deg,
+            vr::RUDDER_DEG => u.rudder_deg,
+            vr::THROTTLE => u.throttle,
+            vr::AIRSPEED_M_S => o.airspeed_m_s,
+            vr::ALPHA_DEG => o.alpha_deg,
+            vr::BETA_DEG => o.beta_deg,
+            vr::P_DEG_S => o.p_deg_s,
+            vr::Q_DEG_S => o.q_deg_s,
+            vr::R_DEG_S => o.r_deg_s,
+            vr::PHI_DEG => o.phi_deg,
+            vr::THETA_DEG => o.theta_deg,
+            vr::PSI_DEG => o.psi_deg,
+            vr::NORTH_M => o.north_m,
+            vr::EAST_M => o.east_m,
+            vr::ALTITUDE_M => o.altitude_m,
+            vr::NZ => o.nz,
+            vr::TRIM_ELEVATOR_DEG => o.trim_elevator_deg,
+            vr::TRIM_THROTTLE => o.trim_throttle,
+            vr::TRIM_AIRSPEED_M_S => p.trim_airspeed_m_s,
+            vr::TRIM_ALTITUDE_M => p.trim_altitude_m,
+            _ => return None,
+        })
+    }
+    fn get_integer(_: &Inputs, p: &Params, o: &Outputs, r: u32) -> Option<i32> {
+        use crate::aircraft_variables::vr;
+        match r {
+            vr::AERO_MODEL => Some(p.aero_model),
+            vr::STATUS_FLAGS => Some(o.flags as i32),
+            _ => None,
+        }
+    }
+    fn set_real(u: &mut Inputs, p: &mut Params, r: u32, x: f64) -> Result<(), String> {
+        use crate::aircraft_variables::vr;
+        match r {
+            vr::ELEVATOR_DEG => u.elevator_deg = x,
+            vr::AILERON_DEG => u.aileron_deg = x,
+            vr::RUDDER_DEG => u.rudder_deg = x,
+            vr::THROTTLE => u.throttle = x,
+            vr::TRIM_AIRSPEED_M_S if x > 0.0 => p.trim_airspeed_m_s = x,
+            vr::TRIM_AIRSPEED_M_S => return Err("must be > 0".into()),
+            vr::TRIM_ALTITUDE_M => p.trim_altitude_m = x,
+            _ => return Err(format!("value reference {r} has no Real setter")),
+        }
+        Ok(())
+    }
+    fn set_integer(p: &mut Params, r: u32, x: i32) -> Result<(), String> {
+        match r {
+            crate::aircraft_variables::vr::AERO_MODEL => {
+                if x != AERO_QUASI_STEADY && x != AERO_UNSTEADY {
+                    return Err("must be 0 (quasi_steady) or 1 (unsteady)".into());
+                }
+                p.aero_model = x;
+                Ok(())
+            }
+            _ => Err(format!("value reference {r} has no Integer setter")),
+        }
+    }
+    fn start_from_model(r: u32, p: &Params) -> String {
+        use crate::aircraft_variables::vr;
+        use crate::model_description::num;
+        let t = Self::initial_inputs();
+        match r {
+            vr::ELEVATOR_DEG => num(t.elevator_deg),
+            vr::THROTTLE => num(t.throttle),
+            vr::TRIM_AIRSPEED_M_S => num(p.trim_airspeed_m_s),
+            vr::TRIM_ALTITUDE_M => num(p.trim_altitude_m),
+            vr::AERO_MODEL => p.aero_model.to_string(),
+            _ => String::new(),
+        }
+    }
+
+    const VALUES_LEN: usize = 4 + 21 * 8 + 4;
+    fn encode_values(u: &Inputs, p: &Params, o: &Outputs, b: &mut Vec<u8>) {
+        b.extend_from_slice(&p.aero_model.to_le_bytes());
+        for x in [
+            u.elevator_deg,
+            u.aileron_deg,
+            u.rudder_deg,
+            u.throttle,
+            p.trim_airspeed_m_s,
+            p.trim_altitude_m,
+            o.airspeed_m_s,
+            o.alpha_deg,
+            o.beta_deg,
+            o.p_deg_s,
+            o.q_deg_s,
+            o.r_deg_s,
+            o.phi_deg,
+            o.theta_deg,
+            o.psi_deg,
+            o.north_m,
+            o.east_m,
+            o.altitude_m,
+            o.nz,
+            o.trim_elevator_deg,
+            o.trim_throttle,
+        ] {
+            b.extend_from_slice(&x.to_le_bytes());
+        }
+        b.extend_from_slice(&o.flags.to_le_bytes());
+    }
+    fn decode_values(b: &[u8]) -> Result<(Inputs, Params, Outputs), String> {
+        let w = |i: usize| {
+            let mut a = [0u8; 4];
+            a.copy_from_slice(&b[i..i + 4]);
+            a
+        };
+        let aero_model = i32::from_le_bytes(w(0));
+        let f = crate::fmu_plant::finite_f64s(&b[4..4 + 21 * 8])?;
+        let flags = u32::from_le_bytes(w(4 + 21 * 8));
+        Ok((
+            Inputs {
+                elevator_deg: f[0],
+                aileron_deg: f[1],
+                rudder_deg: f[2],
+                throttle: f[3],
+            },
+            Params {
+                trim_airspeed_m_s: f[4],
+                trim_altitude_m: f[5],
+                aero_model,
+            },
+            Outputs {
+                airspeed_m_s: f[6],
+                alpha_deg: f[7],
+                beta_deg: f[8],
+                p_deg_s: f[9],
+                q_deg_s: f[10],
+                r_deg_s: f[11],
+                phi_deg: f[12],
+                theta_deg: f[13],
+                psi_deg: f[14],
+                north_m: f[15],
+                east_m: f[16],
+                altitude_m: f[17],
+                nz: f[18],
+                trim_elevator_deg: f[19],
+                trim_throttle: f[20],
+                flags,
+            },
+        ))
+    }
+    const STATE_LEN: usize = STATE_SERIALIZED_LEN;
+    fn encode_state(s: &State) -> Vec<u8> {
+        state_to_bytes(s)
+    }
+    fn decode_state(b: &[u8]) -> Result<State, String> {
+        state_from_bytes(b)
     }
 }

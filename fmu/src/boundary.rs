@@ -10,7 +10,9 @@ use std::any::Any;
 use std::ffi::c_void;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
-use crate::instance::{Failure, Instance, Mode};
+use crate::instance::{Failure, Mode};
+
+type Instance = crate::instance::Instance<crate::Selected>;
 use crate::logger::{Category, Status};
 
 /// Text of a panic payload.

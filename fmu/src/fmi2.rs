@@ -14,11 +14,17 @@ use fmi_sys::fmi2::*;
 
 use crate::boundary::{call, guard};
 use crate::cargs::{no_variables_of_type, opt_str, out, slice, slice_mut};
-use crate::instance::{error, Instance, Mode, Version};
+use crate::instance::{error, Mode, Version};
+
+type Instance = crate::instance::Instance<crate::Selected>;
+type Snapshot = crate::snapshot::Snapshot<crate::Selected>;
 use crate::logger::{Category, Logger, Sink, Status};
 use crate::resource::{self, ResourceLocation};
-use crate::snapshot::{self, Snapshot};
-use crate::token::TOKEN;
+use crate::snapshot;
+use crate::fmu_plant::FmuPlant;
+
+/// This build's token.
+const TOKEN: &str = <crate::Selected as FmuPlant>::TOKEN;
 
 fn st(s: Status) -> fmi2Status {
     s as fmi2Status
@@ -403,7 +409,7 @@ pub unsafe extern "C" fn fmi2SetString(
 /// `*slot` is NULL or a live snapshot of this FMU.
 pub unsafe fn store_snapshot(
     slot: &mut *mut c_void,
-    values: crate::instance::Saved,
+    values: crate::instance::Saved<crate::Selected>,
 ) -> crate::instance::Res {
     if slot.is_null() {
         *slot = Snapshot::boxed(values);
@@ -497,7 +503,7 @@ fn not_ours(what: &str) -> crate::instance::Failure {
 }
 
 /// Write the serialized `values` into `buf` (zero-padded); error when it does not fit.
-pub fn write_serialized(values: &crate::instance::Saved, buf: &mut [u8]) -> crate::instance::Res {
+pub fn write_serialized(values: &crate::instance::Saved<crate::Selected>, buf: &mut [u8]) -> crate::instance::Res {
     let bytes = snapshot::serialize(values);
     if buf.len() < bytes.len() {
         return error(format!(

@@ -15,11 +15,17 @@ use fmi_sys::fmi3::*;
 use crate::boundary::{call, guard};
 use crate::cargs::{no_variables_of_type, opt_str, out, slice, slice_mut};
 use crate::fmi2::{free_instance, store_snapshot, write_serialized};
-use crate::instance::{error, Failure, Instance, Mode, Res, Version};
+use crate::instance::{error, Failure, Mode, Res, Version};
+
+type Instance = crate::instance::Instance<crate::Selected>;
+type Snapshot = crate::snapshot::Snapshot<crate::Selected>;
 use crate::logger::{Category, Logger, Sink, Status};
 use crate::resource;
-use crate::snapshot::{self, Snapshot};
-use crate::token::TOKEN;
+use crate::snapshot;
+use crate::fmu_plant::FmuPlant;
+
+/// This build's token.
+const TOKEN: &str = <crate::Selected as FmuPlant>::TOKEN;
 
 fn st(s: Status) -> fmi3Status {
     s as fmi3Status

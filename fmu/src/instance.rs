@@ -8,9 +8,12 @@
 //! of the state that is committed only on success.
 
 use crate::logger::{Category, Logger, Status};
-use crate::plant::{Inputs, Outputs, Params, Plant, State};
+use crate::fmu_plant::FmuPlant;
 use crate::resource::ResourceLocation;
-use crate::variables::{self, vr, Causality, VarType, Variability};
+use crate::variables::{self, Causality, VarType, Variability};
+
+/// Value reference of the independent variable `time` in every plant's table.
+const VR_TIME: u32 = 0;
 
 /// Relative tolerance with which a master's `currentCommunicationPoint` must equal the FMU's
 /// time: `|t_master - t_fmu| <= COMM_POINT_RTOL * max(1 s, |t_fmu|)`. Masters compute time
@@ -84,9 +87,9 @@ pub fn error<T>(message: impl Into<String>) -> Result<T, Failure> {
 /// Result of an instance call.
 pub type Res<T = ()> = Result<T, Failure>;
 
-/// The values of an instance besides the model's dynamic state (which its [`Plant`] holds).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Values {
+/// The values of an instance besides the model's dynamic state (which its plant holds).
+#[derive(Debug)]
+pub struct Values<P: FmuPlant> {
     /// Mode.
     pub mode: Mode,
     /// Current time (s).
@@ -96,43 +99,59 @@ pub struct Values {
     /// Stop time, when defined (s).
     pub stop_time: Option<f64>,
     /// Inputs as last set.
-    pub inputs: Inputs,
+    pub inputs: P::Inputs,
     /// Parameters.
-    pub params: Params,
+    pub params: P::Params,
     /// Outputs of the last step (or of initialization).
-    pub outputs: Outputs,
+    pub outputs: P::Outputs,
 }
 
 /// What an FMU state (`fmi2GetFMUstate`) captures and what serialization writes: all values
 /// and, from exitInitializationMode on, the model's dynamic state.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Saved {
+#[derive(Debug)]
+pub struct Saved<P: FmuPlant> {
     /// The instance's values.
-    pub values: Values,
+    pub values: Values<P>,
     /// The model state; `None` before exitInitializationMode.
-    pub state: Option<State>,
+    pub state: Option<P::State>,
 }
 
-impl Values {
+// By hand: derives would require the plant type itself to be Copy / PartialEq.
+impl<P: FmuPlant> Clone for Values<P> {
+    fn clone(&self) -> Self {
+        *self
+    }
+}
+impl<P: FmuPlant> Copy for Values<P> {}
+impl<P: FmuPlant> PartialEq for Values<P> {
+    fn eq(&self, o: &Self) -> bool {
+        self.mode == o.mode
+            && self.time == o.time
+            && self.start_time == o.start_time
+            && self.stop_time == o.stop_time
+            && self.inputs == o.inputs
+            && self.params == o.params
+            && self.outputs == o.outputs
+    }
+}
+impl<P: FmuPlant> Clone for Saved<P> {
+    fn clone(&self) -> Self {
+        *self
+    }
+}
+impl<P: FmuPlant> Copy for Saved<P> {}
+
+impl<P: FmuPlant> Values<P> {
     /// The values right after instantiation: start values everywhere.
-    pub fn initial() -> Values {
-        let start = |vr: u32| match variables::VARIABLES[vr as usize].start {
-            variables::Start::Real(x) => x,
-            _ => 0.0,
-        };
+    pub fn initial() -> Values<P> {
         Values {
             mode: Mode::Instantiated,
             time: 0.0,
             start_time: 0.0,
             stop_time: None,
-            inputs: Inputs {
-                alpha_deg: start(vr::ALPHA_DEG),
-                q_deg_s: start(vr::Q_DEG_S),
-                airspeed_m_s: start(vr::AIRSPEED_M_S),
-                canard_deg: start(vr::CANARD_DEG),
-            },
-            params: Params::default(),
-            outputs: Outputs::default(),
+            inputs: P::initial_inputs(),
+            params: P::default_params(),
+            outputs: P::Outputs::default(),
         }
     }
 }
@@ -142,7 +161,7 @@ pub const INSTANCE_MAGIC: u64 = u64::from_le_bytes(*b"hiaInst1");
 
 /// One FMU instance. No global state: everything an instance needs is in here.
 #[derive(Debug)]
-pub struct Instance {
+pub struct Instance<P: FmuPlant> {
     magic: u64,
     /// API version it was created through.
     pub version: Version,
@@ -151,15 +170,15 @@ pub struct Instance {
     /// The resource location given at instantiation.
     pub resources: ResourceLocation,
     /// Simulation values.
-    pub v: Values,
-    plant: Plant,
+    pub v: Values<P>,
+    plant: P,
 }
 
-impl Instance {
+impl<P: FmuPlant> Instance<P> {
     /// A new instance with start values.
-    pub fn new(version: Version, logger: Logger, resources: ResourceLocation) -> Res<Instance> {
+    pub fn new(version: Version, logger: Logger, resources: ResourceLocation) -> Res<Instance<P>> {
         let v = Values::initial();
-        let plant = Plant::new(&v.params).map_err(|m| Failure {
+        let plant = P::build(&v.params).map_err(|m| Failure {
             status: Status::Error,
             message: format!("the compiled-in model cannot be built with its defaults: {m}"),
         })?;
@@ -178,8 +197,8 @@ impl Instance {
     ///
     /// # Safety
     /// `p` must be NULL or a pointer returned by instantiate and not yet freed.
-    pub unsafe fn from_ptr<'a>(p: *mut core::ffi::c_void) -> Option<&'a mut Instance> {
-        let p = p as *mut Instance;
+    pub unsafe fn from_ptr<'a>(p: *mut core::ffi::c_void) -> Option<&'a mut Instance<P>> {
+        let p = p as *mut Instance<P>;
         if p.is_null() || !p.is_aligned() {
             return None;
         }
@@ -240,14 +259,14 @@ impl Instance {
     /// set so far.
     pub fn exit_initialization(&mut self) -> Res {
         self.require(&[Mode::Initialization])?;
-        let out = self.plant.reset(&self.v.inputs).map_err(|e| Failure {
+        let out = self.plant.initialize(&self.v.inputs).map_err(|e| Failure {
             status: Status::Error,
             message: format!("the model refused the initial inputs: {e}"),
         })?;
         self.v.outputs = out;
         self.v.time = self.v.start_time;
         self.v.mode = Mode::Step;
-        self.report_flags(0, out.flags);
+        self.report_flags(0, P::flags(&out));
         self.logger.log_with(Status::Ok, Category::Events, || {
             format!(
                 "entered Step Mode at t = {} s with {:?}",
@@ -268,7 +287,7 @@ impl Instance {
     /// Any mode -> Instantiated with start values (as after instantiate).
     pub fn reset(&mut self) -> Res {
         let v = Values::initial();
-        self.plant = Plant::new(&v.params).map_err(|m| Failure {
+        self.plant = P::build(&v.params).map_err(|m| Failure {
             status: Status::Error,
             message: m,
         })?;
@@ -302,14 +321,14 @@ impl Instance {
                 ));
             }
         }
-        let out = self.plant.step(&self.v.inputs, h).map_err(|e| Failure {
+        let out = self.plant.advance(&self.v.inputs, h).map_err(|e| Failure {
             status: Status::Error,
             message: format!("the model refused the step from t = {t_c} s: {e}"),
         })?;
-        let before = self.v.outputs.flags;
+        let before = P::flags(&self.v.outputs);
         self.v.outputs = out;
         self.v.time = t_end;
-        self.report_flags(before, out.flags);
+        self.report_flags(before, P::flags(&out));
         Ok(())
     }
 
@@ -330,10 +349,10 @@ impl Instance {
 
     /// Outputs as the getters see them: in Initialization Mode, the steady state at the
     /// current inputs (the initial unknowns); afterwards the last step's.
-    fn current_outputs(&self) -> Res<Outputs> {
+    fn current_outputs(&self) -> Res<P::Outputs> {
         if self.v.mode == Mode::Initialization {
             self.plant
-                .steady_outputs(&self.v.inputs)
+                .initial_outputs(&self.v.inputs)
                 .map_err(|e| Failure {
                     status: Status::Error,
                     message: format!("no initial outputs for these inputs: {e}"),
@@ -349,7 +368,7 @@ impl Instance {
 
     /// Validate that `r` names a variable of type `ty` that may be set now.
     fn check_set(&self, r: u32, ty: VarType) -> Res<&'static variables::Variable> {
-        let var = lookup_typed(r, ty)?;
+        let var = lookup_typed::<P>(r, ty)?;
         match (var.causality, var.variability, self.v.mode) {
             (Causality::Independent | Causality::Output, _, _) => error(format!(
                 "{} (value reference {r}) is {}; it cannot be set",
@@ -376,21 +395,14 @@ impl Instance {
         self.check_get()?;
         let o = self.current_outputs()?;
         for (&r, slot) in vrs.iter().zip(out.iter_mut()) {
-            lookup_typed(r, VarType::Real)?;
-            *slot = match r {
-                vr::TIME => self.v.time,
-                vr::ALPHA_DEG => self.v.inputs.alpha_deg,
-                vr::Q_DEG_S => self.v.inputs.q_deg_s,
-                vr::AIRSPEED_M_S => self.v.inputs.airspeed_m_s,
-                vr::CANARD_DEG => self.v.inputs.canard_deg,
-                vr::CL => o.cl,
-                vr::CD => o.cd,
-                vr::CM => o.cm,
-                vr::X_SEP => o.x_sep,
-                vr::REFERENCE_LENGTH_M => self.v.params.reference_length_m,
-                vr::TAU1 => self.v.params.tau1,
-                vr::TAU2 => self.v.params.tau2,
-                _ => return error(format!("value reference {r} has no Real getter")),
+            lookup_typed::<P>(r, VarType::Real)?;
+            *slot = if r == VR_TIME {
+                self.v.time
+            } else {
+                match P::get_real(&self.v.inputs, &self.v.params, &o, r) {
+                    Some(x) => x,
+                    None => return error(format!("value reference {r} has no Real getter")),
+                }
             };
         }
         Ok(())
@@ -399,12 +411,12 @@ impl Instance {
     /// fmiGetInteger / fmiGetInt32.
     pub fn get_integer(&self, vrs: &[u32], out: &mut [i32]) -> Res {
         self.check_get()?;
+        let o = self.current_outputs()?;
         for (&r, slot) in vrs.iter().zip(out.iter_mut()) {
-            lookup_typed(r, VarType::Integer)?;
-            *slot = match r {
-                vr::MODEL => self.v.params.kind,
-                vr::STATUS_FLAGS => self.current_outputs()?.flags as i32,
-                _ => return error(format!("value reference {r} has no Integer getter")),
+            lookup_typed::<P>(r, VarType::Integer)?;
+            *slot = match P::get_integer(&self.v.inputs, &self.v.params, &o, r) {
+                Some(x) => x,
+                None => return error(format!("value reference {r} has no Integer getter")),
             };
         }
         Ok(())
@@ -428,22 +440,11 @@ impl Instance {
                     var.name
                 ));
             }
-            match r {
-                vr::ALPHA_DEG => inputs.alpha_deg = x,
-                vr::Q_DEG_S => inputs.q_deg_s = x,
-                vr::AIRSPEED_M_S => inputs.airspeed_m_s = x,
-                vr::CANARD_DEG => inputs.canard_deg = x,
-                vr::REFERENCE_LENGTH_M if x > 0.0 => params.reference_length_m = x,
-                vr::TAU1 if x >= 0.0 => params.tau1 = x,
-                vr::TAU2 if x >= 0.0 => params.tau2 = x,
-                vr::REFERENCE_LENGTH_M => {
-                    return error(format!("{} = {x} rejected: must be > 0", var.name))
-                }
-                vr::TAU1 | vr::TAU2 => {
-                    return error(format!("{} = {x} rejected: must be >= 0", var.name))
-                }
-                _ => return error(format!("value reference {r} has no Real setter")),
-            }
+            P::set_real(&mut inputs, &mut params, r, x)
+                .map_err(|m| Failure {
+                    status: Status::Error,
+                    message: format!("{} = {x} rejected: {m}", var.name),
+                })?;
         }
         self.commit(inputs, params)
     }
@@ -459,25 +460,18 @@ impl Instance {
         let mut params = self.v.params;
         for (&r, &x) in vrs.iter().zip(vals) {
             let var = self.check_set(r, VarType::Integer)?;
-            match r {
-                vr::MODEL => params.kind = x,
-                _ => return error(format!("{} has no Integer setter", var.name)),
-            }
+            P::set_integer(&mut params, r, x).map_err(|m| Failure {
+                status: Status::Error,
+                message: format!("{} = {x} rejected: {m}", var.name),
+            })?;
         }
         self.commit(self.v.inputs, params)
     }
 
-    fn commit(&mut self, inputs: Inputs, params: Params) -> Res {
-        if params.kind != self.v.params.kind
-            || params.reference_length_m != self.v.params.reference_length_m
-        {
-            self.plant = Plant::new(&params).map_err(|m| Failure {
-                status: Status::Error,
-                message: m,
-            })?;
-        } else if params.tau1 != self.v.params.tau1 || params.tau2 != self.v.params.tau2 {
+    fn commit(&mut self, inputs: P::Inputs, params: P::Params) -> Res {
+        if params != self.v.params {
             self.plant
-                .set_tau(params.tau1, params.tau2)
+                .update(&self.v.params, &params)
                 .map_err(|m| Failure {
                     status: Status::Error,
                     message: m,
@@ -489,7 +483,7 @@ impl Instance {
     }
 
     /// Capture the simulation state (fmiGetFMUstate).
-    pub fn snapshot(&self) -> Res<Saved> {
+    pub fn snapshot(&self) -> Res<Saved<P>> {
         self.require(&[
             Mode::Instantiated,
             Mode::Initialization,
@@ -499,13 +493,13 @@ impl Instance {
         let has_state = matches!(self.v.mode, Mode::Step | Mode::Terminated);
         Ok(Saved {
             values: self.v,
-            state: has_state.then(|| self.plant.state()),
+            state: has_state.then(|| self.plant.dynamic_state()),
         })
     }
 
     /// Restore a captured state (fmiSetFMUstate). It is validated completely before
     /// anything changes.
-    pub fn restore(&mut self, s: &Saved) -> Res {
+    pub fn restore(&mut self, s: &Saved<P>) -> Res {
         self.require(&[
             Mode::Instantiated,
             Mode::Initialization,
@@ -522,9 +516,9 @@ impl Instance {
             status: Status::Error,
             message: m,
         };
-        let mut plant = Plant::new(&v.params).map_err(fail)?;
+        let mut plant = P::build(&v.params).map_err(fail)?;
         if let Some(st) = &s.state {
-            plant.set_state(st).map_err(fail)?;
+            plant.restore_state(st).map_err(fail)?;
         }
         self.plant = plant;
         self.v = *v;
@@ -536,8 +530,8 @@ impl Instance {
 }
 
 /// The variable with value reference `r` if it has type `ty`.
-pub fn lookup_typed(r: u32, ty: VarType) -> Res<&'static variables::Variable> {
-    match variables::lookup(r) {
+pub fn lookup_typed<P: FmuPlant>(r: u32, ty: VarType) -> Res<&'static variables::Variable> {
+    match P::VARIABLES.get(r as usize) {
         None => error(format!("unknown value reference {r}")),
         Some(v) if v.ty != ty => error(format!(
             "value reference {r} ({}) is of type {:?}, not {ty:?}",

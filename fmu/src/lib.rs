@@ -24,6 +24,13 @@
 //! value reference, NULL pointer) returns fmiError with a logged reason and changes nothing;
 //! the instance stays usable. A panic (a bug) is caught at the boundary and returns fmiFatal.
 //!
+//! # Two FMUs from one machinery
+//! The same crate builds the aircraft FMU `hialpha_aircraft` (6-DOF agile fighter; see
+//! [`aircraft_plant`] and [`aircraft_variables`]) with the cargo feature `aircraft`: the
+//! state machine, getters/setters, FMU states, panic boundary and XML writer are generic over
+//! [`fmu_plant::FmuPlant`], and the feature only chooses which plant the exported C
+//! functions drive ([`Selected`]). Both plants are compiled (and tested) in every build.
+//!
 //! # Layout
 //! [`variables`] (the one variable table), [`plant`] (the only code that calls the core),
 //! [`model_set`] (default or user model), [`instance`] (state machine and values),
@@ -32,10 +39,13 @@
 //! [`reference`](mod@reference) (the core simulation the tests compare with).
 
 pub mod aircraft_plant;
+pub mod aircraft_reference;
+pub mod aircraft_variables;
 pub mod boundary;
 pub mod cargs;
 pub mod fmi2;
 pub mod fmi3;
+pub mod fmu_plant;
 pub mod instance;
 pub mod logger;
 pub mod model_description;
@@ -46,3 +56,11 @@ pub mod resource;
 pub mod snapshot;
 pub mod token;
 pub mod variables;
+
+/// The plant the exported FMI functions drive: the aerodynamic model (`hialpha_aero`).
+#[cfg(not(feature = "aircraft"))]
+pub type Selected = plant::Plant;
+
+/// The plant the exported FMI functions drive: the 6-DOF aircraft (`hialpha_aircraft`).
+#[cfg(feature = "aircraft")]
+pub type Selected = aircraft_plant::Plant;

@@ -224,3 +224,196 @@ impl Plant {
             .map_err(|e| format!("FMU state does not fit the model: {e}"))
     }
 }
+
+impl crate::fmu_plant::FmuPlant for Plant {
+    type Inputs = Inputs;
+    type Params = Params;
+    type Outputs = Outputs;
+    type State = State;
+
+    const MODEL_IDENTIFIER: &'static str = "hialpha_aero";
+    const DESCRIPTION: &'static str = "Unsteady aerodynamic coefficients (cl, cd, cm) at high angles of attack from hialpha-core: quasi-steady, Goman-Khrabrov separation lag, neural networks";
+    const VARIABLES: &'static [crate::variables::Variable] = &crate::variables::VARIABLES;
+    const UNITS: &'static [crate::variables::Unit] = &crate::variables::UNITS;
+    const TOKEN: &'static str = crate::token::TOKEN;
+    const DEFAULT_EXPERIMENT: (f64, f64) = (10.0, 0.001);
+    const STATE_MAGIC: [u8; 8] = *b"hiaFMUs2";
+
+    fn initial_inputs() -> Inputs {
+        use crate::variables::{vr, Start, VARIABLES};
+        let start = |r: u32| match VARIABLES[r as usize].start {
+            Start::Real(x) => x,
+            _ => 0.0,
+        };
+        Inputs {
+            alpha_deg: start(vr::ALPHA_DEG),
+            q_deg_s: start(vr::Q_DEG_S),
+            airspeed_m_s: start(vr::AIRSPEED_M_S),
+            canard_deg: start(vr::CANARD_DEG),
+        }
+    }
+    fn default_params() -> Params {
+        Params::default()
+    }
+    fn build(p: &Params) -> Result<Plant, String> {
+        Plant::new(p)
+    }
+    fn update(&mut self, old: &Params, new: &Params) -> Result<(), String> {
+        if new.kind != old.kind || new.reference_length_m != old.reference_length_m {
+            *self = Plant::new(new)?;
+            Ok(())
+        } else {
+            self.set_tau(new.tau1, new.tau2)
+        }
+    }
+    fn initialize(&mut self, u: &Inputs) -> Result<Outputs, String> {
+        self.reset(u).map_err(|e| e.to_string())
+    }
+    fn initial_outputs(&self, u: &Inputs) -> Result<Outputs, String> {
+        self.steady_outputs(u).map_err(|e| e.to_string())
+    }
+    fn advance(&mut self, u: &Inputs, h_s: f64) -> Result<Outputs, String> {
+        self.step(u, h_s).map_err(|e| e.to_string())
+    }
+    fn flags(o: &Outputs) -> u32 {
+        o.flags
+    }
+    fn dynamic_state(&self) -> State {
+        self.state()
+    }
+    fn restore_state(&mut self, s: &State) -> Result<(), String> {
+        self.set_state(s)
+    }
+    fn get_real(u: &Inputs, p: &Params, o: &Outputs, r: u32) -> Option<f64> {
+        use crate::variables::vr;
+        Some(match r {
+            vr::ALPHA_DEG => u.alpha_deg,
+            vr::Q_DEG_S => u.q_deg_s,
+            vr::AIRSPEED_M_S => u.airspeed_m_s,
+            vr::CANARD_DEG => u.canard_deg,
+            vr::CL => o.cl,
+            vr::CD => o.cd,
+            vr::CM => o.cm,
+            vr::X_SEP => o.x_sep,
+            vr::REFERENCE_LENGTH_M => p.reference_length_m,
+            vr::TAU1 => p.tau1,
+            vr::TAU2 => p.tau2,
+            _ => return None,
+        })
+    }
+    fn get_integer(_: &Inputs, p: &Params, o: &Outputs, r: u32) -> Option<i32> {
+        use crate::variables::vr;
+        match r {
+            vr::MODEL => Some(p.kind),
+            vr::STATUS_FLAGS => Some(o.flags as i32),
+            _ => None,
+        }
+    }
+    fn set_real(u: &mut Inputs, p: &mut Params, r: u32, x: f64) -> Result<(), String> {
+        use crate::variables::vr;
+        match r {
+            vr::ALPHA_DEG => u.alpha_deg = x,
+            vr::Q_DEG_S => u.q_deg_s = x,
+            vr::AIRSPEED_M_S => u.airspeed_m_s = x,
+            vr::CANARD_DEG => u.canard_deg = x,
+            vr::REFERENCE_LENGTH_M if x > 0.0 => p.reference_length_m = x,
+            vr::TAU1 if x >= 0.0 => p.tau1 = x,
+            vr::TAU2 if x >= 0.0 => p.tau2 = x,
+            vr::REFERENCE_LENGTH_M => return Err("must be > 0".into()),
+            vr::TAU1 | vr::TAU2 => return Err("must be >= 0".into()),
+            _ => return Err(format!("value reference {r} has no Real setter")),
+        }
+        Ok(())
+    }
+    fn set_integer(p: &mut Params, r: u32, x: i32) -> Result<(), String> {
+        match r {
+            crate::variables::vr::MODEL => {
+                p.kind = x;
+                Ok(())
+            }
+            _ => Err(format!("value reference {r} has no Integer setter")),
+        }
+    }
+    fn start_from_model(r: u32, p: &Params) -> String {
+        use crate::variables::vr;
+        match r {
+            vr::MODEL => p.kind.to_string(),
+            vr::REFERENCE_LENGTH_M => crate::model_description::num(p.reference_length_m),
+            vr::TAU1 => crate::model_description::num(p.tau1),
+            vr::TAU2 => crate::model_description::num(p.tau2),
+            _ => String::new(),
+        }
+    }
+    fn xml_description(v: &crate::variables::Variable) -> String {
+        if v.vr == crate::variables::vr::MODEL {
+            let kinds: Vec<String> = available_kinds().iter().map(|k| k.to_string()).collect();
+            format!(
+                "{} This build (model set \"{}\") provides: {}.",
+                v.description,
+                aero_set().name,
+                kinds.join(", ")
+            )
+        } else {
+            v.description.to_owned()
+        }
+    }
+
+    const VALUES_LEN: usize = 4 + 11 * 8 + 4;
+    fn encode_values(u: &Inputs, p: &Params, o: &Outputs, b: &mut Vec<u8>) {
+        b.extend_from_slice(&p.kind.to_le_bytes());
+        for x in [
+            u.alpha_deg,
+            u.q_deg_s,
+            u.airspeed_m_s,
+            u.canard_deg,
+            p.reference_length_m,
+            p.tau1,
+            p.tau2,
+            o.cl,
+            o.cd,
+            o.cm,
+            o.x_sep,
+        ] {
+            b.extend_from_slice(&x.to_le_bytes());
+        }
+        b.extend_from_slice(&o.flags.to_le_bytes());
+    }
+    fn decode_values(b: &[u8]) -> Result<(Inputs, Params, Outputs), String> {
+        let w = |i: usize| {
+            let mut a = [0u8; 4];
+            a.copy_from_slice(&b[i..i + 4]);
+            a
+        };
+        let kind = i32::from_le_bytes(w(0));
+        let f = crate::fmu_plant::finite_f64s(&b[4..4 + 11 * 8])?;
+        let flags = u32::from_le_bytes(w(4 + 11 * 8));
+        Ok((
+            Inputs {
+                alpha_deg: f[0],
+                q_deg_s: f[1],
+                airspeed_m_s: f[2],
+                canard_deg: f[3],
+            },
+            Params {
+                kind,
+                reference_length_m: f[4],
+                tau1: f[5],
+                tau2: f[6],
+            },
+            Outputs {
+                cl: f[7],
+                cd: f[8],
+                cm: f[9],
+                x_sep: f[10],
+                flags,
+            },
+        ))
+    }
+    const STATE_LEN: usize = State::SERIALIZED_LEN;
+    fn encode_state(s: &State) -> Vec<u8> {
+        state_to_bytes(s)
+    }
+    fn decode_state(b: &[u8]) -> Result<State, String> {
+        state_from_bytes(b)
+    }
+}

@@ -2,33 +2,29 @@
 //! serialized form.
 //!
 //! Serialized layout (little-endian, no pointers, no padding):
-//! `MAGIC[8] | token_len u16 | token bytes | mode u8 | has_stop u8 | has_state u8 |
-//! kind i32 | time, start_time, stop_time, alpha_deg, q_deg_s, airspeed_m_s, canard_deg,
-//! reference_length_m, tau1, tau2, cl, cd, cm, x_sep: f64 | flags u32 | state_len u16 |
-//! state bytes`. The token (the instantiation token / GUID) ties a state to the model it was
-//! taken from: a state of another build is refused, not misread.
+//! `plant magic[8] | token_len u16 | token bytes | mode u8 | has_stop u8 | has_state u8 |
+//! time, start_time, stop_time: f64 | the plant's inputs, parameters and outputs
+//! (`FmuPlant::encode_values`) | state_len u16 | state bytes (`FmuPlant::encode_state`)`.
+//! The token (the instantiation token / GUID) ties a state to the model it was taken from:
+//! a state of another build is refused, not misread.
 
+use crate::fmu_plant::{finite_f64s, FmuPlant};
 use crate::instance::{mode_from_u8, Saved, Values};
-use crate::plant::{state_from_bytes, state_to_bytes, Inputs, Outputs, Params, State};
-use crate::token::TOKEN;
-
-/// First bytes of every serialized state (name and format version).
-pub const MAGIC: [u8; 8] = *b"hiaFMUs1";
 
 /// Marks a live snapshot object.
 const SNAPSHOT_MAGIC: u64 = u64::from_le_bytes(*b"hiaSnap1");
 
 /// The object an FMU state pointer points to.
 #[derive(Debug)]
-pub struct Snapshot {
+pub struct Snapshot<P: FmuPlant> {
     magic: u64,
     /// The captured values.
-    pub values: Saved,
+    pub values: Saved<P>,
 }
 
-impl Snapshot {
+impl<P: FmuPlant> Snapshot<P> {
     /// Box `values` for handing out as an opaque pointer.
-    pub fn boxed(values: Saved) -> *mut core::ffi::c_void {
+    pub fn boxed(values: Saved<P>) -> *mut core::ffi::c_void {
         Box::into_raw(Box::new(Snapshot {
             magic: SNAPSHOT_MAGIC,
             values,
@@ -39,8 +35,8 @@ impl Snapshot {
     ///
     /// # Safety
     /// `p` must be NULL or a pointer returned by [`Snapshot::boxed`] and not yet freed.
-    pub unsafe fn from_ptr<'a>(p: *mut core::ffi::c_void) -> Option<&'a mut Snapshot> {
-        let p = p as *mut Snapshot;
+    pub unsafe fn from_ptr<'a>(p: *mut core::ffi::c_void) -> Option<&'a mut Snapshot<P>> {
+        let p = p as *mut Snapshot<P>;
         if p.is_null() || !p.is_aligned() {
             return None;
         }
@@ -55,11 +51,11 @@ impl Snapshot {
     /// As [`Snapshot::from_ptr`]; `p` must not be used afterwards.
     pub unsafe fn free(p: *mut core::ffi::c_void) -> bool {
         // SAFETY: guaranteed by the caller.
-        match unsafe { Snapshot::from_ptr(p) } {
+        match unsafe { Snapshot::<P>::from_ptr(p) } {
             Some(s) => {
                 s.magic = 0;
                 // SAFETY: `p` came from Box::into_raw in `boxed`.
-                drop(unsafe { Box::from_raw(p as *mut Snapshot) });
+                drop(unsafe { Box::from_raw(p as *mut Snapshot<P>) });
                 true
             }
             None => false,
@@ -68,38 +64,22 @@ impl Snapshot {
 }
 
 /// Serialize `s`.
-pub fn serialize(s: &Saved) -> Vec<u8> {
+pub fn serialize<P: FmuPlant>(s: &Saved<P>) -> Vec<u8> {
     let v = &s.values;
     let mut b = Vec::with_capacity(serialized_len(s));
-    b.extend_from_slice(&MAGIC);
-    b.extend_from_slice(&(TOKEN.len() as u16).to_le_bytes());
-    b.extend_from_slice(TOKEN.as_bytes());
+    b.extend_from_slice(&P::STATE_MAGIC);
+    b.extend_from_slice(&(P::TOKEN.len() as u16).to_le_bytes());
+    b.extend_from_slice(P::TOKEN.as_bytes());
     b.push(v.mode as u8);
     b.push(v.stop_time.is_some() as u8);
     b.push(s.state.is_some() as u8);
-    b.extend_from_slice(&v.params.kind.to_le_bytes());
-    for x in [
-        v.time,
-        v.start_time,
-        v.stop_time.unwrap_or(0.0),
-        v.inputs.alpha_deg,
-        v.inputs.q_deg_s,
-        v.inputs.airspeed_m_s,
-        v.inputs.canard_deg,
-        v.params.reference_length_m,
-        v.params.tau1,
-        v.params.tau2,
-        v.outputs.cl,
-        v.outputs.cd,
-        v.outputs.cm,
-        v.outputs.x_sep,
-    ] {
+    for x in [v.time, v.start_time, v.stop_time.unwrap_or(0.0)] {
         b.extend_from_slice(&x.to_le_bytes());
     }
-    b.extend_from_slice(&v.outputs.flags.to_le_bytes());
+    P::encode_values(&v.inputs, &v.params, &v.outputs, &mut b);
     match &s.state {
         Some(st) => {
-            let sb = state_to_bytes(st);
+            let sb = P::encode_state(st);
             b.extend_from_slice(&(sb.len() as u16).to_le_bytes());
             b.extend_from_slice(&sb);
         }
@@ -109,8 +89,8 @@ pub fn serialize(s: &Saved) -> Vec<u8> {
 }
 
 /// Length of `serialize(s)` without building it.
-pub fn serialized_len(s: &Saved) -> usize {
-    8 + 2 + TOKEN.len() + 3 + 4 + 14 * 8 + 4 + 2 + s.state.map_or(0, |_| State::SERIALIZED_LEN)
+pub fn serialized_len<P: FmuPlant>(s: &Saved<P>) -> usize {
+    8 + 2 + P::TOKEN.len() + 3 + 3 * 8 + P::VALUES_LEN + 2 + s.state.map_or(0, |_| P::STATE_LEN)
 }
 
 struct Reader<'a> {
@@ -135,13 +115,16 @@ impl<'a> Reader<'a> {
 
 /// Parse a serialized state, checking format, model token and every value. Zero bytes after
 /// the state are accepted (serialization pads a larger buffer with them).
-pub fn deserialize(bytes: &[u8]) -> Result<Saved, String> {
+pub fn deserialize<P: FmuPlant>(bytes: &[u8]) -> Result<Saved<P>, String> {
     let mut r = Reader { b: bytes };
-    if r.take(8)? != MAGIC {
-        return Err("not a serialized hialpha FMU state (bad magic)".into());
+    if r.take(8)? != P::STATE_MAGIC {
+        return Err(format!(
+            "not a serialized {} FMU state (bad magic)",
+            P::MODEL_IDENTIFIER
+        ));
     }
     let n = u16::from_le_bytes(r.array()?) as usize;
-    if r.take(n)? != TOKEN.as_bytes() {
+    if r.take(n)? != P::TOKEN.as_bytes() {
         return Err(
             "serialized FMU state belongs to another model (instantiation token differs)".into(),
         );
@@ -151,15 +134,8 @@ pub fn deserialize(bytes: &[u8]) -> Result<Saved, String> {
     if has_stop > 1 || has_state > 1 {
         return Err("serialized FMU state has invalid flags".into());
     }
-    let kind = i32::from_le_bytes(r.array()?);
-    let mut f = [0.0; 14];
-    for x in f.iter_mut() {
-        *x = f64::from_le_bytes(r.array()?);
-        if !x.is_finite() {
-            return Err("serialized FMU state holds a non-finite number".into());
-        }
-    }
-    let flags = u32::from_le_bytes(r.array()?);
+    let t = finite_f64s(r.take(3 * 8)?)?;
+    let (inputs, params, outputs) = P::decode_values(r.take(P::VALUES_LEN)?)?;
     let sl = u16::from_le_bytes(r.array()?) as usize;
     let sb = r.take(sl)?;
     if r.b.iter().any(|&x| x != 0) {
@@ -169,7 +145,7 @@ pub fn deserialize(bytes: &[u8]) -> Result<Saved, String> {
         ));
     }
     let state = match has_state {
-        1 => Some(state_from_bytes(sb)?),
+        1 => Some(P::decode_state(sb)?),
         _ if sl != 0 => {
             return Err("serialized FMU state has model-state bytes but no model state".into())
         }
@@ -178,28 +154,12 @@ pub fn deserialize(bytes: &[u8]) -> Result<Saved, String> {
     Ok(Saved {
         values: Values {
             mode,
-            time: f[0],
-            start_time: f[1],
-            stop_time: (has_stop == 1).then_some(f[2]),
-            inputs: Inputs {
-                alpha_deg: f[3],
-                q_deg_s: f[4],
-                airspeed_m_s: f[5],
-                canard_deg: f[6],
-            },
-            params: Params {
-                kind,
-                reference_length_m: f[7],
-                tau1: f[8],
-                tau2: f[9],
-            },
-            outputs: Outputs {
-                cl: f[10],
-                cd: f[11],
-                cm: f[12],
-                x_sep: f[13],
-                flags,
-            },
+            time: t[0],
+            start_time: t[1],
+            stop_time: (has_stop == 1).then_some(t[2]),
+            inputs,
+            params,
+            outputs,
         },
         state,
     })
@@ -209,10 +169,10 @@ pub fn deserialize(bytes: &[u8]) -> Result<Saved, String> {
 mod tests {
     use super::*;
     use crate::instance::Mode;
-    use crate::plant::Plant;
+    use crate::plant::{Plant, State};
 
-    fn stepped() -> Saved {
-        let mut v = Values::initial();
+    fn stepped() -> Saved<Plant> {
+        let mut v = Values::<Plant>::initial();
         let mut plant = Plant::new(&v.params).unwrap();
         v.inputs.alpha_deg = 12.0;
         plant.reset(&v.inputs).unwrap();
@@ -237,31 +197,33 @@ mod tests {
         ] {
             let b = serialize(&s);
             assert_eq!(b.len(), serialized_len(&s));
-            assert_eq!(deserialize(&b).unwrap(), s);
+            let back = deserialize::<Plant>(&b).unwrap();
+            assert_eq!(back.values, s.values);
+            assert_eq!(back.state, s.state);
             let mut padded = b.clone();
             padded.extend_from_slice(&[0; 7]);
-            assert_eq!(deserialize(&padded).unwrap(), s);
+            assert_eq!(serialize(&deserialize::<Plant>(&padded).unwrap()), b);
         }
     }
 
     #[test]
     fn corrupt_states_are_refused() {
         let b = serialize(&stepped());
-        assert!(deserialize(&b[..b.len() - 1]).is_err());
+        assert!(deserialize::<Plant>(&b[..b.len() - 1]).is_err());
         let mut c = b.clone();
         c.push(1);
-        assert!(deserialize(&c).is_err());
+        assert!(deserialize::<Plant>(&c).is_err());
         let mut c = b.clone();
         c[0] ^= 1;
-        assert!(deserialize(&c).is_err());
+        assert!(deserialize::<Plant>(&c).is_err());
         let mut c = b.clone();
         c[12] ^= 1; // inside the token
-        assert!(deserialize(&c).is_err());
+        assert!(deserialize::<Plant>(&c).is_err());
         let mut c = b.clone();
         let n = c.len();
         let at = n - State::SERIALIZED_LEN + 8; // alpha_prev_rad, after the state's header
         c[at..at + 8].copy_from_slice(&f64::NAN.to_le_bytes());
-        assert!(deserialize(&c).is_err());
-        assert!(deserialize(&[]).is_err());
+        assert!(deserialize::<Plant>(&c).is_err());
+        assert!(deserialize::<Plant>(&[]).is_err());
     }
 }

@@ -114,18 +114,19 @@ def assert_close(test, a, b, tol=1e-12, what=""):
 class Slave:
     """One instance driven call by call through fmpy's FMU2Slave / FMU3Slave."""
 
-    def __init__(self, version, unzipdir, name="hialpha"):
+    def __init__(self, version, unzipdir, name="hialpha", identifier="hialpha_aero", inputs=INPUTS, outputs=OUTPUTS, kind_param="model"):
         from fmpy.fmi2 import FMU2Slave
         from fmpy.fmi3 import FMU3Slave
 
         md = read_model_description(unzipdir)
         self.version = version
+        self.inputs, self.outputs, self.kind_param = inputs, outputs, kind_param
         self.vr = {v.name: v.valueReference for v in md.modelVariables}
         if version == "fmi2":
-            self.f = FMU2Slave(guid=md.guid, unzipDirectory=unzipdir, modelIdentifier="hialpha_aero", instanceName=name)
+            self.f = FMU2Slave(guid=md.guid, unzipDirectory=unzipdir, modelIdentifier=identifier, instanceName=name)
             self.f.instantiate()
         else:
-            self.f = FMU3Slave(guid=md.guid, unzipDirectory=unzipdir, modelIdentifier="hialpha_aero", instanceName=name)
+            self.f = FMU3Slave(guid=md.guid, unzipDirectory=unzipdir, modelIdentifier=identifier, instanceName=name)
             self.f.instantiate()
         self.t = 0.0
 
@@ -148,17 +149,17 @@ class Slave:
         else:
             self.f.enterInitializationMode(startTime=0.0)
         if model is not None:
-            self.set_int(["model"], [model])
-        self.set_real(INPUTS, inputs)
+            self.set_int([self.kind_param], [model])
+        self.set_real(self.inputs, inputs)
         self.f.exitInitializationMode()
         self.t = 0.0
-        return self.get_real(OUTPUTS)
+        return self.get_real(self.outputs)
 
     def step(self, h, inputs):
-        self.set_real(INPUTS, inputs)
+        self.set_real(self.inputs, inputs)
         self.f.doStep(currentCommunicationPoint=self.t, communicationStepSize=h)
         self.t += h
-        return self.get_real(OUTPUTS)
+        return self.get_real(self.outputs)
 
     def get_state(self):
         return self.f.getFMUstate() if self.version == "fmi2" else self.f.getFMUState()

@@ -3,7 +3,9 @@
 //! `cargo xtask fmu` builds hialpha-fmu in release and writes, under `<target>/fmu/` (the
 //! cargo target directory, so CARGO_TARGET_DIR is honoured):
 //! - `hialpha_aero.fmu` (FMI 2.0, `binaries/linux64/hialpha_aero.so`),
-//! - `hialpha_aero-fmi3.fmu` (FMI 3.0, `binaries/x86_64-linux/hialpha_aero.so`).
+//! - `hialpha_aero-fmi3.fmu` (FMI 3.0, `binaries/x86_64-linux/hialpha_aero.so`),
+//! - `hialpha_aircraft.fmu` and `hialpha_aircraft-fmi3.fmu`, the 6-DOF aircraft (the same
+//!   crate built again with the cargo feature `aircraft`; not with `--model`).
 //!
 //! `--model PATH/model.rs` compiles a user's identified model (the `model.rs` that
 //! `hialpha identify` writes) into the FMU instead of the core's default: the build script of
@@ -51,19 +53,17 @@ fn target_dir() -> Result<PathBuf> {
     Ok(PathBuf::from(t))
 }
 
-/// Build the cdylib and the tool in release, with `model` compiled in (or the default).
-fn build(model: Option<&Path>) -> Result<()> {
+/// Build the cdylib (and, for the aerodynamic FMU, the tool) in release, with `model`
+/// compiled in (or the default); `aircraft` selects the aircraft plant (cargo feature).
+fn build(model: Option<&Path>, aircraft: bool) -> Result<()> {
     let mut cmd = cargo();
-    cmd.args([
-        "build",
-        "--release",
-        "-p",
-        "hialpha-fmu",
-        "--lib",
-        "--bin",
-        "hialpha-fmu-tool",
-    ])
-    .current_dir(workspace_root());
+    cmd.args(["build", "--release", "-p", "hialpha-fmu", "--lib"]);
+    if aircraft {
+        cmd.args(["--features", "aircraft"]);
+    } else {
+        cmd.args(["--bin", "hialpha-fmu-tool"]);
+    }
+    cmd.current_dir(workspace_root());
     match model {
         Some(m) => cmd.env(MODEL_ENV, m),
         None => cmd.env_remove(MODEL_ENV),
@@ -149,7 +149,7 @@ pub fn build_fmus(args: &[String]) -> Result<()> {
         }
         None => None,
     };
-    build(model.as_deref())?;
+    build(model.as_deref(), false)?;
     let target = target_dir()?;
     let release = target.join("release");
     let so = std::fs::read(release.join("libhialpha_fmu.so"))
@@ -157,10 +157,25 @@ pub fn build_fmus(args: &[String]) -> Result<()> {
     let tool = release.join("hialpha-fmu-tool");
     let xml2 = tool_output(&tool, &["model-description", "fmi2"])?;
     let xml3 = tool_output(&tool, &["model-description", "fmi3"])?;
+    let axml2 = tool_output(&tool, &["model-description", "fmi2", "aircraft"])?;
+    let axml3 = tool_output(&tool, &["model-description", "fmi3", "aircraft"])?;
+    // The aircraft binary: the same crate with the aircraft plant exported. A user model
+    // does not change it (it has no aerodynamic model set), so it is built only by default.
+    let aircraft_so = if model.is_none() {
+        build(None, true)?;
+        Some(
+            std::fs::read(release.join("libhialpha_fmu.so"))
+                .context("reading the built libhialpha_fmu.so (aircraft)")?,
+        )
+    } else {
+        None
+    };
     if model.is_none() {
         for (rel, xml) in [
             ("modelDescription/fmi2/modelDescription.xml", &xml2),
             ("modelDescription/fmi3/modelDescription.xml", &xml3),
+            ("modelDescription/aircraft/fmi2/modelDescription.xml", &axml2),
+            ("modelDescription/aircraft/fmi3/modelDescription.xml", &axml3),
         ] {
             let committed = std::fs::read_to_string(workspace_root().join(rel)).unwrap_or_default();
             if &committed != xml {
@@ -187,6 +202,20 @@ pub fn build_fmus(args: &[String]) -> Result<()> {
     )?;
     println!("{}", fmu2.display());
     println!("{}", fmu3.display());
+    if let Some(aso) = aircraft_so {
+        for (name, xml, dir) in [
+            ("hialpha_aircraft.fmu", &axml2, "linux64"),
+            ("hialpha_aircraft-fmi3.fmu", &axml3, "x86_64-linux"),
+        ] {
+            let path = out_dir.join(name);
+            let bin = format!("binaries/{dir}/hialpha_aircraft.so");
+            write_atomic(
+                &path,
+                &zip_bytes(&[("modelDescription.xml", xml.as_bytes()), (&bin, &aso)])?,
+            )?;
+            println!("{}", path.display());
+        }
+    }
     Ok(())
 }
 
@@ -206,11 +235,21 @@ pub fn model_description(args: &[String]) -> Result<()> {
     }
     let tool = target_dir()?.join("debug").join("hialpha-fmu-tool");
     let mut stale = Vec::new();
-    for (rel, v) in [
-        ("modelDescription/fmi2/modelDescription.xml", "fmi2"),
-        ("modelDescription/fmi3/modelDescription.xml", "fmi3"),
+    for (rel, v, plant) in [
+        ("modelDescription/fmi2/modelDescription.xml", "fmi2", "aero"),
+        ("modelDescription/fmi3/modelDescription.xml", "fmi3", "aero"),
+        (
+            "modelDescription/aircraft/fmi2/modelDescription.xml",
+            "fmi2",
+            "aircraft",
+        ),
+        (
+            "modelDescription/aircraft/fmi3/modelDescription.xml",
+            "fmi3",
+            "aircraft",
+        ),
     ] {
-        let xml = tool_output(&tool, &["model-description", v])?;
+        let xml = tool_output(&tool, &["model-description", v, plant])?;
         let path = workspace_root().join(rel);
         let current = std::fs::read_to_string(&path).unwrap_or_default();
         if current == xml {
