@@ -384,90 +384,6 @@ pub fn state_from_bytes(b: &[u8]) -> Result<State, String> {
     })
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn substeps_cover_the_step_exactly() {
-        assert_eq!(substeps(1e-3), 1);
-        assert_eq!(substeps(0.005), 1);
-        assert_eq!(substeps(0.01), 2);
-        assert_eq!(substeps(0.1), 20);
-        assert_eq!(substeps(0.0051), 2);
-        assert_eq!(substeps(1e-9), 1);
-        assert_eq!(substeps(0.010000000000000231), 2);
-        assert_eq!(substeps(0.00999999999999978), 2);
-        for k in 1..2000u64 {
-            assert_eq!(substeps(k as f64 * 5e-3), k, "{k} x 5 ms");
-            assert_eq!(substeps(k as f64 * 0.005), k, "{k} x 5 ms");
-        }
-    }
-
-    #[test]
-    fn trimmed_plant_stays_level_at_trim_controls() {
-        let mut p = Plant::new(&Params::default()).unwrap();
-        let u = p.trim_inputs();
-        let o0 = p.outputs(&u);
-        assert!((o0.airspeed_m_s - 150.0).abs() < 1e-9);
-        assert!((o0.altitude_m - 3000.0).abs() < 1e-9);
-        let o = p.step(&u, 1.0).unwrap();
-        assert!((o.airspeed_m_s - 150.0).abs() < 0.05, "{o:?}");
-        assert!((o.altitude_m - 3000.0).abs() < 0.5, "{o:?}");
-        // Body-axis load factor in level flight: cos(theta).
-        assert!(
-            (o.nz - o.theta_deg.to_radians().cos()).abs() < 1e-3,
-            "{o:?}"
-        );
-        assert_eq!(o.flags, 0, "{o:?}");
-    }
-
-    #[test]
-    fn state_round_trip_is_exact() {
-        let mut p = Plant::new(&Params::default()).unwrap();
-        let mut u = p.trim_inputs();
-        u.elevator_deg -= 3.0;
-        u.aileron_deg = 2.0;
-        p.step(&u, 0.5).unwrap();
-        let s = p.state();
-        let b = state_to_bytes(&s);
-        assert_eq!(b.len(), STATE_SERIALIZED_LEN);
-        let r = state_from_bytes(&b).unwrap();
-        assert_eq!(state_to_bytes(&r), b);
-        let mut q = p;
-        q.set_state(&r);
-        let a = p.step(&u, 0.3).unwrap();
-        let c = q.step(&u, 0.3).unwrap();
-        assert_eq!(a, c);
-        assert_eq!(state_to_bytes(&p.state()), state_to_bytes(&q.state()));
-        assert!(state_from_bytes(&b[1..]).is_err());
-        let mut bad = b.clone();
-        bad[..8].copy_from_slice(&f64::NAN.to_le_bytes());
-        assert!(state_from_bytes(&bad).is_err());
-    }
-
-    #[test]
-    fn bad_parameters_and_inputs_are_refused_without_change() {
-        let bad = Params {
-            aero_model: 2,
-            ..Params::default()
-        };
-        assert!(Plant::new(&bad).unwrap_err().contains("aero_model"));
-        let bad = Params {
-            trim_airspeed_m_s: f64::NAN,
-            ..Params::default()
-        };
-        assert!(Plant::new(&bad).is_err());
-        let mut p = Plant::new(&Params::default()).unwrap();
-        let before = state_to_bytes(&p.state());
-        let mut u = p.trim_inputs();
-        u.throttle = f64::NAN;
-        assert!(p.step(&u, 0.01).is_err());
-        assert!(p.step(&p.trim_inputs(), 0.0).is_err());
-        assert_eq!(state_to_bytes(&p.state()), before);
-    }
-}
-
 /// The trim controls of the default parameters (the inputs' start values). Computed once:
 /// a pure function of compiled-in data, so caching it shares no instance state.
 pub fn default_trim_inputs() -> Result<Inputs, String> {
@@ -694,5 +610,89 @@ impl crate::fmu_plant::FmuPlant for Plant {
     }
     fn decode_state(b: &[u8]) -> Result<State, String> {
         state_from_bytes(b)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn substeps_cover_the_step_exactly() {
+        assert_eq!(substeps(1e-3), 1);
+        assert_eq!(substeps(0.005), 1);
+        assert_eq!(substeps(0.01), 2);
+        assert_eq!(substeps(0.1), 20);
+        assert_eq!(substeps(0.0051), 2);
+        assert_eq!(substeps(1e-9), 1);
+        assert_eq!(substeps(0.010000000000000231), 2);
+        assert_eq!(substeps(0.00999999999999978), 2);
+        for k in 1..2000u64 {
+            assert_eq!(substeps(k as f64 * 5e-3), k, "{k} x 5 ms");
+            assert_eq!(substeps(k as f64 * 0.005), k, "{k} x 5 ms");
+        }
+    }
+
+    #[test]
+    fn trimmed_plant_stays_level_at_trim_controls() {
+        let mut p = Plant::new(&Params::default()).unwrap();
+        let u = p.trim_inputs();
+        let o0 = p.outputs(&u);
+        assert!((o0.airspeed_m_s - 150.0).abs() < 1e-9);
+        assert!((o0.altitude_m - 3000.0).abs() < 1e-9);
+        let o = p.step(&u, 1.0).unwrap();
+        assert!((o.airspeed_m_s - 150.0).abs() < 0.05, "{o:?}");
+        assert!((o.altitude_m - 3000.0).abs() < 0.5, "{o:?}");
+        // Body-axis load factor in level flight: cos(theta).
+        assert!(
+            (o.nz - o.theta_deg.to_radians().cos()).abs() < 1e-3,
+            "{o:?}"
+        );
+        assert_eq!(o.flags, 0, "{o:?}");
+    }
+
+    #[test]
+    fn state_round_trip_is_exact() {
+        let mut p = Plant::new(&Params::default()).unwrap();
+        let mut u = p.trim_inputs();
+        u.elevator_deg -= 3.0;
+        u.aileron_deg = 2.0;
+        p.step(&u, 0.5).unwrap();
+        let s = p.state();
+        let b = state_to_bytes(&s);
+        assert_eq!(b.len(), STATE_SERIALIZED_LEN);
+        let r = state_from_bytes(&b).unwrap();
+        assert_eq!(state_to_bytes(&r), b);
+        let mut q = p;
+        q.set_state(&r);
+        let a = p.step(&u, 0.3).unwrap();
+        let c = q.step(&u, 0.3).unwrap();
+        assert_eq!(a, c);
+        assert_eq!(state_to_bytes(&p.state()), state_to_bytes(&q.state()));
+        assert!(state_from_bytes(&b[1..]).is_err());
+        let mut bad = b.clone();
+        bad[..8].copy_from_slice(&f64::NAN.to_le_bytes());
+        assert!(state_from_bytes(&bad).is_err());
+    }
+
+    #[test]
+    fn bad_parameters_and_inputs_are_refused_without_change() {
+        let bad = Params {
+            aero_model: 2,
+            ..Params::default()
+        };
+        assert!(Plant::new(&bad).unwrap_err().contains("aero_model"));
+        let bad = Params {
+            trim_airspeed_m_s: f64::NAN,
+            ..Params::default()
+        };
+        assert!(Plant::new(&bad).is_err());
+        let mut p = Plant::new(&Params::default()).unwrap();
+        let before = state_to_bytes(&p.state());
+        let mut u = p.trim_inputs();
+        u.throttle = f64::NAN;
+        assert!(p.step(&u, 0.01).is_err());
+        assert!(p.step(&p.trim_inputs(), 0.0).is_err());
+        assert_eq!(state_to_bytes(&p.state()), before);
     }
 }

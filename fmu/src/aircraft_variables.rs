@@ -350,11 +350,41 @@ pub const VARIABLES: [Variable; 24] = [
 
 /// Every unit a variable uses (exponents of m, s, rad and the factor to SI).
 pub const UNITS: [Unit; 5] = [
-    Unit { name: "s", m: 0, s: 1, rad: 0, factor: 1.0 },
-    Unit { name: "deg", m: 0, s: 0, rad: 1, factor: core::f64::consts::PI / 180.0 },
-    Unit { name: "deg/s", m: 0, s: -1, rad: 1, factor: core::f64::consts::PI / 180.0 },
-    Unit { name: "m/s", m: 1, s: -1, rad: 0, factor: 1.0 },
-    Unit { name: "m", m: 1, s: 0, rad: 0, factor: 1.0 },
+    Unit {
+        name: "s",
+        m: 0,
+        s: 1,
+        rad: 0,
+        factor: 1.0,
+    },
+    Unit {
+        name: "deg",
+        m: 0,
+        s: 0,
+        rad: 1,
+        factor: core::f64::consts::PI / 180.0,
+    },
+    Unit {
+        name: "deg/s",
+        m: 0,
+        s: -1,
+        rad: 1,
+        factor: core::f64::consts::PI / 180.0,
+    },
+    Unit {
+        name: "m/s",
+        m: 1,
+        s: -1,
+        rad: 0,
+        factor: 1.0,
+    },
+    Unit {
+        name: "m",
+        m: 1,
+        s: 0,
+        rad: 0,
+        factor: 1.0,
+    },
 ];
 
 #[cfg(test)]

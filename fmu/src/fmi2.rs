@@ -18,10 +18,10 @@ use crate::instance::{error, Mode, Version};
 
 type Instance = crate::instance::Instance<crate::Selected>;
 type Snapshot = crate::snapshot::Snapshot<crate::Selected>;
+use crate::fmu_plant::FmuPlant;
 use crate::logger::{Category, Logger, Sink, Status};
 use crate::resource::{self, ResourceLocation};
 use crate::snapshot;
-use crate::fmu_plant::FmuPlant;
 
 /// This build's token.
 const TOKEN: &str = <crate::Selected as FmuPlant>::TOKEN;
@@ -503,7 +503,10 @@ fn not_ours(what: &str) -> crate::instance::Failure {
 }
 
 /// Write the serialized `values` into `buf` (zero-padded); error when it does not fit.
-pub fn write_serialized(values: &crate::instance::Saved<crate::Selected>, buf: &mut [u8]) -> crate::instance::Res {
+pub fn write_serialized(
+    values: &crate::instance::Saved<crate::Selected>,
+    buf: &mut [u8],
+) -> crate::instance::Res {
     let bytes = snapshot::serialize(values);
     if buf.len() < bytes.len() {
         return error(format!(

@@ -19,10 +19,10 @@ use crate::instance::{error, Failure, Mode, Res, Version};
 
 type Instance = crate::instance::Instance<crate::Selected>;
 type Snapshot = crate::snapshot::Snapshot<crate::Selected>;
+use crate::fmu_plant::FmuPlant;
 use crate::logger::{Category, Logger, Sink, Status};
 use crate::resource;
 use crate::snapshot;
-use crate::fmu_plant::FmuPlant;
 
 /// This build's token.
 const TOKEN: &str = <crate::Selected as FmuPlant>::TOKEN;

@@ -9,6 +9,13 @@
 
 use crate::variables::{Unit, Variable};
 
+/// Inputs, parameters and outputs of plant `P`, as serialized together.
+pub type ValuesOf<P> = (
+    <P as FmuPlant>::Inputs,
+    <P as FmuPlant>::Params,
+    <P as FmuPlant>::Outputs,
+);
+
 /// A plant behind the FMI interface.
 pub trait FmuPlant: Sized + Clone + core::fmt::Debug {
     /// Input values in FMU units.
@@ -59,11 +66,9 @@ pub trait FmuPlant: Sized + Clone + core::fmt::Debug {
     /// Value of Real variable `vr` (not time), `None` if it has no Real getter.
     fn get_real(u: &Self::Inputs, p: &Self::Params, o: &Self::Outputs, vr: u32) -> Option<f64>;
     /// Value of Integer variable `vr`, `None` if it has no Integer getter.
-    fn get_integer(u: &Self::Inputs, p: &Self::Params, o: &Self::Outputs, vr: u32)
-        -> Option<i32>;
+    fn get_integer(u: &Self::Inputs, p: &Self::Params, o: &Self::Outputs, vr: u32) -> Option<i32>;
     /// Store the finite Real `x` into settable variable `vr`, or say why it is refused.
-    fn set_real(u: &mut Self::Inputs, p: &mut Self::Params, vr: u32, x: f64)
-        -> Result<(), String>;
+    fn set_real(u: &mut Self::Inputs, p: &mut Self::Params, vr: u32, x: f64) -> Result<(), String>;
     /// Store Integer `x` into settable variable `vr`, or say why it is refused.
     fn set_integer(p: &mut Self::Params, vr: u32, x: i32) -> Result<(), String>;
     /// XML start value of a `Start::FromModel` variable.
@@ -78,7 +83,7 @@ pub trait FmuPlant: Sized + Clone + core::fmt::Debug {
     /// Append inputs, parameters and outputs, little-endian, no pointers.
     fn encode_values(u: &Self::Inputs, p: &Self::Params, o: &Self::Outputs, b: &mut Vec<u8>);
     /// Inverse of [`FmuPlant::encode_values`] on exactly `VALUES_LEN` bytes.
-    fn decode_values(b: &[u8]) -> Result<(Self::Inputs, Self::Params, Self::Outputs), String>;
+    fn decode_values(b: &[u8]) -> Result<ValuesOf<Self>, String>;
     /// Fixed length of [`FmuPlant::encode_state`].
     const STATE_LEN: usize;
     /// The dynamic state as bytes, no pointers.

@@ -7,8 +7,8 @@
 //! anything: setters validate every value before they store any, and a step works on a copy
 //! of the state that is committed only on success.
 
-use crate::logger::{Category, Logger, Status};
 use crate::fmu_plant::FmuPlant;
+use crate::logger::{Category, Logger, Status};
 use crate::resource::ResourceLocation;
 use crate::variables::{self, Causality, VarType, Variability};
 
@@ -440,11 +440,10 @@ impl<P: FmuPlant> Instance<P> {
                     var.name
                 ));
             }
-            P::set_real(&mut inputs, &mut params, r, x)
-                .map_err(|m| Failure {
-                    status: Status::Error,
-                    message: format!("{} = {x} rejected: {m}", var.name),
-                })?;
+            P::set_real(&mut inputs, &mut params, r, x).map_err(|m| Failure {
+                status: Status::Error,
+                message: format!("{} = {x} rejected: {m}", var.name),
+            })?;
         }
         self.commit(inputs, params)
     }

@@ -235,7 +235,12 @@ pub fn fmi3_of<P: FmuPlant>() -> String {
             VarType::Real => "Float64",
             VarType::Integer => "Int32",
         };
-        let _ = writeln!(s, "    <{ty} {}{}/>", common_attrs::<P>(v), type_attrs::<P>(v, &p));
+        let _ = writeln!(
+            s,
+            "    <{ty} {}{}/>",
+            common_attrs::<P>(v),
+            type_attrs::<P>(v, &p)
+        );
     }
     s.push_str("  </ModelVariables>\n  <ModelStructure>\n");
     for v in P::VARIABLES

@@ -27,3 +27,15 @@ fn token_is_a_guid_and_in_both_files() {
     assert!(hialpha_fmu::model_description::fmi2().contains(&format!("guid=\"{t}\"")));
     assert!(hialpha_fmu::model_description::fmi3().contains(&format!("instantiationToken=\"{t}\"")));
 }
+
+#[test]
+fn aircraft_token_is_its_own_and_in_both_files() {
+    use hialpha_fmu::aircraft_plant::Plant;
+    use hialpha_fmu::model_description::{fmi2_of, fmi3_of};
+    let t = hialpha_fmu::token::AIRCRAFT_TOKEN;
+    assert_eq!(t.len(), 38);
+    assert_ne!(t, hialpha_fmu::token::TOKEN);
+    assert!(fmi2_of::<Plant>().contains(&format!("guid=\"{t}\"")));
+    assert!(fmi3_of::<Plant>().contains(&format!("instantiationToken=\"{t}\"")));
+    assert!(fmi2_of::<Plant>().contains("modelIdentifier=\"hialpha_aircraft\""));
+}

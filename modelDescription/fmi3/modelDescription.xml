@@ -3,7 +3,7 @@
 <fmiModelDescription
   fmiVersion="3.0"
   modelName="hialpha_aero"
-  instantiationToken="{3da1e6ef-ce3a-642f-6cd0-4ff279045645}"
+  instantiationToken="{83a5e71f-655d-a923-456d-004dbd1eaff4}"
   description="Unsteady aerodynamic coefficients (cl, cd, cm) at high angles of attack from hialpha-core: quasi-steady, Goman-Khrabrov separation lag, neural networks"
   generationTool="hialpha-fmu 0.1.0"
   variableNamingConvention="flat">

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# FMU stage: build both FMUs with `cargo xtask fmu`, run the Python tests (fmpy from the
+# FMU stage: build the FMUs (hialpha_aero and hialpha_aircraft, FMI 2.0 and 3.0) with `cargo xtask fmu`, run the Python tests (fmpy from the
 # repo's .venv) against them, and check 10 000 instantiate/free cycles under valgrind.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/../.."
@@ -26,17 +26,30 @@ export HIALPHA_FMU_DIR="$target/fmu"
 export HIALPHA_FMU_TOOL="$target/release/hialpha-fmu-tool"
 
 echo "30-fmu: Python tests (fmpy $("$py" -c 'import fmpy; print(fmpy.__version__)'))"
-(cd tests/fmu && "../../$py" -m unittest -v test_validate test_simulate test_instances_state test_c_api test_readme_example)
+(cd tests/fmu && "../../$py" -m unittest -v test_validate test_simulate test_instances_state test_c_api test_readme_example test_aircraft)
 
 echo "30-fmu: FMU of a user model.rs"
 (cd tests/fmu && HIALPHA_FMU_DIR="$user" HIALPHA_FMU_TOOL="$user/hialpha-fmu-tool" HIALPHA_USER_MODEL_TAU1="$tau1" \
   HIALPHA_DEFAULT_FMU_DIR="$target/fmu" "../../$py" -m unittest -v test_user_model)
 
-echo "30-fmu: 10 000 instantiate/free cycles under valgrind"
+echo "30-fmu: instantiate/free cycles under valgrind (10 000 aero, 1 000 aircraft: each trims)"
 driver="$target/fmu/fmu_driver"
 cc -O2 -Wall -Wextra -Werror -o "$driver" tests/fmu/fmu_driver.c -ldl -lm
-token=$("$HIALPHA_FMU_TOOL" token)
-valgrind --quiet --leak-check=full --show-leak-kinds=definite,indirect,possible \
-  --errors-for-leak-kinds=definite,indirect,possible --error-exitcode=9 \
-  "$driver" leak "$target/release/libhialpha_fmu.so" "$token" 10000
+# The binaries as packaged (target/release holds whichever plant was built last).
+so_dir="$target/fmu/so"
+"$py" - "$target/fmu" "$so_dir" <<'PY'
+import sys, zipfile, pathlib
+src, dst = pathlib.Path(sys.argv[1]), pathlib.Path(sys.argv[2])
+dst.mkdir(parents=True, exist_ok=True)
+for name in ["hialpha_aero", "hialpha_aircraft"]:
+    with zipfile.ZipFile(src / f"{name}.fmu") as z:
+        (dst / f"{name}.so").write_bytes(z.read(f"binaries/linux64/{name}.so"))
+PY
+for plant in aero:10000 aircraft:1000; do
+  name=${plant%%:*}; n=${plant##*:}
+  token=$("$HIALPHA_FMU_TOOL" token "$name")
+  valgrind --quiet --leak-check=full --show-leak-kinds=definite,indirect,possible \
+    --errors-for-leak-kinds=definite,indirect,possible --error-exitcode=9 \
+    "$driver" leak "$so_dir/hialpha_$name.so" "$token" "$n"
+done
 echo "30-fmu: ok"

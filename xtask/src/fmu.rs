@@ -174,8 +174,14 @@ pub fn build_fmus(args: &[String]) -> Result<()> {
         for (rel, xml) in [
             ("modelDescription/fmi2/modelDescription.xml", &xml2),
             ("modelDescription/fmi3/modelDescription.xml", &xml3),
-            ("modelDescription/aircraft/fmi2/modelDescription.xml", &axml2),
-            ("modelDescription/aircraft/fmi3/modelDescription.xml", &axml3),
+            (
+                "modelDescription/aircraft/fmi2/modelDescription.xml",
+                &axml2,
+            ),
+            (
+                "modelDescription/aircraft/fmi3/modelDescription.xml",
+                &axml3,
+            ),
         ] {
             let committed = std::fs::read_to_string(workspace_root().join(rel)).unwrap_or_default();
             if &committed != xml {

@@ -6,7 +6,7 @@
 //!   [--trim-altitude-m X]` flies the core's aircraft directly: trims, then reads CSV rows
 //!   `dt_s,elevator_deg,aileron_deg,rudder_deg,throttle` (the first with dt_s = 0: the trim
 //!   point) and prints the trajectory columns per row (see `hialpha_fmu::aircraft_reference`).
-//! - `hialpha-fmu-tool token` prints the GUID / instantiationToken.
+//! - `hialpha-fmu-tool token [aero|aircraft]` prints the GUID / instantiationToken.
 //! - `hialpha-fmu-tool kinds` prints the model kinds the compiled-in set provides.
 //! - `hialpha-fmu-tool reference [--model K] [--tau1 X] [--tau2 X] [--reference-length-m X]`
 //!   simulates through the core directly (not through the FMU code): reads CSV rows
@@ -45,7 +45,11 @@ fn run(args: &[String]) -> Result<(), String> {
             Ok(())
         }
         Some("token") => {
-            println!("{}", hialpha_fmu::token::TOKEN);
+            match args.get(1).map(String::as_str) {
+                None | Some("aero") => println!("{}", hialpha_fmu::token::TOKEN),
+                Some("aircraft") => println!("{}", hialpha_fmu::token::AIRCRAFT_TOKEN),
+                Some(p) => return Err(format!("token: unknown plant {p} (aero|aircraft)")),
+            }
             Ok(())
         }
         Some("reference") => reference(&args[1..]),
