@@ -31,7 +31,14 @@
 //! [`fmu_plant::FmuPlant`], and the feature only chooses which plant the exported C
 //! functions drive ([`Selected`]). Both plants are compiled (and tested) in every build.
 //!
-//! # Layout
+//! Aircraft FMU: inputs `elevator_deg`, `aileron_deg`, `rudder_deg`, `throttle` (0..1);
+//! outputs `airspeed_m_s`, `alpha_deg`, `beta_deg`, `p_deg_s`, `q_deg_s`, `r_deg_s`,
+//! `phi_deg`, `theta_deg`, `psi_deg`, `north_m`, `east_m`, `altitude_m`, `nz`,
+//! `trim_elevator_deg`, `trim_throttle`, `status_flags`; fixed parameters
+//! `trim_airspeed_m_s`, `trim_altitude_m`, `aero_model` (0 quasi_steady, 1 unsteady). A
+//! communication step `h` is integrated exactly in `ceil(h / 5 ms)` equal RK4 sub-steps of the
+//! core (see [`aircraft_plant`]); it starts trimmed in level flight.
+//!
 //! [`variables`] (the one variable table), [`plant`] (the only code that calls the core),
 //! [`model_set`] (default or user model), [`instance`] (state machine and values),
 //! [`snapshot`] (FMU states), [`boundary`] (the panic boundary), [`fmi2`] / [`fmi3`] (the
