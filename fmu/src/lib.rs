@@ -24,17 +24,35 @@
 //! value reference, NULL pointer) returns fmiError with a logged reason and changes nothing;
 //! the instance stays usable. A panic (a bug) is caught at the boundary and returns fmiFatal.
 //!
-//! # Layout
+//! # Two FMUs from one machinery
+//! The same crate builds the aircraft FMU `hialpha_aircraft` (6-DOF agile fighter; see
+//! [`aircraft_plant`] and [`aircraft_variables`]) with the cargo feature `aircraft`: the
+//! state machine, getters/setters, FMU states, panic boundary and XML writer are generic over
+//! [`fmu_plant::FmuPlant`], and the feature only chooses which plant the exported C
+//! functions drive ([`Selected`]). Both plants are compiled (and tested) in every build.
+//!
+//! Aircraft FMU: inputs `elevator_deg`, `aileron_deg`, `rudder_deg`, `throttle` (0..1);
+//! outputs `airspeed_m_s`, `alpha_deg`, `beta_deg`, `p_deg_s`, `q_deg_s`, `r_deg_s`,
+//! `phi_deg`, `theta_deg`, `psi_deg`, `north_m`, `east_m`, `altitude_m`, `nz`,
+//! `trim_elevator_deg`, `trim_throttle`, `status_flags`; fixed parameters
+//! `trim_airspeed_m_s`, `trim_altitude_m`, `aero_model` (0 quasi_steady, 1 unsteady). A
+//! communication step `h` is integrated exactly in `ceil(h / 5 ms)` equal RK4 sub-steps of the
+//! core (see [`aircraft_plant`]); it starts trimmed in level flight.
+//!
 //! [`variables`] (the one variable table), [`plant`] (the only code that calls the core),
 //! [`model_set`] (default or user model), [`instance`] (state machine and values),
 //! [`snapshot`] (FMU states), [`boundary`] (the panic boundary), [`fmi2`] / [`fmi3`] (the
 //! exported C functions), [`model_description`] (XML generated from the table),
 //! [`reference`](mod@reference) (the core simulation the tests compare with).
 
+pub mod aircraft_plant;
+pub mod aircraft_reference;
+pub mod aircraft_variables;
 pub mod boundary;
 pub mod cargs;
 pub mod fmi2;
 pub mod fmi3;
+pub mod fmu_plant;
 pub mod instance;
 pub mod logger;
 pub mod model_description;
@@ -45,3 +63,11 @@ pub mod resource;
 pub mod snapshot;
 pub mod token;
 pub mod variables;
+
+/// The plant the exported FMI functions drive: the aerodynamic model (`hialpha_aero`).
+#[cfg(not(feature = "aircraft"))]
+pub type Selected = plant::Plant;
+
+/// The plant the exported FMI functions drive: the 6-DOF aircraft (`hialpha_aircraft`).
+#[cfg(feature = "aircraft")]
+pub type Selected = aircraft_plant::Plant;
