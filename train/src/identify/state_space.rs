@@ -643,8 +643,11 @@ mod tests {
             let fm = total(&su, &tm, &runs, false, false).sse;
             let fd = (fp - fm) / (2.0 * h) / 2.0; // d(sse)/dtheta = 2 J'r
             let an = acc.jtr[m];
+            // tau2 moves the forcing's argument across the table's nodes, where the
+            // piecewise-linear x0 has kinks: central differences are then good to ~1e-3
+            let tol = if m == 3 { 1e-3 } else { 1e-4 };
             assert!(
-                (fd - an).abs() <= 1e-4 * an.abs().max(1.0),
+                (fd - an).abs() <= tol * an.abs().max(1.0),
                 "param {m}: fd {fd} analytic {an}"
             );
         }
