@@ -33,13 +33,17 @@ for pkg_dir in core ffi fmu train; do
   ls "$pkg_dir"/benches/*.rs >/dev/null 2>&1 || continue
   pkg=$(sed -n 's/^name = "\(.*\)"$/\1/p' "$pkg_dir/Cargo.toml" | head -1)
   echo "--- $pkg"
-  # Only the bench targets, named one by one (the library's unit-test harness, which
-  # `--benches` would include, rejects criterion's options).
-  targets=()
-  for f in "$pkg_dir"/benches/*.rs; do targets+=(--bench "$(basename "$f" .rs)"); done
-  if ! cargo bench --locked -p "$pkg" "${targets[@]}" -- "${crit_args[@]}"; then
-    failed+=("criterion $pkg")
-  fi
+  # Each bench target on its own (the library's unit-test harness, which `--benches` would
+  # include, rejects criterion's options); the options go only to criterion benches (a
+  # harness = false bench of its own, like train's lm_peer, takes none).
+  for f in "$pkg_dir"/benches/*.rs; do
+    b=$(basename "$f" .rs)
+    args=()
+    if grep -q 'criterion_main!' "$f"; then args=("${crit_args[@]}"); fi
+    if ! cargo bench --locked -p "$pkg" --bench "$b" -- "${args[@]}"; then
+      failed+=("bench $pkg/$b")
+    fi
+  done
 done
 
 echo
