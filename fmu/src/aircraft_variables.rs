@@ -2,7 +2,7 @@
 //! the types and [`crate::aircraft_plant`] for the semantics). Both modelDescription.xml
 //! files, the getters and setters and the rules for setting derive from [`VARIABLES`].
 
-use crate::variables::{Causality, Start, Unit, VarType, Variability, Variable};
+use crate::variables::{Causality, Start, VarType, Variability, Variable};
 
 /// Value references, named (= indices in [`VARIABLES`]).
 pub mod vr {
@@ -348,44 +348,8 @@ pub const VARIABLES: [Variable; 24] = [
     },
 ];
 
-/// Every unit a variable uses (exponents of m, s, rad and the factor to SI).
-pub const UNITS: [Unit; 5] = [
-    Unit {
-        name: "s",
-        m: 0,
-        s: 1,
-        rad: 0,
-        factor: 1.0,
-    },
-    Unit {
-        name: "deg",
-        m: 0,
-        s: 0,
-        rad: 1,
-        factor: core::f64::consts::PI / 180.0,
-    },
-    Unit {
-        name: "deg/s",
-        m: 0,
-        s: -1,
-        rad: 1,
-        factor: core::f64::consts::PI / 180.0,
-    },
-    Unit {
-        name: "m/s",
-        m: 1,
-        s: -1,
-        rad: 0,
-        factor: 1.0,
-    },
-    Unit {
-        name: "m",
-        m: 1,
-        s: 0,
-        rad: 0,
-        factor: 1.0,
-    },
-];
+/// The aircraft uses exactly the aero FMU's units (s, deg, deg/s, m/s, m): one table serves both.
+pub use crate::variables::UNITS;
 
 #[cfg(test)]
 mod tests {
