@@ -1,5 +1,6 @@
 /*
- * hialpha.h - C API of hialpha's unsteady aerodynamic models (high angles of attack).
+ * hialpha.h - C API of hialpha's unsteady aerodynamic models (high angles of attack) and of
+ *             its six-degree-of-freedom aircraft.
  *
  * WHAT IT DOES
  *   A model handle computes the lift, drag and pitching-moment coefficients (cl, cd, cm) and
@@ -27,6 +28,21 @@
  *   State snapshots (hialpha_aero_get_snapshot/_set_snapshot) save and restore a model's
  *   state as plain bytes, e.g. for rewinding a simulation.
  *
+ * THE AIRCRAFT (hialpha_aircraft_*, double precision)
+ *   A six-degree-of-freedom agile fighter (strip aerodynamics with quasi-steady or
+ *   Goman-Khrabrov unsteady strips, engine with spool dynamics and fuel delay, store release),
+ *   flown by fixed RK4 steps exactly as `hialpha simulate` and the hialpha_aircraft FMU fly it:
+ *   1. hialpha_aircraft_create(HIALPHA_AIRCRAFT_AERO_UNSTEADY, &ac) (or _init into your
+ *      storage of HIALPHA_AIRCRAFT_STORAGE_MAX_SIZE bytes).
+ *   2. hialpha_aircraft_trim_level(ac, airspeed_m_s, altitude_m, heading_deg, stores) (or
+ *      _trim_turn, or _reset from any initial condition): the flight starts; the trim
+ *      controls are held (hialpha_aircraft_get_controls).
+ *   3. each step: hialpha_aircraft_set_controls(ac, elevator_deg, aileron_deg, rudder_deg,
+ *      throttle) when they change, hialpha_aircraft_step(ac, dt_s), then
+ *      hialpha_aircraft_get_output(ac, &out) for the trajectory (deg, deg/s, m, g).
+ *   4. hialpha_aircraft_destroy(ac) (or _deinit). Snapshots (_get_snapshot/_set_snapshot)
+ *      save and restore a flight; hialpha_aircraft_release_stores drops stores in flight.
+ *
  * UNITS AND SIGNS
  *   Angles in degrees and rates in degrees per second at this interface (names say so:
  *   alpha_deg, q_deg_s, canard_deg); airspeed in m/s; time in s; reference length in m;
@@ -50,7 +66,8 @@
  * LINKING
  *   Host: libhialpha_ffi.a (static; also link -lpthread -ldl -lm) or libhialpha_ffi.so.
  *   Cortex-M4F: the thumbv7em-none-eabihf libhialpha_ffi.a has the same functions except
- *   hialpha_aero_create/_destroy and hialpha_aero_f32_create/_destroy.
+ *   hialpha_aero_create/_destroy, hialpha_aero_f32_create/_destroy and
+ *   hialpha_aircraft_create/_destroy.
  */
 
 #ifndef HIALPHA_H
@@ -111,6 +128,25 @@
 // Size in bytes of a single-precision state snapshot (`hialpha_aero_f32_get_snapshot`).
 #define HIALPHA_AERO_F32_SNAPSHOT_SIZE 1179
 
+// Storage that fits an aircraft (`hialpha_aircraft_init`) on every supported target: a
+// static buffer of this many bytes aligned to `HIALPHA_AIRCRAFT_STORAGE_MAX_ALIGN`. The exact
+// need of this build is `hialpha_aircraft_storage_size()`.
+#define HIALPHA_AIRCRAFT_STORAGE_MAX_SIZE 16384
+
+// Alignment that satisfies an aircraft handle on every supported target (bytes).
+#define HIALPHA_AIRCRAFT_STORAGE_MAX_ALIGN 16
+
+// Size in bytes of an aircraft snapshot (`hialpha_aircraft_get_snapshot`).
+#define HIALPHA_AIRCRAFT_SNAPSHOT_SIZE 1080
+
+// Largest accepted step of `hialpha_aircraft_step` (s).
+#define HIALPHA_AIRCRAFT_MAX_STEP_S 0.05
+
+// Output flag of the aircraft: a guard limited the state (speed above 3000 m/s, a body rate
+// above 50 rad/s, the attitude quaternion re-normalised, or the spool speed outside
+// [0, 1.2]). The flight goes on, bounded, but is no longer physical.
+#define HIALPHA_FLAG_STATE_LIMITED (1 << 16)
+
 // An aerodynamic model instance in double precision: parameters, state and last outputs.
 // Opaque: create it with `hialpha_aero_create` (heap) or `hialpha_aero_init` (your storage),
 // use it through its pointer only, end it with `hialpha_aero_destroy` or
@@ -122,6 +158,13 @@ typedef struct HialphaAeroModel HialphaAeroModel;
 // use it through its pointer only, end it with `hialpha_aero_f32_destroy` or
 // `hialpha_aero_f32_deinit`.
 typedef struct HialphaAeroModelF32 HialphaAeroModelF32;
+
+// A flying aircraft: the built-in generic agile fighter (a MiG-29-class twin-engine fighter
+// with four wing store stations; data and sources in hialpha-core's `aircraft/data.rs`), its
+// flight state and the controls it holds. Opaque: create it with `hialpha_aircraft_create`
+// (heap) or `hialpha_aircraft_init` (your storage), end it with `hialpha_aircraft_destroy`
+// or `hialpha_aircraft_deinit`.
+typedef struct HialphaAircraft HialphaAircraft;
 
 // Result of a call: `HIALPHA_OK` (0) or one of the `HIALPHA_ERR_*` codes (all positive).
 // Turn one into text with `hialpha_status_message`.
@@ -164,6 +207,111 @@ typedef struct HialphaAeroOutputF32 {
     uint32_t flags;
 } HialphaAeroOutputF32;
 
+// Aerodynamic model of the aircraft's strips: one of the `HIALPHA_AIRCRAFT_AERO_*` values.
+typedef int32_t HialphaAircraftAeroMode;
+
+// A flight condition to start from (`hialpha_aircraft_reset`). Axes: body x forward, y right,
+// z down; earth axes north, east, down (altitude = -down).
+typedef struct HialphaAircraftInitialCondition {
+    // True airspeed (m/s, >= 0).
+    double airspeed_m_s;
+    // Angle of attack (deg, positive nose up relative to the airspeed).
+    double alpha_deg;
+    // Sideslip (deg, positive wind from the right).
+    double beta_deg;
+    // Body roll rate (deg/s, positive right wing down).
+    double p_deg_s;
+    // Body pitch rate (deg/s, positive nose up).
+    double q_deg_s;
+    // Body yaw rate (deg/s, positive nose right).
+    double r_deg_s;
+    // Bank angle (deg).
+    double phi_deg;
+    // Pitch attitude (deg).
+    double theta_deg;
+    // Heading (deg, 0 north, 90 east).
+    double psi_deg;
+    // Position north (m).
+    double north_m;
+    // Position east (m).
+    double east_m;
+    // Altitude (m).
+    double altitude_m;
+    // Stores attached: bit i set = store station i carries its store (0 = clean). Stations:
+    // 0 left outer, 1 left inner, 2 right outer, 3 right inner (500 kg each).
+    uint32_t stores_attached;
+} HialphaAircraftInitialCondition;
+
+// The pilot's controls. Deflections in degrees; they are limited to their travel when
+// applied (elevator -35 .. +15, aileron and rudder -25 .. +25), the throttle to 0 .. 1.
+typedef struct HialphaAircraftControls {
+    // Elevator (stabilator) deflection (deg), positive trailing edge down (pitches nose down).
+    double elevator_deg;
+    // Aileron deflection (deg), positive rolls right.
+    double aileron_deg;
+    // Rudder deflection (deg), positive yaws the nose right.
+    double rudder_deg;
+    // Power lever: 0 idle .. 1 full afterburner (dimensionless).
+    double throttle;
+} HialphaAircraftControls;
+
+// What the aircraft reports at the current state: the columns of `hialpha simulate`'s
+// trajectory.csv, in that order.
+typedef struct HialphaAircraftOutput {
+    // Time since the trim or reset (s).
+    double t_s;
+    // True airspeed (m/s).
+    double airspeed_m_s;
+    // Angle of attack (deg, -180 .. 180).
+    double alpha_deg;
+    // Sideslip (deg, -90 .. 90).
+    double beta_deg;
+    // Body roll rate (deg/s).
+    double p_deg_s;
+    // Body pitch rate (deg/s).
+    double q_deg_s;
+    // Body yaw rate (deg/s).
+    double r_deg_s;
+    // Bank (deg).
+    double phi_deg;
+    // Pitch attitude (deg).
+    double theta_deg;
+    // Heading (deg).
+    double psi_deg;
+    // Position north (m).
+    double north_m;
+    // Position east (m).
+    double east_m;
+    // Altitude (m).
+    double altitude_m;
+    // Normal load factor (g): -(aerodynamic + thrust force along body z) / (m g); 1 in level
+    // flight at small alpha, positive pulling up.
+    double nz;
+    // Elevator applied (deg, after its limits).
+    double elevator_deg;
+    // Aileron applied (deg, after its limits).
+    double aileron_deg;
+    // Rudder applied (deg, after its limits).
+    double rudder_deg;
+    // Throttle applied (0 .. 1).
+    double throttle;
+    // Thrust of the engines (N).
+    double thrust_n;
+    // Relative spool speed of the engines (1 = full).
+    double spool;
+    // Fuel flow commanded by the throttle now (kg/s); the engine sees it 0.1 s later.
+    double fuel_flow_kg_s;
+    // Mach number.
+    double mach;
+    // Mass with the stores attached (kg).
+    double mass_kg;
+    // Mean separation variable of the wing strips: 1 attached flow .. 0 fully separated.
+    double wing_separation;
+    // Bitwise OR of `HIALPHA_FLAG_*` of the last step and of this evaluation (0 = nothing
+    // to report).
+    uint32_t flags;
+} HialphaAircraftOutput;
+
 // The call succeeded.
 #define HIALPHA_OK 0
 
@@ -178,7 +326,8 @@ typedef struct HialphaAeroOutputF32 {
 // last outputs are exactly as they were before the call.
 #define HIALPHA_ERR_INVALID_STEP_SIZE 3
 
-// The model kind is not one of the `HIALPHA_MODEL_*` values.
+// The model kind is not one of the `HIALPHA_MODEL_*` values (for an aircraft: the
+// aerodynamic mode is not one of the `HIALPHA_AIRCRAFT_AERO_*` values).
 #define HIALPHA_ERR_INVALID_MODEL_KIND 4
 
 // The model kind is valid but the model set built into this library does not provide it.
@@ -224,6 +373,18 @@ typedef struct HialphaAeroOutputF32 {
 // the handle involved should be destroyed.
 #define HIALPHA_ERR_INTERNAL 15
 
+// Aircraft trim: no steady flight was found at the requested condition within the control
+// limits (too slow to fly, too fast for the engine, or a turn too tight). The aircraft is
+// unchanged.
+#define HIALPHA_ERR_TRIM_FAILED 16
+
+// Aircraft: a store mask names a store station the aircraft does not have (bit i set with
+// i >= the count `hialpha_aircraft_store_count` gives). Nothing was changed.
+#define HIALPHA_ERR_INVALID_STORES 17
+
+// The largest status code this library defines (codes are 0 ..= HIALPHA_STATUS_MAX).
+#define HIALPHA_STATUS_MAX HIALPHA_ERR_INVALID_STORES
+
 // Quasi-steady derivative model: C = C_static(alpha) + C_q(alpha) q_hat +
 // C_alphadot(alpha) alphadot_hat, with q_hat = q c / (2 V) (no internal lag state).
 #define HIALPHA_MODEL_QUASI_STEADY 0
@@ -245,6 +406,14 @@ typedef struct HialphaAeroOutputF32 {
 
 // Number of model kinds: valid kinds are 0 .. HIALPHA_MODEL_KIND_COUNT - 1.
 #define HIALPHA_MODEL_KIND_COUNT 5
+
+// Quasi-steady strips: every wing, tail and fin strip follows its static polar at once
+// (separation x = x0(local angle of attack)).
+#define HIALPHA_AIRCRAFT_AERO_QUASI_STEADY 0
+
+// Unsteady strips: each strip's separation point follows the Goman-Khrabrov lag
+// tau1 dx/dt + x = x0(alpha - tau2 dalpha/dt) (the model that matters in the Cobra or a spin).
+#define HIALPHA_AIRCRAFT_AERO_UNSTEADY 1
 
 #ifdef __cplusplus
 extern "C" {
@@ -687,6 +856,235 @@ HialphaStatus hialpha_aero_f32_get_snapshot(const struct HialphaAeroModelF32 *mo
 // # Safety
 // `model` NULL or a live handle; `buf` NULL or valid for reads of `buf_size` bytes.
 HialphaStatus hialpha_aero_f32_set_snapshot(struct HialphaAeroModelF32 *model,
+                                            const uint8_t *buf,
+                                            size_t buf_size);
+
+// Size in bytes of the storage `hialpha_aircraft_init` needs. Fixed for a given library
+// build and target; at most `HIALPHA_AIRCRAFT_STORAGE_MAX_SIZE`.
+size_t hialpha_aircraft_storage_size(void);
+
+// Alignment in bytes the storage given to `hialpha_aircraft_init` must have (a power of two,
+// at most `HIALPHA_AIRCRAFT_STORAGE_MAX_ALIGN`).
+size_t hialpha_aircraft_storage_align(void);
+
+// Build an aircraft with strips of `aero_mode` (a `HIALPHA_AIRCRAFT_AERO_*` value) in
+// storage you provide: no heap is used. `storage` must hold at least
+// `hialpha_aircraft_storage_size()` bytes (`storage_size` says how many it holds) aligned to
+// `hialpha_aircraft_storage_align()`; a static buffer of `HIALPHA_AIRCRAFT_STORAGE_MAX_SIZE`
+// bytes aligned to `HIALPHA_AIRCRAFT_STORAGE_MAX_ALIGN` always fits. On success
+// `*out_aircraft` points into `storage` (keep it alive and unmoved; end with
+// `hialpha_aircraft_deinit`). The aircraft has no flight state yet: trim it
+// (`hialpha_aircraft_trim_level`/`_trim_turn`) or reset it before anything else.
+//
+// Errors: `HIALPHA_ERR_NULL_POINTER` (storage or out_aircraft NULL),
+// `HIALPHA_ERR_STORAGE_TOO_SMALL`, `HIALPHA_ERR_STORAGE_MISALIGNED`,
+// `HIALPHA_ERR_INVALID_MODEL_KIND` (aero_mode not a `HIALPHA_AIRCRAFT_AERO_*` value). On
+// error `*out_aircraft` is set to NULL (if out_aircraft is not NULL) and the storage is not
+// written.
+//
+// # Safety
+// `storage` must be valid for writes of `storage_size` bytes; `out_aircraft` for a write.
+HialphaStatus hialpha_aircraft_init(HialphaAircraftAeroMode aero_mode,
+                                    void *storage,
+                                    size_t storage_size,
+                                    struct HialphaAircraft **out_aircraft);
+
+// End an aircraft made by `hialpha_aircraft_init`: the handle becomes invalid (later calls
+// return `HIALPHA_ERR_INVALID_HANDLE` as long as the storage is not reused) and the storage
+// is yours again.
+//
+// Errors: `HIALPHA_ERR_NULL_POINTER`, `HIALPHA_ERR_INVALID_HANDLE`,
+// `HIALPHA_ERR_WRONG_ALLOCATION` (it came from `hialpha_aircraft_create`: use
+// `hialpha_aircraft_destroy`).
+//
+// # Safety
+// `aircraft` must be NULL or a pointer from `hialpha_aircraft_init`/`_create`.
+HialphaStatus hialpha_aircraft_deinit(struct HialphaAircraft *aircraft);
+
+// Allocate an aircraft with strips of `aero_mode` (a `HIALPHA_AIRCRAFT_AERO_*` value) on the
+// heap. It has no flight state yet: trim or reset it first; free it with
+// `hialpha_aircraft_destroy`. Hosted builds only (the thumbv7em library has no heap: use
+// `hialpha_aircraft_init`).
+//
+// Errors: `HIALPHA_ERR_NULL_POINTER` (out_aircraft NULL), `HIALPHA_ERR_INVALID_MODEL_KIND`,
+// `HIALPHA_ERR_OUT_OF_MEMORY`. On error `*out_aircraft` is set to NULL (if not NULL).
+//
+// # Safety
+// `out_aircraft` must be NULL or valid for a write.
+HialphaStatus hialpha_aircraft_create(HialphaAircraftAeroMode aero_mode,
+                                      struct HialphaAircraft **out_aircraft);
+
+// Free an aircraft made by `hialpha_aircraft_create`. The pointer is invalid afterwards.
+//
+// Errors: `HIALPHA_ERR_NULL_POINTER`, `HIALPHA_ERR_INVALID_HANDLE`,
+// `HIALPHA_ERR_WRONG_ALLOCATION` (it lives in your storage: use `hialpha_aircraft_deinit`).
+// Hosted builds only.
+//
+// # Safety
+// `aircraft` must be NULL or a pointer from `hialpha_aircraft_create`/`_init` that was not
+// destroyed yet.
+HialphaStatus hialpha_aircraft_destroy(struct HialphaAircraft *aircraft);
+
+// Write the aircraft's aerodynamic mode (a `HIALPHA_AIRCRAFT_AERO_*` value) to `*out_mode`.
+//
+// Errors: `HIALPHA_ERR_NULL_POINTER`, `HIALPHA_ERR_INVALID_HANDLE`.
+//
+// # Safety
+// `aircraft` NULL or a live handle; `out_mode` NULL or valid for a write.
+HialphaStatus hialpha_aircraft_aero_mode(const struct HialphaAircraft *aircraft,
+                                         HialphaAircraftAeroMode *out_mode);
+
+// Write the number of store stations (4 for the built-in fighter) to `*out_count`: store
+// masks may use bits 0 .. count - 1.
+//
+// Errors: `HIALPHA_ERR_NULL_POINTER`, `HIALPHA_ERR_INVALID_HANDLE`.
+//
+// # Safety
+// `aircraft` NULL or a live handle; `out_count` NULL or valid for a write.
+HialphaStatus hialpha_aircraft_store_count(const struct HialphaAircraft *aircraft,
+                                           uint32_t *out_count);
+
+// Trim the aircraft in steady wings-level flight (flight-path angle 0, no sideslip) at
+// `airspeed_m_s` (m/s), `altitude_m` (m), heading `heading_deg` (deg, 0 north), with the
+// stores of `stores_attached` (bit i = station i, see `HialphaAircraftInitialCondition`):
+// solves for alpha, elevator and throttle (Newton's method on the equilibrium). The flight
+// starts there at t = 0, position north = east = 0, every strip's separation and the engine
+// in equilibrium, and the trim controls become the held controls (read them with
+// `hialpha_aircraft_get_controls`). The built-in fighter trims from about 90 m/s to 300 m/s
+// at 3000 m.
+//
+// Errors: `HIALPHA_ERR_NULL_POINTER`, `HIALPHA_ERR_INVALID_HANDLE`,
+// `HIALPHA_ERR_NON_FINITE_INPUT`, `HIALPHA_ERR_INVALID_STORES`, `HIALPHA_ERR_TRIM_FAILED`
+// (no trim there). On any error the aircraft is unchanged.
+//
+// # Safety
+// `aircraft` NULL or a live handle from create/init.
+HialphaStatus hialpha_aircraft_trim_level(struct HialphaAircraft *aircraft,
+                                          double airspeed_m_s,
+                                          double altitude_m,
+                                          double heading_deg,
+                                          uint32_t stores_attached);
+
+// Trim the aircraft in a steady coordinated level turn at `turn_rate_deg_s` (deg/s,
+// positive to the right), zero sideslip, heading 0 at the start: solves for alpha, bank and
+// all four controls. Otherwise as `hialpha_aircraft_trim_level`.
+//
+// # Safety
+// `aircraft` NULL or a live handle from create/init.
+HialphaStatus hialpha_aircraft_trim_turn(struct HialphaAircraft *aircraft,
+                                         double airspeed_m_s,
+                                         double altitude_m,
+                                         double turn_rate_deg_s,
+                                         uint32_t stores_attached);
+
+// Start the flight at `*initial` (any attitude and rates; not necessarily in equilibrium)
+// with `*controls` held: every strip's separation and the engine start in equilibrium for
+// that flow and throttle, the time at 0.
+//
+// Errors: `HIALPHA_ERR_NULL_POINTER`, `HIALPHA_ERR_INVALID_HANDLE`,
+// `HIALPHA_ERR_NON_FINITE_INPUT` (a NaN or infinite field), `HIALPHA_ERR_INVALID_STORES`.
+// On any error the aircraft is unchanged.
+//
+// # Safety
+// `aircraft` NULL or a live handle; `initial` and `controls` NULL or valid for a read.
+HialphaStatus hialpha_aircraft_reset(struct HialphaAircraft *aircraft,
+                                     const struct HialphaAircraftInitialCondition *initial,
+                                     const struct HialphaAircraftControls *controls);
+
+// Set the controls the aircraft holds from the next step on (until set again): elevator,
+// aileron and rudder in degrees, throttle 0 .. 1 (signs and limits as
+// `HialphaAircraftControls`; values beyond the travel are limited when applied).
+//
+// Errors: `HIALPHA_ERR_NULL_POINTER`, `HIALPHA_ERR_INVALID_HANDLE`, `HIALPHA_ERR_NOT_RESET`
+// (no trim or reset yet: trimming sets the controls), `HIALPHA_ERR_NON_FINITE_INPUT` (the
+// held controls are unchanged).
+//
+// # Safety
+// `aircraft` NULL or a live handle from create/init.
+HialphaStatus hialpha_aircraft_set_controls(struct HialphaAircraft *aircraft,
+                                            double elevator_deg,
+                                            double aileron_deg,
+                                            double rudder_deg,
+                                            double throttle);
+
+// Copy the held controls, as commanded (before the limits; degrees converted back from the
+// radians held inside, so equal to what was set to within one rounding), to `*out`. After a
+// trim these are the trim controls.
+//
+// Errors: `HIALPHA_ERR_NULL_POINTER`, `HIALPHA_ERR_INVALID_HANDLE`, `HIALPHA_ERR_NOT_RESET`.
+//
+// # Safety
+// `aircraft` NULL or a live handle; `out` NULL or valid for a write.
+HialphaStatus hialpha_aircraft_get_controls(const struct HialphaAircraft *aircraft,
+                                            struct HialphaAircraftControls *out);
+
+// Advance the flight by one classical RK4 step of `dt_s` seconds with the held controls
+// (rigid body and engine by RK4, each strip's separation by its exact exponential update).
+// `dt_s` must be finite, > 0 and <= `HIALPHA_AIRCRAFT_MAX_STEP_S`; keep it constant in a
+// flight and >= 1.6 ms (the engine's 0.1 s fuel transport delay is a line of 64 steps; a
+// shorter step sets `HIALPHA_FLAG_DELAY_HISTORY_SHORT`). 5 ms is the step of the README's
+// scenarios. Read the new state with `hialpha_aircraft_get_output`.
+//
+// Errors: `HIALPHA_ERR_NULL_POINTER`, `HIALPHA_ERR_INVALID_HANDLE`, `HIALPHA_ERR_NOT_RESET`,
+// `HIALPHA_ERR_INVALID_STEP_SIZE`, `HIALPHA_ERR_NON_FINITE_INPUT` (the step would leave a
+// non-finite state). On any error the state is exactly as before the call.
+//
+// # Safety
+// `aircraft` NULL or a live handle from create/init.
+HialphaStatus hialpha_aircraft_step(struct HialphaAircraft *aircraft, double dt_s);
+
+// Release the stores of `mask` (bit i = station i; stores already gone are ignored): the
+// mass, centre of gravity and inertia jump to those of the remaining aircraft, whose motion
+// continues without a jump (its velocity and position are those of its own centre of
+// gravity). An asymmetric release leaves a rolling moment.
+//
+// Errors: `HIALPHA_ERR_NULL_POINTER`, `HIALPHA_ERR_INVALID_HANDLE`, `HIALPHA_ERR_NOT_RESET`,
+// `HIALPHA_ERR_INVALID_STORES` (nothing released).
+//
+// # Safety
+// `aircraft` NULL or a live handle from create/init.
+HialphaStatus hialpha_aircraft_release_stores(struct HialphaAircraft *aircraft, uint32_t mask);
+
+// Copy the outputs of the current state (after the last trim, reset, step, release or
+// snapshot restore) with the held controls to `*out`. Computed on demand (one force
+// evaluation, for the load factor), so reading costs nothing when you do not read.
+//
+// Errors: `HIALPHA_ERR_NULL_POINTER`, `HIALPHA_ERR_INVALID_HANDLE`, `HIALPHA_ERR_NOT_RESET`.
+//
+// # Safety
+// `aircraft` NULL or a live handle; `out` NULL or valid for a write.
+HialphaStatus hialpha_aircraft_get_output(const struct HialphaAircraft *aircraft,
+                                          struct HialphaAircraftOutput *out);
+
+// Size in bytes of an aircraft snapshot (equal to `HIALPHA_AIRCRAFT_SNAPSHOT_SIZE`, the same
+// on every target).
+size_t hialpha_aircraft_snapshot_size(void);
+
+// Save the flight (state, held controls, last step's flags) into `buf` (`buf_size` must
+// equal `HIALPHA_AIRCRAFT_SNAPSHOT_SIZE`). Plain little-endian bytes without pointers: they
+// can be stored and restored into any aircraft of the same aerodynamic mode, also in another
+// process or on another machine; restoring and stepping repeats the flight bit for bit.
+//
+// Errors: `HIALPHA_ERR_NULL_POINTER`, `HIALPHA_ERR_INVALID_HANDLE`, `HIALPHA_ERR_NOT_RESET`,
+// `HIALPHA_ERR_INVALID_SNAPSHOT` (wrong buf_size).
+//
+// # Safety
+// `aircraft` NULL or a live handle; `buf` NULL or valid for writes of `buf_size` bytes.
+HialphaStatus hialpha_aircraft_get_snapshot(const struct HialphaAircraft *aircraft,
+                                            uint8_t *buf,
+                                            size_t buf_size);
+
+// Restore a flight from a snapshot made by `hialpha_aircraft_get_snapshot` of an aircraft of
+// the same aerodynamic mode. The snapshot is fully validated first (size, format, mode,
+// stores, every number finite, canonical form); if it is rejected the aircraft is unchanged.
+// A restored aircraft counts as reset.
+//
+// Errors: `HIALPHA_ERR_NULL_POINTER`, `HIALPHA_ERR_INVALID_HANDLE`,
+// `HIALPHA_ERR_INVALID_SNAPSHOT`.
+//
+// # Safety
+// `aircraft` NULL or a live handle; `buf` NULL or valid for reads of `buf_size` bytes.
+HialphaStatus hialpha_aircraft_set_snapshot(struct HialphaAircraft *aircraft,
                                             const uint8_t *buf,
                                             size_t buf_size);
 

@@ -1,4 +1,5 @@
-//! hialpha-ffi: the C ABI of hialpha's aerodynamic models.
+//! hialpha-ffi: the C ABI of hialpha's aerodynamic models and of its six-degree-of-freedom
+//! aircraft.
 //!
 //! The header `include/hialpha.h` is generated from this crate by cbindgen (see
 //! `cbindgen.toml`) and committed; `tests/header_drift.rs` fails when it is stale. The text of
@@ -15,7 +16,8 @@
 #![warn(missing_docs)]
 
 // Declaration order is the order of the generated header (cbindgen follows it): the general
-// items first, then the double-precision API, then its single-precision twin. The blank lines
+// items first, then the double-precision API, then its single-precision twin, then the
+// aircraft. The blank lines
 // keep rustfmt from sorting the groups.
 mod version;
 
@@ -29,11 +31,16 @@ mod aero_f64;
 
 mod aero_f32;
 
+mod aircraft;
+
+mod aircraft_handle;
+mod aircraft_snapshot;
 mod guard;
 mod handle;
 
 pub use aero_f32::*;
 pub use aero_f64::*;
+pub use aircraft::*;
 pub use kinds::*;
 pub use limits::*;
 pub use status::*;

@@ -25,3 +25,18 @@ const _: () = {
     // The restore path re-serializes into a stack buffer of HIALPHA_AERO_SNAPSHOT_SIZE bytes.
     assert!(HIALPHA_AERO_F32_SNAPSHOT_SIZE <= HIALPHA_AERO_SNAPSHOT_SIZE);
 };
+
+/// Storage that fits an aircraft (`hialpha_aircraft_init`) on every supported target: a
+/// static buffer of this many bytes aligned to `HIALPHA_AIRCRAFT_STORAGE_MAX_ALIGN`. The exact
+/// need of this build is `hialpha_aircraft_storage_size()`.
+pub const HIALPHA_AIRCRAFT_STORAGE_MAX_SIZE: usize = 16384;
+/// Alignment that satisfies an aircraft handle on every supported target (bytes).
+pub const HIALPHA_AIRCRAFT_STORAGE_MAX_ALIGN: usize = 16;
+/// Size in bytes of an aircraft snapshot (`hialpha_aircraft_get_snapshot`).
+pub const HIALPHA_AIRCRAFT_SNAPSHOT_SIZE: usize = 1080;
+
+const _: () = {
+    assert!(crate::aircraft_handle::AircraftHandle::SIZE <= HIALPHA_AIRCRAFT_STORAGE_MAX_SIZE);
+    assert!(crate::aircraft_handle::AircraftHandle::ALIGN <= HIALPHA_AIRCRAFT_STORAGE_MAX_ALIGN);
+    assert!(crate::aircraft_snapshot::LEN == HIALPHA_AIRCRAFT_SNAPSHOT_SIZE);
+};

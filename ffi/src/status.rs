@@ -20,7 +20,8 @@ pub const HIALPHA_ERR_NON_FINITE_INPUT: HialphaStatus = 2;
 /// The step size `dt_s` was not a finite number greater than zero. The model state and the
 /// last outputs are exactly as they were before the call.
 pub const HIALPHA_ERR_INVALID_STEP_SIZE: HialphaStatus = 3;
-/// The model kind is not one of the `HIALPHA_MODEL_*` values.
+/// The model kind is not one of the `HIALPHA_MODEL_*` values (for an aircraft: the
+/// aerodynamic mode is not one of the `HIALPHA_AIRCRAFT_AERO_*` values).
 pub const HIALPHA_ERR_INVALID_MODEL_KIND: HialphaStatus = 4;
 /// The model kind is valid but the model set built into this library does not provide it.
 pub const HIALPHA_ERR_MODEL_UNAVAILABLE: HialphaStatus = 5;
@@ -54,6 +55,15 @@ pub const HIALPHA_ERR_OUT_OF_MEMORY: HialphaStatus = 14;
 /// An internal error (a Rust panic) was caught at the boundary. This is a bug in hialpha;
 /// the handle involved should be destroyed.
 pub const HIALPHA_ERR_INTERNAL: HialphaStatus = 15;
+/// Aircraft trim: no steady flight was found at the requested condition within the control
+/// limits (too slow to fly, too fast for the engine, or a turn too tight). The aircraft is
+/// unchanged.
+pub const HIALPHA_ERR_TRIM_FAILED: HialphaStatus = 16;
+/// Aircraft: a store mask names a store station the aircraft does not have (bit i set with
+/// i >= the count `hialpha_aircraft_store_count` gives). Nothing was changed.
+pub const HIALPHA_ERR_INVALID_STORES: HialphaStatus = 17;
+/// The largest status code this library defines (codes are 0 ..= HIALPHA_STATUS_MAX).
+pub const HIALPHA_STATUS_MAX: HialphaStatus = HIALPHA_ERR_INVALID_STORES;
 
 /// Internal form of the error codes, so Rust code returns `Result<T, Error>`.
 #[derive(Clone, Copy, PartialEq, Eq, Debug)]
@@ -73,6 +83,9 @@ pub(crate) enum Error {
     WrongAllocation,
     #[cfg_attr(not(feature = "std"), allow(dead_code))]
     OutOfMemory,
+    Internal,
+    TrimFailed,
+    InvalidStores,
 }
 
 impl Error {
@@ -92,6 +105,9 @@ impl Error {
             Error::InvalidSnapshot => HIALPHA_ERR_INVALID_SNAPSHOT,
             Error::WrongAllocation => HIALPHA_ERR_WRONG_ALLOCATION,
             Error::OutOfMemory => HIALPHA_ERR_OUT_OF_MEMORY,
+            Error::Internal => HIALPHA_ERR_INTERNAL,
+            Error::TrimFailed => HIALPHA_ERR_TRIM_FAILED,
+            Error::InvalidStores => HIALPHA_ERR_INVALID_STORES,
         }
     }
 }
@@ -126,7 +142,9 @@ fn message(status: HialphaStatus) -> &'static [u8] {
         HIALPHA_ERR_INVALID_STEP_SIZE => {
             b"the step size dt_s is not finite and greater than zero; the model state was left unchanged\0"
         }
-        HIALPHA_ERR_INVALID_MODEL_KIND => b"the model kind is not one of HIALPHA_MODEL_*\0",
+        HIALPHA_ERR_INVALID_MODEL_KIND => {
+            b"the model kind is not one of HIALPHA_MODEL_* (aircraft: the aerodynamic mode is not one of HIALPHA_AIRCRAFT_AERO_*)\0"
+        }
         HIALPHA_ERR_MODEL_UNAVAILABLE => {
             b"this library's model set does not provide this model kind\0"
         }
@@ -158,6 +176,12 @@ fn message(status: HialphaStatus) -> &'static [u8] {
         HIALPHA_ERR_INTERNAL => {
             b"internal error (a Rust panic was caught at the C boundary); please report it\0"
         }
+        HIALPHA_ERR_TRIM_FAILED => {
+            b"no steady flight found at this condition within the control limits; the aircraft is unchanged\0"
+        }
+        HIALPHA_ERR_INVALID_STORES => {
+            b"the store mask names a store station the aircraft does not have\0"
+        }
         _ => b"unknown status code\0",
     }
 }
@@ -177,13 +201,13 @@ mod tests {
     #[test]
     fn every_code_has_a_distinct_terminated_message() {
         let mut seen = std::collections::HashSet::new();
-        for code in HIALPHA_OK..=HIALPHA_ERR_INTERNAL {
+        for code in HIALPHA_OK..=HIALPHA_STATUS_MAX {
             let m = message(code);
             assert_eq!(m.last(), Some(&0), "code {code}");
             assert_eq!(m.iter().filter(|&&b| b == 0).count(), 1, "code {code}");
             assert!(seen.insert(m), "code {code} repeats a message");
             assert_ne!(m, message(-1), "code {code} is reported unknown");
         }
-        assert_eq!(message(HIALPHA_ERR_INTERNAL + 1), b"unknown status code\0");
+        assert_eq!(message(HIALPHA_STATUS_MAX + 1), b"unknown status code\0");
     }
 }
