@@ -354,8 +354,8 @@ pub unsafe extern "C" fn hialpha_aircraft_store_count(
 /// solves for alpha, elevator and throttle (Newton's method on the equilibrium). The flight
 /// starts there at t = 0, position north = east = 0, every strip's separation and the engine
 /// in equilibrium, and the trim controls become the held controls (read them with
-/// `hialpha_aircraft_get_controls`). The built-in fighter trims from about 90 m/s to 300 m/s
-/// at 3000 m.
+/// `hialpha_aircraft_get_controls`). The built-in fighter trims at 3000 m from about 70 m/s
+/// upwards.
 ///
 /// Errors: `HIALPHA_ERR_NULL_POINTER`, `HIALPHA_ERR_INVALID_HANDLE`,
 /// `HIALPHA_ERR_NON_FINITE_INPUT`, `HIALPHA_ERR_INVALID_STORES`, `HIALPHA_ERR_TRIM_FAILED`

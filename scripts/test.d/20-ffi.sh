@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
-# The C ABI stage (issue 6): builds hialpha-ffi's static and shared libraries; checks that the
+# The C ABI stage (issues 6 and 7): builds hialpha-ffi's static and shared libraries; checks that the
 # header compiles on its own as C99 and C++17; builds the C tests (C99, -Wall -Wextra -Werror
 # -pedantic) and the C++17 example and runs them: the API test (every error path), the
 # comparison with the Rust core's own outputs (ffi/examples/core_reference.rs, 1e-12), the
-# new-user program and the C++ example; runs them all under valgrind (no errors, no leaks) and
+# new-user program and the C++ example; the aircraft API test (every error path) and the
+# replay of the Rust core's aircraft flights (ffi/examples/aircraft_reference.rs, bit for bit);
+# the C examples of the README's C API section; runs them all under valgrind (no errors, no leaks) and
 # once with AddressSanitizer + UBSan; builds the thumbv7em static library, links the C firmware
 # (tests/c/embedded) with arm-none-eabi-gcc, runs it on QEMU mps2-an386 and compares its output
 # bit for bit with the same program's host run; runs the cargo-fuzz target for a bounded time.
@@ -45,7 +47,7 @@ g++ "${cxxflags[@]}" -o "$work/h_cpp" -x c++ "$work/h.c" -x none "$lib_a" "${lib
 "$work/h_c" && "$work/h_cpp" || fail "ABI version of header and library differ"
 
 step "build the C tests and the C++ example"
-for t in test_api compare_core new_user; do
+for t in test_api compare_core new_user test_aircraft compare_aircraft; do
   gcc "${cflags[@]}" -o "$work/$t" "tests/c/$t.c" "$lib_a" "${libs[@]}"
   gcc "${cflags[@]}" -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all \
     -o "$work/$t.asan" "tests/c/$t.c" "$lib_a" "${libs[@]}"
@@ -54,8 +56,19 @@ g++ "${cxxflags[@]}" -o "$work/example" tests/c/example.cpp -L"$lib_dir" -lhialp
 ldd "$work/example" >"$work/example.ldd"
 grep -q "$lib_dir/libhialpha_ffi.so" "$work/example.ldd" || fail "the C++ example does not use the shared library"
 
-step "Rust core reference run"
+step "Rust core reference runs (aerodynamic models, aircraft flights)"
 cargo run --locked --release -q -p hialpha-ffi --example core_reference >"$work/reference.txt"
+cargo run --locked --release -q -p hialpha-ffi --example aircraft_reference >"$work/aircraft_reference.txt"
+
+step "the README's C examples (section 'Using the C ABI'), compiled as they stand"
+awk '/^## Using the C ABI/ {s = 1; next} /^## / {s = 0}
+     s && /^```c$/ {n++; f = sprintf("%s/readme_%d.c", dir, n); inb = 1; next}
+     inb && /^```$/ {inb = 0; next} inb {print > f}' dir="$work" README.md
+readme_examples=$(ls "$work"/readme_*.c 2>/dev/null | wc -l)
+[ "$readme_examples" -eq 2 ] || fail "expected 2 C blocks in the README's C API section, found $readme_examples"
+for n in 1 2; do
+  gcc "${cflags[@]}" -o "$work/readme_$n" "$work/readme_$n.c" "$lib_a" "${libs[@]}"
+done
 
 step "run: API test, comparison with the core, new-user program, C++ example"
 "$work/test_api" | tail -n 3
@@ -63,6 +76,26 @@ step "run: API test, comparison with the core, new-user program, C++ example"
 "$work/new_user" >"$work/new_user.out" || { cat "$work/new_user.out"; fail "new_user failed"; }
 tail -n 1 "$work/new_user.out"
 "$work/example"
+"$work/test_aircraft" | tail -n 2
+"$work/compare_aircraft" "$work/aircraft_reference.txt"
+"$work/readme_1" >"$work/readme_1.out" || fail "README aero example failed"
+grep -Eq '^cl [0-9.-]+ cd [0-9.-]+ cm [0-9.-]+ x_sep [0-9.]+$' "$work/readme_1.out" || fail "README aero example printed: $(cat "$work/readme_1.out")"
+"$work/readme_2" >"$work/readme_2.out" || fail "README aircraft example failed"
+# What the README says it shows: alpha past 80 deg, then back under 30 deg, speed down to ~76 m/s.
+awk '{a[NR] = $5; v[NR] = $11} END {
+       m = 0; for (i in a) if (a[i] + 0 > m) m = a[i] + 0;
+       exit !(NR == 12 && m > 80 && a[NR] + 0 < 30 && v[NR] + 0 < 85 && v[NR] + 0 > 65) }' "$work/readme_2.out" \
+  || { cat "$work/readme_2.out"; fail "README aircraft example does not fly the Cobra it describes"; }
+echo "README C examples: 2 compiled and run"
+
+step "the aircraft comparison can fail: one output bit changed is rejected"
+awk '/^O / && ++n == 400 { d = substr($3, 16, 1); $3 = substr($3, 1, 15) (d == "0" ? "1" : "0") } {print}' \
+  "$work/aircraft_reference.txt" >"$work/aircraft_reference.bad"
+if cmp -s "$work/aircraft_reference.txt" "$work/aircraft_reference.bad"; then fail "could not build the corrupted aircraft reference"; fi
+if "$work/compare_aircraft" "$work/aircraft_reference.bad" >"$work/bad_ac.out" 2>&1; then
+  fail "compare_aircraft accepted a corrupted reference"
+fi
+grep -q "airspeed_m_s: C" "$work/bad_ac.out" || fail "compare_aircraft failed for another reason: $(tail -n 2 "$work/bad_ac.out")"
 
 step "the comparison can fail: a reference cl changed in its 7th mantissa hex digit (~1e-9) is rejected"
 # S lines: S dt alpha q V canard status cl ...; the first f64 step's cl is changed.
@@ -81,15 +114,21 @@ vg=(valgrind -q --error-exitcode=99 --leak-check=full --show-leak-kinds=all --er
 "${vg[@]}" "$work/compare_core" "$work/reference.txt" >/dev/null || fail "valgrind: compare_core"
 "${vg[@]}" "$work/new_user" >/dev/null || fail "valgrind: new_user"
 "${vg[@]}" "$work/example" >/dev/null || fail "valgrind: example (shared library)"
-echo "valgrind: 4 programs clean"
+"${vg[@]}" "$work/test_aircraft" >/dev/null || fail "valgrind: test_aircraft"
+"${vg[@]}" "$work/compare_aircraft" "$work/aircraft_reference.txt" >/dev/null || fail "valgrind: compare_aircraft"
+"${vg[@]}" "$work/readme_1" >/dev/null || fail "valgrind: README aero example"
+"${vg[@]}" "$work/readme_2" >/dev/null || fail "valgrind: README aircraft example"
+echo "valgrind: 8 programs clean"
 
 step "AddressSanitizer + UndefinedBehaviorSanitizer"
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
 "$work/test_api.asan" >/dev/null || fail "ASan: test_api"
 "$work/compare_core.asan" "$work/reference.txt" >/dev/null || fail "ASan: compare_core"
 "$work/new_user.asan" >/dev/null || fail "ASan: new_user"
+"$work/test_aircraft.asan" >/dev/null || fail "ASan: test_aircraft"
+"$work/compare_aircraft.asan" "$work/aircraft_reference.txt" >/dev/null || fail "ASan: compare_aircraft"
 unset ASAN_OPTIONS UBSAN_OPTIONS
-echo "sanitizers: 3 programs clean"
+echo "sanitizers: 5 programs clean"
 
 step "thumbv7em static library (no std) and the C firmware"
 cargo rustc --locked --release -p hialpha-ffi --lib --crate-type staticlib --target "$thumb" --no-default-features
@@ -107,7 +146,8 @@ arm-none-eabi-nm "$lib_thumb" 2>/dev/null >"$work/lib_thumb.nm" || true
 # No Rust panic reachable from the C API (call graph of the linked firmware; see the script).
 python3 "$emb/panic_paths.py" "$work/firmware.elf" || fail "a Rust panic is reachable from the C API in the firmware"
 grep -q 'T hialpha_aero_f32_step' "$work/lib_thumb.nm" || fail "cannot read the thumbv7em library's symbols"
-if grep -q 'hialpha_aero_create\|hialpha_aero_f32_create' "$work/lib_thumb.nm"; then
+grep -q 'T hialpha_aircraft_step' "$work/lib_thumb.nm" || fail "the thumbv7em library lacks the aircraft API"
+if grep -q 'hialpha_aero_create\|hialpha_aero_f32_create\|hialpha_aircraft_create\|hialpha_aircraft_destroy' "$work/lib_thumb.nm"; then
   fail "the no-std library exports heap functions"
 fi
 echo "firmware: no heap API in the no-std library"

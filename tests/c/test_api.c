@@ -57,10 +57,10 @@ static void messages_and_versions(void) {
     const char *unknown = hialpha_status_message(-1);
 
     CHECK(unknown != NULL && strcmp(unknown, "unknown status code") == 0);
-    CHECK(strcmp(hialpha_status_message(HIALPHA_ERR_INTERNAL + 1), unknown) == 0);
+    CHECK(strcmp(hialpha_status_message(HIALPHA_STATUS_MAX + 1), unknown) == 0);
     CHECK(strcmp(hialpha_status_message(INT32_MIN), unknown) == 0);
     CHECK(strcmp(hialpha_status_message(HIALPHA_OK), "ok") == 0);
-    for (code = HIALPHA_OK; code <= HIALPHA_ERR_INTERNAL; code++) {
+    for (code = HIALPHA_OK; code <= HIALPHA_STATUS_MAX; code++) {
         const char *m = hialpha_status_message(code);
         CHECK(m != NULL && strlen(m) > 1 && strcmp(m, unknown) != 0);
         for (other = HIALPHA_OK; other < code; other++) {
