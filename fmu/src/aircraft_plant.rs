@@ -207,7 +207,39 @@ pub struct Plant {
 
 impl Plant {
     /// The aircraft for `p`, trimmed in level flight at its trim parameters.
+    ///
+    /// The trim is a pure function of the compiled-in data and `p`, and the most expensive
+    /// part of an instance's life (Newton iterations on the equilibrium, about 60 us): the
+    /// plant of the most recent parameter set is kept process-wide, so instantiating with
+    /// unchanged parameters, fmiReset and fmiSetFMUstate (which rebuild the plant) do not
+    /// trim again. The cache holds no instance state (every instance gets its own copy) and
+    /// is keyed by the parameters' exact bits, so it cannot change a result.
     pub fn new(p: &Params) -> Result<Plant, String> {
+        type Key = (u64, u64, i32);
+        static LAST: std::sync::Mutex<Option<(Key, Result<Plant, String>)>> =
+            std::sync::Mutex::new(None);
+        let key = (
+            p.trim_airspeed_m_s.to_bits(),
+            p.trim_altitude_m.to_bits(),
+            p.aero_model,
+        );
+        if let Ok(last) = LAST.lock() {
+            if let Some((k, r)) = last.as_ref() {
+                if *k == key {
+                    return r.clone();
+                }
+            }
+        }
+        // Trim outside the lock: a concurrent instantiation at worst trims twice.
+        let r = Plant::trimmed(p);
+        if let Ok(mut last) = LAST.lock() {
+            *last = Some((key, r.clone()));
+        }
+        r
+    }
+
+    /// [`Plant::new`] without the cache.
+    fn trimmed(p: &Params) -> Result<Plant, String> {
         for (name, x) in [
             ("trim_airspeed_m_s", p.trim_airspeed_m_s),
             ("trim_altitude_m", p.trim_altitude_m),
@@ -649,6 +681,38 @@ mod tests {
             "{o:?}"
         );
         assert_eq!(o.flags, 0, "{o:?}");
+    }
+
+    #[test]
+    fn the_trim_cache_gives_the_uncached_plant() {
+        let other = Params {
+            trim_airspeed_m_s: 180.0,
+            trim_altitude_m: 1500.0,
+            aero_model: AERO_QUASI_STEADY,
+        };
+        let slow = Params {
+            trim_airspeed_m_s: 20.0,
+            ..Params::default()
+        };
+        for p in [
+            Params::default(),
+            other,
+            other,
+            slow,
+            Params::default(),
+            slow,
+        ] {
+            let (a, b) = (Plant::new(&p), Plant::trimmed(&p));
+            match (a, b) {
+                (Ok(a), Ok(b)) => {
+                    assert_eq!(state_to_bytes(&a.state()), state_to_bytes(&b.state()));
+                    assert_eq!(a.trim_inputs(), b.trim_inputs());
+                    assert_eq!(a.aircraft.mode(), b.aircraft.mode());
+                }
+                (Err(a), Err(b)) => assert_eq!(a, b),
+                (a, b) => panic!("cache {a:?} vs direct {b:?}"),
+            }
+        }
     }
 
     #[test]

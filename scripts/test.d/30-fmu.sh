@@ -26,13 +26,15 @@ export HIALPHA_FMU_DIR="$target/fmu"
 export HIALPHA_FMU_TOOL="$target/release/hialpha-fmu-tool"
 
 echo "30-fmu: Python tests (fmpy $("$py" -c 'import fmpy; print(fmpy.__version__)'))"
-(cd tests/fmu && "../../$py" -m unittest -v test_validate test_simulate test_instances_state test_c_api test_readme_example test_aircraft)
+(cd tests/fmu && "../../$py" -m unittest -v test_validate test_simulate test_instances_state test_c_api test_readme_example test_aircraft test_aircraft_c_api)
 
 echo "30-fmu: FMU of a user model.rs"
 (cd tests/fmu && HIALPHA_FMU_DIR="$user" HIALPHA_FMU_TOOL="$user/hialpha-fmu-tool" HIALPHA_USER_MODEL_TAU1="$tau1" \
   HIALPHA_DEFAULT_FMU_DIR="$target/fmu" "../../$py" -m unittest -v test_user_model)
 
-echo "30-fmu: instantiate/free cycles under valgrind (10 000 aero, 1 000 aircraft: each trims)"
+# The aircraft trims once per parameter set and process (aircraft_plant.rs: Plant::new keeps the
+# latest trimmed plant), so its cycles cost about what the aero FMU's do.
+echo "30-fmu: instantiate/free cycles under valgrind (10 000 of each FMU)"
 driver="$target/fmu/fmu_driver"
 cc -O2 -Wall -Wextra -Werror -o "$driver" tests/fmu/fmu_driver.c -ldl -lm
 # The binaries as packaged (target/release holds whichever plant was built last).
@@ -45,7 +47,7 @@ for name in ["hialpha_aero", "hialpha_aircraft"]:
     with zipfile.ZipFile(src / f"{name}.fmu") as z:
         (dst / f"{name}.so").write_bytes(z.read(f"binaries/linux64/{name}.so"))
 PY
-for plant in aero:10000 aircraft:1000; do
+for plant in aero:10000 aircraft:10000; do
   name=${plant%%:*}; n=${plant##*:}
   token=$("$HIALPHA_FMU_TOOL" token "$name")
   valgrind --quiet --leak-check=full --show-leak-kinds=definite,indirect,possible \
