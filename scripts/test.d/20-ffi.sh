@@ -8,7 +8,8 @@
 # the C examples of the README's C API section; runs them all under valgrind (no errors, no leaks) and
 # once with AddressSanitizer + UBSan; builds the thumbv7em static library, links the C firmware
 # (tests/c/embedded) with arm-none-eabi-gcc, runs it on QEMU mps2-an386 and compares its output
-# bit for bit with the same program's host run; runs the cargo-fuzz target for a bounded time.
+# bit for bit with the same program's host run, and likewise a double-precision aircraft flight
+# (tests/c/embedded/aircraft_trace.c); runs the cargo-fuzz target for a bounded time.
 # Every tool is required: a missing one fails the stage (scripts/setup.sh installs them).
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/../.."
@@ -176,6 +177,33 @@ for k in 0 1 2 3 4; do # the snapshot replays inside the trace repeat their orig
   done
 done
 echo "firmware == host: $(wc -l <"$work/host.lines") lines bit for bit ($(tail -n 1 "$work/host.lines"))"
+
+step "aircraft firmware (f64 in software) on QEMU mps2-an386 vs the host run of the same program"
+arm-none-eabi-gcc "${cflags[@]}" -ffp-contract=off "${arm[@]}" -ffunction-sections -fdata-sections \
+  -c "$emb/aircraft_trace.c" -o "$work/aircraft_trace.o"
+arm-none-eabi-gcc "${arm[@]}" -T "$emb/mps2_an386.ld" -nostartfiles --specs=nano.specs --specs=rdimon.specs \
+  -Wl,--gc-sections -Wl,-z,noexecstack -Wl,--no-warn-rwx-segments -o "$work/aircraft_fw.elf" \
+  "$work/startup.o" "$work/aircraft_trace.o" "$lib_thumb" -lm
+arm-none-eabi-size "$work/aircraft_fw.elf"
+rc=0
+timeout 300 qemu-system-arm -machine mps2-an386 -cpu cortex-m4 -nographic \
+  -semihosting-config enable=on,target=native -kernel "$work/aircraft_fw.elf" \
+  >"$work/ac_qemu.out" 2>"$work/ac_qemu.err" </dev/null || rc=$?
+[ "$rc" -eq 0 ] || { cat "$work/ac_qemu.err"; tail -n 5 "$work/ac_qemu.out"; fail "aircraft firmware exited with $rc on QEMU (124 = timeout)"; }
+gcc "${cflags[@]}" -ffp-contract=off -o "$work/aircraft_trace" "$emb/aircraft_trace.c" "$lib_a" "${libs[@]}"
+"$work/aircraft_trace" >"$work/ac_host.out" || fail "host aircraft trace failed: $(grep ERROR "$work/ac_host.out" | head -n 3)"
+grep -v '^#' "$work/ac_qemu.out" >"$work/ac_qemu.lines" || true
+grep -v '^#' "$work/ac_host.out" >"$work/ac_host.lines" || true
+grep -q '^end lines=[1-9][0-9]* failures=0$' "$work/ac_qemu.lines" || fail "aircraft firmware run incomplete or failed: $(tail -n 2 "$work/ac_qemu.lines")"
+if ! cmp -s "$work/ac_qemu.lines" "$work/ac_host.lines"; then
+  diff "$work/ac_qemu.lines" "$work/ac_host.lines" | head -n 10
+  fail "aircraft firmware and host outputs differ"
+fi
+a=$(awk '$1 == 300 {$1 = ""; print}' "$work/ac_host.lines")
+b=$(awk '$1 == -300 {$1 = ""; print}' "$work/ac_host.lines")
+c=$(awk '$1 == -301 {$1 = ""; print}' "$work/ac_host.lines")
+[ -n "$a" ] && [ "$a" = "$b" ] && [ "$b" = "$c" ] || fail "aircraft snapshot replay or refused calls changed the flight"
+echo "aircraft firmware == host: $(wc -l <"$work/ac_host.lines") lines bit for bit ($(tail -n 1 "$work/ac_host.lines"))"
 
 step "cargo fuzz: c_api for ${fuzz_seconds} s from the committed seeds"
 mkdir -p "$work/corpus"
