@@ -9,7 +9,8 @@
 # once with AddressSanitizer + UBSan; builds the thumbv7em static library, links the C firmware
 # (tests/c/embedded) with arm-none-eabi-gcc, runs it on QEMU mps2-an386 and compares its output
 # bit for bit with the same program's host run, and likewise a double-precision aircraft flight
-# (tests/c/embedded/aircraft_trace.c); runs the cargo-fuzz target for a bounded time.
+# (tests/c/embedded/aircraft_trace.c); runs the cargo-fuzz targets (c_api, aircraft_api) for a
+# bounded time each.
 # Every tool is required: a missing one fails the stage (scripts/setup.sh installs them).
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/../.."
@@ -20,6 +21,7 @@ fail() { echo "20-ffi: FAIL: $*" >&2; exit 1; }
 step() { echo "--- $*"; }
 
 fuzz_seconds=${HIALPHA_FUZZ_SECONDS:-60}
+fuzz_aircraft_seconds=${HIALPHA_FUZZ_AIRCRAFT_SECONDS:-30}
 thumb=thumbv7em-none-eabihf
 inc="$root/ffi/include"
 cflags=(-std=c99 -Wall -Wextra -Werror -pedantic -O2 -g -I"$inc")
@@ -211,5 +213,12 @@ mkdir -p "$work/corpus"
   -max_total_time="$fuzz_seconds" -max_len=2048 -print_final_stats=1 >"$work/fuzz.log" 2>&1) \
   || { grep -v '^#' "$work/fuzz.log" | tail -n 40; fail "fuzzer found a failure (see above)"; }
 grep -E '^stat::number_of_executed_units|^#[0-9]+.*DONE' "$work/fuzz.log" | tail -n 2
+
+step "cargo fuzz: aircraft_api for ${fuzz_aircraft_seconds} s from the committed seeds"
+mkdir -p "$work/corpus_ac"
+(cd ffi/fuzz && cargo +nightly fuzz run aircraft_api "$work/corpus_ac" seeds/aircraft_api -- \
+  -max_total_time="$fuzz_aircraft_seconds" -max_len=2048 -print_final_stats=1 >"$work/fuzz_ac.log" 2>&1) \
+  || { grep -v '^#' "$work/fuzz_ac.log" | tail -n 40; fail "fuzzer found a failure in the aircraft API (see above)"; }
+grep -E '^stat::number_of_executed_units|^#[0-9]+.*DONE' "$work/fuzz_ac.log" | tail -n 2
 
 echo "20-ffi: ok"
