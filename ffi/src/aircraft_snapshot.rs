@@ -1,22 +1,25 @@
 //! The aircraft snapshot: the flight state, the held controls and the last step's flags as
 //! plain little-endian bytes (no pointers), and its validating reader.
 //!
-//! Layout (`LEN` = 1080 bytes):
+//! Layout (`LEN` = 1256 bytes):
 //! - bytes 0..4 magic `HAAS`, 4 format version (1), 5 float width (8), 6 aerodynamic mode
 //!   (`HIALPHA_AIRCRAFT_AERO_*`), 7 reserved (0), 8..12 stores attached (u32 bit mask);
-//! - 133 f64: the integrated state (15: position NED, quaternion, body velocity, body rates,
+//! - 155 f64: the integrated state (15: position NED, quaternion, body velocity, body rates,
 //!   spool speed and rate), per strip (16 each) the separation variable, the section angle and
-//!   the lag input, the downwash, the fuel-flow history newest first (64), the time, the held
+//!   the lag input, the downwash, the fuel-flow history newest first (64), the mass
+//!   properties (mass, cg 3, inertia 9, inverse inertia 9, row by row), the time, the held
 //!   controls (elevator, aileron, rudder in rad, throttle);
 //! - u32 flags of the last step.
 //!
-//! The mass properties are not stored: they are a function of the stores attached, recomputed
-//! on restore. The fuel delay line is stored as its history, not as its ring position, and
-//! rebuilt on restore. A snapshot is accepted only if every number is finite, the stores
-//! exist, and it is canonical (the restored state serializes back to the same bytes).
+//! The mass properties are stored, not recomputed from the stores: burning fuel changes them in
+//! flight. The fuel delay line is stored as its history of samples (not as its ring position)
+//! and rebuilt on restore. A snapshot is accepted only if every number is finite, the mass and
+//! the inertia's diagonal (and its inverse's) are positive, the stores exist, and it is
+//! canonical (the restored state serializes back to the same bytes).
 
 use crate::status::Error;
 use hialpha_core::aircraft::engine::{FuelDelay, FUEL_DELAY_CAPACITY};
+use hialpha_core::aircraft::mass::MassProperties;
 use hialpha_core::aircraft::{AeroMode, Aircraft, AircraftState, Controls, MAX_STRIPS, STATE_LEN};
 use hialpha_core::Flags;
 
@@ -28,7 +31,7 @@ pub(crate) const MODE_UNSTEADY: i32 = 1;
 const MAGIC: [u8; 4] = *b"HAAS";
 const VERSION: u8 = 1;
 const HEADER: usize = 12;
-const FLOATS: usize = STATE_LEN + 3 * MAX_STRIPS + 1 + FUEL_DELAY_CAPACITY + 1 + 4;
+const FLOATS: usize = STATE_LEN + 3 * MAX_STRIPS + 1 + FUEL_DELAY_CAPACITY + 22 + 1 + 4;
 /// Bytes of a snapshot.
 pub(crate) const LEN: usize = HEADER + 8 * FLOATS + 4;
 
@@ -80,6 +83,14 @@ pub(crate) fn write(
     s.lag_input.iter().for_each(|x| put(*x));
     put(s.downwash_rad);
     (0..FUEL_DELAY_CAPACITY).for_each(|k| put(s.fuel_delay.delayed(k).0));
+    put(s.mass.mass_kg);
+    s.mass.cg_m.iter().for_each(|x| put(*x));
+    s.mass.inertia_kg_m2.iter().flatten().for_each(|x| put(*x));
+    s.mass
+        .inverse_inertia
+        .iter()
+        .flatten()
+        .for_each(|x| put(*x));
     put(s.time_s);
     [c.elevator_rad, c.aileron_rad, c.rudder_rad, c.throttle]
         .iter()
@@ -136,6 +147,16 @@ pub(crate) fn read(
     let downwash_rad = next();
     let mut hist = [0.0; FUEL_DELAY_CAPACITY];
     hist.iter_mut().for_each(|v| *v = next());
+    let mass_kg = next();
+    let mut cg_m = [0.0; 3];
+    cg_m.iter_mut().for_each(|v| *v = next());
+    let mut inertia_kg_m2 = [[0.0; 3]; 3];
+    inertia_kg_m2.iter_mut().flatten().for_each(|v| *v = next());
+    let mut inverse_inertia = [[0.0; 3]; 3];
+    inverse_inertia
+        .iter_mut()
+        .flatten()
+        .for_each(|v| *v = next());
     let time_s = next();
     let controls = Controls {
         elevator_rad: next(),
@@ -148,7 +169,17 @@ pub(crate) fn read(
     for h in hist[..FUEL_DELAY_CAPACITY - 1].iter().rev() {
         fuel_delay.push(*h);
     }
-    let mass = aircraft.mass_properties(stores).map_err(|_| bad)?;
+    let diagonal_positive = |m: &[[f64; 3]; 3]| (0..3).all(|i| m[i][i] > 0.0);
+    if !(mass_kg > 0.0 && diagonal_positive(&inertia_kg_m2) && diagonal_positive(&inverse_inertia))
+    {
+        return Err(bad);
+    }
+    let mass = MassProperties {
+        mass_kg,
+        cg_m,
+        inertia_kg_m2,
+        inverse_inertia,
+    };
     let mut f = [0u8; 4];
     f.copy_from_slice(tail);
     let flags = Flags(u32::from_le_bytes(f));

@@ -340,21 +340,34 @@ static void outputs_and_controls(void) {
     /* Asymmetric release: the mass drops, a roll starts. */
     CHECK_STATUS(hialpha_aircraft_set_controls(ac, c.elevator_deg * 0.0 + o2.elevator_deg, 0, 0, o2.throttle),
                  HIALPHA_OK);
-    CHECK_STATUS(hialpha_aircraft_release_stores(ac, 0x1), HIALPHA_OK);
     CHECK_STATUS(hialpha_aircraft_get_output(ac, &o), HIALPHA_OK);
-    CHECK(o.mass_kg == 13500.0 + 500.0);
+    CHECK(o.mass_kg <= 13500.0 + 2 * 500.0 && o.mass_kg > 13500.0 + 2 * 500.0 - 50.0); /* fuel */
+    {
+        double before = o.mass_kg;
+        CHECK_STATUS(hialpha_aircraft_release_stores(ac, 0x1), HIALPHA_OK);
+        CHECK_STATUS(hialpha_aircraft_get_output(ac, &o), HIALPHA_OK);
+        CHECK(fabs(before - o.mass_kg - 500.0) < 1e-9);
+    }
     for (i = 0; i < 200; i++) CHECK_STATUS(hialpha_aircraft_step(ac, DT), HIALPHA_OK);
     CHECK_STATUS(hialpha_aircraft_get_output(ac, &o), HIALPHA_OK);
     CHECK(o.phi_deg > 1.0); /* the right-wing store pulls the right wing down */
 
-    /* A step too short for the 0.1 s fuel delay line raises DELAY_HISTORY_SHORT; a normal
-     * step clears it. */
-    CHECK_STATUS(hialpha_aircraft_step(ac, 0.001), HIALPHA_OK);
-    CHECK_STATUS(hialpha_aircraft_get_output(ac, &o), HIALPHA_OK);
-    CHECK((o.flags & HIALPHA_FLAG_DELAY_HISTORY_SHORT) != 0);
-    CHECK_STATUS(hialpha_aircraft_step(ac, DT), HIALPHA_OK);
-    CHECK_STATUS(hialpha_aircraft_get_output(ac, &o), HIALPHA_OK);
-    CHECK((o.flags & HIALPHA_FLAG_DELAY_HISTORY_SHORT) == 0);
+    /* Steps too short for the 0.1 s fuel transport delay (64 samples of 1 ms hold 64 ms of
+     * history) raise DELAY_HISTORY_SHORT; at 5 ms steps the history suffices again. */
+    {
+        HialphaAircraftInitialCondition ic;
+        memset(&ic, 0, sizeof ic);
+        ic.airspeed_m_s = 150.0;
+        ic.altitude_m = 3000.0;
+        c.elevator_deg = o2.elevator_deg, c.aileron_deg = 0.0, c.rudder_deg = 0.0, c.throttle = 0.5;
+        CHECK_STATUS(hialpha_aircraft_reset(ac, &ic, &c), HIALPHA_OK);
+        for (i = 0; i < 10; i++) CHECK_STATUS(hialpha_aircraft_step(ac, 0.001), HIALPHA_OK);
+        CHECK_STATUS(hialpha_aircraft_get_output(ac, &o), HIALPHA_OK);
+        CHECK((o.flags & HIALPHA_FLAG_DELAY_HISTORY_SHORT) != 0);
+        CHECK_STATUS(hialpha_aircraft_step(ac, DT), HIALPHA_OK);
+        CHECK_STATUS(hialpha_aircraft_get_output(ac, &o), HIALPHA_OK);
+        CHECK((o.flags & HIALPHA_FLAG_DELAY_HISTORY_SHORT) == 0);
+    }
 
     /* A tail slide: zero airspeed is a valid state (no singularity), flagged low airspeed. */
     {
