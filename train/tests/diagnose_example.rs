@@ -62,6 +62,8 @@ fn example_campaign_names_the_hidden_lag_and_writes_the_contract() {
         (gain - (1.0 - after / before)).abs() < 1e-4,
         "gain {gain} vs {before} -> {after}"
     );
+    // the example is there to show the job: its lag stands well clear of the noise
+    assert!(gain >= 0.4, "gain {gain} of the example's lag");
     assert_eq!(before, r["baseline"]["rmse_validation"].as_f64().unwrap());
     assert_eq!(after, r["final"]["rmse_validation"].as_f64().unwrap());
     assert!(f["evidence"].as_str().is_some_and(|s| s.len() > 80));

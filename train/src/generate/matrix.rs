@@ -7,9 +7,20 @@
 //! | experiment | motion | sample rate | duration | noise on cm (1 sigma) |
 //! |---|---|---|---|---|
 //! | static | points every 2 deg from about -4 to 56 deg, up, then back down between them | one point each | - | 0.0015 |
-//! | sweep | 0 -> 55 -> 0 deg at 2.5 to 3.5 deg/s | 50 Hz | about 35 s | 0.003 |
-//! | small amplitude | 1.5 to 2.5 deg about 6 to 8 mean angles in 0..52 deg, at about 0.5, 1 and 2 Hz | 100 Hz | max(4 cycles, 4 s) | 0.004 |
-//! | large amplitude | 18 to 22 deg about 28 to 32 deg, about 0.4, 0.8, 1.2, 1.8 Hz, at two airspeeds; two more at 22/12 deg | 200 Hz | max(3 cycles, 3 s) | 0.010 |
+//! | sweep | 0 -> 55 -> 0 deg at 2.5 to 3.5 deg/s | 50 Hz | about 35 s | 0.0025 |
+//! | small amplitude | 1.5 to 2.5 deg about 6 to 8 mean angles in 0..52 deg, at about 0.5, 1, 2 and 3 Hz, two of the four at each angle at V2 | 100 Hz | max(4 cycles, 4 s) | 0.0022 |
+//! | large amplitude | 18 to 22 deg about 28 to 32 deg, about 0.4, 0.9, 1.5, 2.4 Hz, at two airspeeds; two more at 22/12 deg | 200 Hz | max(3 cycles, 3 s) | 0.005 |
+//!
+//! Why these figures. The pitching moment spans about 0.37 over the angle range (+0.08 at
+//! -4 deg to -0.29 at 56 deg); balance noise in real tunnels is about 1-3 % of a coefficient's
+//! range, so the oscillation rigs carry 0.6 % (small amplitude, light loads) and 1.4 % (large
+//! amplitude, where rig vibration adds to the balance's own noise), static points, averaged
+//! over their dwell, less. Forced-oscillation rigs run at 0.5-3 Hz; the fastest runs are what
+//! lets the dynamic effects show against that noise at all: a pure delay or a balance filter is
+//! at first order indistinguishable from a damping derivative (a phase lead or lag that the
+//! quasi-steady C_q absorbs), and only the growth of that phase with the frequency in Hz, its
+//! mismatch between two airspeeds at the same Hz (hence small-amplitude runs at both speeds),
+//! and the amplitude change of a filter near resonance set them apart.
 //!
 //! The noise of cl is 5 times, of cd 2 times that of cm (its scale in the truth); alpha is
 //! read by an encoder with 0.005 deg noise. Airspeeds: V1 in 28..32 m/s, V2 in 38..45 m/s.
@@ -21,11 +32,11 @@ use crate::campaign::RunKind;
 /// Noise of cm (1 sigma) for each experiment type; see the table above.
 pub const NOISE_STATIC: f64 = 0.0015;
 /// Sweep noise (cm).
-pub const NOISE_SWEEP: f64 = 0.003;
+pub const NOISE_SWEEP: f64 = 0.0025;
 /// Small-amplitude oscillation noise (cm).
-pub const NOISE_SMALL: f64 = 0.004;
+pub const NOISE_SMALL: f64 = 0.0022;
 /// Large-amplitude oscillation noise (cm).
-pub const NOISE_LARGE: f64 = 0.010;
+pub const NOISE_LARGE: f64 = 0.005;
 /// Encoder noise of alpha (deg).
 pub const NOISE_ALPHA_DEG: f64 = 0.005;
 
@@ -157,15 +168,20 @@ pub fn test_matrix(rng: &mut Rng, controls: bool, configs: bool, repeats: usize)
     let mut dynamic = Vec::new();
     for &m in &means {
         let mean = m + rng.range(-1.0, 1.0);
-        for f in [0.5, 1.0, 2.0] {
+        // two of the four frequencies at each mean angle are flown at V2 (which two varies
+        // with the mean angle), so that the same frequency in Hz meets two reduced
+        // frequencies: what scales with f and what scales with k can be told apart
+        let mut speeds = [v1, v1, v2, v2];
+        rng.shuffle(&mut speeds);
+        for (f, v) in [0.5, 1.0, 2.0, 3.0].into_iter().zip(speeds) {
             let f = f * rng.range(0.9, 1.1);
-            dynamic.push((Experiment::SmallAmplitude, v1, mean, small_amp, f));
+            dynamic.push((Experiment::SmallAmplitude, v, mean, small_amp, f));
         }
     }
     let lmean = rng.range(28.0, 32.0);
     let lamp = rng.range(18.0, 22.0);
     for v in [v1, v2] {
-        for f in [0.4, 0.8, 1.2, 1.8] {
+        for f in [0.4, 0.9, 1.5, 2.4] {
             dynamic.push((
                 Experiment::LargeAmplitude,
                 v,
