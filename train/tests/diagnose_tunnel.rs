@@ -1,6 +1,6 @@
 //! The diagnosis against the project's virtual wind tunnel (`hialpha generate`): each effect
-//! of the catalogue hidden alone at two seeds (parameters drawn by the tunnel across their
-//! ranges), two pairs, and clean campaigns, coefficient cm. The diagnosis must name exactly the
+//! of the catalogue hidden alone at three seeds (parameters drawn by the tunnel across their
+//! ranges), three pairs, and clean campaigns, coefficient cm. The diagnosis must name exactly the
 //! hidden effects and recover their parameters: tau1 within 15 %, tau2 within 25 %, delay
 //! within 15 %, hysteresis angles within 1.5 deg, balance frequency within 10 %, the right
 //! column or condition; each finding's held-out gain >= 0.25; clean campaigns: no finding.
@@ -116,9 +116,17 @@ fn check(names: &[&str], seed: u64) {
                     "f_n {natural_frequency_hz} vs {f0}\n{why}"
                 );
             }
-            Effect::ControlEffect { column } => assert_eq!(column, "canard_deg", "{why}"),
+            Effect::ControlEffect { column, .. } => assert_eq!(column, "canard_deg", "{why}"),
             Effect::ConditionEffect { key, .. } => assert_eq!(key, "config", "{why}"),
-            Effect::SecondOrderStall { .. } => {}
+            Effect::SecondOrderStall { tau, zeta, .. } => {
+                // the tunnel's ONERA form runs in reduced time 2Vt/c: omega_n = sqrt_r there,
+                // so 1/omega_n = 1 / (2 sqrt_r) in units of c/V
+                let sr = truth_param(t, "second_order_stall", "sqrt_r");
+                let z0 = truth_param(t, "second_order_stall", "damping_ratio");
+                let tau0 = 1.0 / (2.0 * sr);
+                assert!(rel(*tau, tau0) <= 0.15, "tau {tau} vs {tau0}\n{why}");
+                assert!(rel(*zeta, z0) <= 0.25, "zeta {zeta} vs {z0}\n{why}");
+            }
         }
     }
 }
@@ -129,34 +137,40 @@ macro_rules! cases {
     };
 }
 
-macro_rules! known_failures {
-    ($($name:ident: [$($e:expr),*], $seed:expr, $why:expr;)*) => {
-        $(#[test] #[ignore = $why] fn $name() { check(&[$($e),*], $seed); })*
-    };
-}
-
 cases! {
     clean_seed_1: [], 1;
     clean_seed_2: [], 2;
+    clean_seed_3: [], 3;
     separation_lag_seed_1: ["separation_lag"], 1;
+    separation_lag_seed_2: ["separation_lag"], 2;
+    separation_lag_seed_3: ["separation_lag"], 3;
+    time_delay_seed_1: ["time_delay"], 1;
+    time_delay_seed_2: ["time_delay"], 2;
+    time_delay_seed_3: ["time_delay"], 3;
     static_hysteresis_seed_1: ["static_hysteresis"], 1;
     static_hysteresis_seed_2: ["static_hysteresis"], 2;
+    static_hysteresis_seed_3: ["static_hysteresis"], 3;
+    measurement_dynamics_seed_1: ["measurement_dynamics"], 1;
+    measurement_dynamics_seed_2: ["measurement_dynamics"], 2;
+    measurement_dynamics_seed_3: ["measurement_dynamics"], 3;
     control_effect_seed_1: ["control_effect"], 1;
+    control_effect_seed_2: ["control_effect"], 2;
+    control_effect_seed_3: ["control_effect"], 3;
     condition_effect_seed_1: ["condition_effect"], 1;
     condition_effect_seed_2: ["condition_effect"], 2;
+    condition_effect_seed_3: ["condition_effect"], 3;
+    second_order_stall_seed_1: ["second_order_stall"], 1;
+    second_order_stall_seed_2: ["second_order_stall"], 2;
+    second_order_stall_seed_3: ["second_order_stall"], 3;
+    pair_lag_control_seed_3: ["separation_lag", "control_effect"], 3;
+    pair_delay_condition_seed_4: ["time_delay", "condition_effect"], 4;
 }
 
-// Known failures (run with --ignored). Most are campaigns where the drawn effect barely shows
-// in cm above the tunnel's noise (baseline held-out RMSE within 5-30 % of the noise floor, so no
-// model can reach a gain of 0.25); the others are named below.
-known_failures! {
-    separation_lag_seed_2: ["separation_lag"], 2, "found, tau right, but gain 0.227 < 0.25 (baseline 1.3x noise)";
-    time_delay_seed_1: ["time_delay"], 1, "baseline within 1.2x noise: nothing significant found";
-    time_delay_seed_2: ["time_delay"], 2, "found, but gain 0.157 < 0.25 (baseline 1.18x noise)";
-    measurement_dynamics_seed_1: ["measurement_dynamics"], 1, "baseline within 1.04x noise: nothing to find";
-    measurement_dynamics_seed_2: ["measurement_dynamics"], 2, "found, f_n 4.72 Hz, but gain 0.138 < 0.25";
-    control_effect_seed_2: ["control_effect"], 2, "control found (gain 0.68), then spurious reynolds condition and lag";
-    second_order_stall_seed_1: ["second_order_stall"], 1, "baseline within 1.08x noise: nothing significant found";
-    pair_lag_control_seed_3: ["separation_lag", "control_effect"], 3, "control found, then a spurious measurement filter instead of the lag";
-    pair_delay_condition_seed_4: ["time_delay", "condition_effect"], 4, "both found, delay gain 0.203 < 0.25";
+// Known failure (run with --ignored): the balance filter smooths the hysteresis jumps, so the
+// hysteresis candidate, fitted with sharp switches, worsens 3 of 11 held-out runs and fails the
+// consistency rule; the filter alone is then added (gain 0.20) and the hysteresis never is.
+#[test]
+#[ignore = "hysteresis + balance filter: hysteresis fails the run-consistency rule (8 improved / 3 worse)"]
+fn pair_hysteresis_filter_seed_5() {
+    check(&["static_hysteresis", "measurement_dynamics"], 5);
 }

@@ -218,11 +218,25 @@ pub fn model_rs(d: &Diagnosis) -> String {
             } => {
                 let _ = writeln!(o, "/// Measurement filter natural frequency (Hz).\npub const FILTER_NATURAL_FREQUENCY_HZ: f64 = {natural_frequency_hz:?};\n/// Measurement filter damping ratio.\npub const FILTER_DAMPING_RATIO: f64 = {damping_ratio:?};");
             }
-            Effect::ControlEffect { column } => {
+            Effect::ControlEffect { column, centre } => {
                 let _ = writeln!(o, "/// Control column of the increment table.\npub const CONTROL_COLUMN: &str = {column:?};");
+                o.push_str(&arr(
+                    "CONTROL_CENTRE_RAD",
+                    &centre.values,
+                    "Deflection (rad) the static table holds at each alpha of STATIC_ALPHA_RAD; the increment is the control table times (deflection - this).",
+                ));
             }
             Effect::ConditionEffect { key, coding } => {
                 let _ = writeln!(o, "/// Condition key of the condition increments.\npub const CONDITION_KEY_{}: &str = {key:?};", ident(key));
+                if let ConditionCoding::Levels { levels, shares, .. } = coding {
+                    for (l, sh) in levels.iter().zip(shares) {
+                        o.push_str(&arr(
+                            &format!("CONDITION_{}_{}_SHARE", ident(key), ident(l)),
+                            &sh.values,
+                            "Share of this level in the static table at each alpha of STATIC_ALPHA_RAD; its table enters as (indicator - share).",
+                        ));
+                    }
+                }
                 if let ConditionCoding::Numeric { mean, scale } = coding {
                     let _ = writeln!(o, "/// Condition coding: (value - mean) / scale.\npub const CONDITION_{}_MEAN: f64 = {mean:?};\npub const CONDITION_{}_SCALE: f64 = {scale:?};", ident(key), ident(key));
                 }

@@ -45,6 +45,19 @@ pub fn alpha_range(series: &[Series]) -> (f64, f64) {
 
 /// Fits the static table on the runs `train`.
 pub fn static_table(series: &[Series], train: &[usize]) -> (Table, String) {
+    static_fit(series, train, |s, i| s.y[i])
+}
+
+/// The static table's own fit applied to another per-sample quantity `value(series, i)`
+/// (same source runs, grid, weights and smoothing). Because that fit is linear, applied to a
+/// deflection or a condition indicator it returns the mix of deflections or levels that the
+/// static table has absorbed at each alpha: an increment T(alpha) z enters the static table as
+/// T(alpha) zbar(alpha), so a model C_st + T (z - zbar) counts it exactly once.
+pub fn static_fit(
+    series: &[Series],
+    train: &[usize],
+    value: impl Fn(&Series, usize) -> f64,
+) -> (Table, String) {
     let (lo, hi) = alpha_range(series);
     let span_deg = (hi - lo) / DEG;
     let mut sources: Vec<usize> = train
@@ -80,7 +93,8 @@ pub fn static_table(series: &[Series], train: &[usize]) -> (Table, String) {
     for &ri in &sources {
         let s = &series[ri];
         let w = 1.0 / s.len() as f64;
-        for (a, y) in s.alpha_rad.iter().zip(&s.y) {
+        for (j, a) in s.alpha_rad.iter().enumerate() {
+            let y = &value(s, j);
             let (k, f) = grid.locate(*a);
             row.iter_mut().for_each(|v| *v = 0.0);
             row[k] = 1.0 - f;

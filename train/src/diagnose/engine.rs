@@ -195,20 +195,23 @@ fn condition_candidates(series: &[Series], train: &[usize], val: &[usize]) -> Ve
             .max_by(|a, b| a.1.cmp(b.1).then(b.0.cmp(a.0)))
             .map(|x| x.0.clone())
             .unwrap_or_default();
-        let w_ref = counts[&reference].0 as f64;
         let levels: Vec<String> = counts
             .keys()
             .filter(|l| **l != reference)
             .cloned()
             .collect();
-        let weights = levels
+        let shares = levels
             .iter()
             .map(|l| {
-                if w_ref > 0.0 {
-                    counts[l].0 as f64 / w_ref
-                } else {
-                    0.0
-                }
+                baseline::static_fit(series, train, |s, _| {
+                    let lv = s.conditions.get(key).map(level_name).unwrap_or_default();
+                    if lv == *l {
+                        1.0
+                    } else {
+                        0.0
+                    }
+                })
+                .0
             })
             .collect();
         out.push(Effect::ConditionEffect {
@@ -216,7 +219,7 @@ fn condition_candidates(series: &[Series], train: &[usize], val: &[usize]) -> Ve
             coding: ConditionCoding::Levels {
                 reference,
                 levels,
-                weights,
+                shares,
             },
         });
     }
@@ -288,14 +291,20 @@ fn control_candidates(series: &[Series], train: &[usize]) -> Vec<Effect> {
                 (v.iter().map(|x| (x - m) * (x - m)).sum::<f64>() / v.len().max(1) as f64).sqrt();
             sd > 0.05 * DEG
         })
-        .map(|c| Effect::ControlEffect { column: c.clone() })
+        .map(|c| Effect::ControlEffect {
+            column: c.clone(),
+            centre: baseline::static_fit(series, train, |s, i| {
+                s.controls_rad.get(c).map_or(0.0, |d| d[i])
+            })
+            .0,
+        })
         .collect()
 }
 
 /// Label of an effect in lists (with its input or condition).
 pub fn effect_label(e: &Effect) -> String {
     match e {
-        Effect::ControlEffect { column } => format!("control_effect({column})"),
+        Effect::ControlEffect { column, .. } => format!("control_effect({column})"),
         Effect::ConditionEffect { key, .. } => format!("condition_effect({key})"),
         other => other.name().to_string(),
     }

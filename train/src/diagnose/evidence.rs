@@ -50,6 +50,15 @@ pub fn parameters(e: &Effect, se: &[f64]) -> (Map<String, Value>, Map<String, Va
                 se_at(3).map(|v| v / DEG),
             );
             put("x0_width_deg", width_rad / DEG, se_at(4).map(|v| v / DEG));
+            // the same filter in the ONERA model's reduced time s = 2Vt/c:
+            // C'' + a C' + r C = r dC with sqrt(r) = 1 / (2 tau), a = 2 zeta sqrt(r)
+            let sqrt_r = 1.0 / (2.0 * tau.max(1e-12));
+            put(
+                "onera_sqrt_r",
+                sqrt_r,
+                se_at(0).map(|v| v / (2.0 * tau * tau)),
+            );
+            put("onera_a", 2.0 * zeta * sqrt_r, None);
         }
         Effect::TimeDelay { delay_s } => put("delay_s", *delay_s, se_at(0)),
         Effect::StaticHysteresis {
@@ -74,7 +83,7 @@ pub fn parameters(e: &Effect, se: &[f64]) -> (Map<String, Value>, Map<String, Va
             put("natural_frequency_hz", *natural_frequency_hz, se_at(0));
             put("damping_ratio", *damping_ratio, se_at(1));
         }
-        Effect::ControlEffect { column } => {
+        Effect::ControlEffect { column, .. } => {
             p.insert("input".into(), json!(column));
         }
         Effect::ConditionEffect { key, coding } => {
@@ -154,7 +163,7 @@ pub fn evidence(d: &Diagnosis, i: usize) -> String {
             pm(&p, &s, "tau1"), pm(&p, &s, "tau2"), pm(&p, &s, "alpha_star_deg")
         ),
         Effect::SecondOrderStall { .. } => format!(
-            "The error grows with the speed of the motion, fades in quasi-static runs, and the loops overshoot and ring in a way a first-order lag does not follow: {slow_fast}; {phases}. Second-order separation dynamics fit with time scale {} (c/V), damping ratio {}, tau2 = {}, x0 = 0.5 at {} deg.",
+            "The error grows with the speed of the motion, fades in quasi-static runs, and the loops overshoot and ring in a way a first-order lag does not follow: {slow_fast}; {phases}. Second-order (ONERA-type) stall dynamics fit: the stall increment passes through a second-order filter with time scale {} (c/V), damping ratio {}, tau2 = {}, stall centred at {} deg.",
             pm(&p, &s, "tau"), pm(&p, &s, "zeta"), pm(&p, &s, "tau2"), pm(&p, &s, "alpha_star_deg")
         ),
         Effect::TimeDelay { .. } => format!(
@@ -169,7 +178,7 @@ pub fn evidence(d: &Diagnosis, i: usize) -> String {
             "The error follows the frequency in Hz, not the reduced frequency, across airspeeds: {collapse}; {phases}. A second-order balance response with natural frequency {} Hz and damping ratio {} fits.",
             pm(&p, &s, "natural_frequency_hz"), pm(&p, &s, "damping_ratio")
         ),
-        Effect::ControlEffect { column } => {
+        Effect::ControlEffect { column, .. } => {
             let r = sig.control_correlation.get(column).copied().unwrap_or(f64::NAN);
             format!(
                 "The residual moves with the deflection in column {column} (correlation {r:.2} over all samples), which the model ignores. An increment linear in the deflection, with a slope tabulated against alpha, takes it up."

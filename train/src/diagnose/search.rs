@@ -345,7 +345,7 @@ fn multi_lm(
 
 fn best_of(data: &Data, base: &Structure, trials: Vec<Effect>) -> Option<Structure> {
     let costs: Vec<(f64, Structure)> = trials
-        .into_iter()
+        .into_par_iter()
         .map(|e| {
             let st = with_last(base, e);
             (data.cost(&st), st)
@@ -427,15 +427,25 @@ pub fn fit_second_order(
         _ => (3.0, 1.0, 0.5 * (lo + hi), 3.0 * DEG),
     };
     let mut trials = Vec::new();
+    // Time scales around the lag's and on a fixed ladder (a ringing stall's 1/omega_n need
+    // not resemble the relaxation time a first-order fit settles on); convective delay from
+    // the lag fit and zero (an ONERA-type stall has none).
+    let mut taus: Vec<f64> = [0.25, 0.5, 1.0]
+        .iter()
+        .map(|f| (t1 * f).max(0.05))
+        .collect();
+    taus.extend([1.5, 3.0, 6.0]);
     for zeta in [0.15, 0.3, 0.5, 0.8] {
-        for tf in [0.25, 0.5, 1.0] {
-            trials.push(Effect::SecondOrderStall {
-                tau: (t1 * tf).max(0.05),
-                zeta,
-                tau2: t2,
-                alpha_star_rad: a_s,
-                width_rad: w,
-            });
+        for &tau in &taus {
+            for tau2 in [t2, 0.0] {
+                trials.push(Effect::SecondOrderStall {
+                    tau,
+                    zeta,
+                    tau2,
+                    alpha_star_rad: a_s,
+                    width_rad: w,
+                });
+            }
         }
     }
     let start = best_of(data, base, trials)?;

@@ -90,9 +90,10 @@ pub enum ConditionCoding {
         reference: String,
         /// The other levels, one table each.
         levels: Vec<String>,
-        /// For each listed level, its weight in the static table relative to the reference
-        /// (w_level / w_reference, from the static-table runs); 0 when it has none there.
-        weights: Vec<f64>,
+        /// For each listed level, its share in the static table at each alpha (the static
+        /// fit of the level's indicator; see `baseline::static_fit`): a run at that level
+        /// carries 1 - share, every other run -share, of the level's table.
+        shares: Vec<Table>,
     },
     /// One table times (value - mean) / scale.
     Numeric {
@@ -118,8 +119,11 @@ pub enum Effect {
         /// Width of the x0 transition (rad).
         width_rad: f64,
     },
-    /// Second-order separation dynamics (overshoot and ringing), in c/V time units:
-    /// tau^2 x'' + 2 zeta tau x' + x = x0(alpha - tau2 c/V dalpha/dt).
+    /// Second-order (ONERA-type) stall dynamics, in c/V time units: the stall increment
+    /// dC(alpha) = (1 - x0(alpha - tau2 c/V dalpha/dt)) (c0 + c1 u + c2 u^2), u = (alpha -
+    /// alpha_star) / 10 deg, passes through tau^2 y'' + 2 zeta tau y' + y = dC, and the model
+    /// adds y - dC (zero in steady flow, where the static table already holds dC). The c_j are
+    /// linear unknowns; the filter is linear, so they are solved exactly.
     SecondOrderStall {
         /// Time scale 1/omega_n (c/V).
         tau: f64,
@@ -156,6 +160,10 @@ pub enum Effect {
     ControlEffect {
         /// Column name (`canard_deg`, ...).
         column: String,
+        /// The deflection (rad) the static table has absorbed at each alpha (the static fit
+        /// of the column; see `baseline::static_fit`): the increment is T(alpha) (delta -
+        /// centre(alpha)).
+        centre: Table,
     },
     /// An increment that depends on a run condition.
     ConditionEffect {
@@ -390,6 +398,8 @@ enum Basis {
     Hat,
     /// d0 + d1 (alpha - mid) / half (two unknowns).
     Line { mid: f64, half: f64 },
+    /// One unknown times the signal.
+    Const,
 }
 
 /// One linear table's signal z(t) and where its unknowns start.
@@ -425,15 +435,23 @@ impl Structure {
                     out.push((format!("condition {key} (per sd)"), at, g));
                     at += g;
                 }
-                Effect::ControlEffect { column } => {
+                Effect::ControlEffect { column, .. } => {
                     out.push((format!("control {column} (per rad)"), at, g));
                     at += g;
+                    if self.has_lag() {
+                        out.push((format!("control {column} x (x - x0) (per rad)"), at, g));
+                        at += g;
+                    }
                 }
                 Effect::StaticHysteresis { .. } => {
                     out.push(("static_hysteresis jump (d0, d1)".to_string(), at, 2));
                     at += 2;
                 }
                 Effect::TimeDelay { .. } | Effect::MeasurementDynamics { .. } => {}
+                Effect::SecondOrderStall { .. } => {
+                    out.push(("second_order_stall dC (c0, c1, c2)".to_string(), at, 3));
+                    at += 3;
+                }
                 other => {
                     out.push((format!("{} c_delta", other.name()), at, g));
                     at += g;
@@ -441,6 +459,15 @@ impl Structure {
             }
         }
         out
+    }
+
+    /// Whether a separation lag is among the effects: a control surface then also acts
+    /// through the lagged flow state (its effectiveness depends on the separation point), a
+    /// table on (delta - centre) (x - x0).
+    fn has_lag(&self) -> bool {
+        self.effects
+            .iter()
+            .any(|e| matches!(e, Effect::SeparationLag { .. }))
     }
 
     /// The design of one run (with its warm-up, if any, simulated and cut off).
@@ -475,6 +502,22 @@ impl Structure {
             z: s.q_hat.clone(),
         }];
         let mut start = g;
+        let lag_dx: Option<Vec<f64>> = self.effects.iter().find_map(|e| match e {
+            Effect::SeparationLag {
+                tau1,
+                tau2,
+                alpha_star_rad,
+                width_rad,
+            } => {
+                let x = lag_state(s, *tau1, *tau2, *alpha_star_rad, *width_rad);
+                Some(
+                    (0..n)
+                        .map(|i| x[i] - x0_logistic(s.alpha_rad[i], *alpha_star_rad, *width_rad))
+                        .collect(),
+                )
+            }
+            _ => None,
+        });
         for e in &self.effects {
             match e {
                 Effect::SeparationLag {
@@ -501,16 +544,18 @@ impl Structure {
                     alpha_star_rad,
                     width_rad,
                 } => {
-                    let x = second_order_state(s, *tau, *zeta, *tau2, *alpha_star_rad, *width_rad);
-                    let z = (0..n)
-                        .map(|i| x[i] - x0_logistic(s.alpha_rad[i], *alpha_star_rad, *width_rad))
-                        .collect();
-                    slots.push(Slot {
-                        start,
-                        basis: Basis::Hat,
-                        z,
-                    });
-                    start += g;
+                    for (j, z) in
+                        second_order_slots(s, *tau, *zeta, *tau2, *alpha_star_rad, *width_rad)
+                            .into_iter()
+                            .enumerate()
+                    {
+                        slots.push(Slot {
+                            start: start + j,
+                            basis: Basis::Const,
+                            z,
+                        });
+                    }
+                    start += 3;
                 }
                 Effect::StaticHysteresis {
                     alpha_up_rad,
@@ -536,44 +581,49 @@ impl Structure {
                     });
                     start += 2;
                 }
-                Effect::ControlEffect { column } => {
-                    let z = s
-                        .controls_rad
-                        .get(column)
-                        .cloned()
-                        .unwrap_or_else(|| vec![0.0; n]);
+                Effect::ControlEffect { column, centre } => {
+                    let z: Vec<f64> = match s.controls_rad.get(column) {
+                        Some(d) => d
+                            .iter()
+                            .zip(&s.alpha_rad)
+                            .map(|(d, a)| d - centre.eval(*a))
+                            .collect(),
+                        None => s.alpha_rad.iter().map(|a| -centre.eval(*a)).collect(),
+                    };
+                    let inter = lag_dx
+                        .as_ref()
+                        .map(|dx| z.iter().zip(dx).map(|(a, b)| a * b).collect::<Vec<f64>>());
                     slots.push(Slot {
                         start,
                         basis: Basis::Hat,
                         z,
                     });
                     start += g;
+                    if let Some(z) = inter {
+                        slots.push(Slot {
+                            start,
+                            basis: Basis::Hat,
+                            z,
+                        });
+                        start += g;
+                    }
                 }
                 Effect::ConditionEffect { key, coding } => match coding {
-                    ConditionCoding::Levels {
-                        reference,
-                        levels,
-                        weights,
-                    } => {
+                    ConditionCoding::Levels { levels, shares, .. } => {
                         let lv = s
                             .conditions
                             .get(key)
                             .map(super::split::level_name)
                             .unwrap_or_default();
                         for (j, l) in levels.iter().enumerate() {
-                            // Contrast coding against the static table's own mix of levels:
-                            // the reference level carries -w_l / w_ref of each level's table.
-                            let v = if *l == lv {
-                                1.0
-                            } else if lv == *reference {
-                                -weights[j]
-                            } else {
-                                0.0
-                            };
+                            let at = if *l == lv { 1.0 } else { 0.0 };
                             slots.push(Slot {
                                 start: start + j * g,
                                 basis: Basis::Hat,
-                                z: vec![v; n],
+                                z: s.alpha_rad
+                                    .iter()
+                                    .map(|a| at - shares[j].eval(*a))
+                                    .collect(),
                             });
                         }
                         start += g * levels.len();
@@ -623,6 +673,13 @@ impl Structure {
                         idx[o + 1] = (sl.start + 1) as u32;
                         val[o] = z;
                         val[o + 1] = z * (a - mid) / half;
+                    }
+                    Basis::Const => {
+                        // the second entry repeats the index with a zero value
+                        idx[o] = sl.start as u32;
+                        idx[o + 1] = sl.start as u32;
+                        val[o] = z;
+                        val[o + 1] = 0.0;
                     }
                 }
             }
@@ -787,6 +844,61 @@ pub fn second_order_state(
         x = xn;
         v = vn;
         out[i] = x;
+    }
+    out
+}
+
+/// Scale of u = (alpha - alpha_star) / STALL_POLY_SCALE in the second-order stall increment.
+pub const STALL_POLY_SCALE_RAD: f64 = 10.0 * std::f64::consts::PI / 180.0;
+
+/// The three signals of a second-order stall: for j = 0, 1, 2, the filtered minus the
+/// unfiltered input (1 - x0(alpha - tau2 c/V dalpha/dt)) u^j (see [`Effect::SecondOrderStall`]).
+pub fn second_order_slots(
+    s: &Series,
+    tau: f64,
+    zeta: f64,
+    tau2: f64,
+    a_star: f64,
+    w: f64,
+) -> [Vec<f64>; 3] {
+    let n = s.len();
+    if s.is_static() {
+        return [vec![0.0; n], vec![0.0; n], vec![0.0; n]];
+    }
+    let stall: Vec<f64> = (0..n)
+        .map(|i| {
+            1.0 - x0_logistic(
+                s.alpha_rad[i] - tau2 * s.c_over_v_s[i] * s.alpha_dot_rad_s[i],
+                a_star,
+                w,
+            )
+        })
+        .collect();
+    let u: Vec<f64> = s
+        .alpha_rad
+        .iter()
+        .map(|a| (a - a_star) / STALL_POLY_SCALE_RAD)
+        .collect();
+    let mut out: [Vec<f64>; 3] = [vec![0.0; n], vec![0.0; n], vec![0.0; n]];
+    let steps: Vec<FohStep> = (1..n)
+        .map(|i| {
+            let h = s.t_s[i] - s.t_s[i - 1];
+            let om = 1.0 / (tau * s.c_over_v_s[i]).max(1e-9);
+            second_order_foh(om, zeta, h)
+        })
+        .collect();
+    for (j, o) in out.iter_mut().enumerate() {
+        let inp: Vec<f64> = (0..n).map(|i| stall[i] * u[i].powi(j as i32)).collect();
+        let (mut y, mut v) = (inp[0], 0.0);
+        for i in 1..n {
+            let (phi, g0, g1) = steps[i - 1];
+            let du = inp[i] - inp[i - 1];
+            let yn = phi[0] * y + phi[1] * v + g0[0] * inp[i - 1] + g1[0] * du;
+            let vn = phi[2] * y + phi[3] * v + g0[1] * inp[i - 1] + g1[1] * du;
+            y = yn;
+            v = vn;
+            o[i] = y - inp[i];
+        }
     }
     out
 }

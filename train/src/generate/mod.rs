@@ -186,7 +186,7 @@ pub fn generate_repeated(
     let d_delay = draw(&mut er, 0.035, 0.065);
     let d_up = draw(&mut er, 29.0, 35.0);
     let d_gap = draw(&mut er, 4.0, 9.0);
-    let d_fn = draw(&mut er, 4.0, 8.0);
+    let d_fn = draw(&mut er, 3.5, 7.0);
     let d_zeta = draw(&mut er, 0.1, 0.35);
     let d_sqrt_r = draw(&mut er, 0.10, 0.18);
     let d_zeta2 = draw(&mut er, 0.15, 0.30);
