@@ -67,11 +67,9 @@ fn clean_re_1e6_names_dynamic_stall_and_halves_the_error() {
     assert!(cut >= 0.5, "held-out error cut by {cut:.3} only\n{why}");
 }
 
-/// All runs (clean and rough leading edge): the roughness is named as condition `surface`.
-/// Known to fail: the greedy search adds a separation lag and a measurement filter that absorb
-/// most of the clean/rough difference, and `condition_effect(surface)` then gains < 12 %.
+/// All runs (clean and rough leading edge): the roughness is named as condition `surface`,
+/// and the extended model cuts the held-out error by at least a third.
 #[test]
-#[ignore = "known failure, see the diagnosis issue's closing note"]
 fn all_runs_also_name_the_surface_condition() {
     let d = cl(&osu());
     let why = summary(&d);
@@ -79,4 +77,9 @@ fn all_runs_also_name_the_surface_condition() {
         matches!(&f.effect, hialpha_train::diagnose::structure::Effect::ConditionEffect { key, .. } if key == "surface")
     });
     assert!(surface, "condition surface not named\n{why}");
+    let cut = 1.0 - d.final_scored.rmse_validation / d.baseline_scored.rmse_validation;
+    assert!(
+        cut >= 1.0 / 3.0,
+        "held-out error cut by {cut:.3} only\n{why}"
+    );
 }

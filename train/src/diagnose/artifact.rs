@@ -218,7 +218,7 @@ pub fn model_rs(d: &Diagnosis) -> String {
             } => {
                 let _ = writeln!(o, "/// Measurement filter natural frequency (Hz).\npub const FILTER_NATURAL_FREQUENCY_HZ: f64 = {natural_frequency_hz:?};\n/// Measurement filter damping ratio.\npub const FILTER_DAMPING_RATIO: f64 = {damping_ratio:?};");
             }
-            Effect::ControlEffect { column, centre } => {
+            Effect::ControlEffect { column, centre, .. } => {
                 let _ = writeln!(o, "/// Control column of the increment table.\npub const CONTROL_COLUMN: &str = {column:?};");
                 o.push_str(&arr(
                     "CONTROL_CENTRE_RAD",

@@ -153,6 +153,10 @@ fn significance(
     (step_gain, improved, worse, ok)
 }
 
+/// A control effect acts also through the separation lag's state only when that cuts the
+/// held-out RMSE by this fraction more.
+pub const MIN_INTERACTION_GAIN: f64 = 0.05;
+
 /// The first finding must also beat the quasi-steady model with its damping refitted by least
 /// squares by this fraction (a better damping fit alone is not an effect).
 pub const MIN_GAIN_OVER_REFIT: f64 = 0.10;
@@ -297,6 +301,7 @@ fn control_candidates(series: &[Series], train: &[usize]) -> Vec<Effect> {
                 s.controls_rad.get(c).map_or(0.0, |d| d[i])
             })
             .0,
+            lag_interaction: false,
         })
         .collect()
 }
@@ -470,12 +475,45 @@ pub fn diagnose(c: &Campaign, opts: &Options) -> anyhow::Result<Diagnosis> {
         });
         current = sc;
     }
-    // With two or more findings, refit the earlier ones' nonlinear parameters jointly.
+    // With two or more findings, refit the earlier ones' nonlinear parameters jointly; with a
+    // separation lag and a control effect, also with the control acting through the lag's
+    // state, kept only when it cuts the held-out RMSE by MIN_INTERACTION_GAIN more.
     if findings.len() >= 2 {
         let ses: Vec<Vec<f64>> = findings.iter().map(|f| f.se.clone()).collect();
-        let (pst, pses) = search::polish(&data, &current.structure, &ses);
-        if let Some(sc) = data.score(&pst) {
-            if sc.rmse_validation <= current.rmse_validation {
+        let mut best: Option<(Scored, Vec<Vec<f64>>)> = None;
+        let plain = current.structure.clone();
+        let mut inter = plain.clone();
+        let mut any = false;
+        let lag = plain.effects.iter().any(|e| e.name() == "separation_lag");
+        for e in inter.effects.iter_mut() {
+            if let Effect::ControlEffect {
+                lag_interaction, ..
+            } = e
+            {
+                if lag {
+                    *lag_interaction = true;
+                    any = true;
+                }
+            }
+        }
+        let mut variants = vec![(plain, 1.0)];
+        if any {
+            variants.push((inter, 1.0 - MIN_INTERACTION_GAIN));
+        }
+        for (st, factor) in variants {
+            let (pst, pses) = search::polish(&data, &st, &ses);
+            if let Some(sc) = data.score(&pst) {
+                let bar = best
+                    .as_ref()
+                    .map_or(current.rmse_validation, |b| b.0.rmse_validation);
+                if sc.rmse_validation <= factor * bar {
+                    best = Some((sc, pses));
+                }
+            }
+        }
+        if let Some((sc, pses)) = best {
+            let pst = sc.structure.clone();
+            {
                 for (k, f) in findings.iter_mut().enumerate() {
                     f.effect = pst.effects[k].clone();
                     f.se = pses[k].clone();

@@ -164,6 +164,10 @@ pub enum Effect {
         /// of the column; see `baseline::static_fit`): the increment is T(alpha) (delta -
         /// centre(alpha)).
         centre: Table,
+        /// With a separation lag in the model: the deflection also acts through the lagged
+        /// flow state (see `Structure::lag_interaction`). Kept only when it pays on held-out
+        /// runs.
+        lag_interaction: bool,
     },
     /// An increment that depends on a run condition.
     ConditionEffect {
@@ -438,9 +442,13 @@ impl Structure {
                 Effect::ControlEffect { column, .. } => {
                     out.push((format!("control {column} (per rad)"), at, g));
                     at += g;
-                    if self.has_lag() {
-                        out.push((format!("control {column} x (x - x0) (per rad)"), at, g));
-                        at += g;
+                    if self.lag_interaction(e) {
+                        out.push((
+                            format!("control {column} x (x - x0) (d0, d1 per rad)"),
+                            at,
+                            2,
+                        ));
+                        at += 2;
                     }
                 }
                 Effect::StaticHysteresis { .. } => {
@@ -461,11 +469,20 @@ impl Structure {
         out
     }
 
-    /// Whether a separation lag is among the effects: a control surface then also acts
-    /// through the lagged flow state (its effectiveness depends on the separation point), a
-    /// table on (delta - centre) (x - x0).
-    fn has_lag(&self) -> bool {
-        self.effects
+    /// Whether control effect `e` acts also through the separation lag's state: a control
+    /// surface's effectiveness may depend on the separation point, so with a lag it may act
+    /// through the lagged flow state (its effectiveness depends on the separation point):
+    /// (d0 + d1 (alpha - alpha_star) / 10 deg) (delta - centre) (x - x0), a line rather than
+    /// a table so that it cannot take over what the lag's own table explains.
+    fn lag_interaction(&self, e: &Effect) -> bool {
+        matches!(
+            e,
+            Effect::ControlEffect {
+                lag_interaction: true,
+                ..
+            }
+        ) && self
+            .effects
             .iter()
             .any(|e| matches!(e, Effect::SeparationLag { .. }))
     }
@@ -502,7 +519,7 @@ impl Structure {
             z: s.q_hat.clone(),
         }];
         let mut start = g;
-        let lag_dx: Option<Vec<f64>> = self.effects.iter().find_map(|e| match e {
+        let lag_dx: Option<(f64, Vec<f64>)> = self.effects.iter().find_map(|e| match e {
             Effect::SeparationLag {
                 tau1,
                 tau2,
@@ -510,11 +527,12 @@ impl Structure {
                 width_rad,
             } => {
                 let x = lag_state(s, *tau1, *tau2, *alpha_star_rad, *width_rad);
-                Some(
+                Some((
+                    *alpha_star_rad,
                     (0..n)
                         .map(|i| x[i] - x0_logistic(s.alpha_rad[i], *alpha_star_rad, *width_rad))
                         .collect(),
-                )
+                ))
             }
             _ => None,
         });
@@ -581,7 +599,7 @@ impl Structure {
                     });
                     start += 2;
                 }
-                Effect::ControlEffect { column, centre } => {
+                Effect::ControlEffect { column, centre, .. } => {
                     let z: Vec<f64> = match s.controls_rad.get(column) {
                         Some(d) => d
                             .iter()
@@ -590,22 +608,32 @@ impl Structure {
                             .collect(),
                         None => s.alpha_rad.iter().map(|a| -centre.eval(*a)).collect(),
                     };
-                    let inter = lag_dx
-                        .as_ref()
-                        .map(|dx| z.iter().zip(dx).map(|(a, b)| a * b).collect::<Vec<f64>>());
+                    let inter =
+                        lag_dx
+                            .as_ref()
+                            .filter(|_| self.lag_interaction(e))
+                            .map(|(a_star, dx)| {
+                                (
+                                    *a_star,
+                                    z.iter().zip(dx).map(|(a, b)| a * b).collect::<Vec<f64>>(),
+                                )
+                            });
                     slots.push(Slot {
                         start,
                         basis: Basis::Hat,
                         z,
                     });
                     start += g;
-                    if let Some(z) = inter {
+                    if let Some((mid, z)) = inter {
                         slots.push(Slot {
                             start,
-                            basis: Basis::Hat,
+                            basis: Basis::Line {
+                                mid,
+                                half: STALL_POLY_SCALE_RAD,
+                            },
                             z,
                         });
-                        start += g;
+                        start += 2;
                     }
                 }
                 Effect::ConditionEffect { key, coding } => match coding {

@@ -180,6 +180,21 @@ pub fn generate_repeated(
     let mut p = EffectParams::default();
     let mut reported: Vec<Value> = Vec::new();
     let draw = |rng: &mut Rng, lo: f64, hi: f64| rng.range(lo, hi);
+    // Ranges of the drawn effect parameters, and why (each must be physically realistic and
+    // show in the data above the tunnel's noise, see `matrix`):
+    // - separation lag tau1 3-8, tau2 1.5-5 c/V: the range Goman-Khrabrov fits give for wings
+    //   and canard configurations at high alpha.
+    // - time delay 35-65 ms: data-system delays of anti-aliasing filters and pressure tubing
+    //   are tens of ms; below about 30 ms the delay's only visible part at tunnel frequencies
+    //   of 0.5-3 Hz is an apparent damping change that the quasi-steady C_q absorbs.
+    // - static hysteresis: alpha_up 29-35 deg, a loop 4-9 deg wide.
+    // - balance (measurement dynamics) 3.5-7 Hz, damping ratio 0.1-0.35: a heavy model on a
+    //   sting balance at the low end of the usual few-to-20 Hz; a 10-20 Hz balance changes the
+    //   loads at <= 3 Hz by less than the noise (|H| - 1 ~ (f/f_n)^2 < 1 %), so a diagnosis
+    //   rightly finds nothing there, and the tests draw from where it shows.
+    // - second-order stall: sqrt(r) 0.10-0.18 and damping ratio 0.15-0.30 in reduced time
+    //   2Vt/c, a stall mode of about 4-9 Hz at the tunnel's airspeeds, lightly damped so that a
+    //   fast motion through the stall overshoots and rings (visible in the 1.5-3 Hz runs).
     let mut er = Rng::fork(seed, "effects");
     let d_tau1 = draw(&mut er, 3.0, 8.0);
     let d_tau2 = draw(&mut er, 1.5, 5.0);
