@@ -103,7 +103,8 @@ fn loop_svg(d: &Diagnosis, i: usize) -> Result<String, Box<dyn std::error::Error
     Ok(out)
 }
 
-/// Baseline residual against alpha, rising and falling apart (at most ~4000 points).
+/// Residual (baseline or final) against alpha, rising and falling apart (at most ~4000
+/// points), on the baseline residual's scale.
 #[allow(clippy::needless_range_loop)] // parallel arrays indexed together
 fn residual_svg(d: &Diagnosis, use_final: bool) -> Result<String, Box<dyn std::error::Error>> {
     let mut rise = Vec::new();
@@ -144,7 +145,13 @@ fn residual_svg(d: &Diagnosis, use_final: bool) -> Result<String, Box<dyn std::e
         let root = SVGBackend::with_string(&mut out, (560, 380)).into_drawing_area();
         root.fill(&WHITE)?;
         let (x0, x1) = bounds(rise.iter().chain(&fall).map(|p| p.0));
-        let (y0, y1) = bounds(rise.iter().chain(&fall).map(|p| p.1));
+        // Both residual plots share the baseline's scale, so that the eye compares them.
+        let (y0, y1) = bounds(
+            d.series
+                .iter()
+                .zip(&d.predictions)
+                .flat_map(|(s, p)| s.y.iter().zip(&p.0).map(|(y, b)| y - b)),
+        );
         let title = if use_final {
             "Residual of the extended model"
         } else {
