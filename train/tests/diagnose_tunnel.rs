@@ -166,11 +166,13 @@ cases! {
     pair_delay_condition_seed_4: ["time_delay", "condition_effect"], 4;
 }
 
-// Known failure (run with --ignored): the balance filter smooths the hysteresis jumps, so the
-// hysteresis candidate, fitted with sharp switches, worsens 3 of 11 held-out runs and fails the
-// consistency rule; the filter alone is then added (gain 0.20) and the hysteresis never is.
+// Known failure (run with --ignored): both effects are named, in the right order, with the
+// right parameters (switches 34.3/26.1 deg vs 34.0/25.8, balance 5.12 Hz vs 4.92), but the
+// filter's gain is 0.22 < 0.25 and the held-out RMSE stays at 0.021 against a noise floor of
+// 0.003: the runs that just touch alpha_up (22 +- 12 deg) and the small-amplitude runs inside
+// the loop keep large errors; the filtered jump near a slow turning point is not yet followed.
 #[test]
-#[ignore = "hysteresis + balance filter: hysteresis fails the run-consistency rule (8 improved / 3 worse)"]
+#[ignore = "hysteresis + balance filter: both named, filter gain 0.22 < 0.25, residual 7x noise"]
 fn pair_hysteresis_filter_seed_5() {
     check(&["static_hysteresis", "measurement_dynamics"], 5);
 }

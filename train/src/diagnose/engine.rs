@@ -15,10 +15,12 @@ const DEG: f64 = std::f64::consts::PI / 180.0;
 
 /// The significance rule for adding an extension.
 pub const MIN_STEP_GAIN: f64 = 0.12;
+/// A cut this large needs only two in three of the changed held-out runs to improve.
+pub const LARGE_STEP_GAIN: f64 = 0.25;
 /// Held-out RMSE within this factor of the noise floor: nothing left to explain.
 pub const NOISE_FLOOR_FACTOR: f64 = 1.15;
 /// The significance rule, in words, for the report.
-pub const SIGNIFICANCE_RULE: &str = "an extension is added when (1) the held-out RMSE is at least 1.15 x the noise floor (estimated from second differences of the measured coefficient in the held-out runs), (2) it cuts the held-out RMSE by at least 12 % against the current model, and the first finding also by at least 10 % against the quasi-steady model with its damping refitted by least squares (so that a better damping fit alone never counts as a finding), and (3) the cut is consistent over runs: among held-out runs whose MSE changes by more than 4 %, at least three in four improve";
+pub const SIGNIFICANCE_RULE: &str = "an extension is added when (1) the held-out RMSE is at least 1.15 x the noise floor (estimated from second differences of the measured coefficient in the held-out runs), (2) it cuts the held-out RMSE by at least 12 % against the current model, and the first finding also by at least 10 % against the quasi-steady model with its damping refitted by least squares (so that a better damping fit alone never counts as a finding), and (3) the cut is consistent over runs: among held-out runs whose MSE changes by more than 4 %, at least three in four improve (two in three when the cut is 25 % or more)";
 
 /// Options of a diagnosis.
 #[derive(Debug, Clone)]
@@ -149,7 +151,11 @@ fn significance(
         }
     }
     let _ = data;
-    let ok = step_gain >= MIN_STEP_GAIN && improved >= 1 && improved >= 3 * worse;
+    // A large cut may leave a few runs worse while another, still unmodelled effect (a
+    // balance filter, say) dominates them: two in three then suffice.
+    let consistent =
+        improved >= 3 * worse || (step_gain >= LARGE_STEP_GAIN && improved >= 2 * worse);
+    let ok = step_gain >= MIN_STEP_GAIN && improved >= 1 && consistent;
     (step_gain, improved, worse, ok)
 }
 
