@@ -58,6 +58,7 @@ fn clean_re_1e6_names_dynamic_stall_and_halves_the_error() {
     );
     let d = cl(&c);
     let why = summary(&d);
+    eprintln!("OSU clean Re 1e6: {why}");
     let stall = d
         .findings
         .iter()
@@ -73,6 +74,7 @@ fn clean_re_1e6_names_dynamic_stall_and_halves_the_error() {
 fn all_runs_also_name_the_surface_condition() {
     let d = cl(&osu());
     let why = summary(&d);
+    eprintln!("OSU all runs: {why}");
     let surface = d.findings.iter().any(|f| {
         matches!(&f.effect, hialpha_train::diagnose::structure::Effect::ConditionEffect { key, .. } if key == "surface")
     });
