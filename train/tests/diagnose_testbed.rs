@@ -86,7 +86,7 @@ fn check(names: &[&str], seed: u64) {
                     "f_n {natural_frequency_hz} vs {fnat}\n{why}"
                 );
             }
-            Effect::ControlEffect { column } => assert_eq!(column, "canard_deg", "{why}"),
+            Effect::ControlEffect { column, .. } => assert_eq!(column, "canard_deg", "{why}"),
             Effect::ConditionEffect { key, coding } => {
                 assert_eq!(key, "config", "{why}");
                 assert!(matches!(coding, ConditionCoding::Levels { .. }), "{why}");
