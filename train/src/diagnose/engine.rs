@@ -15,10 +15,12 @@ const DEG: f64 = std::f64::consts::PI / 180.0;
 
 /// The significance rule for adding an extension.
 pub const MIN_STEP_GAIN: f64 = 0.12;
+/// A cut this large needs only two in three of the changed held-out runs to improve.
+pub const LARGE_STEP_GAIN: f64 = 0.25;
 /// Held-out RMSE within this factor of the noise floor: nothing left to explain.
 pub const NOISE_FLOOR_FACTOR: f64 = 1.15;
 /// The significance rule, in words, for the report.
-pub const SIGNIFICANCE_RULE: &str = "an extension is added when (1) the held-out RMSE is at least 1.15 x the noise floor (estimated from second differences of the measured coefficient in the held-out runs), (2) it cuts the held-out RMSE by at least 12 % against the current model, and the first finding also by at least 10 % against the quasi-steady model with its damping refitted by least squares (so that a better damping fit alone never counts as a finding), and (3) the cut is consistent over runs: among held-out runs whose MSE changes by more than 4 %, at least three in four improve";
+pub const SIGNIFICANCE_RULE: &str = "an extension is added when (1) the held-out RMSE is at least 1.15 x the noise floor (estimated from second differences of the measured coefficient in the held-out runs), (2) it cuts the held-out RMSE by at least 12 % against the current model, and the first finding also by at least 10 % against the quasi-steady model with its damping refitted by least squares (so that a better damping fit alone never counts as a finding), and (3) the cut is consistent over runs: among held-out runs whose MSE changes by more than 4 %, at least three in four improve (two in three when the cut is 25 % or more)";
 
 /// Options of a diagnosis.
 #[derive(Debug, Clone)]
@@ -149,9 +151,17 @@ fn significance(
         }
     }
     let _ = data;
-    let ok = step_gain >= MIN_STEP_GAIN && improved >= 1 && improved >= 3 * worse;
+    // A large cut may leave a few runs worse while another, still unmodelled effect (a
+    // balance filter, say) dominates them: two in three then suffice.
+    let consistent =
+        improved >= 3 * worse || (step_gain >= LARGE_STEP_GAIN && improved >= 2 * worse);
+    let ok = step_gain >= MIN_STEP_GAIN && improved >= 1 && consistent;
     (step_gain, improved, worse, ok)
 }
+
+/// A control effect acts also through the separation lag's state only when that cuts the
+/// held-out RMSE by this fraction more.
+pub const MIN_INTERACTION_GAIN: f64 = 0.05;
 
 /// The first finding must also beat the quasi-steady model with its damping refitted by least
 /// squares by this fraction (a better damping fit alone is not an effect).
@@ -195,20 +205,23 @@ fn condition_candidates(series: &[Series], train: &[usize], val: &[usize]) -> Ve
             .max_by(|a, b| a.1.cmp(b.1).then(b.0.cmp(a.0)))
             .map(|x| x.0.clone())
             .unwrap_or_default();
-        let w_ref = counts[&reference].0 as f64;
         let levels: Vec<String> = counts
             .keys()
             .filter(|l| **l != reference)
             .cloned()
             .collect();
-        let weights = levels
+        let shares = levels
             .iter()
             .map(|l| {
-                if w_ref > 0.0 {
-                    counts[l].0 as f64 / w_ref
-                } else {
-                    0.0
-                }
+                baseline::static_fit(series, train, |s, _| {
+                    let lv = s.conditions.get(key).map(level_name).unwrap_or_default();
+                    if lv == *l {
+                        1.0
+                    } else {
+                        0.0
+                    }
+                })
+                .0
             })
             .collect();
         out.push(Effect::ConditionEffect {
@@ -216,7 +229,7 @@ fn condition_candidates(series: &[Series], train: &[usize], val: &[usize]) -> Ve
             coding: ConditionCoding::Levels {
                 reference,
                 levels,
-                weights,
+                shares,
             },
         });
     }
@@ -288,14 +301,21 @@ fn control_candidates(series: &[Series], train: &[usize]) -> Vec<Effect> {
                 (v.iter().map(|x| (x - m) * (x - m)).sum::<f64>() / v.len().max(1) as f64).sqrt();
             sd > 0.05 * DEG
         })
-        .map(|c| Effect::ControlEffect { column: c.clone() })
+        .map(|c| Effect::ControlEffect {
+            column: c.clone(),
+            centre: baseline::static_fit(series, train, |s, i| {
+                s.controls_rad.get(c).map_or(0.0, |d| d[i])
+            })
+            .0,
+            lag_interaction: false,
+        })
         .collect()
 }
 
 /// Label of an effect in lists (with its input or condition).
 pub fn effect_label(e: &Effect) -> String {
     match e {
-        Effect::ControlEffect { column } => format!("control_effect({column})"),
+        Effect::ControlEffect { column, .. } => format!("control_effect({column})"),
         Effect::ConditionEffect { key, .. } => format!("condition_effect({key})"),
         other => other.name().to_string(),
     }
@@ -461,12 +481,45 @@ pub fn diagnose(c: &Campaign, opts: &Options) -> anyhow::Result<Diagnosis> {
         });
         current = sc;
     }
-    // With two or more findings, refit the earlier ones' nonlinear parameters jointly.
+    // With two or more findings, refit the earlier ones' nonlinear parameters jointly; with a
+    // separation lag and a control effect, also with the control acting through the lag's
+    // state, kept only when it cuts the held-out RMSE by MIN_INTERACTION_GAIN more.
     if findings.len() >= 2 {
         let ses: Vec<Vec<f64>> = findings.iter().map(|f| f.se.clone()).collect();
-        let (pst, pses) = search::polish(&data, &current.structure, &ses);
-        if let Some(sc) = data.score(&pst) {
-            if sc.rmse_validation <= current.rmse_validation {
+        let mut best: Option<(Scored, Vec<Vec<f64>>)> = None;
+        let plain = current.structure.clone();
+        let mut inter = plain.clone();
+        let mut any = false;
+        let lag = plain.effects.iter().any(|e| e.name() == "separation_lag");
+        for e in inter.effects.iter_mut() {
+            if let Effect::ControlEffect {
+                lag_interaction, ..
+            } = e
+            {
+                if lag {
+                    *lag_interaction = true;
+                    any = true;
+                }
+            }
+        }
+        let mut variants = vec![(plain, 1.0)];
+        if any {
+            variants.push((inter, 1.0 - MIN_INTERACTION_GAIN));
+        }
+        for (st, factor) in variants {
+            let (pst, pses) = search::polish(&data, &st, &ses);
+            if let Some(sc) = data.score(&pst) {
+                let bar = best
+                    .as_ref()
+                    .map_or(current.rmse_validation, |b| b.0.rmse_validation);
+                if sc.rmse_validation <= factor * bar {
+                    best = Some((sc, pses));
+                }
+            }
+        }
+        if let Some((sc, pses)) = best {
+            let pst = sc.structure.clone();
+            {
                 for (k, f) in findings.iter_mut().enumerate() {
                     f.effect = pst.effects[k].clone();
                     f.se = pses[k].clone();
