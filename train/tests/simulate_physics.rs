@@ -14,6 +14,7 @@ fn props(inertia: [[f64; 3]; 3]) -> mass::MassProperties<f64> {
         mass_kg: 1000.0,
         cg_m: [0.0; 3],
         inertia_kg_m2: inertia,
+        fuel_kg: 0.0,
     };
     mass::combine(&basic, &[], 0).unwrap()
 }
@@ -150,8 +151,10 @@ fn vertical_drop_with_drag_follows_tanh_to_terminal_speed() {
 fn stable_fighter() -> AircraftData<f64> {
     // The generic fighter with its cg 0.4 m forward (about 11 % MAC of static margin), so that
     // the short period is a damped oscillation that can be measured.
+    // No fuel burn: the analytic references below assume a constant mass.
     let mut d = data::generic_fighter::<f64>();
     d.basic_mass.cg_m = [0.4, 0.0, 0.0];
+    d.basic_mass.fuel_kg = 0.0;
     d
 }
 
@@ -181,6 +184,106 @@ fn engine_step_response_matches_eq_2_4() {
         worst = worst.max((s.x[SPOOL] - exact).abs());
     }
     assert!(worst < 1e-7 * dn, "spool error {worst:.3e} of step {dn}");
+}
+
+#[test]
+fn fuel_delay_follows_time_when_the_step_varies() {
+    // Steps alternate 2 ms and 3 ms: the fuel-flow step still reaches the spool exactly tau0
+    // after the throttle moved (the delay line keeps each step's length), so the spool follows
+    // Eq. 2.4's step response as with a constant step.
+    let mut d = data::generic_fighter::<f64>();
+    d.basic_mass.fuel_kg = 0.0;
+    let ac = Aircraft::new(d, AeroMode::Unsteady).unwrap();
+    let trim = ac.trim_level(150.0, 3000.0, 0.0, 0).unwrap();
+    let e = ac.data().engine;
+    let n0 = trim.state.x[SPOOL];
+    let dn = e.commanded_spool(e.fuel_flow(1.0)) - n0;
+    let (t1, t2, t0) = (e.tau1_s, e.tau2_s, e.tau0_s);
+    let mut s = trim.state;
+    let c = Controls {
+        throttle: 1.0,
+        ..trim.controls
+    };
+    let mut worst: f64 = 0.0;
+    let mut t_abs = 0.0;
+    for k in 0..2400 {
+        let dt = if k % 2 == 0 { 0.002 } else { 0.003 };
+        ac.step(&mut s, &c, dt).unwrap();
+        t_abs += dt;
+        let t = t_abs - t0;
+        let exact = if t <= 1e-12 {
+            n0
+        } else {
+            n0 + dn * (1.0 - (t1 * (-t / t1).exp() - t2 * (-t / t2).exp()) / (t1 - t2))
+        };
+        worst = worst.max((s.x[SPOOL] - exact).abs());
+    }
+    assert!(worst < 1e-7 * dn, "spool error {worst:.3e} of step {dn}");
+}
+
+#[test]
+fn fuel_burn_lowers_the_mass_at_the_fuel_flow_until_the_tanks_are_empty() {
+    // 10 kg of fuel at full throttle (7 kg/s, Eq. 2.5): the mass falls linearly, m0 - Qp t,
+    // until 10/7 s; then the mass stays, the fuel flow is zero and the engine runs down.
+    let mut d = data::generic_fighter::<f64>();
+    d.basic_mass.fuel_kg = 10.0;
+    let ac = Aircraft::new(d, AeroMode::Unsteady).unwrap();
+    let trim = ac.trim_level(150.0, 3000.0, 0.0, 0).unwrap();
+    let m0 = trim.state.mass.mass_kg;
+    let qp = ac.data().engine.fuel_flow(1.0);
+    let c = Controls {
+        throttle: 1.0,
+        ..trim.controls
+    };
+    let mut s = trim.state;
+    let dt = 0.005;
+    let t_empty = 10.0 / qp;
+    for k in 1..=1000 {
+        ac.step(&mut s, &c, dt).unwrap();
+        let t = k as f64 * dt;
+        let exact = m0 - qp * t.min(t_empty);
+        assert!(
+            (s.mass.mass_kg - exact).abs() < 1e-9 * m0,
+            "t = {t}: mass {} vs {exact}",
+            s.mass.mass_kg
+        );
+    }
+    let o = ac.outputs(&s, &c);
+    assert_eq!(o.fuel_flow_kg_s, 0.0);
+    assert_eq!(o.fuel_remaining_kg, 0.0);
+    assert!(
+        s.x[SPOOL] < trim.state.x[SPOOL],
+        "no flame-out: spool {}",
+        s.x[SPOOL]
+    );
+    // With stores attached the cg and inertia follow the burnt fuel (a point mass at the
+    // basic cg): mass properties equal those recomputed from scratch.
+    let mut d = data::generic_fighter::<f64>();
+    d.basic_mass.fuel_kg = 500.0;
+    let ac = Aircraft::new(d, AeroMode::Unsteady).unwrap();
+    let trim = ac.trim_level(150.0, 3000.0, 0.0, 0b0011).unwrap();
+    let mut s = trim.state;
+    for _ in 0..200 {
+        ac.step(&mut s, &c, dt).unwrap();
+    }
+    let burnt = ac.fuel_burnt_kg(&s);
+    assert!((burnt - qp * 1.0).abs() < 1e-9, "burnt {burnt}");
+    let mut d2 = data::generic_fighter::<f64>();
+    d2.basic_mass.mass_kg -= burnt;
+    let ref_mass = mass::combine(&d2.basic_mass, &d2.stores[..4], 0b0011).unwrap();
+    for i in 0..3 {
+        assert!((s.mass.cg_m[i] - ref_mass.cg_m[i]).abs() < 1e-12);
+        for j in 0..3 {
+            let (a, b) = (s.mass.inertia_kg_m2[i][j], ref_mass.inertia_kg_m2[i][j]);
+            assert!(
+                (a - b).abs() < 1e-9 * b.abs().max(1.0),
+                "I[{i}][{j}] {a} vs {b}"
+            );
+        }
+    }
+    // Releasing a store keeps the fuel burnt so far.
+    ac.release_stores(&mut s, 0b0001).unwrap();
+    assert!((ac.fuel_burnt_kg(&s) - burnt).abs() < 1e-9);
 }
 
 // --- linearised longitudinal modes -------------------------------------------------------

@@ -39,6 +39,15 @@ pub struct AtmosphereSample<F> {
 
 /// ISA at geometric altitude `altitude_m` (clamped to [-1000, 20000] m).
 pub fn isa<F: Real>(altitude_m: F) -> AtmosphereSample<F> {
+    isa_with_thrust_lapse(altitude_m).0
+}
+
+/// ISA at `altitude_m` and the density ratio to the power 0.7, `(rho / rho0)^0.7`, of the
+/// thrust law (Eq. 2.6 of the second seed), from one logarithm: with `theta = T / T0`,
+/// `ln(p / p0) = n ln theta` in the troposphere (n = g / (L R)) plus `-g (h - h_tp) / (R T_tp)`
+/// in the stratosphere, and `ln(rho / rho0) = ln(p / p0) - ln theta`. One `ln` and two `exp`
+/// instead of two `pow` (the aircraft evaluates this once per step).
+pub fn isa_with_thrust_lapse<F: Real>(altitude_m: F) -> (AtmosphereSample<F>, F) {
     // A NaN altitude fails both comparisons of clamp_to and is replaced by sea level.
     let h = if altitude_m.is_finite() {
         altitude_m.clamp_to(F::from_f64(H_MIN_M), F::from_f64(H_MAX_M))
@@ -52,20 +61,26 @@ pub fn isa<F: Real>(altitude_m: F) -> AtmosphereSample<F> {
     let h_tp = F::from_f64(H_TROPOPAUSE_M);
     // Exponent g / (L R) = 5.2559 of the troposphere's pressure law.
     let n = g / (lapse * r);
-    let (t, p) = if h <= h_tp {
+    let (t, ln_theta, ln_p) = if h <= h_tp {
         let t = t0 - lapse * h;
-        (t, F::from_f64(P0_PA) * (t / t0).powf(n))
+        let ln_theta = (t / t0).ln();
+        (t, ln_theta, n * ln_theta)
     } else {
         let t_tp = t0 - lapse * h_tp;
-        let p_tp = F::from_f64(P0_PA) * (t_tp / t0).powf(n);
-        (t_tp, p_tp * (-(g * (h - h_tp)) / (r * t_tp)).exp())
+        let ln_theta = (t_tp / t0).ln();
+        (t_tp, ln_theta, n * ln_theta - (g * (h - h_tp)) / (r * t_tp))
     };
-    AtmosphereSample {
-        temperature_k: t,
-        pressure_pa: p,
-        density_kg_m3: p / (r * t),
-        speed_of_sound_m_s: (F::from_f64(GAMMA_AIR) * r * t).sqrt(),
-    }
+    let p = F::from_f64(P0_PA) * ln_p.exp();
+    let lapse_factor = (F::from_f64(0.7) * (ln_p - ln_theta)).exp();
+    (
+        AtmosphereSample {
+            temperature_k: t,
+            pressure_pa: p,
+            density_kg_m3: p / (r * t),
+            speed_of_sound_m_s: (F::from_f64(GAMMA_AIR) * r * t).sqrt(),
+        },
+        lapse_factor,
+    )
 }
 
 #[cfg(test)]
@@ -88,5 +103,11 @@ mod tests {
         let s = isa(f64::NAN);
         assert!(s.density_kg_m3.is_finite());
         assert!(isa(1e9_f64).density_kg_m3 > 0.0);
+        // The thrust lapse equals (rho / rho0)^0.7 computed directly.
+        for h in [-500.0, 0.0, 3000.0, 11_000.0, 15_000.0] {
+            let (s, f) = isa_with_thrust_lapse(h);
+            let direct = (s.density_kg_m3 * T0_K * R_AIR / P0_PA).powf(0.7);
+            assert!((f - direct).abs() < 1e-14, "{h}: {f} vs {direct}");
+        }
     }
 }

@@ -311,6 +311,9 @@ pub fn generic_fighter<F: Real>() -> AircraftData<F> {
             [F::ZERO, f(iyy), F::ZERO],
             [f(-ixz), F::ZERO, f(izz)],
         ],
+        // Internal fuel on board: half of the public internal capacity of about 3 500 kg
+        // (MiG-29 9.12: 4 365 l at 0.8 kg/l), consistent with MASS_KG above.
+        fuel_kg: f(1_750.0),
     };
     // Four wing pylons with 500 kg stores (FAB-500-class bomb: public mass class), drag area
     // 0.12 m^2 each (estimate). Order as the seed's cases: left outer, left inner,

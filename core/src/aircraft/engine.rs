@@ -10,9 +10,10 @@
 //!   `n(t) = n_0 + dn [1 - (tau1 e^{-t'/tau1} - tau2 e^{-t'/tau2}) / (tau1 - tau2)]`, t' = t - tau0.
 //! * Eq. 2.6, thrust: `F = F0(n) (rho / rho0)^0.7 (K0 + K1 Ma + K2 Ma^2)`, limited to >= 0.
 //!
-//! The delay line ([`FuelDelay`]) holds one fuel-flow sample per step, so tau0 is realised as
-//! a whole number of steps (`round(tau0 / dt)`); a delay longer than the buffer is served from
-//! the oldest sample and flagged.
+//! The delay line ([`FuelDelay`]) holds one fuel-flow sample per step with that step's length,
+//! so steps may vary; the delayed flow is read at the middle of each step (for a constant step
+//! and tau0 a multiple of it, exactly tau0 back). A delay longer than the stored history is
+//! served from the oldest sample and flagged.
 
 #![allow(clippy::neg_cmp_op_on_partial_ord)] // NaN-catching comparisons on purpose
 
@@ -118,28 +119,55 @@ impl<F: Real> EngineParams<F> {
     }
 }
 
-/// Fixed-capacity ring buffer of fuel-flow samples, one per step (the tau0 transport delay).
+/// Fixed-capacity ring buffer of fuel-flow samples, one per step, each with the length of
+/// the step it was commanded over (the tau0 transport delay).
+///
+/// # Variable steps
+/// The fuel flow is held over each step (zero-order hold), so the history is a staircase in
+/// time. The flow that reaches the engine during a step `[t, t + h)` is read at the step's
+/// middle, `t + h/2 - tau0`: the sample whose interval contains that instant
+/// ([`FuelDelay::lookup`]). Every sample carries its own step length, so steps of any and
+/// varying length are handled; a sample whose length is unknown (0: pushed with
+/// [`FuelDelay::push`], e.g. a history rebuilt from [`FuelDelay::delayed`] values only)
+/// counts as one step of the current length, which is exact for a constant step.
+/// For a constant step and `tau0 = k h` this is the sample `k` steps back.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct FuelDelay<F> {
     buf: [F; FUEL_DELAY_CAPACITY],
+    dur: [F; FUEL_DELAY_CAPACITY],
     head: usize,
 }
 
 impl<F: Real> FuelDelay<F> {
-    /// A delay line in steady state: every stored sample equals `fuel_flow_kg_s`.
+    /// A delay line in steady state: every stored sample equals `fuel_flow_kg_s` (lengths
+    /// unknown).
     pub fn filled(fuel_flow_kg_s: F) -> Self {
         FuelDelay {
             buf: [fuel_flow_kg_s; FUEL_DELAY_CAPACITY],
+            dur: [F::ZERO; FUEL_DELAY_CAPACITY],
             head: 0,
         }
     }
 
-    /// Store the newest sample (the fuel flow commanded during the step now starting).
+    /// Store the newest sample with an unknown step length (see the type's doc).
     #[inline]
     pub fn push(&mut self, fuel_flow_kg_s: F) {
+        self.push_for(fuel_flow_kg_s, F::ZERO);
+    }
+
+    /// Store the newest sample, commanded over a step of `dt_s` seconds (0 = unknown).
+    #[inline]
+    pub fn push_for(&mut self, fuel_flow_kg_s: F, dt_s: F) {
         self.head = (self.head + 1) % FUEL_DELAY_CAPACITY;
         if let Some(slot) = self.buf.get_mut(self.head) {
             *slot = fuel_flow_kg_s;
+        }
+        if let Some(slot) = self.dur.get_mut(self.head) {
+            *slot = if dt_s > F::ZERO && dt_s.is_finite() {
+                dt_s
+            } else {
+                F::ZERO
+            };
         }
     }
 
@@ -154,6 +182,40 @@ impl<F: Real> FuelDelay<F> {
         };
         let idx = (self.head + FUEL_DELAY_CAPACITY - k) % FUEL_DELAY_CAPACITY;
         (self.buf.get(idx).copied().unwrap_or(F::ZERO), flags)
+    }
+
+    /// The step length (s) stored with the sample `steps` pushes ago (0 = unknown).
+    #[inline]
+    pub fn duration(&self, steps: usize) -> F {
+        let k = steps.min(FUEL_DELAY_CAPACITY - 1);
+        let idx = (self.head + FUEL_DELAY_CAPACITY - k) % FUEL_DELAY_CAPACITY;
+        self.dur.get(idx).copied().unwrap_or(F::ZERO)
+    }
+
+    /// The fuel flow reaching the engine over the coming step of `dt_s` when `newest_kg_s`
+    /// is commanded over it (not yet pushed): the staircase at `t + dt/2 - tau0` (see the
+    /// type's doc). A delay reaching past the stored history gives the oldest sample and
+    /// [`Flags::DELAY_HISTORY_SHORT`].
+    #[inline]
+    pub fn lookup(&self, newest_kg_s: F, tau0_s: F, dt_s: F) -> (F, Flags) {
+        let age = tau0_s - F::HALF * dt_s;
+        if !(age > F::ZERO) {
+            return (newest_kg_s, Flags::NONE);
+        }
+        let mut covered = F::ZERO;
+        for k in 0..FUEL_DELAY_CAPACITY {
+            let idx = (self.head + FUEL_DELAY_CAPACITY - k) % FUEL_DELAY_CAPACITY;
+            let d = self.dur.get(idx).copied().unwrap_or(F::ZERO);
+            covered += if d > F::ZERO { d } else { dt_s };
+            if covered >= age {
+                return (self.buf.get(idx).copied().unwrap_or(F::ZERO), Flags::NONE);
+            }
+        }
+        let oldest = (self.head + 1) % FUEL_DELAY_CAPACITY;
+        (
+            self.buf.get(oldest).copied().unwrap_or(F::ZERO),
+            Flags::DELAY_HISTORY_SHORT,
+        )
     }
 }
 
@@ -187,5 +249,37 @@ mod tests {
         assert!(f.contains(Flags::DELAY_HISTORY_SHORT));
         assert_eq!(delay_steps(0.1_f64, 0.01), 10);
         assert_eq!(delay_steps(f64::NAN, 0.01), 0);
+    }
+
+    #[test]
+    fn lookup_follows_time_not_step_count() {
+        // Constant step: tau0 = 10 steps reads the sample 10 steps back.
+        let mut d = FuelDelay::filled(-1.0_f64);
+        for i in 0..30 {
+            d.push_for(i as f64, 0.01);
+        }
+        // Coming step commands 30.0; the sample 10 steps back of it is 20.0.
+        assert_eq!(d.lookup(30.0, 0.1, 0.01).0, 20.0);
+        assert_eq!(d.lookup(30.0, 0.004, 0.01).0, 30.0);
+        // Variable steps: 10 steps of 2 ms, then 18 of 5 ms. Step of 5 ms coming at t:
+        // t + 2.5 ms - 100 ms lies 97.5 ms back: 18 samples of 5 ms (90 ms), then the 2 ms
+        // ones back to 92, 94, 96, 98 ms: the fourth-newest 2 ms sample (106).
+        let mut d = FuelDelay::filled(-1.0_f64);
+        for i in 0..10 {
+            d.push_for(100.0 + i as f64, 0.002);
+        }
+        for i in 0..18 {
+            d.push_for(200.0 + i as f64, 0.005);
+        }
+        assert_eq!(d.lookup(300.0, 0.1, 0.005).0, 106.0);
+        // Unknown lengths count as the current step; a short history is flagged.
+        let d = FuelDelay::filled(7.0_f64);
+        let (v, f) = d.lookup(1.0, 10.0, 0.001);
+        assert_eq!(v, 7.0);
+        assert!(f.contains(Flags::DELAY_HISTORY_SHORT));
+        assert!(!d
+            .lookup(1.0, 0.01, 0.001)
+            .1
+            .contains(Flags::DELAY_HISTORY_SHORT));
     }
 }

@@ -32,6 +32,10 @@ pub struct BasicMass<F> {
     /// Inertia tensor about that centre of gravity, body axes (kg m^2):
     /// [[Ixx, -Ixy, -Ixz], [-Ixy, Iyy, -Iyz], [-Ixz, -Iyz, Izz]].
     pub inertia_kg_m2: Mat3<F>,
+    /// Internal fuel included in `mass_kg` (kg), burnt by the engine at Eq. 2.5's flow; a
+    /// point mass at `cg_m` (so burning it changes the mass, not the cg or inertia of the
+    /// basic aircraft). 0: constant mass.
+    pub fuel_kg: F,
 }
 
 /// The current mass properties, as the equations of motion use them.
@@ -134,6 +138,7 @@ mod tests {
             mass_kg: 1000.0,
             cg_m: [0.0; 3],
             inertia_kg_m2: [[100.0, 0.0, 0.0], [0.0, 200.0, 0.0], [0.0, 0.0, 250.0]],
+            fuel_kg: 0.0,
         };
         let stores = [
             Store {

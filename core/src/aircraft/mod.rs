@@ -27,6 +27,7 @@ pub mod data;
 pub mod engine;
 pub mod eom;
 pub mod fuselage;
+mod held;
 pub mod lag;
 pub mod mass;
 pub mod rk4;
@@ -39,6 +40,7 @@ use crate::real::Real;
 use crate::status::{Flags, StepError};
 use engine::{EngineParams, FuelDelay, SpoolState};
 use fuselage::Fuselage;
+use held::Held;
 use mass::{BasicMass, MassError, MassProperties, Store, MAX_STORES};
 use strip::Strip;
 use vector::Vec3;
@@ -301,40 +303,16 @@ pub struct AircraftOutputs<F> {
     pub thrust_n: F,
     /// Relative spool speed.
     pub spool: F,
-    /// Fuel flow commanded now (Eq. 2.5, kg/s).
+    /// Fuel flow commanded now (Eq. 2.5, kg/s; zero once the internal fuel is gone).
     pub fuel_flow_kg_s: F,
     /// Mass (kg).
     pub mass_kg: F,
+    /// Internal fuel left (kg).
+    pub fuel_remaining_kg: F,
     /// Mean separation variable over the wing strips (1 attached).
     pub wing_separation: F,
     /// Flags of the evaluation.
     pub flags: Flags,
-}
-
-/// Inputs held over one step.
-#[derive(Clone, Copy, Debug)]
-struct Held<F> {
-    half_rho: F,
-    speed_of_sound: F,
-    density_factor: F,
-    shift_cos_sin: [(F, F); MAX_STRIPS],
-    separation: [F; MAX_STRIPS],
-    quasi: bool,
-    fuel_delayed_kg_s: F,
-    norm_gain: F,
-    shield_sines: (F, F),
-    /// Strip positions relative to the cg and span axes (constant over a step).
-    arm: [Vec3<F>; MAX_STRIPS],
-    span_axis: [Vec3<F>; MAX_STRIPS],
-}
-
-/// Forces and moments at one state.
-#[derive(Clone, Copy, Debug)]
-struct Loads<F> {
-    force: Vec3<F>,
-    moment: Vec3<F>,
-    thrust: F,
-    low_speed: bool,
 }
 
 /// The aircraft stepper: data plus the aerodynamic mode. Immutable while flying.
@@ -342,6 +320,8 @@ struct Loads<F> {
 pub struct Aircraft<F> {
     data: AircraftData<F>,
     mode: AeroMode,
+    /// The strips' geometry as columns (derived from `data`).
+    geom: held::StripGeom<F>,
 }
 
 fn finite3<F: Real>(v: &Vec3<F>) -> bool {
@@ -391,13 +371,17 @@ impl<F: Real> Aircraft<F> {
             && lim_ok(&data.limits.aileron_rad)
             && lim_ok(&data.limits.rudder_rad)
             && data.downwash_per_lift_coefficient.is_finite()
+            && data.basic_mass.fuel_kg.is_finite()
+            && data.basic_mass.fuel_kg >= F::ZERO
+            && data.basic_mass.fuel_kg < data.basic_mass.mass_kg
             && data.stores[..data.store_count]
                 .iter()
                 .all(|s| s.drag_area_m2.is_finite() && s.drag_area_m2 >= F::ZERO))
         {
             return Err(AircraftError::Reference);
         }
-        Ok(Aircraft { data, mode })
+        let geom = held::StripGeom::new(&data.strips[..data.strip_count]);
+        Ok(Aircraft { data, mode, geom })
     }
 
     /// The data set.
@@ -568,6 +552,11 @@ impl<F: Real> Aircraft<F> {
             lift_area += cl * st.area_m2;
             area += st.area_m2;
         }
+        self.downwash_of(lift_area, area)
+    }
+
+    /// eps = k (sum cl A) / (sum A), limited.
+    fn downwash_of(&self, lift_area: F, area: F) -> F {
         if area <= F::ZERO {
             return F::ZERO;
         }
@@ -575,91 +564,77 @@ impl<F: Real> Aircraft<F> {
         (self.data.downwash_per_lift_coefficient * lift_area / area).clamp_to(-lim, lim)
     }
 
+    /// Mass of the configuration `attached` with full internal fuel (kg).
+    fn full_mass_kg(&self, attached: u32) -> F {
+        let n = self.data.store_count.min(MAX_STORES);
+        let mut m = self.data.basic_mass.mass_kg;
+        for (i, s) in self.data.stores[..n].iter().enumerate() {
+            if attached & (1u32 << i) != 0 {
+                m += s.mass_kg;
+            }
+        }
+        m
+    }
+
+    /// Internal fuel burnt so far (kg): full mass of the configuration minus the mass.
+    pub fn fuel_burnt_kg(&self, state: &AircraftState<F>) -> F {
+        (self.full_mass_kg(state.stores_attached) - state.mass.mass_kg).max(F::ZERO)
+    }
+
+    /// Internal fuel left (kg).
+    pub fn fuel_remaining_kg(&self, state: &AircraftState<F>) -> F {
+        (self.data.basic_mass.fuel_kg - self.fuel_burnt_kg(state)).max(F::ZERO)
+    }
+
+    /// Fuel flow (Eq. 2.5) the tanks can deliver now: zero once the internal fuel is gone.
+    fn fuel_flow_available(&self, state: &AircraftState<F>, throttle: F) -> F {
+        if self.data.basic_mass.fuel_kg > F::ZERO && !(self.fuel_remaining_kg(state) > F::ZERO) {
+            return F::ZERO;
+        }
+        self.data.engine.fuel_flow(throttle)
+    }
+
+    /// Remove the fuel burnt over a step: `dm = Qp dt` (at most what is left). The fuel is a
+    /// point mass at the basic aircraft's cg, so without stores only the mass changes; with
+    /// stores the cg and inertia of the configuration are recomputed. The small motion of the
+    /// cg this causes is not fed back into the velocity (a variable-mass effect of order
+    /// dm/m per step, neglected). A data set with `fuel_kg = 0` burns nothing (constant mass).
+    fn burn_fuel(&self, state: &mut AircraftState<F>, fuel_flow_kg_s: F, dt_s: F) {
+        let cap = self.data.basic_mass.fuel_kg;
+        if !(cap > F::ZERO) {
+            return;
+        }
+        let burnt = self.fuel_burnt_kg(state);
+        let dm = (fuel_flow_kg_s * dt_s).min(cap - burnt);
+        if !(dm > F::ZERO) {
+            return;
+        }
+        if state.stores_attached == 0 {
+            state.mass.mass_kg -= dm;
+        } else if let Ok(m) = self.mass_with_fuel_burnt(state.stores_attached, burnt + dm) {
+            state.mass = m;
+        } else {
+            state.mass.mass_kg -= dm;
+        }
+    }
+
+    /// Mass properties of `attached` with `burnt_kg` of the internal fuel gone.
+    fn mass_with_fuel_burnt(
+        &self,
+        attached: u32,
+        burnt_kg: F,
+    ) -> Result<MassProperties<F>, MassError> {
+        let n = self.data.store_count.min(MAX_STORES);
+        let basic = BasicMass {
+            mass_kg: self.data.basic_mass.mass_kg - burnt_kg,
+            ..self.data.basic_mass
+        };
+        mass::combine(&basic, &self.data.stores[..n], attached)
+    }
+
     fn steady_downwash(&self, x: &[F; STATE_LEN], c: &Controls<F>, mass: &MassProperties<F>) -> F {
         let shifts = self.shifts(c, F::ZERO);
         self.wing_downwash(x, &shifts, None, mass)
-    }
-
-    fn held(
-        &self,
-        x: &[F; STATE_LEN],
-        c: &Controls<F>,
-        downwash: F,
-        fuel_delayed: F,
-        mass: &MassProperties<F>,
-    ) -> Held<F> {
-        let atm = atmosphere::isa(-x[eom::POS + 2]);
-        let rho = atm.density_kg_m3;
-        let mut arm = [[F::ZERO; 3]; MAX_STRIPS];
-        let mut span_axis = [[F::ZERO; 3]; MAX_STRIPS];
-        for (i, st) in self.strips().iter().enumerate() {
-            arm[i] = vector::sub(st.position_m, mass.cg_m);
-            span_axis[i] = vector::cross(st.normal_axis, st.chord_axis);
-        }
-        Held {
-            arm,
-            span_axis,
-            half_rho: F::HALF * rho,
-            speed_of_sound: atm.speed_of_sound_m_s,
-            density_factor: EngineParams::density_factor(rho / F::from_f64(atmosphere::RHO0_KG_M3)),
-            shift_cos_sin: self.shifts(c, downwash),
-            separation: [F::ONE; MAX_STRIPS],
-            quasi: true,
-            fuel_delayed_kg_s: fuel_delayed,
-            norm_gain: F::ZERO,
-            shield_sines: self.data.fin_shielding.sines(),
-        }
-    }
-
-    /// Aerodynamic, propulsive forces (body) and moments about the cg at state `x`.
-    #[inline]
-    fn loads(&self, x: &[F; STATE_LEN], h: &Held<F>, mass: &MassProperties<F>) -> Loads<F> {
-        let (v, w) = (self.vel(x), self.rates(x));
-        let mut force = [F::ZERO; 3];
-        let mut moment = [F::ZERO; 3];
-        let mut low_speed = false;
-        let v_min = F::from_f64(MIN_AIRSPEED_M_S);
-        let shield = self.data.fin_shielding.factor(v, h.shield_sines);
-        for (i, st) in self.strips().iter().enumerate() {
-            let r = h.arm[i];
-            let vl = vector::add(v, vector::cross(w, r));
-            let (a, b, sp) = strip::inplane(st, vl);
-            low_speed |= sp < v_min;
-            let (cs, sn) = h.shift_cos_sin[i];
-            let (sa, ca) = strip::section_angle_sc(a, b, sp, cs, sn);
-            let xs = if h.quasi {
-                st.section.x0(sa.atan2(ca))
-            } else {
-                h.separation[i]
-            };
-            let hr = if st.shielded {
-                h.half_rho * shield
-            } else {
-                h.half_rho
-            };
-            let (f, m, _) = strip::load(st, r, h.span_axis[i], a, b, sp, sa, ca, xs, hr);
-            force = vector::add(force, f);
-            moment = vector::add(moment, m);
-        }
-        let (ff, fm) = self.data.fuselage.load(mass.cg_m, v, w, h.half_rho);
-        force = vector::add(force, ff);
-        moment = vector::add(moment, fm);
-        let speed = vector::norm(v);
-        let mach = speed / h.speed_of_sound.max(F::ONE);
-        let eng = &self.data.engine;
-        let thrust = eng.thrust(x[SPOOL], h.density_factor, mach);
-        let ft = [thrust, F::ZERO, F::ZERO];
-        force = vector::add(force, ft);
-        moment = vector::add(
-            moment,
-            vector::cross(vector::sub(eng.thrust_point_m, mass.cg_m), ft),
-        );
-        Loads {
-            force,
-            moment,
-            thrust,
-            low_speed: low_speed || speed < v_min,
-        }
     }
 
     /// Store drag (attached stores only): `-rho/2 (C_D A) |v_l| v_l` at the store.
@@ -697,7 +672,7 @@ impl<F: Real> Aircraft<F> {
         attached: u32,
         out: &mut [F; STATE_LEN],
     ) {
-        let l = self.loads(x, h, mass);
+        let l = self.loads(x, h);
         let (fs, ms) = if attached != 0 {
             self.store_loads(x, attached, h.half_rho, mass)
         } else {
@@ -727,7 +702,8 @@ impl<F: Real> Aircraft<F> {
     }
 
     /// Advance `state` by `dt_s` with `controls` held. On `Err` the state is untouched.
-    /// Never panics.
+    /// Never panics. Steps may vary from call to call (the fuel delay line keeps each
+    /// step's length).
     pub fn step(
         &self,
         state: &mut AircraftState<F>,
@@ -747,60 +723,79 @@ impl<F: Real> Aircraft<F> {
             return Err(StepError::NonFiniteInput);
         }
         let c = self.limit_controls(controls);
-        let mut s = *state;
         let mut flags = Flags::NONE;
         let eng = &self.data.engine;
-        s.fuel_delay.push(eng.fuel_flow(c.throttle));
-        let (fuel_delayed, f_delay) = s.fuel_delay.delayed(engine::delay_steps(eng.tau0_s, dt_s));
+        let fuel_now = self.fuel_flow_available(state, c.throttle);
+        let (fuel_delayed, f_delay) = state.fuel_delay.lookup(fuel_now, eng.tau0_s, dt_s);
         flags |= f_delay;
-        let mut h = self.held(&s.x, &c, s.downwash_rad, fuel_delayed, &s.mass);
-        h.quasi = self.mode == AeroMode::QuasiSteady;
-        h.separation = s.separation;
+        let separation = match self.mode {
+            AeroMode::QuasiSteady => None,
+            AeroMode::Unsteady => Some(&state.separation),
+        };
+        let mut h = self.held(
+            &state.x,
+            &c,
+            state.downwash_rad,
+            fuel_delayed,
+            &state.mass,
+            separation,
+        );
         h.norm_gain = F::from_f64(QUAT_NORM_GAIN_PER_STEP) / dt_s;
-        let mass = s.mass;
-        let attached = s.stores_attached;
-        let mut xn = rk4::rk4_step(&s.x, dt_s, |x, out| {
-            self.derivative(x, &h, &mass, attached, out)
+        let mass = &state.mass;
+        let attached = state.stores_attached;
+        let mut xn = rk4::rk4_step(&state.x, dt_s, |x, out| {
+            self.derivative(x, &h, mass, attached, out)
         });
         flags |= self.guard(&mut xn);
         if !xn.iter().all(|v| v.is_finite()) {
             return Err(StepError::NonFiniteInput);
         }
-        s.x = xn;
-        // Separation states: exact exponential update over the step (or x0 when quasi-steady).
-        let (v, w) = (self.vel(&s.x), self.rates(&s.x));
+        // From here on nothing fails: update the state in place.
+        state.x = xn;
+        state.fuel_delay.push_for(fuel_now, dt_s);
+        // Separation states: exact exponential update over the step (or x0 when quasi-steady),
+        // and the wing lift that sets the downwash of the next step.
+        let (v, w) = (self.vel(&state.x), self.rates(&state.x));
         let v_min = F::from_f64(MIN_AIRSPEED_M_S);
         let max_shift = F::from_f64(MAX_TAU2_SHIFT_RAD);
+        let (mut lift_area, mut area) = (F::ZERO, F::ZERO);
+        let flow = self.strip_flows(&h, v, w);
         for (i, st) in self.strips().iter().enumerate() {
-            let (a, b, sp) = self.strip_flow(st, &mass, v, w);
-            let (cs, sn) = h.shift_cos_sin[i];
-            let (sa, ca) = strip::section_angle_sc(a, b, sp, cs, sn);
+            let (sp, sa, ca) = (flow.speed[i], flow.sin[i], flow.cos[i]);
             let ang = sa.atan2(ca);
-            if h.quasi {
-                s.separation[i] = st.section.x0(ang);
-                s.lag_input[i] = s.separation[i];
+            let sec = &st.section;
+            let xs = if h.quasi {
+                let x0 = sec.x0(ang);
+                state.lag_input[i] = x0;
+                x0
             } else {
-                let rate = strip::wrap_pi(ang - s.section_angle_rad[i]) / dt_s;
+                let rate = strip::wrap_pi(ang - state.section_angle_rad[i]) / dt_s;
                 flags.set_if(sp < v_min, Flags::LOW_AIRSPEED);
                 let c_over_v = st.chord_m / sp.max(v_min);
-                let lead = (st.section.tau2 * c_over_v * rate).clamp_to(-max_shift, max_shift);
-                let u_end = st.section.x0(ang - lead);
-                s.separation[i] = lag::lag_update(
-                    s.separation[i],
-                    s.lag_input[i],
+                let lead = (sec.tau2 * c_over_v * rate).clamp_to(-max_shift, max_shift);
+                let u_end = sec.x0(ang - lead);
+                let x = lag::lag_update(
+                    state.separation[i],
+                    state.lag_input[i],
                     u_end,
-                    st.section.tau1 * c_over_v,
+                    sec.tau1 * c_over_v,
                     dt_s,
                 )
                 .clamp_to(F::ZERO, F::ONE);
-                s.lag_input[i] = u_end;
+                state.lag_input[i] = u_end;
+                x
+            };
+            state.separation[i] = xs;
+            state.section_angle_rad[i] = ang;
+            if st.makes_downwash {
+                let (cl, _, _) = sec.coefficients(sa, ca, xs);
+                lift_area += cl * st.area_m2;
+                area += st.area_m2;
             }
-            s.section_angle_rad[i] = ang;
         }
-        let sep = s.separation;
-        s.downwash_rad = self.wing_downwash(&s.x, &h.shift_cos_sin, Some(&sep), &mass);
-        s.time_s += dt_s;
-        *state = s;
+        state.downwash_rad = self.downwash_of(lift_area, area);
+        self.burn_fuel(state, fuel_now, dt_s);
+        state.time_s += dt_s;
         Ok(flags)
     }
 
@@ -859,7 +854,7 @@ impl<F: Real> Aircraft<F> {
     /// remaining body's cg (`v += w x dr`, `x_ned += C dr`), so the rigid motion is continuous.
     pub fn release_stores(&self, state: &mut AircraftState<F>, mask: u32) -> Result<(), MassError> {
         let remaining = state.stores_attached & !mask;
-        let m = self.mass_properties(remaining)?;
+        let m = self.mass_with_fuel_burnt(remaining, self.fuel_burnt_kg(state))?;
         let dr = vector::sub(m.cg_m, state.mass.cg_m);
         let w = self.rates(&state.x);
         let v = self.vel(&state.x);
@@ -884,10 +879,19 @@ impl<F: Real> Aircraft<F> {
     pub fn outputs(&self, state: &AircraftState<F>, controls: &Controls<F>) -> AircraftOutputs<F> {
         let c = self.limit_controls(controls);
         let (fuel_delayed, _) = state.fuel_delay.delayed(0);
-        let mut h = self.held(&state.x, &c, state.downwash_rad, fuel_delayed, &state.mass);
-        h.quasi = self.mode == AeroMode::QuasiSteady;
-        h.separation = state.separation;
-        let l = self.loads(&state.x, &h, &state.mass);
+        let separation = match self.mode {
+            AeroMode::QuasiSteady => None,
+            AeroMode::Unsteady => Some(&state.separation),
+        };
+        let h = self.held(
+            &state.x,
+            &c,
+            state.downwash_rad,
+            fuel_delayed,
+            &state.mass,
+            separation,
+        );
+        let l = self.loads(&state.x, &h);
         let (fs, _) = self.store_loads(&state.x, state.stores_attached, h.half_rho, &state.mass);
         let f = vector::add(l.force, fs);
         let mg = state.mass.mass_kg * F::from_f64(eom::GRAVITY_M_S2);
@@ -925,10 +929,11 @@ impl<F: Real> Aircraft<F> {
             altitude_m: -state.x[eom::POS + 2],
             nz: -f[2] / mg,
             ny: f[1] / mg,
-            mach: speed / h.speed_of_sound.max(F::ONE),
+            mach: speed * h.inv_speed_of_sound,
             thrust_n: l.thrust,
             spool: state.x[SPOOL],
-            fuel_flow_kg_s: self.data.engine.fuel_flow(c.throttle),
+            fuel_flow_kg_s: self.fuel_flow_available(state, c.throttle),
+            fuel_remaining_kg: self.fuel_remaining_kg(state),
             mass_kg: state.mass.mass_kg,
             wing_separation: if n > F::ZERO { sep / n } else { F::ONE },
             flags,
@@ -946,7 +951,14 @@ impl<F: Real> Aircraft<F> {
     ) -> [F; STATE_LEN] {
         let c = self.limit_controls(controls);
         let eps = self.steady_downwash(x, &c, mass);
-        let h = self.held(x, &c, eps, self.data.engine.fuel_flow(c.throttle), mass);
+        let h = self.held(
+            x,
+            &c,
+            eps,
+            self.data.engine.fuel_flow(c.throttle),
+            mass,
+            None,
+        );
         let mut out = [F::ZERO; STATE_LEN];
         self.derivative(x, &h, mass, attached, &mut out);
         out
@@ -973,9 +985,10 @@ impl<F: Real> Aircraft<F> {
         let v = eom::velocity_from_air_data(speed, alpha, beta);
         x[eom::VEL..eom::VEL + 3].copy_from_slice(&v);
         let eps = self.steady_downwash(&x, &c, &mass);
-        let mut h = self.held(&x, &c, eps, F::ZERO, &mass);
-        h.half_rho = F::HALF * F::from_f64(atmosphere::RHO0_KG_M3);
-        let l = self.loads(&x, &h, &mass);
+        // At sea level (the coefficients do not depend on density).
+        x[eom::POS + 2] = F::ZERO;
+        let h = self.held(&x, &c, eps, F::ZERO, &mass, None);
+        let l = self.loads(&x, &h);
         let qs = h.half_rho * speed * speed * self.data.reference_area_m2;
         let (cb, cc) = (self.data.reference_span_m, self.data.reference_chord_m);
         let f = vector::sub(l.force, [l.thrust, F::ZERO, F::ZERO]);

@@ -103,9 +103,13 @@ fn fade<F: Real>(angle: F, onset: F, full: F) -> F {
     F::ONE - t * t * (F::from_f64(3.0) - F::TWO * t)
 }
 
-/// `a` wrapped into (-pi, pi].
+/// `a` wrapped into [-pi, pi) (an angle already in (-pi, pi) is returned as it is, without
+/// the floor: same value, cheaper).
 #[inline]
 pub fn wrap_pi<F: Real>(a: F) -> F {
+    if a.abs() < F::PI {
+        return a;
+    }
     let two_pi = F::TWO * F::PI;
     a - two_pi * ((a + F::PI) / two_pi).floor()
 }
