@@ -96,8 +96,16 @@ pub fn fly(s: &Scenario, case: &CaseSpec) -> Result<Flight> {
         AeroKey::QuasiSteady => AeroMode::QuasiSteady,
         AeroKey::Unsteady => AeroMode::Unsteady,
     };
-    let ac = Aircraft::<f64>::new(data::generic_fighter(), mode)
-        .map_err(|e| anyhow!("aircraft data: {e}"))?;
+    let mut d = data::generic_fighter::<f64>();
+    for k in 0..3 {
+        d.basic_mass.cg_m[k] += s.cg_shift_m[k];
+    }
+    if let Some(f) = s.fuel_kg {
+        // The fuel on board replaces the data set's (the dry mass stays).
+        d.basic_mass.mass_kg += f - d.basic_mass.fuel_kg;
+        d.basic_mass.fuel_kg = f;
+    }
+    let ac = Aircraft::<f64>::new(d, mode).map_err(|e| anyhow!("aircraft data: {e}"))?;
     let ini = &s.initial;
     let stores = store_mask(&ini.stores, "initial.stores")?;
     let rad = f64::to_radians;
@@ -226,10 +234,29 @@ pub fn fly(s: &Scenario, case: &CaseSpec) -> Result<Flight> {
         let mut c = pilot(t);
         if let Some(ap) = case.autopilot.as_ref().filter(|a| a.enabled) {
             let o = ac.outputs(&state, &c);
-            c.elevator_rad += ap.k_theta * (o.theta_rad - theta_ref) + ap.k_q * o.q_rad_s;
-            c.aileron_rad -= ap.k_phi * o.phi_rad + ap.k_p * o.p_rad_s;
-            c.rudder_rad += ap.k_beta * o.beta_rad - ap.k_r * o.r_rad_s;
-            c.throttle += ap.k_v * (v_ref - o.airspeed_m_s);
+            let col = |c: &Option<Vec<f64>>| sample(&inp.t_s, c.as_ref(), t, inp.interpolation);
+            let k = col(&inp.autopilot_authority).unwrap_or(1.0);
+            let pitch = match col(&inp.alpha_cmd_deg) {
+                Some(a) => ap.k_alpha * (o.alpha_rad - rad(a)),
+                None => {
+                    let th = col(&inp.theta_cmd_deg).map(rad).unwrap_or(theta_ref);
+                    ap.k_theta * (o.theta_rad - th)
+                }
+            };
+            let phi_cmd = col(&inp.phi_cmd_deg).map(rad).unwrap_or(0.0);
+            let r_cmd = col(&inp.r_cmd_deg_s).map(rad).unwrap_or(0.0);
+            // Bank error wrapped to (-pi, pi] so that a command near 180 deg does not flip.
+            let dphi = (o.phi_rad - phi_cmd + std::f64::consts::PI)
+                .rem_euclid(2.0 * std::f64::consts::PI)
+                - std::f64::consts::PI;
+            c.elevator_rad += k * (pitch + ap.k_q * o.q_rad_s);
+            // Wings are levelled only once the aircraft is unloaded: the bank term fades out
+            // between 20 and 30 deg alpha (aileron at post-stall alpha yaws rather than
+            // rolls, and against a spin it is pro-spin).
+            let fade = ((30.0 - o.alpha_rad.to_degrees().abs()) / 10.0).clamp(0.0, 1.0);
+            c.aileron_rad -= k * (fade * ap.k_phi * dphi + ap.k_p * o.p_rad_s);
+            c.rudder_rad += k * (ap.k_beta * o.beta_rad - ap.k_r * (o.r_rad_s - r_cmd));
+            c.throttle += k * ap.k_v * (v_ref - o.airspeed_m_s);
         }
         controls = ac.limit_controls(&c);
         ac.step(&mut state, &controls, dt)

@@ -127,6 +127,17 @@ pub struct Inputs {
     pub rudder_deg: Option<Vec<f64>>,
     /// Throttle (0..1).
     pub throttle: Option<Vec<f64>>,
+    /// Autopilot target angle of attack (deg): with it the elevator law holds alpha
+    /// (`k_alpha`) instead of the initial pitch attitude. Absent: pitch-attitude hold.
+    pub alpha_cmd_deg: Option<Vec<f64>>,
+    /// Autopilot target pitch attitude (deg), replacing the initial one.
+    pub theta_cmd_deg: Option<Vec<f64>>,
+    /// Autopilot target bank (deg); absent: wings level.
+    pub phi_cmd_deg: Option<Vec<f64>>,
+    /// Autopilot target body yaw rate (deg/s); absent: zero.
+    pub r_cmd_deg_s: Option<Vec<f64>>,
+    /// Autopilot gain scale 0..1 over time (0 = the pilot's inputs alone); absent: 1.
+    pub autopilot_authority: Option<Vec<f64>>,
 }
 
 /// `[[events]]`.
@@ -169,6 +180,12 @@ pub struct Autopilot {
     /// Throttle per m/s of airspeed error.
     #[serde(default = "k_v")]
     pub k_v: f64,
+    /// Elevator per rad of alpha error, when `inputs.alpha_cmd_deg` is given (rad/rad).
+    #[serde(default = "k_alpha")]
+    pub k_alpha: f64,
+}
+fn k_alpha() -> f64 {
+    1.5
 }
 fn yes() -> bool {
     true
@@ -220,6 +237,13 @@ pub struct Scenario {
     /// Aircraft data set (only "generic_fighter").
     #[serde(default = "fighter")]
     pub aircraft: String,
+    /// Shift of the basic aircraft's centre of gravity (structural frame x forward, y right,
+    /// z down; m). 0.4 m forward gives a stable static margin of about 11 % MAC (the data
+    /// set's own cg is neutral to slightly unstable, as a fly-by-wire fighter's).
+    #[serde(default)]
+    pub cg_shift_m: [f64; 3],
+    /// Internal fuel on board (kg) instead of the data set's; 0: no fuel burn.
+    pub fuel_kg: Option<f64>,
     /// Aerodynamic model.
     #[serde(default = "unsteady")]
     pub aero: AeroKey,
@@ -305,6 +329,11 @@ impl Inputs {
             ("aileron_deg", &self.aileron_deg),
             ("rudder_deg", &self.rudder_deg),
             ("throttle", &self.throttle),
+            ("alpha_cmd_deg", &self.alpha_cmd_deg),
+            ("theta_cmd_deg", &self.theta_cmd_deg),
+            ("phi_cmd_deg", &self.phi_cmd_deg),
+            ("r_cmd_deg_s", &self.r_cmd_deg_s),
+            ("autopilot_authority", &self.autopilot_authority),
         ];
         for (name, col) in cols {
             if let Some(c) = col {
@@ -343,6 +372,16 @@ impl Scenario {
                 "aircraft: unknown data set {:?} (known: generic_fighter)",
                 self.aircraft
             );
+        }
+        for (k, v) in self.cg_shift_m.iter().enumerate() {
+            if !(v.is_finite() && v.abs() <= 2.0) {
+                bail!("cg_shift_m[{k}]: must be finite and within 2 m, got {v}");
+            }
+        }
+        if let Some(f) = self.fuel_kg {
+            if !(f.is_finite() && (0.0..=5000.0).contains(&f)) {
+                bail!("fuel_kg: must be in [0, 5000] kg, got {f}");
+            }
         }
         if !(self.duration_s.is_finite() && self.duration_s > 0.0 && self.duration_s <= 3600.0) {
             bail!(
