@@ -239,8 +239,12 @@ pub fn fly(s: &Scenario, case: &CaseSpec) -> Result<Flight> {
             let pitch = match col(&inp.alpha_cmd_deg) {
                 Some(a) => ap.k_alpha * (o.alpha_rad - rad(a)),
                 None => {
+                    // Pitch in the plane of symmetry, atan2(sin theta, cos theta cos phi): the
+                    // Euler pitch when wings are level, but continuous through the vertical
+                    // (past it the Euler pitch falls again and the bank flips by 180 deg).
+                    let pitch = o.theta_rad.sin().atan2(o.theta_rad.cos() * o.phi_rad.cos());
                     let th = col(&inp.theta_cmd_deg).map(rad).unwrap_or(theta_ref);
-                    ap.k_theta * (o.theta_rad - th)
+                    ap.k_theta * (pitch - th)
                 }
             };
             let phi_cmd = col(&inp.phi_cmd_deg).map(rad).unwrap_or(0.0);
@@ -250,10 +254,12 @@ pub fn fly(s: &Scenario, case: &CaseSpec) -> Result<Flight> {
                 .rem_euclid(2.0 * std::f64::consts::PI)
                 - std::f64::consts::PI;
             c.elevator_rad += k * (pitch + ap.k_q * o.q_rad_s);
-            // Wings are levelled only once the aircraft is unloaded: the bank term fades out
-            // between 20 and 30 deg alpha (aileron at post-stall alpha yaws rather than
-            // rolls, and against a spin it is pro-spin).
-            let fade = ((30.0 - o.alpha_rad.to_degrees().abs()) / 10.0).clamp(0.0, 1.0);
+            // The bank term fades out over the 10 deg of alpha below bank_hold_max_alpha_deg,
+            // and near a vertical attitude (|cos theta| from 0.5 down to 0.2), where bank is
+            // not defined.
+            let fade = ((ap.bank_hold_max_alpha_deg - o.alpha_rad.to_degrees().abs()) / 10.0)
+                .clamp(0.0, 1.0)
+                * ((o.theta_rad.cos().abs() - 0.2) / 0.3).clamp(0.0, 1.0);
             c.aileron_rad -= k * (fade * ap.k_phi * dphi + ap.k_p * o.p_rad_s);
             c.rudder_rad += k * (ap.k_beta * o.beta_rad - ap.k_r * (o.r_rad_s - r_cmd));
             c.throttle += k * ap.k_v * (v_ref - o.airspeed_m_s);

@@ -183,6 +183,14 @@ pub struct Autopilot {
     /// Elevator per rad of alpha error, when `inputs.alpha_cmd_deg` is given (rad/rad).
     #[serde(default = "k_alpha")]
     pub k_alpha: f64,
+    /// Alpha (deg) above which the bank-hold term is off (it fades in over the 10 deg
+    /// below): a pilot levels the wings once the aircraft is unloaded, because aileron at
+    /// post-stall alpha yaws rather than rolls (and against a spin it is pro-spin).
+    #[serde(default = "bank_alpha")]
+    pub bank_hold_max_alpha_deg: f64,
+}
+fn bank_alpha() -> f64 {
+    30.0
 }
 fn k_alpha() -> f64 {
     1.5
