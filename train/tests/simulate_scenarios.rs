@@ -76,11 +76,11 @@ fn cobra_rises_past_70_and_returns_under_30_within_seconds() {
 #[test]
 fn spin_settles_at_high_alpha_with_a_steady_yaw_rate() {
     for f in flights("spin.toml") {
-        // Developed spin: the 5 s before recovery starts at 30 s.
+        // Developed spin: the 6 s before recovery starts at 45 s.
         let w: Vec<_> = f
             .rows
             .iter()
-            .filter(|x| x.out.time_s > 25.0 && x.out.time_s < 30.0)
+            .filter(|x| x.out.time_s > 38.0 && x.out.time_s < 44.0)
             .collect();
         let n = w.len() as f64;
         let alpha = w.iter().map(|x| x.out.alpha_rad.to_degrees()).sum::<f64>() / n;
@@ -98,11 +98,64 @@ fn spin_settles_at_high_alpha_with_a_steady_yaw_rate() {
             "{}: yaw rate not steady: mean {r_mean:.1}, max deviation {r_dev:.1}",
             f.name
         );
-        // Recovered: yaw rate well below the spin's by the end.
+        // Recovered and pulled out: rotation stopped, wings level, nose on the horizon,
+        // flying (not stalled) well above the ground.
         let last = f.rows.last().unwrap().out;
         assert!(
-            last.r_rad_s.to_degrees().abs() < 0.5 * r_mean.abs(),
-            "{}: no recovery",
+            last.r_rad_s.to_degrees().abs() < 2.0
+                && last.phi_rad.to_degrees().abs() < 5.0
+                && last.theta_rad.to_degrees().abs() < 5.0
+                && last.alpha_rad.to_degrees() < 15.0
+                && last.altitude_m > 1000.0,
+            "{}: no recovery: {last:?}",
+            f.name
+        );
+    }
+}
+
+#[test]
+fn fire_pole_climbs_vertically_to_low_speed_and_recovers_nose_down() {
+    for f in flights("fire_pole.toml") {
+        let o = |t: f64| {
+            f.rows
+                .iter()
+                .min_by(|a, b| {
+                    (a.out.time_s - t)
+                        .abs()
+                        .total_cmp(&(b.out.time_s - t).abs())
+                })
+                .unwrap()
+                .out
+        };
+        let v0 = f.rows[0].out.airspeed_m_s;
+        // Vertical: pitch above 80 deg through the climb.
+        for t in [12.0, 20.0, 28.0] {
+            assert!(o(t).theta_rad.to_degrees() > 80.0, "{} t = {t}", f.name);
+        }
+        let v_min = f
+            .rows
+            .iter()
+            .map(|r| r.out.airspeed_m_s)
+            .fold(f64::MAX, f64::min);
+        assert!(
+            v_min < 0.15 * v0,
+            "{}: speed only down to {v_min:.1}",
+            f.name
+        );
+        // Nose-down recovery without pitching through -90 deg (nor below -45).
+        let after: Vec<_> = f.rows.iter().filter(|r| r.out.time_s > 30.0).collect();
+        let th_min = after
+            .iter()
+            .map(|r| r.out.theta_rad.to_degrees())
+            .fold(f64::MAX, f64::min);
+        assert!(th_min > -45.0, "{}: pitch down to {th_min:.1}", f.name);
+        let last = f.rows.last().unwrap().out;
+        assert!(
+            last.theta_rad.to_degrees().abs() < 5.0
+                && last.phi_rad.to_degrees().abs() < 5.0
+                && last.alpha_rad.to_degrees() < 10.0
+                && last.altitude_m > f.rows[0].out.altitude_m,
+            "{}: not level at the end: {last:?}",
             f.name
         );
     }

@@ -508,6 +508,7 @@ impl<F: Real> Aircraft<F> {
     /// (cos, sin) of each strip's section-angle shift: incidence, controls, downwash.
     fn shifts(&self, c: &Controls<F>, downwash: F) -> [(F, F); MAX_STRIPS] {
         let mut out = [(F::ONE, F::ZERO); MAX_STRIPS];
+        let mut last = (F::ZERO, (F::ONE, F::ZERO));
         for (o, st) in out.iter_mut().zip(self.strips()) {
             let g = &st.controls;
             let mut ang = st.incidence_rad
@@ -517,9 +518,15 @@ impl<F: Real> Aircraft<F> {
             if st.in_downwash {
                 ang -= downwash;
             }
-            // Most strips have no incidence and no control: skip the trigonometry.
+            // Most strips have no incidence and no control: skip the trigonometry; mirrored
+            // strips often share an angle: reuse the last one computed.
             if ang != F::ZERO {
-                *o = (ang.cos(), ang.sin());
+                if ang == last.0 {
+                    *o = last.1;
+                } else {
+                    *o = (ang.cos(), ang.sin());
+                    last = (ang, *o);
+                }
             }
         }
         out
