@@ -156,21 +156,22 @@ pub(crate) fn polar_constants<F: Real>(s: &SectionParams<F>, x: F) -> [F; 4] {
     ]
 }
 
-/// Pass 4 of [`Aircraft::loads`] (all lanes, vectorisable): the section loads f_c, f_z
-/// (force along e_c, e_z) and m_s (moment about e_s) from the flow `[a, b, speed, sin, cos]`
-/// and the polar constants `k`.
+/// Passes 4 and 5 of [`Aircraft::loads`] (all used lanes, vectorisable): each strip's
+/// section loads f_c, f_z (force along e_c, e_z) and m_s (moment about e_s) from the flow
+/// `[a, b, speed, sin, cos]` and the polar constants `k`, turned into its force and moment
+/// about the cg (`parts`: the six components, one lane per strip).
 #[inline(always)]
+#[allow(clippy::too_many_arguments)]
 fn section_loads<F: Real>(
     geo: &StripGeom<F>,
     g: &StripStep<F>,
     k: &[[F; MAX_STRIPS]; 4],
     shield_m1: F,
     flow: [&[F; MAX_STRIPS]; 5],
-    out: [&mut [F; MAX_STRIPS]; 3],
+    parts: &mut [[F; MAX_STRIPS]; 6],
     nl: usize,
 ) {
     let [a, b, sp, s, c] = flow;
-    let [fc, fz, ms] = out;
     let quarter = F::from_f64(0.25);
     for i in 0..nl.min(MAX_STRIPS) {
         let (si, ci) = (s[i], c[i]);
@@ -180,9 +181,13 @@ fn section_loads<F: Real>(
         let cm = k[3][i] - quarter * cn * (F::ONE - ci);
         let q = g.half_rho_area[i] * (F::ONE + geo.shielded[i] * shield_m1) * sp[i];
         // Lift is perpendicular to the in-plane flow, drag along it (see strip::load).
-        fc[i] = q * (cl * b[i] - cd * a[i]);
-        fz[i] = -q * (cl * a[i] + cd * b[i]);
-        ms[i] = q * sp[i] * cm;
+        let fc = q * (cl * b[i] - cd * a[i]);
+        let fz = -q * (cl * a[i] + cd * b[i]);
+        let ms = q * sp[i] * cm;
+        for j in 0..3 {
+            parts[j][i] = geo.ec[j][i] * fc + geo.ez[j][i] * fz;
+            parts[j + 3][i] = g.rc[j][i] * fc + g.rz[j][i] * fz + geo.es_c[j][i] * ms;
+        }
     }
 }
 
@@ -401,11 +406,7 @@ impl<F: Real> Aircraft<F> {
             cos: c,
             min_speed: min_sp,
         } = self.strip_flows(h, v, w);
-        let (mut fc, mut fz, mut ms) = (
-            [F::ZERO; MAX_STRIPS],
-            [F::ZERO; MAX_STRIPS],
-            [F::ZERO; MAX_STRIPS],
-        );
+        let mut parts = [[F::ZERO; MAX_STRIPS]; 6];
         if h.quasi {
             // Quasi-steady: the polar constants at x = x0 of this stage's section angle.
             let mut kq = [[F::ZERO; MAX_STRIPS]; 4];
@@ -421,7 +422,7 @@ impl<F: Real> Aircraft<F> {
                 &kq,
                 shield_m1,
                 [&a, &b, &sp, &s, &c],
-                [&mut fc, &mut fz, &mut ms],
+                &mut parts,
                 nl,
             );
         } else {
@@ -431,19 +432,11 @@ impl<F: Real> Aircraft<F> {
                 &g.k,
                 shield_m1,
                 [&a, &b, &sp, &s, &c],
-                [&mut fc, &mut fz, &mut ms],
+                &mut parts,
                 nl,
             );
         }
-        // Pass 5: each strip's force and moment (vectorisable), then their sums over the
-        // strips by a fixed pairwise tree (deterministic, and vectorisable too).
-        let mut parts = [[F::ZERO; MAX_STRIPS]; 6];
-        for i in 0..nl {
-            for j in 0..3 {
-                parts[j][i] = geo.ec[j][i] * fc[i] + geo.ez[j][i] * fz[i];
-                parts[j + 3][i] = g.rc[j][i] * fc[i] + g.rz[j][i] * fz[i] + geo.es_c[j][i] * ms[i];
-            }
-        }
+        // Sums over the strips by a fixed pairwise tree (deterministic, vectorisable).
         let fm: [F; 6] = core::array::from_fn(|j| tree_sum(&parts[j]));
         let mut f = [fm[0], fm[1], fm[2]];
         let mut m = [fm[3], fm[4], fm[5]];
