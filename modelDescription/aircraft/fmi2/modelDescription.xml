@@ -3,7 +3,7 @@
 <fmiModelDescription
   fmiVersion="2.0"
   modelName="hialpha_aircraft"
-  guid="{8e4c1435-4a0b-36fd-9aaa-83e1a1d682b0}"
+  guid="{a7edb7e7-9918-9cce-6313-cb8fb9163830}"
   description="Six-degree-of-freedom agile fighter from hialpha-core (strip aerodynamics with Goman-Khrabrov separation lag or quasi-steady, fixed-step RK4 of at most 5 ms), trimmed in level flight at start"
   generationTool="hialpha-fmu 0.1.0"
   variableNamingConvention="flat">
@@ -49,7 +49,7 @@
     </ScalarVariable>
     <!-- index 2 -->
     <ScalarVariable name="elevator_deg" valueReference="1" causality="input" variability="continuous" description="Elevator deflection, positive trailing edge down (nose down), limited to its travel; held over each communication step. Start value: the trim elevator of the default parameters">
-      <Real unit="deg" start="0.0521238663132537"/>
+      <Real unit="deg" start="0.05212386631325565"/>
     </ScalarVariable>
     <!-- index 3 -->
     <ScalarVariable name="aileron_deg" valueReference="2" causality="input" variability="continuous" description="Aileron deflection, positive rolls right, limited to its travel; held over each communication step">
@@ -61,7 +61,7 @@
     </ScalarVariable>
     <!-- index 5 -->
     <ScalarVariable name="throttle" valueReference="4" causality="input" variability="continuous" description="Throttle, 0 idle .. 1 full (values outside are limited); held over each communication step. Start value: the trim throttle of the default parameters">
-      <Real start="0.08620927189663904"/>
+      <Real start="0.0862092740448475"/>
     </ScalarVariable>
     <!-- index 6 -->
     <ScalarVariable name="airspeed_m_s" valueReference="5" causality="output" variability="continuous" initial="calculated" description="True airspeed">

@@ -3,7 +3,7 @@
 <fmiModelDescription
   fmiVersion="3.0"
   modelName="hialpha_aircraft"
-  instantiationToken="{8e4c1435-4a0b-36fd-9aaa-83e1a1d682b0}"
+  instantiationToken="{a7edb7e7-9918-9cce-6313-cb8fb9163830}"
   description="Six-degree-of-freedom agile fighter from hialpha-core (strip aerodynamics with Goman-Khrabrov separation lag or quasi-steady, fixed-step RK4 of at most 5 ms), trimmed in level flight at start"
   generationTool="hialpha-fmu 0.1.0"
   variableNamingConvention="flat">
@@ -44,10 +44,10 @@
   <DefaultExperiment startTime="0" stopTime="10" stepSize="0.005"/>
   <ModelVariables>
     <Float64 name="time" valueReference="0" causality="independent" variability="continuous" description="Simulation time" unit="s"/>
-    <Float64 name="elevator_deg" valueReference="1" causality="input" variability="continuous" description="Elevator deflection, positive trailing edge down (nose down), limited to its travel; held over each communication step. Start value: the trim elevator of the default parameters" unit="deg" start="0.0521238663132537"/>
+    <Float64 name="elevator_deg" valueReference="1" causality="input" variability="continuous" description="Elevator deflection, positive trailing edge down (nose down), limited to its travel; held over each communication step. Start value: the trim elevator of the default parameters" unit="deg" start="0.05212386631325565"/>
     <Float64 name="aileron_deg" valueReference="2" causality="input" variability="continuous" description="Aileron deflection, positive rolls right, limited to its travel; held over each communication step" unit="deg" start="0"/>
     <Float64 name="rudder_deg" valueReference="3" causality="input" variability="continuous" description="Rudder deflection, positive yaws nose right, limited to its travel; held over each communication step" unit="deg" start="0"/>
-    <Float64 name="throttle" valueReference="4" causality="input" variability="continuous" description="Throttle, 0 idle .. 1 full (values outside are limited); held over each communication step. Start value: the trim throttle of the default parameters" start="0.08620927189663904"/>
+    <Float64 name="throttle" valueReference="4" causality="input" variability="continuous" description="Throttle, 0 idle .. 1 full (values outside are limited); held over each communication step. Start value: the trim throttle of the default parameters" start="0.0862092740448475"/>
     <Float64 name="airspeed_m_s" valueReference="5" causality="output" variability="continuous" initial="calculated" description="True airspeed" unit="m/s"/>
     <Float64 name="alpha_deg" valueReference="6" causality="output" variability="continuous" initial="calculated" description="Angle of attack, atan2(w, u) in body axes" unit="deg"/>
     <Float64 name="beta_deg" valueReference="7" causality="output" variability="continuous" initial="calculated" description="Sideslip angle, asin(v / V), positive wind from the right" unit="deg"/>
