@@ -4,7 +4,10 @@ use hialpha_core::aircraft::{data, AeroMode, Aircraft};
 use std::time::Instant;
 
 fn main() {
-    let n: usize = std::env::args().nth(1).and_then(|a| a.parse().ok()).unwrap_or(200_000);
+    let n: usize = std::env::args()
+        .nth(1)
+        .and_then(|a| a.parse().ok())
+        .unwrap_or(200_000);
     let ac = Aircraft::new(data::generic_fighter::<f64>(), AeroMode::Unsteady).expect("data");
     let t = ac.trim_level(140.0, 1000.0, 0.0, 0).expect("trim");
     let mut s = t.state;
