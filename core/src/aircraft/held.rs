@@ -69,6 +69,8 @@ pub(crate) struct StripGeom<F> {
     pub ki_ka2: Lanes<F>,
     /// cm0.
     pub cm0: Lanes<F>,
+    /// 1 / (tau1 c) of the separation lag (1/m; infinite for tau1 = 0: no lag).
+    pub inv_tau1_chord: Lanes<F>,
 }
 
 impl<F: Real> StripGeom<F> {
@@ -88,6 +90,7 @@ impl<F: Real> StripGeom<F> {
             cn_max: z,
             ki_ka2: z,
             cm0: z,
+            inv_tau1_chord: z,
         };
         for (i, st) in strips.iter().take(MAX_STRIPS).enumerate() {
             let es = vector::scale(vector::cross(st.normal_axis, st.chord_axis), st.chord_m);
@@ -108,6 +111,7 @@ impl<F: Real> StripGeom<F> {
             g.cn_max[i] = sec.normal_force_max;
             g.ki_ka2[i] = sec.induced_drag_factor * sec.lift_slope_per_rad * sec.lift_slope_per_rad;
             g.cm0[i] = sec.moment_zero;
+            g.inv_tau1_chord[i] = F::ONE / (sec.tau1 * st.chord_m);
         }
         g
     }

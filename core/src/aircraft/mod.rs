@@ -781,14 +781,10 @@ impl<F: Real> Aircraft<F> {
                 let c_over_v = st.chord_m / sp.max(v_min);
                 let lead = (sec.tau2 * c_over_v * rate).clamp_to(-max_shift, max_shift);
                 let u_end = sec.x0(ang - lead);
-                let x = lag::lag_update(
-                    state.separation[i],
-                    state.lag_input[i],
-                    u_end,
-                    sec.tau1 * c_over_v,
-                    dt_s,
-                )
-                .clamp_to(F::ZERO, F::ONE);
+                // a = dt / (tau1 c / V), from the strip's constant 1 / (tau1 c).
+                let a = dt_s * sp.max(v_min) * self.geom.inv_tau1_chord[i];
+                let x = lag::lag_step(state.separation[i], state.lag_input[i], u_end, a)
+                    .clamp_to(F::ZERO, F::ONE);
                 state.lag_input[i] = u_end;
                 x
             };
