@@ -3,7 +3,7 @@
 <fmiModelDescription
   fmiVersion="3.0"
   modelName="hialpha_aircraft"
-  instantiationToken="{dab6c175-256d-0234-7c0f-1403337ca6c8}"
+  instantiationToken="{69d7ffe7-9079-204c-4b3e-f739f6776bd8}"
   description="Six-degree-of-freedom agile fighter from hialpha-core (strip aerodynamics with Goman-Khrabrov separation lag or quasi-steady, fixed-step RK4 of at most 5 ms), trimmed in level flight at start"
   generationTool="hialpha-fmu 0.1.0"
   variableNamingConvention="flat">
