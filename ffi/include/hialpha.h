@@ -137,7 +137,7 @@
 #define HIALPHA_AIRCRAFT_STORAGE_MAX_ALIGN 16
 
 // Size in bytes of an aircraft snapshot (`hialpha_aircraft_get_snapshot`).
-#define HIALPHA_AIRCRAFT_SNAPSHOT_SIZE 1256
+#define HIALPHA_AIRCRAFT_SNAPSHOT_SIZE 1768
 
 // Largest accepted step of `hialpha_aircraft_step` (s).
 #define HIALPHA_AIRCRAFT_MAX_STEP_S 0.05

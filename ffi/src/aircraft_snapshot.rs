@@ -1,19 +1,20 @@
 //! The aircraft snapshot: the flight state, the held controls and the last step's flags as
 //! plain little-endian bytes (no pointers), and its validating reader.
 //!
-//! Layout (`LEN` = 1256 bytes):
-//! - bytes 0..4 magic `HAAS`, 4 format version (1), 5 float width (8), 6 aerodynamic mode
+//! Layout (`LEN` = 1768 bytes):
+//! - bytes 0..4 magic `HAAS`, 4 format version (2), 5 float width (8), 6 aerodynamic mode
 //!   (`HIALPHA_AIRCRAFT_AERO_*`), 7 reserved (0), 8..12 stores attached (u32 bit mask);
-//! - 155 f64: the integrated state (15: position NED, quaternion, body velocity, body rates,
+//! - 219 f64: the integrated state (15: position NED, quaternion, body velocity, body rates,
 //!   spool speed and rate), per strip (16 each) the separation variable, the section angle and
-//!   the lag input, the downwash, the fuel-flow history newest first (64), the mass
+//!   the lag input, the downwash, the fuel-flow history newest first (64), the step length
+//!   of each of those samples (64; 0 = unknown), the mass
 //!   properties (mass, cg 3, inertia 9, inverse inertia 9, row by row), the time, the held
 //!   controls (elevator, aileron, rudder in rad, throttle);
 //! - u32 flags of the last step.
 //!
 //! The mass properties are stored, not recomputed from the stores: burning fuel changes them in
-//! flight. The fuel delay line is stored as its history of samples (not as its ring position)
-//! and rebuilt on restore. A snapshot is accepted only if every number is finite, the mass and
+//! flight. The fuel delay line is stored as its history of samples and their step lengths (not
+//! as its ring position) and rebuilt on restore, so steps of any length replay exactly. A snapshot is accepted only if every number is finite, the mass and
 //! the inertia's diagonal (and its inverse's) are positive, the stores exist, and it is
 //! canonical (the restored state serializes back to the same bytes).
 
@@ -29,9 +30,9 @@ pub(crate) const MODE_QUASI_STEADY: i32 = 0;
 pub(crate) const MODE_UNSTEADY: i32 = 1;
 
 const MAGIC: [u8; 4] = *b"HAAS";
-const VERSION: u8 = 1;
+const VERSION: u8 = 2;
 const HEADER: usize = 12;
-const FLOATS: usize = STATE_LEN + 3 * MAX_STRIPS + 1 + FUEL_DELAY_CAPACITY + 22 + 1 + 4;
+const FLOATS: usize = STATE_LEN + 3 * MAX_STRIPS + 1 + 2 * FUEL_DELAY_CAPACITY + 22 + 1 + 4;
 /// Bytes of a snapshot.
 pub(crate) const LEN: usize = HEADER + 8 * FLOATS + 4;
 
@@ -83,6 +84,7 @@ pub(crate) fn write(
     s.lag_input.iter().for_each(|x| put(*x));
     put(s.downwash_rad);
     (0..FUEL_DELAY_CAPACITY).for_each(|k| put(s.fuel_delay.delayed(k).0));
+    (0..FUEL_DELAY_CAPACITY).for_each(|k| put(s.fuel_delay.duration(k)));
     put(s.mass.mass_kg);
     s.mass.cg_m.iter().for_each(|x| put(*x));
     s.mass.inertia_kg_m2.iter().flatten().for_each(|x| put(*x));
@@ -147,6 +149,8 @@ pub(crate) fn read(
     let downwash_rad = next();
     let mut hist = [0.0; FUEL_DELAY_CAPACITY];
     hist.iter_mut().for_each(|v| *v = next());
+    let mut durations = [0.0; FUEL_DELAY_CAPACITY];
+    durations.iter_mut().for_each(|v| *v = next());
     let mass_kg = next();
     let mut cg_m = [0.0; 3];
     cg_m.iter_mut().for_each(|v| *v = next());
@@ -164,10 +168,12 @@ pub(crate) fn read(
         rudder_rad: next(),
         throttle: next(),
     };
-    // Oldest sample first, so that `delayed(k)` is hist[k] again.
+    // Every slot pushed again, oldest first, so that `delayed(k)` is hist[k] and
+    // `duration(k)` is durations[k] again (a negative length is stored as 0, so the canonical
+    // check below refuses it).
     let mut fuel_delay = FuelDelay::filled(hist[FUEL_DELAY_CAPACITY - 1]);
-    for h in hist[..FUEL_DELAY_CAPACITY - 1].iter().rev() {
-        fuel_delay.push(*h);
+    for (h, d) in hist.iter().zip(durations.iter()).rev() {
+        fuel_delay.push_for(*h, *d);
     }
     let diagonal_positive = |m: &[[f64; 3]; 3]| (0..3).all(|i| m[i][i] > 0.0);
     if !(mass_kg > 0.0 && diagonal_positive(&inertia_kg_m2) && diagonal_positive(&inverse_inertia))

@@ -33,7 +33,7 @@ pub const HIALPHA_AIRCRAFT_STORAGE_MAX_SIZE: usize = 16384;
 /// Alignment that satisfies an aircraft handle on every supported target (bytes).
 pub const HIALPHA_AIRCRAFT_STORAGE_MAX_ALIGN: usize = 16;
 /// Size in bytes of an aircraft snapshot (`hialpha_aircraft_get_snapshot`).
-pub const HIALPHA_AIRCRAFT_SNAPSHOT_SIZE: usize = 1256;
+pub const HIALPHA_AIRCRAFT_SNAPSHOT_SIZE: usize = 1768;
 
 const _: () = {
     assert!(crate::aircraft_handle::AircraftHandle::SIZE <= HIALPHA_AIRCRAFT_STORAGE_MAX_SIZE);

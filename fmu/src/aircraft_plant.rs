@@ -318,12 +318,13 @@ impl Plant {
 
 /// Length of [`state_to_bytes`].
 pub const STATE_SERIALIZED_LEN: usize =
-    8 * (STATE_LEN + 3 * MAX_STRIPS + 1 + FUEL_DELAY_CAPACITY + 1 + 3 + 9 + 9 + 1) + 4;
+    8 * (STATE_LEN + 3 * MAX_STRIPS + 1 + 2 * FUEL_DELAY_CAPACITY + 1 + 3 + 9 + 9 + 1) + 4;
 
 /// Serialized bytes of a state, little-endian, no pointers: x, separation, section angle,
-/// lag input, downwash, the fuel-flow history newest first, mass, cg, inertia, inverse
-/// inertia, time (f64 each), stores_attached (u32). The delay line is stored as its history,
-/// not its ring-buffer position, so a restored state behaves identically.
+/// lag input, downwash, the fuel-flow history newest first, the step length of each of those
+/// samples (0 = unknown), mass, cg, inertia, inverse inertia, time (f64 each), stores_attached
+/// (u32). The delay line is stored as its history, not its ring-buffer position, and with its
+/// step lengths, so a restored state behaves identically whatever the steps were.
 pub fn state_to_bytes(s: &State) -> Vec<u8> {
     let mut b = Vec::with_capacity(STATE_SERIALIZED_LEN);
     let mut put = |x: f64| b.extend_from_slice(&x.to_le_bytes());
@@ -333,6 +334,7 @@ pub fn state_to_bytes(s: &State) -> Vec<u8> {
     s.lag_input.iter().for_each(|x| put(*x));
     put(s.downwash_rad);
     (0..FUEL_DELAY_CAPACITY).for_each(|k| put(s.fuel_delay.delayed(k).0));
+    (0..FUEL_DELAY_CAPACITY).for_each(|k| put(s.fuel_delay.duration(k)));
     put(s.mass.mass_kg);
     s.mass.cg_m.iter().for_each(|x| put(*x));
     s.mass.inertia_kg_m2.iter().flatten().for_each(|x| put(*x));
@@ -372,6 +374,7 @@ pub fn state_from_bytes(b: &[u8]) -> Result<State, String> {
     let mut lag = [0.0; MAX_STRIPS];
     let mut down = [0.0; 1];
     let mut hist = [0.0; FUEL_DELAY_CAPACITY];
+    let mut durations = [0.0; FUEL_DELAY_CAPACITY];
     let mut mass = [0.0; 1];
     let mut cg = [0.0; 3];
     let mut inertia = [0.0; 9];
@@ -384,6 +387,7 @@ pub fn state_from_bytes(b: &[u8]) -> Result<State, String> {
         &mut lag,
         &mut down,
         &mut hist,
+        &mut durations,
         &mut mass,
         &mut cg,
         &mut inertia,
@@ -392,10 +396,14 @@ pub fn state_from_bytes(b: &[u8]) -> Result<State, String> {
     ] {
         arr(a);
     }
-    // Rebuild the delay line: oldest sample first, so that `delayed(k)` = hist[k].
+    if durations.iter().any(|d| *d < 0.0) {
+        return Err("aircraft state holds a negative fuel-delay step length".into());
+    }
+    // Rebuild the delay line: every slot pushed again, oldest first, so that `delayed(k)` =
+    // hist[k] and `duration(k)` = durations[k].
     let mut fuel_delay = FuelDelay::filled(hist[FUEL_DELAY_CAPACITY - 1]);
-    for h in hist[..FUEL_DELAY_CAPACITY - 1].iter().rev() {
-        fuel_delay.push(*h);
+    for (h, d) in hist.iter().zip(durations.iter()).rev() {
+        fuel_delay.push_for(*h, *d);
     }
     let m3 = |v: &[f64; 9]| [[v[0], v[1], v[2]], [v[3], v[4], v[5]], [v[6], v[7], v[8]]];
     Ok(State {
@@ -737,6 +745,44 @@ mod tests {
         let mut bad = b.clone();
         bad[..8].copy_from_slice(&f64::NAN.to_le_bytes());
         assert!(state_from_bytes(&bad).is_err());
+    }
+
+    #[test]
+    fn state_round_trip_keeps_the_fuel_delay_step_lengths() {
+        // Communication steps that are not multiples of the sub-step leave a delay line of
+        // unequal step lengths; a restored state must replay it exactly.
+        let mut p = Plant::new(&Params::default()).unwrap();
+        let mut u = p.trim_inputs();
+        u.throttle = 1.0;
+        for h in [0.0123, 0.0071, 0.0042, 0.0123] {
+            p.step(&u, h).unwrap();
+        }
+        let s = p.state();
+        let r = state_from_bytes(&state_to_bytes(&s)).unwrap();
+        let lengths: Vec<f64> = (0..FUEL_DELAY_CAPACITY)
+            .map(|k| s.fuel_delay.duration(k))
+            .collect();
+        assert!(lengths
+            .iter()
+            .any(|d| (d - 0.005).abs() > 1e-12 && *d > 0.0));
+        for k in 0..FUEL_DELAY_CAPACITY {
+            assert_eq!(s.fuel_delay.delayed(k), r.fuel_delay.delayed(k));
+            assert_eq!(
+                s.fuel_delay.duration(k).to_bits(),
+                r.fuel_delay.duration(k).to_bits()
+            );
+        }
+        let mut q = p;
+        q.set_state(&r);
+        u.throttle = 0.3;
+        for h in [0.0093, 0.0031, 0.02] {
+            assert_eq!(p.step(&u, h).unwrap(), q.step(&u, h).unwrap());
+        }
+        assert_eq!(state_to_bytes(&p.state()), state_to_bytes(&q.state()));
+        let mut bad = state_to_bytes(&s);
+        let at = 8 * (STATE_LEN + 3 * MAX_STRIPS + 1 + FUEL_DELAY_CAPACITY);
+        bad[at..at + 8].copy_from_slice(&(-1.0f64).to_le_bytes());
+        assert!(state_from_bytes(&bad).unwrap_err().contains("negative"));
     }
 
     #[test]

@@ -386,14 +386,16 @@ static void outputs_and_controls(void) {
     CHECK_STATUS(hialpha_aircraft_destroy(ac), HIALPHA_OK);
 }
 
+/* Steps of varying length and a varying throttle, so that a snapshot must carry the fuel
+ * delay line's samples and their step lengths to replay the flight. */
 static void fly(HialphaAircraft *ac, int n, int k0) {
     int k;
     for (k = k0; k < k0 + n; k++) {
         double t = k * DT;
         CHECK_STATUS(hialpha_aircraft_set_controls(ac, -8.0 * sin(2.0 * t), 5.0 * sin(3.0 * t),
-                                                   2.0 * cos(t), 0.8),
+                                                   2.0 * cos(t), 0.6 + 0.3 * sin(7.0 * t)),
                      HIALPHA_OK);
-        CHECK_STATUS(hialpha_aircraft_step(ac, DT), HIALPHA_OK);
+        CHECK_STATUS(hialpha_aircraft_step(ac, DT * (1.0 + 0.5 * sin(1.3 * k))), HIALPHA_OK);
     }
 }
 
