@@ -649,15 +649,16 @@ mod tests {
             airspeed_m_s: 30.0,
             controls_rad: [0.01, 0.0, 0.0, 0.0],
         };
-        let expect = cl.initial_state(&sample, 0.273).unwrap().output().value;
+        let c_m = crate::default_model::REFERENCE_LENGTH_M_F64;
+        let expect = cl.initial_state(&sample, c_m).unwrap().output().value;
         assert_eq!(o.cl, expect);
     }
 
     #[test]
     fn tuning_and_parameters() {
         let mut m = AeroModel::new(aero_set_f64(), ModelKind::StateSpace).unwrap();
-        assert_eq!(m.tau1(), Some(4.9));
-        assert_eq!(m.tau2(), Some(3.5));
+        assert_eq!(m.tau1(), Some(crate::default_model::TAU1_F64));
+        assert_eq!(m.tau2(), Some(crate::default_model::TAU2_F64));
         assert_eq!(m.set_tau1(-1.0), Err(AeroError::InvalidParameter));
         assert_eq!(m.set_tau2(f64::NAN), Err(AeroError::InvalidParameter));
         assert_eq!(

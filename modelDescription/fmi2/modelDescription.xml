@@ -3,7 +3,7 @@
 <fmiModelDescription
   fmiVersion="2.0"
   modelName="hialpha_aero"
-  guid="{83a5e71f-655d-a923-456d-004dbd1eaff4}"
+  guid="{6375a362-b62a-e26e-095e-30c24bf5714c}"
   description="Unsteady aerodynamic coefficients (cl, cd, cm) at high angles of attack from hialpha-core: quasi-steady, Goman-Khrabrov separation lag, neural networks"
   generationTool="hialpha-fmu 0.1.0"
   variableNamingConvention="flat">
@@ -84,20 +84,20 @@
       <Integer/>
     </ScalarVariable>
     <!-- index 11 -->
-    <ScalarVariable name="model" valueReference="10" causality="parameter" variability="fixed" initial="exact" description="Model kind: 0 quasi-steady, 1 state-space (Goman-Khrabrov separation lag), 2 feed-forward network, 3 recurrent (NARX) network, 4 ONERA dynamic stall. Fixed before initialization; a kind the compiled-in model set lacks is refused with an error. This build (model set &quot;hialpha default canard configuration (analytic)&quot;) provides: 0, 1, 2, 3, 4.">
+    <ScalarVariable name="model" valueReference="10" causality="parameter" variability="fixed" initial="exact" description="Model kind: 0 quasi-steady, 1 state-space (Goman-Khrabrov separation lag), 2 feed-forward network, 3 recurrent (NARX) network, 4 ONERA dynamic stall. Fixed before initialization; a kind the compiled-in model set lacks is refused with an error. This build (model set &quot;virtual TCR canard, seed 1, separation_lag&quot;) provides: 0, 1, 2, 3, 4.">
       <Integer min="0" max="4" start="1"/>
     </ScalarVariable>
     <!-- index 12 -->
     <ScalarVariable name="reference_length_m" valueReference="11" causality="parameter" variability="fixed" initial="exact" description="Reference length c (chord) of the reduced rates q c/(2V) and of the time unit c/V; must be &gt; 0">
-      <Real unit="m" min="0" start="0.273"/>
+      <Real unit="m" min="0" start="0.2729"/>
     </ScalarVariable>
     <!-- index 13 -->
     <ScalarVariable name="tau1" valueReference="12" causality="parameter" variability="tunable" initial="exact" description="Separation-lag relaxation time constant tau1, in units of c/V (0 = quasi-steady separation)">
-      <Real min="0" start="4.9"/>
+      <Real min="0" start="3.469216507180662"/>
     </ScalarVariable>
     <!-- index 14 -->
     <ScalarVariable name="tau2" valueReference="13" causality="parameter" variability="tunable" initial="exact" description="Separation-lag time delay tau2 of the quasi-steady separation point, in units of c/V">
-      <Real min="0" start="3.5"/>
+      <Real min="0" start="5.089187500289009"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

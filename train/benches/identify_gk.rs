@@ -22,6 +22,7 @@ fn bench(c: &mut Criterion) {
     let which = Which {
         quasi_steady: true,
         state_space: true,
+        ..Which::NONE
     };
     let mut group = c.benchmark_group("identify");
     group.sample_size(10);

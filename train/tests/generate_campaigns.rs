@@ -191,6 +191,7 @@ fn clean_campaign_is_explained_by_the_quasi_steady_model() {
         Which {
             quasi_steady: true,
             state_space: false,
+            ..Which::NONE
         },
     )
     .unwrap();

@@ -37,7 +37,7 @@ fn generate_then_identify_each_model() {
     let again = hialpha().args(["generate"]).arg(&camp).output().unwrap();
     assert!(!again.status.success());
     assert!(String::from_utf8_lossy(&again.stderr).contains("not empty"));
-    for m in ["quasi_steady", "state_space", "all"] {
+    for m in ["quasi_steady", "state_space", "onera", "ff", "rnn", "all"] {
         let out = t.path().join(m);
         let o = hialpha()
             .args(["identify"])
@@ -55,18 +55,35 @@ fn generate_then_identify_each_model() {
             serde_json::from_slice(&std::fs::read(out.join("model.json")).unwrap()).unwrap();
         assert_eq!(j["provenance"]["data_hash"].as_str().unwrap().len(), 64);
         let rs = std::fs::read_to_string(out.join("model.rs")).unwrap();
-        assert!(rs.contains("pub static AERO_SET_F64") && rs.contains("pub static CM_STATIC_F32"));
-        assert_eq!(rs.contains("SeparationLag"), m != "quasi_steady");
+        assert!(rs.contains("pub static AERO_SET_F64") && rs.contains("pub fn aero_set_f32"));
+        let has = |k: &str| rs.contains(k);
+        let all = m == "all";
+        assert_eq!(
+            has("Dynamics::QuasiSteady"),
+            all || m == "quasi_steady",
+            "{m}"
+        );
+        assert_eq!(
+            has("Dynamics::SeparationLag"),
+            all || m == "state_space",
+            "{m}"
+        );
+        assert_eq!(has("Dynamics::Onera"), all || m == "onera", "{m}");
+        assert_eq!(
+            has("pub static CM_FF_F32: Mlp<f32, 3,"),
+            all || m == "ff",
+            "{m}"
+        );
+        assert_eq!(
+            has("pub static CM_NARX_F64: Narx<f64, 5,"),
+            all || m == "rnn",
+            "{m}"
+        );
+        assert_eq!(
+            j["onera"]["coefficients"]["cm"].is_object(),
+            all || m == "onera"
+        );
     }
-    let o = hialpha()
-        .args(["identify"])
-        .arg(&camp)
-        .args(["--model", "onera", "--out"])
-        .arg(t.path().join("o"))
-        .output()
-        .unwrap();
-    assert!(!o.status.success());
-    assert!(String::from_utf8_lossy(&o.stderr).contains("onera"));
     let o = hialpha()
         .args(["identify"])
         .arg(&camp)
@@ -114,15 +131,21 @@ fn networks_on_measured_data() {
         );
         let j: serde_json::Value =
             serde_json::from_slice(&std::fs::read(out.join("model.json")).unwrap()).unwrap();
-        let e = j["fit_errors"]["rmse_dynamic_runs"]["cl"].as_f64().unwrap();
-        // training fit on the measured loops: well inside the static polar's 0.32
+        let net = &j[m]["networks"]["cl"];
+        let e = if m == "ff" {
+            net["rmse_dynamic_runs"].as_f64().unwrap()
+        } else {
+            net["rmse_dynamic_runs_closed_loop"].as_f64().unwrap()
+        };
+        // training fit on the measured loops (the RNN closed loop from rest, as a simulator
+        // runs it): well inside the static polar's 0.32
         assert!(e < 0.2, "{m}: {e}");
-        assert!(
-            j["networks"]["cl"]["weights"]["w1"]
-                .as_array()
-                .unwrap()
-                .len()
-                >= 12
-        );
+        assert!(net["network"]["weights"]["w1"].as_array().unwrap().len() >= 12);
+        let rs = std::fs::read_to_string(out.join("model.rs")).unwrap();
+        assert!(rs.contains(if m == "ff" {
+            "CL_FF_F64"
+        } else {
+            "CL_NARX_F64"
+        }));
     }
 }

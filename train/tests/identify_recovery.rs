@@ -18,6 +18,7 @@ fn goman_khrabrov_parameters_are_recovered() {
             Which {
                 quasi_steady: true,
                 state_space: true,
+                ..Which::NONE
             },
         )
         .unwrap();
@@ -68,6 +69,7 @@ fn fourier_damping_matches_the_truth_in_attached_flow() {
         Which {
             quasi_steady: true,
             state_space: false,
+            ..Which::NONE
         },
     )
     .unwrap();

@@ -13,7 +13,9 @@
 //! step's two ends; the output between instants is the last network output (held). With
 //! `dt = T` this is one network evaluation per step. A step spanning more than
 //! [`NARX_MAX_PERIODS_PER_STEP`] periods simulates only the last that many (earlier ones are
-//! skipped), which bounds the cost of a step.
+//! skipped), which bounds the cost of a step. An instant less than
+//! [`NARX_INSTANT_TOLERANCE`] periods after the step's end is taken at the end, so that steps
+//! one period long up to rounding keep the instants on the grid in f32 and f64 alike.
 //!
 //! ## Steady state
 //! [`Narx::settle`] fills the input taps with the constant features and runs the network closed
@@ -29,6 +31,8 @@ use crate::serial::Codec;
 pub const NARX_MAX_INPUT_TAPS: usize = 4;
 /// Most fed-back output taps a NARX may use.
 pub const NARX_MAX_OUTPUT_TAPS: usize = 4;
+/// Sample instants up to this fraction of a period past a step's end are taken at the end.
+pub const NARX_INSTANT_TOLERANCE: f64 = 1e-6;
 /// Most network periods simulated in one model step.
 pub const NARX_MAX_PERIODS_PER_STEP: usize = 10_000;
 
@@ -139,8 +143,13 @@ impl<F: Real, const IN: usize, const H: usize> Narx<F, IN, H> {
         let mut extrapolated = false;
         // Time from the step start to the first sample instant in the step.
         let mut t_first = (period - st.elapsed_s).max(F::ZERO);
-        if t_first <= dt_s {
-            let extra = ((dt_s - t_first) / period).floor();
+        // An instant up to `tol` past the step's end belongs to this step (sampled at its end):
+        // a step meant to be one period long but a few ulps short (time stamps differenced in
+        // floating point) would otherwise move every later sample instant by almost a period,
+        // differently in f32 and f64.
+        let tol = period * F::from_f64(NARX_INSTANT_TOLERANCE);
+        if t_first <= dt_s + tol {
+            let extra = ((dt_s + tol - t_first) / period).floor();
             let max_extra = F::from_f64((NARX_MAX_PERIODS_PER_STEP - 1) as f64);
             let mut n_extra = extra;
             let within = extra <= max_extra;

@@ -156,6 +156,7 @@ pub fn compare(
         Which {
             quasi_steady: true,
             state_space: false,
+            ..Which::NONE
         },
     )?;
     step("state_space");
@@ -166,6 +167,7 @@ pub fn compare(
         Which {
             quasi_steady: true,
             state_space: true,
+            ..Which::NONE
         },
     )?;
     let ss = all

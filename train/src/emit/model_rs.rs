@@ -5,12 +5,15 @@
 //! `AERO_SET_F32` literals and their accessor functions. The text depends only on the model,
 //! so regenerating from the same campaign gives the same bytes.
 
+use crate::identify::onera::OneraModel;
 use crate::identify::tables::TableModel;
+use crate::nn::mlp::MlpWeights;
+use crate::nn::TrainedNarx;
 use std::fmt::Write as _;
 
-/// What a model.rs holds: the quasi-steady and/or separation-lag models of cl, cd, cm on one
+/// What a model.rs holds: up to five model kinds of cl, cd, cm. The table models share one
 /// grid (the quasi-steady one sharing the lag model's C_q table, its alpha-rate derivative
-/// holding the rest of its damping), plus free-text provenance.
+/// holding the rest of its damping); networks are written as `Mlp` / `Narx` struct literals.
 #[derive(Debug, Clone)]
 pub struct EmitSet<'a> {
     /// The set's name (`AeroModelSet::name`).
@@ -21,7 +24,43 @@ pub struct EmitSet<'a> {
     pub quasi_steady: Option<&'a TableModel>,
     /// Separation-lag model (kind 1).
     pub state_space: Option<&'a TableModel>,
+    /// ONERA model (kind 4).
+    pub onera: Option<&'a OneraModel>,
+    /// Feed-forward networks (kind 2): (coefficient name, weights).
+    pub ff: Vec<(String, &'a MlpWeights)>,
+    /// NARX networks (kind 3): (coefficient name, network).
+    pub rnn: Vec<(String, &'a TrainedNarx)>,
+    /// Reference length c (m) of the set (used when no table model gives it).
+    pub reference_length_m: f64,
 }
+
+/// The documentation of the form, appended to every header (the core's default_model.rs is
+/// such a file, so this is where the form is documented).
+pub const FORM_DOC: &[&str] = &[
+    "# The `model.rs` form (what `hialpha identify` writes; keep it regular)",
+    "1. This doc header (free text: what the model is, its provenance).",
+    "2. `use` lines for the core types (`crate::...`: the file is a module of hialpha-core).",
+    "3. For `F64`, then `F32`: every scalar as `pub const NAME_F64: f64 = v;`, every table as",
+    "   `pub static NAME_F64: [f64; N] = [..];`, every network as `pub static NAME_F64: Mlp<f64,",
+    "   IN, H, 1> = Mlp { .. };` or `Narx<f64, IN, H> = Narx { mlp: Mlp { .. }, .. };`, one number",
+    "   per line. f64 numbers are Rust's shortest round-trip form (`{:?}`); f32 numbers are the",
+    "   f64 values rounded to nearest by the generator, so nothing is converted at run time.",
+    "   Names: `ALPHA_RAD` (the abscissa), `X0` (separation point), `TAU1`, `TAU2`,",
+    "   `NARX_SAMPLE_PERIOD_S`, then `<COEF>_<WHAT>` with `<COEF>` in CL, CD, CM and `<WHAT>` in",
+    "   STATIC, DELTA, Q, ALPHA_DOT, LINEAR (tables), ONERA_<SCALAR>, FF, NARX.",
+    "4. For each float type a `pub static AERO_SET_F64` / `AERO_SET_F32: AeroModelSet` literal",
+    "   (`models[ModelKind as usize]`: 0 quasi-steady, 1 state space, 2 feed-forward, 3 NARX,",
+    "   4 ONERA) built with `Table1::<f64>::from_const` (checked at compile time) and",
+    "   `CoefficientModel::new(..)`, and `aero_set_f64()` / `aero_set_f32()` returning them.",
+    "",
+    "Include it with `#[rustfmt::skip]` and `#[allow(clippy::approx_constant,",
+    "clippy::excessive_precision, clippy::unreadable_literal)]` on its `mod` line, so the text",
+    "is kept byte for byte. The text depends only on the data and the tool's version: the same",
+    "campaign gives the same bytes.",
+];
+
+/// Writes the model of one coefficient (by its upper-case name) of one kind, if it has one.
+type KindFn<'a> = dyn Fn(&str) -> Option<String> + 'a;
 
 const COEFS: [(&str, &str); 3] = [("cl", "CL"), ("cd", "CD"), ("cm", "CM")];
 
@@ -61,16 +100,69 @@ struct Coef {
     c_alpha_dot: Option<Vec<f64>>,
 }
 
-/// Renders the model.rs text. Errors when the models do not share a grid and reference length.
+fn num(v: f64, f32_: bool) -> String {
+    if f32_ {
+        format!("{:?}", v as f32)
+    } else {
+        format!("{v:?}")
+    }
+}
+
+fn array(out: &mut String, indent: &str, v: &[f64], f32_: bool, close: &str) {
+    let _ = writeln!(out, "{indent}[");
+    for &x in v {
+        let _ = writeln!(out, "{indent}    {},", num(x, f32_));
+    }
+    let _ = writeln!(out, "{indent}]{close}");
+}
+
+/// The fields of a core `Mlp { .. }` literal of `w` (one output).
+fn mlp_fields(out: &mut String, indent: &str, w: &MlpWeights, f32_: bool) {
+    let i2 = format!("{indent}    ");
+    let off: Vec<f64> = w.input_scaling.iter().map(|s| s.offset).collect();
+    let sc: Vec<f64> = w.input_scaling.iter().map(|s| s.scale).collect();
+    let _ = writeln!(out, "{indent}input_offset:");
+    array(out, &i2, &off, f32_, ",");
+    let _ = writeln!(out, "{indent}input_scale:");
+    array(out, &i2, &sc, f32_, ",");
+    let _ = writeln!(out, "{indent}w1: [");
+    for row in w.w1.chunks(w.n_inputs) {
+        array(out, &i2, row, f32_, ",");
+    }
+    let _ = writeln!(out, "{indent}],");
+    let _ = writeln!(out, "{indent}b1:");
+    array(out, &i2, &w.b1, f32_, ",");
+    let _ = writeln!(out, "{indent}w2: [");
+    array(out, &i2, &w.w2, f32_, ",");
+    let _ = writeln!(out, "{indent}],");
+    for (name, v) in [
+        ("b2", w.b2),
+        ("output_scale", w.output_scaling.gain),
+        ("output_offset", w.output_scaling.offset),
+    ] {
+        let _ = writeln!(out, "{indent}{name}: [{}],", num(v, f32_));
+    }
+}
+
+/// Renders the model.rs text. Errors when the table models do not share a grid and
+/// reference length, or when nothing is to be emitted.
 pub fn render(set: &EmitSet) -> anyhow::Result<String> {
-    let base = set.state_space.or(set.quasi_steady).ok_or_else(|| {
-        anyhow::anyhow!("model.rs: no quasi-steady or separation-lag model to emit")
-    })?;
-    if let (Some(q), Some(s)) = (set.quasi_steady, set.state_space) {
-        if q.grid != s.grid || q.reference_length_m != s.reference_length_m {
-            anyhow::bail!(
-                "model.rs: the quasi-steady and separation-lag models use different grids"
-            );
+    let base_grid = set
+        .state_space
+        .map(|m| &m.grid)
+        .or(set.quasi_steady.map(|m| &m.grid))
+        .or(set.onera.map(|m| &m.grid));
+    if base_grid.is_none() && set.ff.is_empty() && set.rnn.is_empty() {
+        anyhow::bail!("model.rs: no model to emit");
+    }
+    let lengths = [
+        set.quasi_steady.map(|m| (&m.grid, m.reference_length_m)),
+        set.state_space.map(|m| (&m.grid, m.reference_length_m)),
+        set.onera.map(|m| (&m.grid, m.reference_length_m)),
+    ];
+    for (g, c) in lengths.iter().flatten() {
+        if Some(*g) != base_grid || *c != set.reference_length_m {
+            anyhow::bail!("model.rs: the table models use different grids or reference lengths");
         }
     }
     let lag = set.state_space.and_then(|s| s.lag.clone());
@@ -114,6 +206,35 @@ pub fn render(set: &EmitSet) -> anyhow::Result<String> {
             c_alpha_dot,
         });
     }
+    let onera: Vec<(&str, &crate::identify::onera::OneraCoefficient)> = COEFS
+        .iter()
+        .filter_map(|(lower, upper)| {
+            let m = set.onera?;
+            m.index_of(lower).map(|j| (*upper, &m.coefficients[j]))
+        })
+        .collect();
+    let upper_of = |lower: &str| COEFS.iter().find(|c| c.0 == lower).map(|c| c.1);
+    for n in set
+        .ff
+        .iter()
+        .map(|(n, _)| n)
+        .chain(set.rnn.iter().map(|(n, _)| n))
+    {
+        if upper_of(n).is_none() {
+            anyhow::bail!("model.rs: network of {n:?}: only cl, cd, cm can be emitted");
+        }
+    }
+    let narx_period = match set.rnn.first() {
+        Some((_, r)) => {
+            let p = r.spec.sample_period_s;
+            if set.rnn.iter().any(|(_, o)| o.spec.sample_period_s != p) {
+                anyhow::bail!("model.rs: the NARX networks have different sample periods");
+            }
+            Some(p)
+        }
+        None => None,
+    };
+
     let mut o = String::new();
     for l in &set.header {
         if l.is_empty() {
@@ -125,20 +246,31 @@ pub fn render(set: &EmitSet) -> anyhow::Result<String> {
     let _ = writeln!(o);
     let _ = writeln!(o, "use crate::aero::{{AeroModelSet, CoefficientSet}};");
     let _ = writeln!(o, "use crate::model::{{CoefficientModel, Dynamics}};");
+    if !set.ff.is_empty() || !set.rnn.is_empty() {
+        let _ = writeln!(o, "use crate::nn::mlp::Mlp;");
+    }
+    if !set.rnn.is_empty() {
+        let _ = writeln!(o, "use crate::nn::narx::Narx;");
+    }
+    if set.onera.is_some() {
+        let _ = writeln!(o, "use crate::onera::OneraParams;");
+    }
     if set.quasi_steady.is_some() {
         let _ = writeln!(o, "use crate::quasi_steady::QuasiSteadyParams;");
     }
     if set.state_space.is_some() {
         let _ = writeln!(o, "use crate::separation_lag::SeparationLagParams;");
     }
-    let _ = writeln!(o, "use crate::table::Table1;");
+    if base_grid.is_some() {
+        let _ = writeln!(o, "use crate::table::Table1;");
+    }
     let _ = writeln!(o);
     for f32_ in [false, true] {
         scalar(
             &mut o,
             "Reference length (m) of the tables.",
             "REFERENCE_LENGTH_M",
-            base.reference_length_m,
+            set.reference_length_m,
             f32_,
         );
         if let Some(l) = &lag {
@@ -157,10 +289,33 @@ pub fn render(set: &EmitSet) -> anyhow::Result<String> {
                 f32_,
             );
         }
+        if let Some(p) = narx_period {
+            scalar(
+                &mut o,
+                "Sample period (s) of the NARX networks.",
+                "NARX_SAMPLE_PERIOD_S",
+                p,
+                f32_,
+            );
+        }
+        for (upper, c) in &onera {
+            for (k, name) in crate::identify::onera::NAMES.iter().enumerate() {
+                scalar(
+                    &mut o,
+                    &format!("ONERA `{name}` of {upper} (per unit reduced time 2Vt/c)."),
+                    &format!("{upper}_ONERA_{}", name.to_uppercase()),
+                    c.theta[k],
+                    f32_,
+                );
+            }
+        }
     }
     let _ = writeln!(o);
     for f32_ in [false, true] {
-        table(&mut o, "ALPHA_RAD", &base.grid.nodes, f32_);
+        let (ty, suffix) = if f32_ { ("f32", "F32") } else { ("f64", "F64") };
+        if let Some(g) = base_grid {
+            table(&mut o, "ALPHA_RAD", &g.nodes, f32_);
+        }
         if let Some(l) = &lag {
             table(&mut o, "X0", &l.x0, f32_);
         }
@@ -174,10 +329,56 @@ pub fn render(set: &EmitSet) -> anyhow::Result<String> {
                 table(&mut o, &format!("{}_ALPHA_DOT", c.upper), d, f32_);
             }
         }
+        for (upper, c) in &onera {
+            if !coefs.iter().any(|k| k.upper == *upper) {
+                table(&mut o, &format!("{upper}_STATIC"), &c.c_static, f32_);
+            }
+            table(&mut o, &format!("{upper}_LINEAR"), &c.c_linear, f32_);
+        }
+        for (n, w) in &set.ff {
+            let upper = upper_of(n).unwrap_or("X");
+            let _ = writeln!(
+                o,
+                "/// Feed-forward network of `{n}` (see the module documentation)."
+            );
+            let _ = writeln!(
+                o,
+                "pub static {upper}_FF_{suffix}: Mlp<{ty}, {}, {}, 1> = Mlp {{",
+                w.n_inputs, w.n_hidden
+            );
+            mlp_fields(&mut o, "    ", w, f32_);
+            let _ = writeln!(o, "}};");
+        }
+        for (n, r) in &set.rnn {
+            let upper = upper_of(n).unwrap_or("X");
+            let w = &r.weights;
+            let _ = writeln!(
+                o,
+                "/// NARX network of `{n}` (see the module documentation)."
+            );
+            let _ = writeln!(
+                o,
+                "pub static {upper}_NARX_{suffix}: Narx<{ty}, {}, {}> = Narx {{",
+                w.n_inputs, w.n_hidden
+            );
+            let _ = writeln!(o, "    mlp: Mlp {{");
+            mlp_fields(&mut o, "        ", w, f32_);
+            let _ = writeln!(o, "    }},");
+            let _ = writeln!(o, "    n_features: {},", r.spec.n_features);
+            let _ = writeln!(o, "    input_taps: {},", r.spec.input_taps);
+            let _ = writeln!(o, "    output_taps: {},", r.spec.output_taps);
+            let _ = writeln!(o, "    sample_period_s: NARX_SAMPLE_PERIOD_S_{suffix},");
+            let _ = writeln!(o, "}};");
+        }
     }
     for (ty, suffix) in [("f64", "F64"), ("f32", "F32")] {
         let t = |name: &str| {
             format!("Table1::<{ty}>::from_const(&ALPHA_RAD_{suffix}, &{name}_{suffix})")
+        };
+        let x_sep = if lag.is_some() {
+            format!("\n        .with_x_sep_table({})", t("X0"))
+        } else {
+            String::new()
         };
         let _ = writeln!(o);
         let _ = writeln!(o, "/// The identified model set in {ty}.");
@@ -188,77 +389,84 @@ pub fn render(set: &EmitSet) -> anyhow::Result<String> {
         let _ = writeln!(o, "    name: {:?},", set.name);
         let _ = writeln!(o, "    reference_length_m: REFERENCE_LENGTH_M_{suffix},");
         let _ = writeln!(o, "    models: [");
-        let mut kinds: Vec<Option<String>> = vec![None; 5];
-        if set.quasi_steady.is_some() {
-            let mut s = String::from("    Some(CoefficientSet {\n");
+        // One closure per kind: the model of coefficient `upper`, if the kind has one.
+        let kind_qs = |upper: &str| -> Option<String> {
+            set.quasi_steady?;
+            coefs
+                .iter()
+                .find(|c| c.upper == upper && c.c_alpha_dot.is_some())?;
+            Some(format!(
+                "Some(CoefficientModel::new(Dynamics::QuasiSteady(QuasiSteadyParams {{\n            c_static: {},\n            c_q: {},\n            c_alpha_dot: {},\n        }})){x_sep})",
+                t(&format!("{upper}_STATIC")),
+                t(&format!("{upper}_Q")),
+                t(&format!("{upper}_ALPHA_DOT"))
+            ))
+        };
+        let kind_ss = |upper: &str| -> Option<String> {
+            coefs
+                .iter()
+                .find(|c| c.upper == upper && c.c_delta.is_some())?;
+            Some(format!(
+                "Some(CoefficientModel::new(Dynamics::SeparationLag(SeparationLagParams {{\n            x0: {},\n            c_static: {},\n            c_delta: {},\n            c_q: {},\n            tau1: TAU1_{suffix},\n            tau2: TAU2_{suffix},\n        }})))",
+                t("X0"),
+                t(&format!("{upper}_STATIC")),
+                t(&format!("{upper}_DELTA")),
+                t(&format!("{upper}_Q"))
+            ))
+        };
+        let kind_ff = |upper: &str| -> Option<String> {
+            set.ff.iter().find(|(n, _)| upper_of(n) == Some(upper))?;
+            Some(format!(
+                "Some(CoefficientModel::new(Dynamics::FeedForward(&{upper}_FF_{suffix})){x_sep})"
+            ))
+        };
+        let kind_rnn = |upper: &str| -> Option<String> {
+            set.rnn.iter().find(|(n, _)| upper_of(n) == Some(upper))?;
+            Some(format!(
+                "Some(CoefficientModel::new(Dynamics::Recurrent(&{upper}_NARX_{suffix})){x_sep})"
+            ))
+        };
+        let kind_onera = |upper: &str| -> Option<String> {
+            onera.iter().find(|(u, _)| *u == upper)?;
+            let mut v = format!(
+                "Some(CoefficientModel::new(Dynamics::Onera(OneraParams {{\n            c_static: {},\n            c_linear: {},\n",
+                t(&format!("{upper}_STATIC")),
+                t(&format!("{upper}_LINEAR"))
+            );
+            for name in crate::identify::onera::NAMES {
+                let _ = writeln!(
+                    v,
+                    "            {name}: {upper}_ONERA_{}_{suffix},",
+                    name.to_uppercase()
+                );
+            }
+            v.push_str(&format!("        }})){x_sep})"));
+            Some(v)
+        };
+        let kinds: [(&KindFn, bool); 5] = [
+            (&kind_qs, set.quasi_steady.is_some()),
+            (&kind_ss, set.state_space.is_some()),
+            (&kind_ff, !set.ff.is_empty()),
+            (&kind_rnn, !set.rnn.is_empty()),
+            (&kind_onera, set.onera.is_some()),
+        ];
+        for (kind, present) in kinds {
+            if !present {
+                o.push_str("    None,\n");
+                continue;
+            }
+            o.push_str("    Some(CoefficientSet {\n");
             for (lower, upper) in COEFS {
-                match coefs
-                    .iter()
-                    .find(|c| c.upper == upper && c.c_alpha_dot.is_some())
-                {
-                    Some(_) => {
-                        let _ = writeln!(s, "        {lower}: Some(CoefficientModel::new(Dynamics::QuasiSteady(QuasiSteadyParams {{");
-                        let _ = writeln!(
-                            s,
-                            "            c_static: {},",
-                            t(&format!("{upper}_STATIC"))
-                        );
-                        let _ = writeln!(s, "            c_q: {},", t(&format!("{upper}_Q")));
-                        let _ = writeln!(
-                            s,
-                            "            c_alpha_dot: {},",
-                            t(&format!("{upper}_ALPHA_DOT"))
-                        );
-                        if lag.is_some() {
-                            let _ = writeln!(s, "        }}))");
-                            let _ = writeln!(s, "        .with_x_sep_table({})),", t("X0"));
-                        } else {
-                            let _ = writeln!(s, "        }}))),");
-                        }
+                match kind(upper) {
+                    Some(m) => {
+                        let _ = writeln!(o, "        {lower}: {m},");
                     }
                     None => {
-                        let _ = writeln!(s, "        {lower}: None,");
+                        let _ = writeln!(o, "        {lower}: None,");
                     }
                 }
             }
-            s.push_str("    }),\n");
-            kinds[0] = Some(s);
-        }
-        if set.state_space.is_some() {
-            let mut s = String::from("    Some(CoefficientSet {\n");
-            for (lower, upper) in COEFS {
-                match coefs
-                    .iter()
-                    .find(|c| c.upper == upper && c.c_delta.is_some())
-                {
-                    Some(_) => {
-                        let _ = writeln!(s, "        {lower}: Some(CoefficientModel::new(Dynamics::SeparationLag(SeparationLagParams {{");
-                        let _ = writeln!(s, "            x0: {},", t("X0"));
-                        let _ = writeln!(
-                            s,
-                            "            c_static: {},",
-                            t(&format!("{upper}_STATIC"))
-                        );
-                        let _ =
-                            writeln!(s, "            c_delta: {},", t(&format!("{upper}_DELTA")));
-                        let _ = writeln!(s, "            c_q: {},", t(&format!("{upper}_Q")));
-                        let _ = writeln!(s, "            tau1: TAU1_{suffix},");
-                        let _ = writeln!(s, "            tau2: TAU2_{suffix},");
-                        let _ = writeln!(s, "        }}))),");
-                    }
-                    None => {
-                        let _ = writeln!(s, "        {lower}: None,");
-                    }
-                }
-            }
-            s.push_str("    }),\n");
-            kinds[1] = Some(s);
-        }
-        for k in kinds {
-            match k {
-                Some(s) => o.push_str(&s),
-                None => o.push_str("    None,\n"),
-            }
+            o.push_str("    }),\n");
         }
         let _ = writeln!(o, "    ],");
         let _ = writeln!(o, "}};");

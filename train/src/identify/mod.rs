@@ -2,15 +2,17 @@
 //! all) from a campaign and writes `DIR/model.json` and `DIR/model.rs`.
 //!
 //! Models: `quasi_steady` (static tables and Fourier damping, [`quasi_steady`]),
-//! `state_space` (Goman-Khrabrov output-error fit, [`state_space`]), `all` (both, in one
-//! model.rs sharing the grid), `ff` and `rnn` (the networks of [`networks`], model.json with
-//! their weights; no model.rs yet); `onera` is refused with an error in this build. Every prediction is made by the core's own step, so model.rs
-//! compiled into the core reproduces them.
+//! `state_space` (Goman-Khrabrov output-error fit, [`state_space`]), `onera` (output-error fit
+//! of the core's ONERA model, [`onera`]), `ff` and `rnn` (the networks of [`networks`]), and
+//! `all` (the five in one model.rs sharing the grid). Every prediction is made by the core's
+//! own step, so model.rs compiled into the core reproduces them.
 
 pub mod data;
+pub mod dual;
 pub mod grid;
 pub mod linalg;
 pub mod networks;
+pub mod onera;
 pub mod quasi_steady;
 pub mod select;
 pub mod state_space;
@@ -18,6 +20,7 @@ pub mod tables;
 
 use crate::campaign::{read_campaign, Campaign};
 use crate::emit::{model_rs, write_atomic};
+use crate::nn::{Regularization, TrainedMlp, TrainedNarx};
 use anyhow::{bail, Context};
 use grid::Grid;
 use serde_json::{json, Value};
@@ -29,8 +32,7 @@ use std::path::PathBuf;
 pub struct Args {
     /// Campaign folder (campaign/1).
     pub campaign: PathBuf,
-    /// Model: quasi_steady, state_space, all (model.json and model.rs); ff, rnn (model.json
-    /// only); onera: not in this build.
+    /// Model: quasi_steady, state_space, onera, ff, rnn, or all (the five in one model.rs).
     #[arg(long)]
     pub model: String,
     /// Coefficient(s) to identify (default: cl, cd, cm as far as the campaign has them).
@@ -48,26 +50,49 @@ pub struct Args {
 }
 
 /// Which models to identify.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct Which {
     /// Quasi-steady.
     pub quasi_steady: bool,
     /// Goman-Khrabrov.
     pub state_space: bool,
+    /// ONERA (needs the Goman-Khrabrov fit for its attached-flow curve; made when asked).
+    pub onera: bool,
+    /// Feed-forward network.
+    pub ff: bool,
+    /// NARX recurrent network.
+    pub rnn: bool,
 }
 
 impl Which {
+    /// No model.
+    pub const NONE: Which = Which {
+        quasi_steady: false,
+        state_space: false,
+        onera: false,
+        ff: false,
+        rnn: false,
+    };
+
     /// From the `--model` value.
     pub fn parse(m: &str) -> anyhow::Result<Which> {
+        let n = Which::NONE;
         Ok(match m {
-            "quasi_steady" => Which { quasi_steady: true, state_space: false },
-            "state_space" => Which { quasi_steady: false, state_space: true },
-            "all" => Which { quasi_steady: true, state_space: true },
-            "onera" => bail!(
-                "--model onera: not available in this build of hialpha identify (quasi_steady, state_space, all, ff and rnn are)"
+            "quasi_steady" => Which { quasi_steady: true, ..n },
+            "state_space" => Which { state_space: true, ..n },
+            "onera" => Which { onera: true, ..n },
+            "ff" => Which { ff: true, ..n },
+            "rnn" => Which { rnn: true, ..n },
+            "all" => Which {
+                quasi_steady: true,
+                state_space: true,
+                onera: true,
+                ff: true,
+                rnn: true,
+            },
+            other => bail!(
+                "--model {other:?}: unknown; expected quasi_steady, state_space, onera, ff, rnn or all"
             ),
-            "ff" | "rnn" => bail!("--model {m}: handled by the network path"),
-            other => bail!("--model {other:?}: unknown; expected quasi_steady, state_space or all"),
         })
     }
 }
@@ -83,9 +108,20 @@ pub struct Identification {
     pub grid: Grid,
     /// Quasi-steady fit (always made: its static tables feed the lag model).
     pub quasi_steady: quasi_steady::QuasiSteadyFit,
-    /// Goman-Khrabrov fit.
+    /// Goman-Khrabrov fit (also made for onera, which takes its attached-flow curve).
     pub state_space: Option<state_space::StateSpaceFit>,
+    /// ONERA fit.
+    pub onera: Option<onera::OneraModel>,
+    /// Feed-forward networks, one per coefficient (in `coefficients` order).
+    pub ff: Vec<TrainedMlp>,
+    /// NARX networks, one per coefficient.
+    pub rnn: Vec<TrainedNarx>,
+    /// What was asked for.
+    pub which: Which,
 }
+
+/// Seed of the networks' initial weights (training is deterministic for it).
+pub const NETWORK_SEED: u64 = 1;
 
 /// Dynamic series of runs (those with a time column).
 pub fn dynamic_series(c: &Campaign, runs: &[usize], coefficients: &[String]) -> Vec<data::Series> {
@@ -116,7 +152,7 @@ pub fn identify(
     let grid = Grid::covering(lo, hi);
     let qs = quasi_steady::identify(c, train, coefficients, &grid);
     let mut ss = None;
-    if which.state_space {
+    if which.state_space || which.onera {
         let dynamic = dynamic_series(c, train, coefficients);
         // weights: 1 / RMS of the quasi-steady residual of each coefficient
         let mut weights = Vec::new();
@@ -150,6 +186,37 @@ pub fn identify(
             &dynamic,
         )?);
     }
+    let onera = match (&ss, which.onera) {
+        (Some(ss), true) => Some(onera::identify(
+            &ss.model,
+            &dynamic_series(c, train, coefficients),
+        )?),
+        _ => None,
+    };
+    let mut ff = Vec::new();
+    let mut rnn = Vec::new();
+    for name in coefficients {
+        if which.ff {
+            ff.push(networks::train_ff(
+                c,
+                train,
+                name,
+                Regularization::PerGroup,
+                networks::FF_HIDDEN,
+                NETWORK_SEED,
+            )?);
+        }
+        if which.rnn {
+            rnn.push(networks::train_rnn(
+                c,
+                train,
+                name,
+                Regularization::PerGroup,
+                networks::RNN_HIDDEN,
+                NETWORK_SEED,
+            )?);
+        }
+    }
     let mut qs = qs;
     if let Some(ss) = &ss {
         // One C_q for both models (the lag model's, as model.rs shares it): the quasi-steady
@@ -172,6 +239,10 @@ pub fn identify(
         grid,
         quasi_steady: qs,
         state_space: ss,
+        onera,
+        ff,
+        rnn,
+        which,
     })
 }
 
@@ -231,6 +302,26 @@ fn tables_json(m: &tables::TableModel) -> Value {
     Value::Object(t)
 }
 
+/// Overall RMSE of predictions `f(j, series)` of coefficient j over the dynamic training runs.
+fn dynamic_rmse(
+    c: &Campaign,
+    id: &Identification,
+    j: usize,
+    f: &dyn Fn(&data::Series) -> anyhow::Result<Vec<f64>>,
+) -> anyhow::Result<f64> {
+    let (mut s2, mut n) = (0.0, 0usize);
+    for s in dynamic_series(c, &id.train, &id.coefficients) {
+        let p = f(&s)?;
+        s2 += p
+            .iter()
+            .zip(&s.y[j])
+            .map(|(a, b)| (a - b) * (a - b))
+            .sum::<f64>();
+        n += p.len();
+    }
+    Ok((s2 / n.max(1) as f64).sqrt())
+}
+
 /// model.json of an identification.
 pub fn model_json(c: &Campaign, id: &Identification, model: &str) -> anyhow::Result<Value> {
     let mut v = json!({
@@ -247,7 +338,7 @@ pub fn model_json(c: &Campaign, id: &Identification, model: &str) -> anyhow::Res
         "alpha_grid_rad": id.grid.nodes,
     });
     let qs = &id.quasi_steady;
-    if model != "state_space" {
+    if id.which.quasi_steady {
         v["quasi_steady"] = json!({
             "tables": tables_json(&qs.model),
             "damping_fourier": qs.fourier,
@@ -255,7 +346,7 @@ pub fn model_json(c: &Campaign, id: &Identification, model: &str) -> anyhow::Res
             "fit_errors": fit_errors(c, &qs.model, &id.train)?,
         });
     }
-    if let Some(ss) = &id.state_space {
+    if let (Some(ss), true) = (&id.state_space, id.which.state_space) {
         v["state_space"] = json!({
             "parameters": ss.parameters,
             "x0": ss.model.lag.as_ref().map(|l| l.x0.clone()),
@@ -265,14 +356,105 @@ pub fn model_json(c: &Campaign, id: &Identification, model: &str) -> anyhow::Res
             "fit_errors": fit_errors(c, &ss.model, &id.train)?,
         });
     }
+    if let Some(on) = &id.onera {
+        let mut per = serde_json::Map::new();
+        for (j, k) in on.coefficients.iter().enumerate() {
+            let mut params = serde_json::Map::new();
+            for (i, name) in onera::NAMES.iter().enumerate() {
+                params.insert(
+                    (*name).into(),
+                    json!({"value": k.theta[i], "standard_error": k.theta_se[i]}),
+                );
+            }
+            per.insert(
+                k.name.clone(),
+                json!({
+                    "parameters": params,
+                    "c_static": k.c_static,
+                    "c_linear": k.c_linear,
+                    "iterations": k.iterations,
+                    "rmse_fit": k.rmse_fit,
+                    "rmse_dynamic_runs": dynamic_rmse(c, id, j, &|s| on.predict(j, s))?,
+                }),
+            );
+        }
+        v["onera"] = json!({
+            "units": "per unit reduced time 2Vt/c",
+            "c_linear": "attached-flow curve of the Goman-Khrabrov fit, C_st + c_delta (1 - x0)",
+            "coefficients": per,
+        });
+    }
+    let cm = c.reference_length_m;
+    if !id.ff.is_empty() {
+        let mut nets = serde_json::Map::new();
+        for (j, (name, net)) in id.coefficients.iter().zip(&id.ff).enumerate() {
+            let e = dynamic_rmse(c, id, j, &|s| {
+                networks::predict_ff_core(&net.weights, s, cm)
+            })?;
+            nets.insert(
+                name.clone(),
+                json!({"network": net, "rmse_dynamic_runs": e}),
+            );
+        }
+        v["ff"] = json!({
+            "features": ["alpha_rad", "alpha_dot_hat", "q_hat"],
+            "experiment_groups": networks::GROUPS,
+            "networks": nets,
+        });
+    }
+    if !id.rnn.is_empty() {
+        let mut nets = serde_json::Map::new();
+        for (j, (name, net)) in id.coefficients.iter().zip(&id.rnn).enumerate() {
+            let e = dynamic_rmse(c, id, j, &|s| networks::predict_rnn_core(net, s, cm))?;
+            nets.insert(
+                name.clone(),
+                json!({"network": net, "rmse_dynamic_runs_closed_loop": e}),
+            );
+        }
+        v["rnn"] = json!({
+            "features": ["alpha_rad", "alpha_dot_hat"],
+            "experiment_groups": networks::GROUPS,
+            "networks": nets,
+        });
+    }
     Ok(v)
 }
 
+/// The command that regenerates the core's shipped default model (core/src/default_model.rs)
+/// from the example campaign; the FMU's modelDescription (whose GUID hashes the default model)
+/// follows with `cargo xtask model-description`.
+pub const DEFAULT_MODEL_COMMAND: &str = "cargo run --release -p hialpha-train -- identify examples/campaign --model all --emit-default core/src/default_model.rs && cargo xtask model-description";
+
 /// The model.rs text of an identification.
 pub fn model_rs_text(c: &Campaign, id: &Identification, which: Which) -> anyhow::Result<String> {
+    model_rs_text_with(c, id, which, &[])
+}
+
+/// The text of the core's shipped default model: [`model_rs_text`] of `--model all` with a
+/// header that names it and its regeneration command.
+pub fn default_model_text(c: &Campaign, id: &Identification) -> anyhow::Result<String> {
+    let intro = [
+        "The shipped default model set of hialpha-core (`core/src/default_model.rs`): every model".to_string(),
+        "kind identified by `hialpha identify --model all` from the example campaign (examples/campaign,".to_string(),
+        "made by `hialpha generate`, the project's virtual wind tunnel; its truth is in truth.json).".to_string(),
+        "It is not a measured aircraft. A test regenerates it and requires the same bytes; after the".to_string(),
+        "example campaign changes, regenerate it with".to_string(),
+        format!("`{DEFAULT_MODEL_COMMAND}`."),
+        String::new(),
+    ];
+    model_rs_text_with(c, id, Which::parse("all")?, &intro)
+}
+
+fn model_rs_text_with(
+    c: &Campaign,
+    id: &Identification,
+    which: Which,
+    intro: &[String],
+) -> anyhow::Result<String> {
     let coefs = id.coefficients.join(", ");
     let g = &id.grid.nodes;
-    let mut header = vec![
+    let mut header: Vec<String> = intro.to_vec();
+    header.extend([
         format!("Identified model set of campaign {:?}.", c.name),
         String::new(),
         format!(
@@ -288,7 +470,7 @@ pub fn model_rs_text(c: &Campaign, id: &Identification, which: Which) -> anyhow:
             g.len()
         ),
         format!("Training runs: {}.", id.train.len()),
-    ];
+    ]);
     if which.quasi_steady {
         header.push("Quasi-steady model (kind 0): C = C_st(a) + C_q(a) q_hat + C_adot(a) adot_hat; static tables".into());
         header.push(
@@ -296,7 +478,8 @@ pub fn model_rs_text(c: &Campaign, id: &Identification, which: Which) -> anyhow:
                 .into(),
         );
     }
-    if let Some(ss) = &id.state_space {
+    let ss_emitted = which.state_space.then_some(()).and(id.state_space.as_ref());
+    if let Some(ss) = ss_emitted {
         let p = &ss.parameters;
         header.push("Separation-lag model (kind 1, Goman-Khrabrov), output-error fit:".into());
         header.push(format!(
@@ -307,12 +490,47 @@ pub fn model_rs_text(c: &Campaign, id: &Identification, which: Which) -> anyhow:
             header.push("Both share C_q (the lag model's); the quasi-steady C_adot holds the rest of its damping.".into());
         }
     }
+    if !id.ff.is_empty() {
+        header.push(format!(
+            "Feed-forward network (kind 2): 3-{}-1, features [alpha_rad, alpha_dot_hat, q_hat], Levenberg-Marquardt",
+            networks::FF_HIDDEN
+        ));
+        header.push(format!(
+            "with per-experiment Bayesian regularization (seed {NETWORK_SEED}), on every training sample."
+        ));
+    }
+    if let Some(r) = id.rnn.first() {
+        header.push(format!(
+            "NARX network (kind 3): {}-{}-1, features [alpha_rad, alpha_dot_hat] at {} taps and {} fed-back output,",
+            r.spec.n_regressors(),
+            networks::RNN_HIDDEN,
+            r.spec.input_taps,
+            r.spec.output_taps
+        ));
+        header.push(format!(
+            "period {} s; trained open loop then closed loop, per-experiment Bayesian regularization.",
+            r.spec.sample_period_s
+        ));
+    }
+    if let Some(on) = &id.onera {
+        header.push("ONERA model (kind 4): C_st and C_lin = C_st + c_delta (1 - x0) of the Goman-Khrabrov fit;".into());
+        header.push(
+            "scalars by output-error Levenberg-Marquardt (Jacobian by forward-mode dual numbers):"
+                .into(),
+        );
+        for k in &on.coefficients {
+            let parts: Vec<String> = onera::NAMES
+                .iter()
+                .enumerate()
+                .map(|(i, n)| format!("{n} {:.4} +- {:.4}", k.theta[i], k.theta_se[i]))
+                .collect();
+            header.push(format!("{}: {}.", k.name, parts.join(", ")));
+        }
+    }
     header.push(String::new());
-    header.push(
-        "Form: the core's model.rs form (see core/src/default_model.rs): f64 tables, then the same"
-            .into(),
-    );
-    header.push("rounded to f32, then the AERO_SET_F64 / AERO_SET_F32 literals. Generated text: do not edit.".into());
+    header.push("Generated text: do not edit; regenerate with the command that made it.".into());
+    header.push(String::new());
+    header.extend(model_rs::FORM_DOC.iter().map(|l| l.to_string()));
     let set = model_rs::EmitSet {
         name: c.name.clone(),
         header,
@@ -321,7 +539,16 @@ pub fn model_rs_text(c: &Campaign, id: &Identification, which: Which) -> anyhow:
         } else {
             None
         },
-        state_space: id.state_space.as_ref().map(|s| &s.model),
+        state_space: ss_emitted.map(|s| &s.model),
+        onera: id.onera.as_ref(),
+        ff: id
+            .coefficients
+            .iter()
+            .cloned()
+            .zip(id.ff.iter().map(|n| &n.weights))
+            .collect(),
+        rnn: id.coefficients.iter().cloned().zip(id.rnn.iter()).collect(),
+        reference_length_m: c.reference_length_m,
     };
     model_rs::render(&set)
 }
@@ -342,78 +569,8 @@ pub fn coefficients_for(c: &Campaign, asked: &[String]) -> anyhow::Result<Vec<St
     Ok(v)
 }
 
-/// `--model ff` / `rnn`: trains the network (per-experiment regularization) for each
-/// coefficient and writes model.json with its weights, scalings and training report. The
-/// core's model.rs form has no network tables yet, so no model.rs is written (said on stderr).
-fn run_network(args: &Args) -> anyhow::Result<()> {
-    let out = args
-        .out
-        .as_ref()
-        .ok_or_else(|| anyhow::anyhow!("--out DIR is required"))?;
-    let c = read_campaign(&args.campaign)?;
-    let runs = select::select(&c, &args.select)?;
-    let coefficients = coefficients_for(&c, &args.coefficients)?;
-    let mut nets = serde_json::Map::new();
-    let mut errors = serde_json::Map::new();
-    for name in &coefficients {
-        let (v, e) = if args.model == "ff" {
-            let net =
-                networks::train_ff(&c, &runs, name, crate::nn::Regularization::PerGroup, 10, 1)?;
-            let mut parts = Vec::new();
-            for s in dynamic_series(&c, &runs, std::slice::from_ref(name)) {
-                parts.push((
-                    networks::predict_ff(&net, &s, c.reference_length_m),
-                    s.y[0].clone(),
-                ));
-            }
-            (serde_json::to_value(&net)?, parts)
-        } else {
-            let net =
-                networks::train_rnn(&c, &runs, name, crate::nn::Regularization::PerGroup, 10, 1)?;
-            let mut parts = Vec::new();
-            for s in dynamic_series(&c, &runs, std::slice::from_ref(name)) {
-                let (p, m, _) = networks::predict_rnn(&net, &s, c.reference_length_m)?;
-                parts.push((p, m));
-            }
-            (serde_json::to_value(&net)?, parts)
-        };
-        let (mut s2, mut n) = (0.0, 0usize);
-        for (p, m) in &e {
-            s2 += p.iter().zip(m).map(|(a, b)| (a - b) * (a - b)).sum::<f64>();
-            n += p.len();
-        }
-        nets.insert(name.clone(), v);
-        errors.insert(name.clone(), json!((s2 / n.max(1) as f64).sqrt()));
-    }
-    let j = json!({
-        "format": "model/1",
-        "model": args.model,
-        "features": ["alpha_rad", "alpha_dot_hat", "q_hat"],
-        "experiment_groups": networks::GROUPS,
-        "provenance": {
-            "campaign": c.name,
-            "data_hash": c.data_hash,
-            "tool": format!("hialpha {}", env!("CARGO_PKG_VERSION")),
-            "coefficients": coefficients,
-            "training_runs": runs.iter().map(|&i| c.runs[i].id.clone()).collect::<Vec<_>>(),
-        },
-        "networks": nets,
-        "fit_errors": {"rmse_dynamic_runs": errors},
-    });
-    std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
-    write_atomic(
-        &out.join("model.json"),
-        serde_json::to_string_pretty(&j)?.as_bytes(),
-    )?;
-    eprintln!("hialpha identify: {} -> {}/model.json (model.rs: the core's model.rs form has no network tables in this build)", args.model, out.display());
-    Ok(())
-}
-
 /// Runs `hialpha identify`.
 pub fn run(args: Args) -> anyhow::Result<()> {
-    if args.model == "ff" || args.model == "rnn" {
-        return run_network(&args);
-    }
     let which = Which::parse(&args.model)?;
     if args.out.is_none() && args.emit_default.is_none() {
         bail!("--out DIR is required");
@@ -447,9 +604,10 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         eprintln!("hialpha identify: {} -> {}", args.model, out.display());
     }
     if let Some(p) = &args.emit_default {
-        let t =
-            text.ok_or_else(|| anyhow::anyhow!("--emit-default: only cl, cd, cm can be emitted"))?;
-        write_atomic(p, t.as_bytes())?;
+        if !mcoef.is_empty() || which != Which::parse("all")? {
+            bail!("--emit-default: the default model is `--model all` of cl, cd, cm");
+        }
+        write_atomic(p, default_model_text(&c, &id)?.as_bytes())?;
     }
     Ok(())
 }

@@ -9,11 +9,28 @@
 use super::data::{series, Series};
 use super::grid::D2R;
 use super::quasi_steady::fourier;
+use super::tables::predict_with;
 use crate::campaign::{Campaign, RunKind};
+use crate::nn::MlpWeights;
 use crate::nn::{
     train_mlp, train_narx, LmConfig, NarxConfig, NarxSpec, Regularization, Sequence, TrainedMlp,
     TrainedNarx, TrainingSet,
 };
+use hialpha_core::model::{CoefficientModel, Dynamics};
+
+/// Hidden units of the feed-forward network.
+pub const FF_HIDDEN: usize = 10;
+/// Hidden units of the NARX network.
+pub const RNN_HIDDEN: usize = 16;
+/// Features of the NARX network: `[alpha_rad, alpha_dot_hat]` (on a pitch rig `q_hat` equals
+/// `alpha_dot_hat`, so a third feature would be collinear).
+pub const RNN_FEATURES: usize = 2;
+/// Input taps of the NARX network (current and previous sample).
+pub const RNN_INPUT_TAPS: usize = 2;
+/// Fed-back output taps of the NARX network.
+pub const RNN_OUTPUT_TAPS: usize = 1;
+/// Inputs of the NARX network's MLP.
+pub const RNN_IN: usize = RNN_FEATURES * RNN_INPUT_TAPS + RNN_OUTPUT_TAPS;
 
 /// Experiment group names.
 pub const GROUPS: [&str; 5] = [
@@ -134,7 +151,7 @@ pub fn resample(s: &Series, period: f64, c_m: f64, group: usize, j: usize) -> (S
         v.push(at(&s.airspeed_m_s));
         y.push(at(&s.y[j]));
     }
-    let mut inputs = Vec::with_capacity(3 * n);
+    let mut inputs = Vec::with_capacity(RNN_FEATURES * n);
     for k in 0..n {
         let h = c_m / (2.0 * v[k].abs().max(0.5));
         let ad = if k == 0 {
@@ -142,7 +159,7 @@ pub fn resample(s: &Series, period: f64, c_m: f64, group: usize, j: usize) -> (S
         } else {
             (alpha[k] - alpha[k - 1]) / period
         };
-        inputs.extend_from_slice(&[alpha[k], ad * h, q[k] * h]);
+        inputs.extend_from_slice(&[alpha[k], ad * h, q[k] * h][..RNN_FEATURES]);
     }
     (
         Sequence {
@@ -184,9 +201,9 @@ pub fn train_rnn(
     let seqs = training_sequences(c, train, name)?;
     let cfg = NarxConfig {
         spec: NarxSpec {
-            n_features: 3,
-            input_taps: 2,
-            output_taps: 2,
+            n_features: RNN_FEATURES,
+            input_taps: RNN_INPUT_TAPS,
+            output_taps: RNN_OUTPUT_TAPS,
             sample_period_s: period,
         },
         lm: LmConfig {
@@ -233,4 +250,74 @@ pub fn predict_rnn(
         alpha.push(s.alpha_rad[k]);
     }
     Ok((pred, meas, alpha))
+}
+
+/// Calls `$f::<$in, H>($args)` for the run-time hidden size `$h` (2..=16): the core's networks
+/// are const-generic, the trainer's are sized at run time.
+macro_rules! dispatch_hidden {
+    ($h:expr, $f:ident, $in:expr, $($args:expr),*) => {
+        match $h {
+            2 => $f::<{ $in }, 2>($($args),*),
+            3 => $f::<{ $in }, 3>($($args),*),
+            4 => $f::<{ $in }, 4>($($args),*),
+            5 => $f::<{ $in }, 5>($($args),*),
+            6 => $f::<{ $in }, 6>($($args),*),
+            7 => $f::<{ $in }, 7>($($args),*),
+            8 => $f::<{ $in }, 8>($($args),*),
+            9 => $f::<{ $in }, 9>($($args),*),
+            10 => $f::<{ $in }, 10>($($args),*),
+            11 => $f::<{ $in }, 11>($($args),*),
+            12 => $f::<{ $in }, 12>($($args),*),
+            13 => $f::<{ $in }, 13>($($args),*),
+            14 => $f::<{ $in }, 14>($($args),*),
+            15 => $f::<{ $in }, 15>($($args),*),
+            16 => $f::<{ $in }, 16>($($args),*),
+            h => anyhow::bail!("network with {h} hidden units: the core form supports 2 to 16"),
+        }
+    };
+}
+
+fn ff_core<const IN: usize, const H: usize>(
+    w: &MlpWeights,
+    s: &Series,
+    c_m: f64,
+) -> anyhow::Result<Vec<f64>> {
+    let net = w.to_core_mlp::<IN, H>()?;
+    let m = CoefficientModel::new(Dynamics::FeedForward(&net));
+    predict_with(&m, s, c_m)
+}
+
+fn rnn_core<const IN: usize, const H: usize>(
+    net: &TrainedNarx,
+    s: &Series,
+    c_m: f64,
+) -> anyhow::Result<Vec<f64>> {
+    let narx = net.to_core_narx::<IN, H>()?;
+    let m = CoefficientModel::new(Dynamics::Recurrent(&narx));
+    predict_with(&m, s, c_m)
+}
+
+/// The feed-forward network run by the core (`Dynamics::FeedForward` of the core's `Mlp`,
+/// what model.rs compiles in) over a run, one core step a sample.
+pub fn predict_ff_core(w: &MlpWeights, s: &Series, c_m: f64) -> anyhow::Result<Vec<f64>> {
+    if w.n_inputs != 3 {
+        anyhow::bail!(
+            "feed-forward network with {} inputs (expected 3)",
+            w.n_inputs
+        );
+    }
+    dispatch_hidden!(w.n_hidden, ff_core, 3, w, s, c_m)
+}
+
+/// The NARX network run by the core (`Dynamics::Recurrent`, what model.rs compiles in) over
+/// a run: steady state at the first sample, then one core step a sample (the core samples
+/// the network at its own period), closed loop throughout.
+pub fn predict_rnn_core(net: &TrainedNarx, s: &Series, c_m: f64) -> anyhow::Result<Vec<f64>> {
+    if net.spec.n_regressors() != RNN_IN {
+        anyhow::bail!(
+            "NARX with {} regressors (the core form here has {RNN_IN})",
+            net.spec.n_regressors()
+        );
+    }
+    dispatch_hidden!(net.weights.n_hidden, rnn_core, RNN_IN, net, s, c_m)
 }
