@@ -250,10 +250,7 @@ fn project(th: &mut [f64; NP]) {
 type LmResult = ([f64; NP], f64, usize, usize, [f64; NP * NP]);
 
 /// Levenberg-Marquardt from `th0`.
-fn levenberg_marquardt(
-    pr: &Problem,
-    th0: [f64; NP],
-) -> Option<LmResult> {
+fn levenberg_marquardt(pr: &Problem, th0: [f64; NP]) -> Option<LmResult> {
     let mut th = th0;
     let mut acc = pr.total(&th, true)?;
     let mut mu = 1e-3;
