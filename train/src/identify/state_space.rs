@@ -136,7 +136,14 @@ fn x0_eval(grid: &Grid, s: &[f64], ds_da: &[f64], ds_dw: &[f64], z: f64) -> (f64
 /// Simulates one run and accumulates J'J, J'r (when `jac`) and the weighted SSE.
 /// `nl_only_linear`: the Jacobian columns of the shared parameters are left out (the linear
 /// sub-problem of the start search).
-fn run_acc(su: &Setup, theta: &[f64], s: &Series, jac: bool, linear_only: bool) -> Acc {
+fn run_acc_into(
+    su: &Setup,
+    theta: &[f64],
+    s: &Series,
+    jac: bool,
+    linear_only: bool,
+    acc: &mut Acc,
+) {
     let g = su.grid;
     let (astar, width, tau1, tau2) = (theta[0], theta[1], theta[2], theta[3]);
     let sig = sigmoid_table(g, astar, width);
@@ -146,7 +153,6 @@ fn run_acc(su: &Setup, theta: &[f64], s: &Series, jac: bool, linear_only: bool) 
         .zip(&g.nodes)
         .map(|(v, a)| v * (1.0 - v) * (a - astar) / (width * width))
         .collect();
-    let mut acc = Acc::new(su.p, jac);
     let mut x = 0.0;
     let mut dx = [0.0; NL];
     let mut u_prev = 0.0;
@@ -234,13 +240,24 @@ fn run_acc(su: &Setup, theta: &[f64], s: &Series, jac: bool, linear_only: bool) 
             }
         }
     }
-    acc
 }
 
+/// Runs are summed in [`CHUNKS`] fixed contiguous chunks (each accumulated in run order, the
+/// chunks then added in order), so the result does not depend on the thread count, and only
+/// a few normal matrices are allocated and added per pass.
+const CHUNKS: usize = 8;
+
 fn total(su: &Setup, theta: &[f64], runs: &[Series], jac: bool, linear_only: bool) -> Acc {
+    let size = runs.len().div_ceil(CHUNKS).max(1);
     let parts: Vec<Acc> = runs
-        .par_iter()
-        .map(|s| run_acc(su, theta, s, jac, linear_only))
+        .par_chunks(size)
+        .map(|chunk| {
+            let mut acc = Acc::new(su.p, jac);
+            for s in chunk {
+                run_acc_into(su, theta, s, jac, linear_only, &mut acc);
+            }
+            acc
+        })
         .collect();
     let mut acc = Acc::new(su.p, jac);
     for p in &parts {
@@ -436,23 +453,26 @@ pub fn identify(
         }
         (lo, hi)
     };
-    let mut starts: Vec<(f64, Vec<f64>)> = Vec::new();
-    for ia in 0..7 {
-        let astar = lo + (hi - lo) * (0.15 + 0.75 * ia as f64 / 6.0);
-        for &t1 in &[2.0, 6.0] {
-            for &t2 in &[0.5, 3.0] {
-                let mut th = vec![0.0; p];
-                th[0] = astar;
-                th[1] = 3.0 * D2R;
-                th[2] = t1;
-                th[3] = t2;
-                let obj = solve_linear(&su, &mut th, runs, &r);
-                if obj.is_finite() {
-                    starts.push((obj, th));
-                }
-            }
-        }
-    }
+    // The starts are independent: solved in parallel, collected in grid order.
+    let grid_points: Vec<(f64, f64, f64)> = (0..7)
+        .flat_map(|ia| {
+            let astar = lo + (hi - lo) * (0.15 + 0.75 * ia as f64 / 6.0);
+            [(2.0, 0.5), (2.0, 3.0), (6.0, 0.5), (6.0, 3.0)].map(|(t1, t2)| (astar, t1, t2))
+        })
+        .collect();
+    let mut starts: Vec<(f64, Vec<f64>)> = grid_points
+        .par_iter()
+        .map(|&(astar, t1, t2)| {
+            let mut th = vec![0.0; p];
+            th[0] = astar;
+            th[1] = 3.0 * D2R;
+            th[2] = t1;
+            th[3] = t2;
+            let obj = solve_linear(&su, &mut th, runs, &r);
+            (obj, th)
+        })
+        .filter(|(obj, _)| obj.is_finite())
+        .collect();
     starts.sort_by(|a, b| a.0.total_cmp(&b.0));
     // LM from the best start of each of the two best distinct alpha_star values: the
     // separation state can also be placed where the data hardly see it (a local minimum).
@@ -468,9 +488,12 @@ pub fn identify(
     if chosen.is_empty() {
         anyhow::bail!("state_space: no finite start");
     }
+    let fits: Vec<(f64, Vec<f64>, usize)> = chosen
+        .into_par_iter()
+        .map(|(obj0, th0)| levenberg_marquardt(&su, runs, &r, obj0, th0))
+        .collect();
     let mut best: Option<(f64, Vec<f64>, usize)> = None;
-    for (obj0, th0) in chosen {
-        let (o, th, it) = levenberg_marquardt(&su, runs, &r, obj0, th0);
+    for (o, th, it) in fits {
         if best.as_ref().is_none_or(|b| o < b.0) {
             best = Some((o, th, it));
         }
