@@ -44,7 +44,8 @@ pub struct Args {
     /// Use only runs whose condition matches: key=value, or key=lo..hi for numbers. Repeatable.
     #[arg(long = "select", value_name = "KEY=VALUE")]
     pub select: Vec<String>,
-    /// Also write the model.rs text to this path (e.g. core/src/default_model.rs).
+    /// Also write the core's shipped-default form of the model.rs text to this path
+    /// (core/src/default_model.rs; needs --model all and cl, cd, cm).
     #[arg(long = "emit-default", value_name = "PATH")]
     pub emit_default: Option<PathBuf>,
 }
@@ -582,6 +583,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         .iter()
         .filter(|k| !["cl", "cd", "cm"].contains(&k.as_str()))
         .collect();
+    if args.emit_default.is_some() && (!mcoef.is_empty() || which != Which::parse("all")?) {
+        bail!("--emit-default: the default model is `--model all` of cl, cd, cm");
+    }
     let id = identify(&c, &runs, &coefficients, which)?;
     let text = if mcoef.is_empty() {
         Some(model_rs_text(&c, &id, which)?)
@@ -604,9 +608,6 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         eprintln!("hialpha identify: {} -> {}", args.model, out.display());
     }
     if let Some(p) = &args.emit_default {
-        if !mcoef.is_empty() || which != Which::parse("all")? {
-            bail!("--emit-default: the default model is `--model all` of cl, cd, cm");
-        }
         write_atomic(p, default_model_text(&c, &id)?.as_bytes())?;
     }
     Ok(())
