@@ -3,7 +3,7 @@
 <fmiModelDescription
   fmiVersion="2.0"
   modelName="hialpha_aero"
-  guid="{90a1ca67-2477-11ed-e138-836c9387d368}"
+  guid="{c2e9d1cf-8b8b-b64b-3e32-20c039130457}"
   description="Unsteady aerodynamic coefficients (cl, cd, cm) at high angles of attack from hialpha-core: quasi-steady, Goman-Khrabrov separation lag, neural networks"
   generationTool="hialpha-fmu 0.1.0"
   variableNamingConvention="flat">
@@ -93,11 +93,11 @@
     </ScalarVariable>
     <!-- index 13 -->
     <ScalarVariable name="tau1" valueReference="12" causality="parameter" variability="tunable" initial="exact" description="Separation-lag relaxation time constant tau1, in units of c/V (0 = quasi-steady separation)">
-      <Real min="0" start="3.4692165071806618"/>
+      <Real min="0" start="3.6265913259822606"/>
     </ScalarVariable>
     <!-- index 14 -->
     <ScalarVariable name="tau2" valueReference="13" causality="parameter" variability="tunable" initial="exact" description="Separation-lag time delay tau2 of the quasi-steady separation point, in units of c/V">
-      <Real min="0" start="5.089187500289008"/>
+      <Real min="0" start="4.9459142750527905"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
