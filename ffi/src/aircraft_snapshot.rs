@@ -175,7 +175,12 @@ pub(crate) fn read(
     for (h, d) in hist.iter().zip(durations.iter()).rev() {
         fuel_delay.push_for(*h, *d);
     }
-    let diagonal_positive = |m: &[[f64; 3]; 3]| (0..3).all(|i| m[i][i] > 0.0);
+    // Rows and `get`, not `m[i][i]`: no bounds check, so no panic path in the firmware.
+    let diagonal_positive = |m: &[[f64; 3]; 3]| {
+        m.iter()
+            .enumerate()
+            .all(|(i, row)| row.get(i).is_some_and(|d| *d > 0.0))
+    };
     if !(mass_kg > 0.0 && diagonal_positive(&inertia_kg_m2) && diagonal_positive(&inverse_inertia))
     {
         return Err(bad);

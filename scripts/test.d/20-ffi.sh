@@ -187,6 +187,7 @@ arm-none-eabi-gcc "${arm[@]}" -T "$emb/mps2_an386.ld" -nostartfiles --specs=nano
   -Wl,--gc-sections -Wl,-z,noexecstack -Wl,--no-warn-rwx-segments -o "$work/aircraft_fw.elf" \
   "$work/startup.o" "$work/aircraft_trace.o" "$lib_thumb" -lm
 arm-none-eabi-size "$work/aircraft_fw.elf"
+python3 "$emb/panic_paths.py" "$work/aircraft_fw.elf" || fail "a Rust panic is reachable from the aircraft C API in the firmware"
 rc=0
 timeout 300 qemu-system-arm -machine mps2-an386 -cpu cortex-m4 -nographic \
   -semihosting-config enable=on,target=native -kernel "$work/aircraft_fw.elf" \

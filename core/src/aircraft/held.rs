@@ -414,10 +414,14 @@ impl<F: Real> Aircraft<F> {
         if h.quasi {
             // Quasi-steady: the polar constants at x = x0 of this stage's section angle.
             let mut kq = [[F::ZERO; MAX_STRIPS]; 4];
-            for (i, st) in self.strips().iter().enumerate().take(n) {
-                let kk = polar_constants(&st.section, st.section.x0(s[i].atan2(c[i])));
+            // Zipped and `get_mut`, not indexed: no bounds check, so no panic path in flight.
+            let flows = s.iter().zip(c.iter());
+            for (i, (st, (&si, &ci))) in self.strips().iter().zip(flows).enumerate().take(n) {
+                let kk = polar_constants(&st.section, st.section.x0(si.atan2(ci)));
                 for (row, v) in kq.iter_mut().zip(kk) {
-                    row[i] = v;
+                    if let Some(slot) = row.get_mut(i) {
+                        *slot = v;
+                    }
                 }
             }
             section_loads(
@@ -441,7 +445,8 @@ impl<F: Real> Aircraft<F> {
             );
         }
         // Sums over the strips by a fixed pairwise tree (deterministic, vectorisable).
-        let fm: [F; 6] = core::array::from_fn(|j| tree_sum(&parts[j]));
+        // `each_ref().map`, not `from_fn(|j| .. parts[j])`: no bounds check, no panic path.
+        let fm: [F; 6] = parts.each_ref().map(tree_sum);
         let mut f = [fm[0], fm[1], fm[2]];
         let mut m = [fm[3], fm[4], fm[5]];
         // Fuselage: axial drag at the cg, cross-flow drag at the stations (see fuselage).

@@ -542,17 +542,18 @@ impl<F: Real> Aircraft<F> {
     ) -> F {
         let (v, w) = (self.vel(x), self.rates(x));
         let (mut lift_area, mut area) = (F::ZERO, F::ZERO);
-        for (i, st) in self
+        // Zipped and `get`, not indexed: no bounds check (and so no panic path) in flight.
+        for (i, (st, &(cs, sn))) in self
             .strips()
             .iter()
+            .zip(shifts.iter())
             .enumerate()
-            .filter(|(_, s)| s.makes_downwash)
+            .filter(|(_, (s, _))| s.makes_downwash)
         {
             let (a, b, sp) = self.strip_flow(st, mass, v, w);
-            let (cs, sn) = shifts[i];
             let (sa, ca) = strip::section_angle_sc(a, b, sp, cs, sn);
-            let xs = match separation {
-                Some(sep) => sep[i],
+            let xs = match separation.and_then(|sep| sep.get(i)) {
+                Some(&x) => x,
                 None => st.section.x0(sa.atan2(ca)),
             };
             let (cl, _, _) = st.section.coefficients(sa, ca, xs);
