@@ -58,16 +58,30 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
 /// Writes report.json, report.md, report.html, model.json and model.rs into `dir`.
 pub fn write_outputs(d: &Diagnosis, dir: &Path) -> anyhow::Result<()> {
     std::fs::create_dir_all(dir).map_err(|e| anyhow::anyhow!("{}: {e}", dir.display()))?;
-    let json = serde_json::to_string_pretty(&report::json_report(d))?;
+    // The artefact first: report.json records its own core-evaluated held-out RMSE.
+    let art = artifact::core_artifact(d)?;
+    let mut rep = report::json_report(d);
+    rep["artifact"] = artifact::report_entry(d, &art);
+    let json = serde_json::to_string_pretty(&rep)?;
     write_atomic(&dir.join("report.json"), json.as_bytes())?;
     write_atomic(
         &dir.join("report.md"),
         report::markdown_report(d).as_bytes(),
     )?;
     write_atomic(&dir.join("report.html"), html::html_report(d).as_bytes())?;
-    let mj = serde_json::to_string_pretty(&artifact::model_json(d))?;
+    // model.rs holds cl, cd, cm only (the core's model set); for another coefficient
+    // model.json says so instead of the diagnosis failing.
+    let rs = artifact::model_rs(d, &art);
+    let mut mj = artifact::model_json(d, &art);
+    mj["core_model"]["model_rs"] = match &rs {
+        Ok(_) => "model.rs".into(),
+        Err(e) => format!("not written: {e}").into(),
+    };
+    let mj = serde_json::to_string_pretty(&mj)?;
     write_atomic(&dir.join("model.json"), mj.as_bytes())?;
-    write_atomic(&dir.join("model.rs"), artifact::model_rs(d).as_bytes())?;
+    if let Ok(rs) = rs {
+        write_atomic(&dir.join("model.rs"), rs.as_bytes())?;
+    }
     Ok(())
 }
 

@@ -1,0 +1,292 @@
+//! The diagnosis's extended model as an artefact (`model.json`, `model.rs`): the core model it
+//! expresses is evaluated through `hialpha_core` and its held-out RMSE stays within
+//! [`RMSE_TOLERANCE`] of the diagnosis engine's (so the artefact is the model the report
+//! justifies) and clearly below the baseline's; the emitted model.rs, compiled against
+//! hialpha-core by cargo in a scratch crate, reproduces the tool's core predictions to 1e-12;
+//! a finding the core form cannot hold is named in model.json with its reason.
+
+use hialpha_train::campaign::read_campaign;
+use hialpha_train::diagnose::artifact::{core_artifact, CoreArtifact};
+use hialpha_train::diagnose::{diagnose, write_outputs, Diagnosis, Options};
+use serde_json::Value;
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+/// Largest relative difference allowed between the artefact's core-evaluated held-out RMSE and
+/// the engine's: the only approximation is the logistic x0 sampled as a table (0.25 deg steps
+/// across its transition) and the core's own discretisation of the same lag equation.
+const RMSE_TOLERANCE: f64 = 0.03;
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..")
+}
+
+fn generated(dir: &Path, effect: &str, seed: &str) -> Diagnosis {
+    let camp = dir.join("campaign");
+    let o = Command::new(env!("CARGO_BIN_EXE_hialpha"))
+        .arg("generate")
+        .arg(&camp)
+        .args(["--effect", effect, "--seed", seed, "--coefficients", "cm"])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let c = read_campaign(&camp).unwrap();
+    diagnose(&c, &Options::default()).unwrap()
+}
+
+fn names(d: &Diagnosis) -> Vec<&'static str> {
+    d.findings.iter().map(|f| f.effect.name()).collect()
+}
+
+/// The artefact against the engine and the baseline; its report.json and model.json entries.
+fn check_against_engine(d: &Diagnosis, out: &Path) -> CoreArtifact {
+    let a = core_artifact(d).unwrap();
+    let (core, engine, base) = (
+        a.rmse_validation_core,
+        d.final_scored.rmse_validation,
+        d.baseline_scored.rmse_validation,
+    );
+    println!(
+        "{}: findings {:?}, held-out RMSE core artefact {core:.6e}, engine {engine:.6e}, baseline {base:.6e}",
+        d.campaign,
+        names(d)
+    );
+    assert!(
+        (core - engine).abs() <= RMSE_TOLERANCE * engine,
+        "core {core} vs engine {engine}"
+    );
+    assert!(core < 0.75 * base, "core {core} vs baseline {base}");
+    write_outputs(d, out).unwrap();
+    let r: Value =
+        serde_json::from_slice(&std::fs::read(out.join("report.json")).unwrap()).unwrap();
+    assert_eq!(r["artifact"]["rmse_validation_core"].as_f64(), Some(core));
+    // report.json's fixed keys are rounded to 6 significant digits
+    let reported = r["final"]["rmse_validation"].as_f64().unwrap();
+    assert!(
+        (reported - engine).abs() <= 1e-5 * engine,
+        "{reported} vs {engine}"
+    );
+    assert_eq!(
+        r["artifact"]["rmse_validation_engine_final"].as_f64(),
+        Some(engine)
+    );
+    let m: Value = serde_json::from_slice(&std::fs::read(out.join("model.json")).unwrap()).unwrap();
+    assert_eq!(m["format"], "model/1");
+    assert_eq!(m["core_model"]["model_rs"], "model.rs");
+    assert_eq!(
+        m["alpha_grid_rad"].as_array().unwrap().len(),
+        a.model.grid.nodes.len()
+    );
+    a
+}
+
+/// Builds `model_rs` into a scratch binary crate that depends on hialpha-core (the file's
+/// `crate::...` paths resolve through `use` lines at the crate root) and runs it over `input`;
+/// returns one prediction a line.
+fn run_compiled(model_rs: &str, kind: usize, coef: &str, input: &str) -> Vec<f64> {
+    let t = tempfile::tempdir().unwrap();
+    let d = t.path();
+    std::fs::create_dir_all(d.join("src")).unwrap();
+    std::fs::write(
+        d.join("Cargo.toml"),
+        format!(
+            "[package]\nname = \"diagnose-artifact-check\"\nversion = \"0.0.0\"\nedition = \"2021\"\n\n[dependencies]\nhialpha-core = {{ path = {:?} }}\n\n[workspace]\n",
+            root().join("core").canonicalize().unwrap()
+        ),
+    )
+    .unwrap();
+    // Same dependency versions as the workspace, and no network.
+    std::fs::copy(root().join("Cargo.lock"), d.join("Cargo.lock")).unwrap();
+    std::fs::write(d.join("src/model.rs"), model_rs).unwrap();
+    let main = format!(
+        r#"// model.rs names `crate::aero`, `crate::model`, ...: the crate root provides them.
+#[allow(unused_imports)]
+use hialpha_core::{{aero, model, onera, quasi_steady, separation_lag, table}};
+use hialpha_core::FlowSample;
+#[rustfmt::skip]
+#[allow(dead_code, clippy::approx_constant, clippy::excessive_precision, clippy::unreadable_literal)]
+#[path = "model.rs"]
+mod generated;
+fn main() {{
+    let set = generated::aero_set_f64();
+    let _: &aero::AeroModelSet<'static, f64> = set;
+    let m: &model::CoefficientModel<'static, f64> = set.models[{kind}].as_ref().unwrap().{coef}.as_ref().unwrap();
+    let c_m = set.reference_length_m;
+    let text = std::fs::read_to_string(std::env::args().nth(1).unwrap()).unwrap();
+    let mut lines = text.lines();
+    while let Some(h) = lines.next() {{
+        let h: Vec<usize> = h.split(' ').map(|v| v.parse().unwrap()).collect();
+        let (is_static, n) = (h[0] == 1, h[1]);
+        let mut st = None;
+        let mut t_prev = 0.0;
+        for _ in 0..n {{
+            let v: Vec<f64> = lines.next().unwrap().split(' ').map(|x| f64::from_bits(u64::from_str_radix(x, 16).unwrap())).collect();
+            let s = FlowSample {{ alpha_rad: v[1], alpha_dot_rad_s: v[2], q_rad_s: v[3], airspeed_m_s: v[4], controls_rad: [0.0; 4] }};
+            let y = match (&mut st, is_static) {{
+                (Some(x), false) => m.step(x, &s, c_m, v[0] - t_prev).unwrap().value,
+                _ => {{
+                    let x = m.initial_state(&s, c_m).unwrap();
+                    let y = x.output().value;
+                    st = Some(x);
+                    y
+                }}
+            }};
+            t_prev = v[0];
+            println!("{{:x}}", y.to_bits());
+        }}
+    }}
+}}
+"#
+    );
+    std::fs::write(d.join("src/main.rs"), main).unwrap();
+    std::fs::write(d.join("input.txt"), input).unwrap();
+    let o = Command::new(env!("CARGO"))
+        .args([
+            "run",
+            "--quiet",
+            "--release",
+            "--offline",
+            "--manifest-path",
+        ])
+        .arg(d.join("Cargo.toml"))
+        .arg("--")
+        .arg(d.join("input.txt"))
+        .env(
+            "CARGO_TARGET_DIR",
+            root().join("target/diagnose-artifact-check"),
+        )
+        .output()
+        .unwrap();
+    assert!(
+        o.status.success(),
+        "compiling model.rs into the core failed:\n{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    String::from_utf8(o.stdout)
+        .unwrap()
+        .lines()
+        .map(|l| f64::from_bits(u64::from_str_radix(l, 16).unwrap()))
+        .collect()
+}
+
+/// The compiled model.rs against the tool's core predictions on the validation runs.
+fn check_compiled(d: &Diagnosis, a: &CoreArtifact, out: &Path) {
+    let rs = std::fs::read_to_string(out.join("model.rs")).unwrap();
+    let kind = match a.model.form {
+        hialpha_train::identify::tables::Form::QuasiSteady => 0,
+        hialpha_train::identify::tables::Form::SeparationLag => 1,
+    };
+    let mut input = String::new();
+    let mut cuts = Vec::new();
+    for &i in &d.val {
+        let s = &d.series[i];
+        let (run, cut) = match &s.warm {
+            Some((e, m)) => (e.as_ref(), *m),
+            None => (s, 0),
+        };
+        let _ = writeln!(input, "{} {}", u8::from(run.is_static()), run.len());
+        for k in 0..run.len() {
+            let q = 2.0 * run.q_hat[k] / run.c_over_v_s[k];
+            let v = [
+                run.t_s[k],
+                run.alpha_rad[k],
+                run.alpha_dot_rad_s[k],
+                q,
+                run.airspeed_m_s[k],
+            ];
+            let w: Vec<String> = v.iter().map(|x| format!("{:x}", x.to_bits())).collect();
+            let _ = writeln!(input, "{}", w.join(" "));
+        }
+        cuts.push((i, run.len(), cut));
+    }
+    let got = run_compiled(&rs, kind, &d.coefficient, &input);
+    let mut at = 0;
+    let mut compared = 0;
+    for (i, n, cut) in cuts {
+        let mine = &a.predictions[i];
+        let theirs = &got[at + cut..at + n];
+        assert_eq!(theirs.len(), mine.len());
+        for (k, (x, y)) in theirs.iter().zip(mine).enumerate() {
+            assert!(
+                (x - y).abs() <= 1e-12 * (1.0 + y.abs()),
+                "run {} sample {k}: compiled {x} vs tool {y}",
+                d.series[i].id
+            );
+        }
+        compared += mine.len();
+        at += n;
+    }
+    assert_eq!(at, got.len());
+    assert!(compared > 1000, "only {compared} samples compared");
+}
+
+#[test]
+fn example_campaign_artefact_is_the_reported_model_and_compiles_into_the_core() {
+    let c = read_campaign(&root().join("examples/campaign")).unwrap();
+    let d = diagnose(&c, &Options::default()).unwrap();
+    assert_eq!(names(&d), ["separation_lag"]);
+    let out = tempfile::tempdir().unwrap();
+    let a = check_against_engine(&d, out.path());
+    assert_eq!(a.included, ["separation_lag"]);
+    assert!(a.not_included.is_empty());
+    let rs = std::fs::read_to_string(out.path().join("model.rs")).unwrap();
+    assert!(rs.contains("Dynamics::SeparationLag") && rs.contains("pub const TAU1_F64"));
+    check_compiled(&d, &a, out.path());
+}
+
+#[test]
+fn generated_lag_campaign_artefact_matches_the_engine() {
+    let t = tempfile::tempdir().unwrap();
+    let d = generated(t.path(), "separation_lag:tau1=4", "3");
+    assert_eq!(names(&d), ["separation_lag"]);
+    let a = check_against_engine(&d, &t.path().join("out"));
+    let l = a.model.lag.as_ref().unwrap();
+    let hialpha_train::diagnose::structure::Effect::SeparationLag { tau1, tau2, .. } =
+        d.findings[0].effect
+    else {
+        unreachable!()
+    };
+    assert_eq!((l.tau1, l.tau2), (tau1, tau2));
+}
+
+#[test]
+fn a_delay_is_named_as_not_included_and_the_rest_is_still_the_core_model() {
+    let t = tempfile::tempdir().unwrap();
+    let d = generated(t.path(), "time_delay:delay_s=0.03", "2");
+    assert!(names(&d).contains(&"time_delay"), "{:?}", names(&d));
+    let out = t.path().join("out");
+    write_outputs(&d, &out).unwrap();
+    let a = core_artifact(&d).unwrap();
+    let m: Value = serde_json::from_slice(&std::fs::read(out.join("model.json")).unwrap()).unwrap();
+    let omitted = m["core_model"]["not_included"].as_array().unwrap();
+    let delay = omitted
+        .iter()
+        .find(|o| o["effect"] == "time_delay")
+        .expect("time_delay listed as not included");
+    assert!(delay["reason"].as_str().unwrap().contains("blocks"));
+    assert!(!m["core_model"]["included"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .any(|e| e == "time_delay"));
+    let rs = std::fs::read_to_string(out.join("model.rs")).unwrap();
+    assert!(!rs.contains("DelayParams") && rs.contains("Not included: time_delay"));
+    // what model.rs holds is the final structure without the delay, refitted; the core
+    // evaluates that structure as the engine does, and it is worse than the final model
+    assert!(
+        (a.rmse_validation_core - a.engine_scored.rmse_validation).abs()
+            <= RMSE_TOLERANCE * a.engine_scored.rmse_validation,
+        "core {} vs engine's same structure {}",
+        a.rmse_validation_core,
+        a.engine_scored.rmse_validation
+    );
+    assert!(a.engine_scored.rmse_validation > d.final_scored.rmse_validation);
+    println!(
+        "delay campaign: findings {:?}, core artefact {:.6e}, engine same structure {:.6e}, engine final {:.6e}",
+        names(&d),
+        a.rmse_validation_core,
+        a.engine_scored.rmse_validation,
+        d.final_scored.rmse_validation
+    );
+}
