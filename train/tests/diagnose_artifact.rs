@@ -102,7 +102,7 @@ fn run_compiled(model_rs: &str, kind: usize, coef: &str, input: &str) -> Vec<f64
     let main = format!(
         r#"// model.rs names `crate::aero`, `crate::model`, ...: the crate root provides them.
 #[allow(unused_imports)]
-use hialpha_core::{{aero, model, onera, quasi_steady, separation_lag, table}};
+use hialpha_core::{{aero, blocks, model, onera, quasi_steady, separation_lag, table}};
 use hialpha_core::FlowSample;
 #[rustfmt::skip]
 #[allow(dead_code, clippy::approx_constant, clippy::excessive_precision, clippy::unreadable_literal)]
@@ -251,28 +251,43 @@ fn generated_lag_campaign_artefact_matches_the_engine() {
 }
 
 #[test]
-fn a_delay_is_named_as_not_included_and_the_rest_is_still_the_core_model() {
+fn a_delay_is_the_core_delay_block_and_compiles() {
     let t = tempfile::tempdir().unwrap();
     let d = generated(t.path(), "time_delay:delay_s=0.03", "2");
-    assert!(names(&d).contains(&"time_delay"), "{:?}", names(&d));
+    assert_eq!(names(&d), ["time_delay"]);
+    let out = t.path().join("out");
+    let a = check_against_engine(&d, &out);
+    assert_eq!(a.included, ["time_delay"]);
+    assert!(a.delay_s.is_some() && a.not_included.is_empty());
+    let rs = std::fs::read_to_string(out.join("model.rs")).unwrap();
+    assert!(rs.contains(".with_delay(DelayParams { delay_s: DELAY_S_F64 })"));
+    assert!(rs.contains(".with_delay(DelayParams { delay_s: DELAY_S_F32 })"));
+    check_compiled(&d, &a, &out);
+}
+
+#[test]
+fn a_hysteresis_is_named_as_not_included_and_the_rest_is_still_the_core_model() {
+    let t = tempfile::tempdir().unwrap();
+    let d = generated(t.path(), "static_hysteresis", "1");
+    assert!(names(&d).contains(&"static_hysteresis"), "{:?}", names(&d));
     let out = t.path().join("out");
     write_outputs(&d, &out).unwrap();
     let a = core_artifact(&d).unwrap();
     let m: Value = serde_json::from_slice(&std::fs::read(out.join("model.json")).unwrap()).unwrap();
     let omitted = m["core_model"]["not_included"].as_array().unwrap();
-    let delay = omitted
+    let h = omitted
         .iter()
-        .find(|o| o["effect"] == "time_delay")
-        .expect("time_delay listed as not included");
-    assert!(delay["reason"].as_str().unwrap().contains("blocks"));
+        .find(|o| o["effect"] == "static_hysteresis")
+        .expect("static_hysteresis listed as not included");
+    assert!(h["reason"].as_str().unwrap().contains("emitter"));
     assert!(!m["core_model"]["included"]
         .as_array()
         .unwrap()
         .iter()
-        .any(|e| e == "time_delay"));
+        .any(|e| e == "static_hysteresis"));
     let rs = std::fs::read_to_string(out.join("model.rs")).unwrap();
-    assert!(!rs.contains("DelayParams") && rs.contains("Not included: time_delay"));
-    // what model.rs holds is the final structure without the delay, refitted; the core
+    assert!(!rs.contains("HysteresisParams") && rs.contains("Not included: static_hysteresis"));
+    // what model.rs holds is the final structure without the hysteresis, refitted; the core
     // evaluates that structure as the engine does, and it is worse than the final model
     assert!(
         (a.rmse_validation_core - a.engine_scored.rmse_validation).abs()
@@ -283,7 +298,7 @@ fn a_delay_is_named_as_not_included_and_the_rest_is_still_the_core_model() {
     );
     assert!(a.engine_scored.rmse_validation > d.final_scored.rmse_validation);
     println!(
-        "delay campaign: findings {:?}, core artefact {:.6e}, engine same structure {:.6e}, engine final {:.6e}",
+        "hysteresis campaign: findings {:?}, core artefact {:.6e}, engine same structure {:.6e}, engine final {:.6e}",
         names(&d),
         a.rmse_validation_core,
         a.engine_scored.rmse_validation,

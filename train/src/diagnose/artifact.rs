@@ -35,6 +35,8 @@ use super::structure::{x0_logistic, ConditionCoding, Effect, Structure};
 use crate::emit::model_rs::{render, EmitSet, FORM_DOC};
 use crate::identify::grid::Grid as CoreGrid;
 use crate::identify::tables::{CoefficientTables, Form, LagTables, TableModel};
+use hialpha_core::blocks::delay::DelayParams;
+use hialpha_core::blocks::filter::FilterParams;
 use hialpha_core::model::CoefficientModel;
 use hialpha_core::FlowSample;
 use serde_json::{json, Value};
@@ -58,6 +60,10 @@ pub struct Omitted {
 pub struct CoreArtifact {
     /// The table model (one coefficient) the emitter writes.
     pub model: TableModel,
+    /// The core's pure delay block (s), when the final model has a time delay.
+    pub delay_s: Option<f64>,
+    /// The core's measurement filter block (natural frequency Hz, damping ratio).
+    pub filter: Option<(f64, f64)>,
     /// Catalogue names of the findings the core model holds.
     pub included: Vec<String>,
     /// Findings left out, with the reason.
@@ -75,15 +81,12 @@ pub struct CoreArtifact {
 
 fn omission_reason(e: &Effect) -> Option<String> {
     let blocks =
-        "the shared model.rs emitter (train/src/emit) writes dynamics only, not the core's blocks";
+        "the shared model.rs emitter (train/src/emit) writes dynamics only, and this block's table form is not mapped onto the core's here";
     match e {
         Effect::SeparationLag { .. } => None,
-        Effect::TimeDelay { .. } => Some(format!("{blocks} (core::blocks::delay exists)")),
+        Effect::TimeDelay { .. } | Effect::MeasurementDynamics { .. } => None,
         Effect::StaticHysteresis { .. } => {
             Some(format!("{blocks} (core::blocks::hysteresis exists)"))
-        }
-        Effect::MeasurementDynamics { .. } => {
-            Some(format!("{blocks} (core::blocks::filter exists)"))
         }
         Effect::ControlEffect { .. } => {
             Some(format!("{blocks} (core::blocks::control exists)"))
@@ -250,6 +253,114 @@ pub fn predict_core(
     Ok(out.split_off(cut))
 }
 
+/// The dynamics with the core's delay and measurement-filter blocks (in the core's order:
+/// dynamics, then delay, then filter, as the engine's `H[C_aero(t - d)]`).
+pub fn with_blocks<'a>(
+    m: CoefficientModel<'a, f64>,
+    delay_s: Option<f64>,
+    filter: Option<(f64, f64)>,
+) -> CoefficientModel<'a, f64> {
+    let m = match delay_s {
+        Some(d) => m.with_delay(DelayParams { delay_s: d }),
+        None => m,
+    };
+    match filter {
+        Some((f, z)) => m.with_filter(FilterParams {
+            natural_frequency_hz: f,
+            damping_ratio: z,
+        }),
+        None => m,
+    }
+}
+
+/// Adds the delay and filter blocks to the emitter's text. The shared emitter writes no blocks,
+/// so its output is extended here, in its own form: `DELAY_S_F64`, `FILTER_NATURAL_FREQUENCY_HZ_F64`
+/// and `FILTER_DAMPING_RATIO_F64` (and F32) constants, `use` lines, and `.with_delay(..)` /
+/// `.with_filter(..)` on the coefficient's `CoefficientModel::new(..)` of both float types.
+fn add_blocks(text: &str, coef: &str, a: &CoreArtifact) -> anyhow::Result<String> {
+    if a.delay_s.is_none() && a.filter.is_none() {
+        return Ok(text.to_string());
+    }
+    let mut uses = String::new();
+    if a.delay_s.is_some() {
+        uses.push_str("use crate::blocks::delay::DelayParams;\n");
+    }
+    if a.filter.is_some() {
+        uses.push_str("use crate::blocks::filter::FilterParams;\n");
+    }
+    let anchor = "use crate::model::{CoefficientModel, Dynamics};\n";
+    anyhow::ensure!(
+        text.contains(anchor),
+        "model.rs: the emitter's text has no line {anchor:?}"
+    );
+    let mut out = text.replacen(anchor, &format!("{uses}{anchor}"), 1);
+    for (ty, suffix) in [("f64", "F64"), ("f32", "F32")] {
+        let mut consts = String::new();
+        let num = |v: f64| {
+            if ty == "f32" {
+                format!("{:?}", v as f32)
+            } else {
+                format!("{v:?}")
+            }
+        };
+        if let Some(dl) = a.delay_s {
+            consts.push_str(&format!(
+                "/// Pure time delay (s) of the diagnosis's time_delay finding.\npub const DELAY_S_{suffix}: {ty} = {};\n",
+                num(dl)
+            ));
+        }
+        if let Some((f, z)) = a.filter {
+            consts.push_str(&format!(
+                "/// Measurement filter natural frequency (Hz) of the diagnosis's measurement_dynamics finding.\npub const FILTER_NATURAL_FREQUENCY_HZ_{suffix}: {ty} = {};\n/// Measurement filter damping ratio.\npub const FILTER_DAMPING_RATIO_{suffix}: {ty} = {};\n",
+                num(f),
+                num(z)
+            ));
+        }
+        let scalar_anchor = format!("pub const REFERENCE_LENGTH_M_{suffix}: {ty} = ");
+        let at = out
+            .find(&scalar_anchor)
+            .and_then(|i| out[i..].find('\n').map(|j| i + j + 1))
+            .ok_or_else(|| {
+                anyhow::anyhow!("model.rs: no {scalar_anchor:?} in the emitter's text")
+            })?;
+        out.insert_str(at, &consts);
+        let mut blocks = String::new();
+        if a.delay_s.is_some() {
+            blocks.push_str(&format!(
+                ".with_delay(DelayParams {{ delay_s: DELAY_S_{suffix} }})"
+            ));
+        }
+        if a.filter.is_some() {
+            blocks.push_str(&format!(
+                ".with_filter(FilterParams {{ natural_frequency_hz: FILTER_NATURAL_FREQUENCY_HZ_{suffix}, damping_ratio: FILTER_DAMPING_RATIO_{suffix} }})"
+            ));
+        }
+        // The coefficient's model literal of this float type: from `coef: Some(CoefficientModel::new(`
+        // to the first line `        }))),` after a `Table1::<ty>` line.
+        let open = format!("        {coef}: Some(CoefficientModel::new(");
+        let mut from = 0;
+        let mut done = false;
+        while let Some(i) = out[from..].find(&open).map(|i| i + from) {
+            let close = "\n        }))),\n";
+            let j = out[i..]
+                .find(close)
+                .map(|j| i + j)
+                .ok_or_else(|| anyhow::anyhow!("model.rs: unclosed model literal of {coef}"))?;
+            if out[i..j].contains(&format!("Table1::<{ty}>")) {
+                out.replace_range(j..j + close.len(), &format!("\n        }})){blocks}),\n"));
+                done = true;
+                break;
+            }
+            from = j;
+        }
+        anyhow::ensure!(
+            done,
+            "model.rs: no {ty} model literal of {coef} in the emitter's text"
+        );
+    }
+    Ok(out)
+}
+
 /// Expresses the diagnosis's final model in the core's form and evaluates it through the core.
 pub fn core_artifact(d: &Diagnosis) -> anyhow::Result<CoreArtifact> {
     let fin = &d.final_scored;
@@ -264,7 +375,7 @@ pub fn core_artifact(d: &Diagnosis) -> anyhow::Result<CoreArtifact> {
             }
             None => not_included.push(Omitted {
                 effect: e.name().into(),
-                reason: "the core model holds one separation lag".into(),
+                reason: "the core model holds one block of each kind".into(),
             }),
             Some(reason) => not_included.push(Omitted {
                 effect: e.name().into(),
@@ -292,7 +403,19 @@ pub fn core_artifact(d: &Diagnosis) -> anyhow::Result<CoreArtifact> {
         })?
     };
     let model = table_model(d, &engine_scored.structure, &engine_scored.theta)?;
-    let cm = model.core_model(0)?;
+    let mut delay_s = None;
+    let mut filter = None;
+    for e in &engine_scored.structure.effects {
+        match e {
+            Effect::TimeDelay { delay_s: v } => delay_s = Some(*v),
+            Effect::MeasurementDynamics {
+                natural_frequency_hz,
+                damping_ratio,
+            } => filter = Some((*natural_frequency_hz, *damping_ratio)),
+            _ => {}
+        }
+    }
+    let cm = with_blocks(model.core_model(0)?, delay_s, filter);
     cm.check()
         .map_err(|e| anyhow::anyhow!("model artefact: the core rejects the model: {e}"))?;
     let predictions = d
@@ -316,6 +439,8 @@ pub fn core_artifact(d: &Diagnosis) -> anyhow::Result<CoreArtifact> {
         (val_mse_core.iter().sum::<f64>() / val_mse_core.len().max(1) as f64).sqrt();
     Ok(CoreArtifact {
         model,
+        delay_s,
+        filter,
         included,
         not_included,
         engine_scored,
@@ -330,6 +455,8 @@ pub fn core_artifact(d: &Diagnosis) -> anyhow::Result<CoreArtifact> {
 pub fn report_entry(d: &Diagnosis, a: &CoreArtifact) -> Value {
     json!({
         "model_kind": kind_name(&a.model),
+        "delay_s": a.delay_s,
+        "measurement_filter": a.filter.map(|(f, z)| json!({"natural_frequency_hz": f, "damping_ratio": z})),
         "included": a.included,
         "not_included": a.not_included.iter().map(|o| json!({"effect": o.effect, "reason": o.reason})).collect::<Vec<_>>(),
         "rmse_validation_core": a.rmse_validation_core,
@@ -458,5 +585,5 @@ pub fn model_rs(d: &Diagnosis, a: &CoreArtifact) -> anyhow::Result<String> {
         rnn: Vec::new(),
         reference_length_m: d.reference_length_m,
     };
-    render(&set)
+    add_blocks(&render(&set)?, &d.coefficient, a)
 }
