@@ -60,17 +60,20 @@ fn check_against_engine(d: &Diagnosis, out: &Path) -> CoreArtifact {
     write_outputs(d, out).unwrap();
     let r: Value =
         serde_json::from_slice(&std::fs::read(out.join("report.json")).unwrap()).unwrap();
-    assert_eq!(r["artifact"]["rmse_validation_core"].as_f64(), Some(core));
+
     // report.json's fixed keys are rounded to 6 significant digits
     let reported = r["final"]["rmse_validation"].as_f64().unwrap();
     assert!(
         (reported - engine).abs() <= 1e-5 * engine,
         "{reported} vs {engine}"
     );
-    assert_eq!(
-        r["artifact"]["rmse_validation_engine_final"].as_f64(),
-        Some(engine)
-    );
+    // (serde_json's default float parser may miss the last bit)
+    let close = |v: &Value, x: f64| (v.as_f64().unwrap() - x).abs() <= 1e-14 * x;
+    assert!(close(
+        &r["artifact"]["rmse_validation_engine_final"],
+        engine
+    ));
+    assert!(close(&r["artifact"]["rmse_validation_core"], core));
     let m: Value = serde_json::from_slice(&std::fs::read(out.join("model.json")).unwrap()).unwrap();
     assert_eq!(m["format"], "model/1");
     assert_eq!(m["core_model"]["model_rs"], "model.rs");
@@ -304,4 +307,20 @@ fn a_hysteresis_is_named_as_not_included_and_the_rest_is_still_the_core_model() 
         a.engine_scored.rmse_validation,
         d.final_scored.rmse_validation
     );
+}
+
+#[test]
+fn a_balance_filter_is_the_core_filter_block_and_compiles() {
+    let t = tempfile::tempdir().unwrap();
+    let d = generated(t.path(), "measurement_dynamics", "1");
+    assert_eq!(names(&d), ["measurement_dynamics"]);
+    let out = t.path().join("out");
+    let a = check_against_engine(&d, &out);
+    assert_eq!(a.included, ["measurement_dynamics"]);
+    assert!(a.filter.is_some() && a.not_included.is_empty());
+    let rs = std::fs::read_to_string(out.join("model.rs")).unwrap();
+    assert!(rs.contains(
+        ".with_filter(FilterParams { natural_frequency_hz: FILTER_NATURAL_FREQUENCY_HZ_F64"
+    ));
+    check_compiled(&d, &a, &out);
 }
