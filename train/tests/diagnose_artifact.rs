@@ -145,13 +145,7 @@ fn main() {{
     std::fs::write(d.join("src/main.rs"), main).unwrap();
     std::fs::write(d.join("input.txt"), input).unwrap();
     let o = Command::new(env!("CARGO"))
-        .args([
-            "run",
-            "--quiet",
-            "--release",
-            "--offline",
-            "--manifest-path",
-        ])
+        .args(["run", "--quiet", "--offline", "--manifest-path"])
         .arg(d.join("Cargo.toml"))
         .arg("--")
         .arg(d.join("input.txt"))

@@ -18,14 +18,23 @@
 //!   [`X0_STEP_DEG`] across its transition (the one approximation of the artefact; the tests bound
 //!   the RMSE difference it makes).
 //!
-//! The shared emitter writes dynamics only (quasi-steady, separation-lag, ONERA, networks), not
-//! the core's blocks (delay, hysteresis, control increments, measurement filter), and the
-//! engine's second-order stall (a linear second-order filter of a stall increment
-//! `(1 - x0(a - tau2 c/V da/dt)) (c0 + c1 u + c2 u^2)`) has no table model in the emitter, nor do
-//! condition increments (one model per condition level). Such findings are listed in
-//! model.json under `core_model.not_included` with the reason; the artefact is then the
-//! engine's structure without them, its linear tables refitted on the training runs, and its
-//! own held-out RMSE is reported beside the engine's (report.json key `artifact`).
+//! - a time delay / a measurement dynamics finding: the core's delay block
+//!   (`DelayParams { delay_s }`) / second-order filter block (`FilterParams`), applied after the
+//!   dynamics as in the engine's `C_meas = H[C_aero(t - d)]`. The shared emitter writes
+//!   dynamics only, so these two are added to its text in its own form (constants
+//!   `DELAY_S_F64`, `FILTER_NATURAL_FREQUENCY_HZ_F64`, `FILTER_DAMPING_RATIO_F64` and F32, and
+//!   `.with_delay(..)` / `.with_filter(..)` on the model literal), see [`model_rs`].
+//!
+//! Not expressed (listed in model.json under `core_model.not_included` with the reason):
+//! static hysteresis and control increments (core blocks exist, but their table forms are not
+//! mapped here, and the core's steady state cannot carry a hysteresis branch along a sequence
+//! of static points as the engine does), condition increments (one model per condition level;
+//! model.rs holds one), and the engine's second-order stall (a linear second-order filter of
+//! `(1 - x0(a - tau2 c/V da/dt)) (c0 + c1 u + c2 u^2)`, not the core's ONERA form, which filters
+//! `C_lin - C_st` of alpha with amplitude-dependent coefficients and which the emitter only takes
+//! as an ONERA model fitted by `identify`). The artefact is then the engine's structure without
+//! them, its linear tables refitted on the training runs by the engine, and its own held-out
+//! RMSE is reported beside the engine's final one (report.json key `artifact`).
 
 use super::engine::Diagnosis;
 use super::prep::Series;
@@ -81,12 +90,12 @@ pub struct CoreArtifact {
 
 fn omission_reason(e: &Effect) -> Option<String> {
     let blocks =
-        "the shared model.rs emitter (train/src/emit) writes dynamics only, and this block's table form is not mapped onto the core's here";
+        "the shared model.rs emitter (train/src/emit) writes no blocks, and this block's table form is not mapped onto the core's here";
     match e {
         Effect::SeparationLag { .. } => None,
         Effect::TimeDelay { .. } | Effect::MeasurementDynamics { .. } => None,
         Effect::StaticHysteresis { .. } => {
-            Some(format!("{blocks} (core::blocks::hysteresis exists)"))
+            Some(format!("{blocks} (core::blocks::hysteresis exists; its steady state cannot carry the branch along a sequence of static points as the diagnosis does)"))
         }
         Effect::ControlEffect { .. } => {
             Some(format!("{blocks} (core::blocks::control exists)"))
