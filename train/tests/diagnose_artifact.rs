@@ -318,3 +318,73 @@ fn a_balance_filter_is_the_core_filter_block_and_compiles() {
     ));
     check_compiled(&d, &a, &out);
 }
+
+/// Measured data (OSU S809, Cl): the artefact's core model against the engine. All runs: the
+/// roughness (condition `surface`) is named as not included, the rest is the core model and
+/// its core RMSE is the engine's for the same structure; clean Re 1e6 runs: the named dynamic
+/// stall, when it is a separation lag, is all in the core model (its RMSE the engine's final
+/// one). Both clearly below the baseline.
+#[test]
+fn measured_osu_artefact_against_the_engine() {
+    let shared = std::env::var_os("HIALPHA_SHARED_DIR")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| root().join("../shared"));
+    let all = read_campaign(&shared.join("data/osu-s809")).unwrap();
+    let opts = Options {
+        coefficient: Some("cl".into()),
+        ..Options::default()
+    };
+    let mut clean = all.clone();
+    clean.runs.retain(|r| {
+        let is_clean = matches!(r.conditions.get("surface"),
+            Some(hialpha_train::campaign::ConditionValue::Text(s)) if s == "clean");
+        let re = match r.conditions.get("reynolds") {
+            Some(hialpha_train::campaign::ConditionValue::Number(v)) => *v,
+            _ => 0.0,
+        };
+        is_clean && (0.9e6..1.1e6).contains(&re)
+    });
+    for (label, c) in [("all runs", all), ("clean Re 1e6", clean)] {
+        let d = diagnose(&c, &opts).unwrap();
+        let a = core_artifact(&d).unwrap();
+        println!(
+            "OSU {label}: findings {:?}; core artefact {:.6e} (holds {:?}, not {:?}), engine same structure {:.6e}, engine final {:.6e}, baseline {:.6e}",
+            names(&d),
+            a.rmse_validation_core,
+            a.included,
+            a.not_included.iter().map(|o| o.effect.as_str()).collect::<Vec<_>>(),
+            a.engine_scored.rmse_validation,
+            d.final_scored.rmse_validation,
+            d.baseline_scored.rmse_validation
+        );
+        let named: Vec<&str> = a
+            .included
+            .iter()
+            .map(String::as_str)
+            .chain(a.not_included.iter().map(|o| o.effect.as_str()))
+            .collect();
+        assert_eq!(named, names(&d), "{label}");
+        assert!(
+            (a.rmse_validation_core - a.engine_scored.rmse_validation).abs()
+                <= RMSE_TOLERANCE * a.engine_scored.rmse_validation,
+            "{label}"
+        );
+        assert!(
+            a.rmse_validation_core < 0.75 * d.baseline_scored.rmse_validation,
+            "{label}"
+        );
+        if a.not_included.is_empty() {
+            let e = d.final_scored.rmse_validation;
+            assert!(
+                (a.rmse_validation_core - e).abs() <= RMSE_TOLERANCE * e,
+                "{label}"
+            );
+        }
+        if label == "all runs" {
+            assert!(a
+                .not_included
+                .iter()
+                .any(|o| o.effect == "condition_effect"));
+        }
+    }
+}
