@@ -743,3 +743,75 @@ fn bad_inputs_are_refused_and_leave_the_state_untouched() {
         "{o:?}"
     );
 }
+
+/// Thrust vectoring: the change of the accelerations when the nozzle is turned is exactly that
+/// of the thrust vector turned by the deflections the elevator and rudder fractions give,
+/// `dF = T (t - x)`, `I dw' = r x dF`, with `t = (cos dp cos dy, -cos dp sin dy, -sin dp)`
+/// computed here independently; nose-up stick pitches up, right rudder yaws right.
+#[test]
+fn thrust_vector_force_and_moment_about_the_cg() {
+    use hialpha_core::aircraft::vectoring::ThrustVectoring;
+    let plain = Aircraft::new(data::generic_fighter::<f64>(), AeroMode::QuasiSteady).unwrap();
+    let mut d = data::generic_fighter::<f64>();
+    let lim = 15f64.to_radians();
+    d.thrust_vectoring = ThrustVectoring {
+        pitch_limit_rad: lim,
+        yaw_limit_rad: lim,
+    };
+    let tv = Aircraft::new(d, AeroMode::QuasiSteady).unwrap();
+    let trim = plain.trim_level(120.0, 3000.0, 0.0, 0).unwrap();
+    let st = trim.state;
+    // Half of the nose-up stabilator travel (-35 deg) and 40 % of the rudder's (25 deg).
+    let c = Controls {
+        elevator_rad: (-17.5f64).to_radians(),
+        rudder_rad: 10f64.to_radians(),
+        aileron_rad: 0.0,
+        throttle: 1.0,
+    };
+    let d0 = plain.equilibrium_derivative(&st.x, &c, &st.mass, 0);
+    let d1 = tv.equilibrium_derivative(&st.x, &c, &st.mass, 0);
+    let thrust = plain.outputs(&st, &c).thrust_n;
+    assert!(thrust > 5e3);
+    let (dp, dy) = (-0.5 * lim, 0.4 * lim);
+    let t = [dp.cos() * dy.cos(), -dp.cos() * dy.sin(), -dp.sin()];
+    let df = [thrust * (t[0] - 1.0), thrust * t[1], thrust * t[2]];
+    let r = {
+        let p = data::generic_fighter::<f64>().engine.thrust_point_m;
+        [
+            p[0] - st.mass.cg_m[0],
+            p[1] - st.mass.cg_m[1],
+            p[2] - st.mass.cg_m[2],
+        ]
+    };
+    let dm = [
+        r[1] * df[2] - r[2] * df[1],
+        r[2] * df[0] - r[0] * df[2],
+        r[0] * df[1] - r[1] * df[0],
+    ];
+    let inv = st.mass.inverse_inertia;
+    for k in 0..3 {
+        let dv = d1[eom::VEL + k] - d0[eom::VEL + k];
+        assert!((dv - df[k] / st.mass.mass_kg).abs() < 1e-9, "v'[{k}] {dv}");
+        let dw_expected: f64 = (0..3).map(|j| inv[k][j] * dm[j]).sum();
+        let dw = d1[eom::RATE + k] - d0[eom::RATE + k];
+        assert!(
+            (dw - dw_expected).abs() < 1e-9,
+            "w'[{k}] {dw} vs {dw_expected}"
+        );
+    }
+    assert!(
+        d1[eom::RATE + 1] - d0[eom::RATE + 1] > 0.0,
+        "nose-up stick must pitch up"
+    );
+    assert!(
+        d1[eom::RATE + 2] - d0[eom::RATE + 2] > 0.0,
+        "right rudder must yaw right"
+    );
+    // Zero limits are exactly the plain aircraft; out-of-range limits are refused.
+    let mut d = data::generic_fighter::<f64>();
+    d.thrust_vectoring = ThrustVectoring::default();
+    let zero = Aircraft::new(d, AeroMode::QuasiSteady).unwrap();
+    assert_eq!(zero.equilibrium_derivative(&st.x, &c, &st.mass, 0), d0);
+    d.thrust_vectoring.yaw_limit_rad = 0.6;
+    assert!(Aircraft::new(d, AeroMode::QuasiSteady).is_err());
+}

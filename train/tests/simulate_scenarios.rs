@@ -113,52 +113,137 @@ fn spin_settles_at_high_alpha_with_a_steady_yaw_rate() {
     }
 }
 
+/// The seed's fire pole (X-31A "helicopter gun"): post-stall alpha held while the aircraft
+/// turns about the vertical at tens of deg/s through more than a half turn, losing height on
+/// a track far tighter than a conventional turn at that speed, then back to normal flight.
 #[test]
-fn fire_pole_climbs_vertically_to_low_speed_and_recovers_nose_down() {
+fn fire_pole_turns_about_the_vertical_at_post_stall_alpha_and_recovers() {
     for f in flights("fire_pole.toml") {
-        let o = |t: f64| {
-            f.rows
-                .iter()
-                .min_by(|a, b| {
-                    (a.out.time_s - t)
-                        .abs()
-                        .total_cmp(&(b.out.time_s - t).abs())
-                })
-                .unwrap()
-                .out
-        };
-        let v0 = f.rows[0].out.airspeed_m_s;
-        // Vertical: pitch above 80 deg through the climb.
-        for t in [12.0, 20.0, 28.0] {
-            assert!(o(t).theta_rad.to_degrees() > 80.0, "{} t = {t}", f.name);
-        }
-        let v_min = f
+        let deg = f64::to_degrees;
+        // The turn: the window where alpha is above 50 deg after the power comes up (14 s).
+        let turn: Vec<_> = f
             .rows
             .iter()
-            .map(|r| r.out.airspeed_m_s)
-            .fold(f64::MAX, f64::min);
+            .filter(|r| r.out.time_s > 14.0 && deg(r.out.alpha_rad) > 50.0)
+            .map(|r| r.out)
+            .collect();
+        assert!(turn.len() > 20, "{}: no post-stall phase", f.name);
+        let (t0, t1) = (turn[0].time_s, turn[turn.len() - 1].time_s);
+        let span = |g: &dyn Fn(&hialpha_core::aircraft::AircraftOutputs<f64>) -> f64| {
+            turn.iter()
+                .map(g)
+                .fold((f64::MAX, f64::MIN), |(lo, hi), v| (lo.min(v), hi.max(v)))
+        };
+        // Post-stall alpha held for several seconds, and contiguous (no dip below 50 deg).
+        let (a_lo, a_hi) = span(&|o| deg(o.alpha_rad));
         assert!(
-            v_min < 0.15 * v0,
-            "{}: speed only down to {v_min:.1}",
+            t1 - t0 > 6.0,
+            "{}: alpha > 50 for {:.1} s only",
+            f.name,
+            t1 - t0
+        );
+        assert!(
+            a_hi < 70.0 && a_lo > 50.0,
+            "{}: alpha {a_lo:.1}..{a_hi:.1}",
             f.name
         );
-        // Nose-down recovery without pitching through -90 deg (nor below -45).
-        let after: Vec<_> = f.rows.iter().filter(|r| r.out.time_s > 30.0).collect();
-        let th_min = after
+        let gaps = f
+            .rows
             .iter()
-            .map(|r| r.out.theta_rad.to_degrees())
-            .fold(f64::MAX, f64::min);
-        assert!(th_min > -45.0, "{}: pitch down to {th_min:.1}", f.name);
+            .filter(|r| r.out.time_s > t0 && r.out.time_s < t1)
+            .all(|r| deg(r.out.alpha_rad) > 50.0);
+        assert!(gaps, "{}: alpha drops out of the post-stall range", f.name);
+        // Heading (unwrapped) through at least 180 deg, at a yaw rate of tens of deg/s.
+        let mut dpsi = 0.0;
+        for w in turn.windows(2) {
+            let d = w[1].psi_rad - w[0].psi_rad;
+            dpsi += (d + std::f64::consts::PI).rem_euclid(2.0 * std::f64::consts::PI)
+                - std::f64::consts::PI;
+        }
+        assert!(
+            deg(dpsi) >= 180.0,
+            "{}: heading change {:.0}",
+            f.name,
+            deg(dpsi)
+        );
+        let (_, r_hi) = span(&|o| deg(o.r_rad_s));
+        assert!(r_hi > 30.0, "{}: yaw rate only {r_hi:.1} deg/s", f.name);
+        // Altitude lost, slowly (no dive): the speed stays low.
+        let dh = turn[0].altitude_m - turn[turn.len() - 1].altitude_m;
+        assert!(dh > 200.0, "{}: altitude loss {dh:.0} m", f.name);
+        let (v_lo, v_hi) = span(&|o| o.airspeed_m_s);
+        assert!(v_hi < 100.0, "{}: speed up to {v_hi:.0}", f.name);
+        // Tight: the track's mean distance from its centroid against the radius of a
+        // conventional level turn at the mean speed and the load factor the wing could
+        // give at the entry speed, V^2 / (g sqrt(n^2 - 1)) with n = 3 (generous: at these
+        // speeds the wing cannot hold even 1.5 g).
+        let n = turn.len() as f64;
+        let (cn, ce) = (
+            turn.iter().map(|o| o.north_m).sum::<f64>() / n,
+            turn.iter().map(|o| o.east_m).sum::<f64>() / n,
+        );
+        let radius = turn
+            .iter()
+            .map(|o| ((o.north_m - cn).powi(2) + (o.east_m - ce).powi(2)).sqrt())
+            .sum::<f64>()
+            / n;
+        let v_mean = 0.5 * (v_lo + v_hi);
+        let conventional = v_mean * v_mean / (9.80665 * (3.0f64 * 3.0 - 1.0).sqrt());
+        assert!(
+            radius < 0.75 * conventional,
+            "{}: radius {radius:.0} m against {conventional:.0} m",
+            f.name
+        );
+        // Plausible loads throughout.
+        for r in &f.rows {
+            assert!(
+                r.out.nz > -1.0 && r.out.nz < 4.0,
+                "{}: nz {}",
+                f.name,
+                r.out.nz
+            );
+        }
+        // Recovery: normal flight at the end (alpha under 10, wings level, speed back).
         let last = f.rows.last().unwrap().out;
         assert!(
-            last.theta_rad.to_degrees().abs() < 5.0
-                && last.phi_rad.to_degrees().abs() < 5.0
-                && last.alpha_rad.to_degrees() < 10.0
-                && last.altitude_m > f.rows[0].out.altitude_m,
-            "{}: not level at the end: {last:?}",
+            deg(last.alpha_rad) < 10.0
+                && deg(last.phi_rad).abs() < 5.0
+                && deg(last.theta_rad).abs() < 20.0
+                && deg(last.r_rad_s).abs() < 2.0
+                && last.airspeed_m_s > 120.0,
+            "{}: not recovered: {last:?}",
             f.name
         );
     }
+}
+
+/// Without the nozzle the same inputs give a far slower turn at a lower alpha: the yaw and
+/// pitch power at post-stall alpha is the thrust vector's (the seed's closing remark).
+#[test]
+fn fire_pole_without_thrust_vectoring_turns_far_slower() {
+    let mean_yaw_rate_and_max_alpha = |tv: Option<[f64; 2]>| {
+        let mut s = scenario("fire_pole.toml");
+        s.thrust_vectoring_deg = tv;
+        s.compare_aero = false;
+        let f = fly::fly(&s, &fly::cases(&s, None)[0]).unwrap();
+        let w: Vec<_> = f
+            .rows
+            .iter()
+            .filter(|r| r.out.time_s > 15.0 && r.out.time_s < 19.0)
+            .collect();
+        let r = w.iter().map(|r| r.out.r_rad_s.to_degrees()).sum::<f64>() / w.len() as f64;
+        let a = w
+            .iter()
+            .map(|r| r.out.alpha_rad.to_degrees())
+            .fold(f64::MIN, f64::max);
+        (r, a)
+    };
+    let (r_tv, a_tv) = mean_yaw_rate_and_max_alpha(scenario("fire_pole.toml").thrust_vectoring_deg);
+    let (r_no, a_no) = mean_yaw_rate_and_max_alpha(None);
+    assert!(
+        r_no < 0.4 * r_tv && a_no < a_tv - 5.0,
+        "without vectoring {r_no:.1} deg/s at alpha {a_no:.1}, with {r_tv:.1} at {a_tv:.1}"
+    );
 }
 
 #[test]
@@ -261,4 +346,52 @@ fn bad_scenarios_name_the_key() {
         &base.replace("trim = \"level\"", "trim = \"level\"\nstores = [\"belly\"]"),
         "initial.stores",
     );
+}
+
+/// Thrust vectoring off (the key absent, or limits of zero) flies the Cobra exactly as the
+/// aircraft did before vectoring existed: every output bit for bit between the two ways of
+/// saying "off", and the whole CSV (6 decimals) against the SHA-256 of the trajectory files
+/// written by the build before thrust vectoring was added (commit 1fdaa21,
+/// `hialpha simulate examples/scenarios/cobra.toml`).
+#[test]
+fn thrust_vectoring_off_flies_the_old_cobra() {
+    use sha2::{Digest, Sha256};
+    let absent = flights("cobra.toml");
+    let mut s = scenario("cobra.toml");
+    assert!(s.thrust_vectoring_deg.is_none());
+    s.thrust_vectoring_deg = Some([0.0, 0.0]);
+    let zero: Vec<_> = fly::cases(&s, None)
+        .iter()
+        .map(|c| fly::fly(&s, c).unwrap())
+        .collect();
+    assert_eq!(absent.len(), zero.len());
+    for (a, z) in absent.iter().zip(&zero) {
+        assert_eq!(a.rows.len(), z.rows.len());
+        for (ra, rz) in a.rows.iter().zip(&z.rows) {
+            assert!(ra.out == rz.out && ra.controls == rz.controls, "{}", a.name);
+        }
+    }
+    let pinned = [
+        (
+            "quasi_steady",
+            "0248a10bff43592fb09249ba8b2ff8f67159530c5ba4091d81db0174f6f70542",
+        ),
+        (
+            "unsteady",
+            "cd304cb848eadb4d61fea1974ca5737085d9debd87d9c45b6e5fb09c39c60f39",
+        ),
+    ];
+    for (f, (name, digest)) in absent.iter().zip(pinned) {
+        assert_eq!(f.name, name);
+        let h = Sha256::digest(output::csv(f).as_bytes());
+        let hex: String = h.iter().map(|b| format!("{b:02x}")).collect();
+        assert_eq!(
+            hex, digest,
+            "{name}: trajectory differs from the pre-vectoring build"
+        );
+    }
+    // And vectoring on does change it (the check above could not pass by accident).
+    s.thrust_vectoring_deg = Some([15.0, 15.0]);
+    let on = fly::fly(&s, &fly::cases(&s, None)[0]).unwrap();
+    assert!(output::csv(&on) != output::csv(&absent[0]));
 }

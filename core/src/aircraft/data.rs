@@ -21,6 +21,7 @@ use super::fuselage::{BodyStation, Fuselage, MAX_STATIONS};
 use super::mass::{BasicMass, Store, MAX_STORES};
 use super::strip::{ControlGains, SectionParams, Strip};
 use super::vector::from_f64;
+use super::vectoring::ThrustVectoring;
 use super::{AircraftData, ControlLimits, MAX_STRIPS};
 use crate::real::Real;
 
@@ -43,6 +44,11 @@ pub const WING_SWEEP_C4_RAD: f64 = 35.9 * DEG;
 /// Mass without stores (kg): estimate, between the public empty (about 11 000 kg) and normal
 /// take-off mass (about 15 000 kg): half internal fuel, two short-range missiles.
 pub const MASS_KG: f64 = 13_500.0;
+/// Nozzle deflection limit of the MiG-29OVT's all-aspect KliVT nozzles on the RD-33: +-15 deg
+/// in any plane (public: the figure Klimov gives for the nozzle, as reproduced in the
+/// Wikipedia article on the RD-33; not checked against a primary source here). The generic
+/// fighter is of the MiG-29 class, so this is the limit its scenarios use when vectoring is on.
+pub const MIG29OVT_NOZZLE_LIMIT_RAD: f64 = 15.0 * DEG;
 /// Relative spool speed below which the data set's thrust curve is the windmilling branch.
 pub const IDLE_SPOOL: f64 = 0.70;
 
@@ -390,5 +396,8 @@ pub fn generic_fighter<F: Real>() -> AircraftData<F> {
         downwash_per_lift_coefficient: f(
             1.6 / (core::f64::consts::PI * WING_SPAN_M * WING_SPAN_M / WING_AREA_M2)
         ),
+        // No thrust vectoring in the basic data set (see [`MIG29OVT_NOZZLE_LIMIT_RAD`] for the
+        // figure of the vectoring variant).
+        thrust_vectoring: ThrustVectoring::default(),
     }
 }

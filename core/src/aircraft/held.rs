@@ -260,6 +260,8 @@ pub(crate) struct Held<F> {
     pub k_axial: F,
     /// Thrust point from the cg.
     pub thrust_arm: Vec3<F>,
+    /// Unit thrust direction (body) when the data set vectors its thrust; `None`: +x body.
+    pub thrust_direction: Option<Vec3<F>>,
 }
 
 /// Forces and moments at one state.
@@ -339,6 +341,13 @@ impl<F: Real> Aircraft<F> {
             stations,
             k_axial: half_rho * fus.axial_drag_area_m2,
             thrust_arm: vector::sub(self.data.engine.thrust_point_m, mass.cg_m),
+            thrust_direction: self.data.thrust_vectoring.is_active().then(|| {
+                self.data.thrust_vectoring.direction(
+                    &self.data.limits,
+                    c.elevator_rad,
+                    c.rudder_rad,
+                )
+            }),
         }
     }
 
@@ -468,11 +477,21 @@ impl<F: Real> Aircraft<F> {
         let speed = vector::norm(v);
         let eng = &self.data.engine;
         let thrust = eng.thrust(x[SPOOL], h.density_factor, speed * h.inv_speed_of_sound);
-        f[0] += thrust;
         let ta = h.thrust_arm;
-        // ta x (thrust, 0, 0)
-        m[1] += ta[2] * thrust;
-        m[2] -= ta[1] * thrust;
+        match h.thrust_direction {
+            None => {
+                f[0] += thrust;
+                // ta x (thrust, 0, 0)
+                m[1] += ta[2] * thrust;
+                m[2] -= ta[1] * thrust;
+            }
+            Some(t) => {
+                // Vectored: T t at the nozzle, moment ta x T t (see `vectoring`).
+                let ft = vector::scale(t, thrust);
+                f = vector::add(f, ft);
+                m = vector::add(m, vector::cross(ta, ft));
+            }
+        }
         Loads {
             force: f,
             moment: m,

@@ -34,6 +34,7 @@ pub mod rk4;
 pub mod strip;
 pub mod trim;
 pub mod vector;
+pub mod vectoring;
 
 use crate::flow::MIN_AIRSPEED_M_S;
 use crate::real::Real;
@@ -44,6 +45,7 @@ use held::Held;
 use mass::{BasicMass, MassError, MassProperties, Store, MAX_STORES};
 use strip::Strip;
 use vector::Vec3;
+use vectoring::ThrustVectoring;
 
 /// Largest number of strips of a data set.
 pub const MAX_STRIPS: usize = 16;
@@ -120,6 +122,9 @@ pub struct AircraftData<F> {
     pub fin_shielding: Shielding<F>,
     /// Downwash at the tail per unit wing lift coefficient (rad).
     pub downwash_per_lift_coefficient: F,
+    /// Nozzle deflection limits of thrust vectoring driven from the elevator and rudder
+    /// commands ([`vectoring`]); zero (the default data set): none.
+    pub thrust_vectoring: ThrustVectoring<F>,
 }
 
 /// Dynamic-pressure factor of strips in the wake at high body alpha: 1 below `onset_rad`,
@@ -173,6 +178,8 @@ pub enum AircraftError {
     Reference,
     /// Initial condition not finite.
     InitialCondition,
+    /// Thrust vectoring limits negative, not finite or above 30 deg.
+    ThrustVectoring,
 }
 
 impl From<MassError> for AircraftError {
@@ -193,6 +200,9 @@ impl core::fmt::Display for AircraftError {
             AircraftError::Engine => f.write_str("engine parameters invalid"),
             AircraftError::Fuselage => f.write_str("fuselage parameters invalid"),
             AircraftError::Reference => f.write_str("reference geometry or control limits invalid"),
+            AircraftError::ThrustVectoring => {
+                f.write_str("thrust vectoring limits not finite or outside [0, 30] deg")
+            }
             AircraftError::InitialCondition => f.write_str("initial condition not finite"),
         }
     }
@@ -379,6 +389,9 @@ impl<F: Real> Aircraft<F> {
                 .all(|s| s.drag_area_m2.is_finite() && s.drag_area_m2 >= F::ZERO))
         {
             return Err(AircraftError::Reference);
+        }
+        if !data.thrust_vectoring.is_valid() {
+            return Err(AircraftError::ThrustVectoring);
         }
         let geom = held::StripGeom::new(&data.strips[..data.strip_count]);
         Ok(Aircraft { data, mode, geom })
@@ -995,10 +1008,14 @@ impl<F: Real> Aircraft<F> {
         let l = self.loads(&x, &h);
         let qs = h.half_rho * speed * speed * self.data.reference_area_m2;
         let (cb, cc) = (self.data.reference_span_m, self.data.reference_chord_m);
-        let f = vector::sub(l.force, [l.thrust, F::ZERO, F::ZERO]);
+        let thrust_force = match h.thrust_direction {
+            None => [l.thrust, F::ZERO, F::ZERO],
+            Some(t) => vector::scale(t, l.thrust),
+        };
+        let f = vector::sub(l.force, thrust_force);
         let thrust_moment = vector::cross(
             vector::sub(self.data.engine.thrust_point_m, mass.cg_m),
-            [l.thrust, F::ZERO, F::ZERO],
+            thrust_force,
         );
         let m = vector::sub(l.moment, thrust_moment);
         [

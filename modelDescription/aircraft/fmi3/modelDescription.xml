@@ -3,7 +3,7 @@
 <fmiModelDescription
   fmiVersion="3.0"
   modelName="hialpha_aircraft"
-  instantiationToken="{4579352a-1079-a8d3-88d0-639058bb28d2}"
+  instantiationToken="{bfd21346-7b7f-95dd-198e-d1cf1999a08c}"
   description="Six-degree-of-freedom agile fighter from hialpha-core (strip aerodynamics with Goman-Khrabrov separation lag or quasi-steady, fixed-step RK4 of at most 5 ms), trimmed in level flight at start"
   generationTool="hialpha-fmu 0.1.0"
   variableNamingConvention="flat">

@@ -5,6 +5,7 @@ use super::scenario::{
     sample, store_mask, AeroKey, Autopilot, Event, InputMode, Inputs, Scenario, TrimKey,
 };
 use anyhow::{anyhow, bail, Result};
+use hialpha_core::aircraft::vectoring::ThrustVectoring;
 use hialpha_core::aircraft::{data, AeroMode, Aircraft, Controls, InitialCondition};
 
 /// One logged sample.
@@ -42,6 +43,8 @@ pub struct CaseSpec {
     pub events: Vec<Event>,
     /// Autopilot.
     pub autopilot: Option<Autopilot>,
+    /// Nozzle `[pitch, yaw]` limits (deg), if the aircraft vectors its thrust.
+    pub thrust_vectoring_deg: Option<[f64; 2]>,
 }
 
 /// Expand the scenario into the cases to fly (`aero_override` replaces every model; with
@@ -54,6 +57,7 @@ pub fn cases(s: &Scenario, aero_override: Option<AeroKey>) -> Vec<CaseSpec> {
             inputs: s.inputs.clone(),
             events: s.events.clone(),
             autopilot: s.autopilot.clone(),
+            thrust_vectoring_deg: s.thrust_vectoring_deg,
         }]
     } else {
         s.cases
@@ -64,6 +68,7 @@ pub fn cases(s: &Scenario, aero_override: Option<AeroKey>) -> Vec<CaseSpec> {
                 inputs: c.inputs.clone().unwrap_or_else(|| s.inputs.clone()),
                 events: c.events.clone().unwrap_or_else(|| s.events.clone()),
                 autopilot: c.autopilot.clone().or_else(|| s.autopilot.clone()),
+                thrust_vectoring_deg: c.thrust_vectoring_deg.or(s.thrust_vectoring_deg),
             })
             .collect()
     };
@@ -104,6 +109,12 @@ pub fn fly(s: &Scenario, case: &CaseSpec) -> Result<Flight> {
         // The fuel on board replaces the data set's (the dry mass stays).
         d.basic_mass.mass_kg += f - d.basic_mass.fuel_kg;
         d.basic_mass.fuel_kg = f;
+    }
+    if let Some([p, y]) = case.thrust_vectoring_deg {
+        d.thrust_vectoring = ThrustVectoring {
+            pitch_limit_rad: p.to_radians(),
+            yaw_limit_rad: y.to_radians(),
+        };
     }
     let ac = Aircraft::<f64>::new(d, mode).map_err(|e| anyhow!("aircraft data: {e}"))?;
     let ini = &s.initial;
@@ -249,6 +260,7 @@ pub fn fly(s: &Scenario, case: &CaseSpec) -> Result<Flight> {
             };
             let phi_cmd = col(&inp.phi_cmd_deg).map(rad).unwrap_or(0.0);
             let r_cmd = col(&inp.r_cmd_deg_s).map(rad).unwrap_or(0.0);
+            let p_cmd = col(&inp.p_cmd_deg_s).map(rad).unwrap_or(0.0);
             // Bank error wrapped to (-pi, pi] so that a command near 180 deg does not flip.
             let dphi = (o.phi_rad - phi_cmd + std::f64::consts::PI)
                 .rem_euclid(2.0 * std::f64::consts::PI)
@@ -260,7 +272,7 @@ pub fn fly(s: &Scenario, case: &CaseSpec) -> Result<Flight> {
             let fade = ((ap.bank_hold_max_alpha_deg - o.alpha_rad.to_degrees().abs()) / 10.0)
                 .clamp(0.0, 1.0)
                 * ((o.theta_rad.cos().abs() - 0.2) / 0.3).clamp(0.0, 1.0);
-            c.aileron_rad -= k * (fade * ap.k_phi * dphi + ap.k_p * o.p_rad_s);
+            c.aileron_rad -= k * (fade * ap.k_phi * dphi + ap.k_p * (o.p_rad_s - p_cmd));
             c.rudder_rad += k * (ap.k_beta * o.beta_rad - ap.k_r * (o.r_rad_s - r_cmd));
             c.throttle += k * ap.k_v * (v_ref - o.airspeed_m_s);
         }

@@ -136,6 +136,9 @@ pub struct Inputs {
     pub phi_cmd_deg: Option<Vec<f64>>,
     /// Autopilot target body yaw rate (deg/s); absent: zero.
     pub r_cmd_deg_s: Option<Vec<f64>>,
+    /// Autopilot target body roll rate (deg/s); absent: zero (roll damping). With
+    /// `r_cmd_deg_s`, `p = r / tan(alpha)` is a rotation about the velocity vector.
+    pub p_cmd_deg_s: Option<Vec<f64>>,
     /// Autopilot gain scale 0..1 over time (0 = the pilot's inputs alone); absent: 1.
     pub autopilot_authority: Option<Vec<f64>>,
 }
@@ -234,6 +237,8 @@ pub struct Case {
     pub inputs: Option<Inputs>,
     /// Replaces the top-level aerodynamic model.
     pub aero: Option<AeroKey>,
+    /// Replaces the top-level thrust vectoring limits (`[0.0, 0.0]`: none).
+    pub thrust_vectoring_deg: Option<[f64; 2]>,
 }
 
 /// A whole scenario file.
@@ -252,6 +257,10 @@ pub struct Scenario {
     pub cg_shift_m: [f64; 3],
     /// Internal fuel on board (kg) instead of the data set's; 0: no fuel burn.
     pub fuel_kg: Option<f64>,
+    /// Thrust vectoring: nozzle `[pitch, yaw]` deflection limits (deg, 0..30), driven by the
+    /// flight control system from the elevator and rudder commands (core `vectoring`).
+    /// Absent: none (the data set's). The MiG-29OVT's nozzle gives 15 deg both ways.
+    pub thrust_vectoring_deg: Option<[f64; 2]>,
     /// Aerodynamic model.
     #[serde(default = "unsteady")]
     pub aero: AeroKey,
@@ -321,6 +330,16 @@ fn finite(v: f64, key: &str) -> Result<()> {
     Ok(())
 }
 
+/// Nozzle limits must be finite and within [0, 30] deg.
+fn check_vectoring(v: Option<[f64; 2]>, key: &str) -> Result<()> {
+    for (k, l) in v.iter().flatten().enumerate() {
+        if !(l.is_finite() && (0.0..=30.0).contains(l)) {
+            bail!("{key}[{k}]: nozzle limit must be in [0, 30] deg, got {l}");
+        }
+    }
+    Ok(())
+}
+
 impl Inputs {
     /// Checks lengths, finiteness and order; errors name the key (`prefix.column`).
     pub fn validate(&self, prefix: &str) -> Result<()> {
@@ -341,6 +360,7 @@ impl Inputs {
             ("theta_cmd_deg", &self.theta_cmd_deg),
             ("phi_cmd_deg", &self.phi_cmd_deg),
             ("r_cmd_deg_s", &self.r_cmd_deg_s),
+            ("p_cmd_deg_s", &self.p_cmd_deg_s),
             ("autopilot_authority", &self.autopilot_authority),
         ];
         for (name, col) in cols {
@@ -391,6 +411,7 @@ impl Scenario {
                 bail!("fuel_kg: must be in [0, 5000] kg, got {f}");
             }
         }
+        check_vectoring(self.thrust_vectoring_deg, "thrust_vectoring_deg")?;
         if !(self.duration_s.is_finite() && self.duration_s > 0.0 && self.duration_s <= 3600.0) {
             bail!(
                 "duration_s: must be in (0, 3600] s, got {}",
@@ -479,6 +500,10 @@ impl Scenario {
             if let Some(inp) = &c.inputs {
                 inp.validate(&format!("cases[{k}].inputs"))?;
             }
+            check_vectoring(
+                c.thrust_vectoring_deg,
+                &format!("cases[{k}].thrust_vectoring_deg"),
+            )?;
             for (j, e) in c.events.iter().flatten().enumerate() {
                 finite(e.t_s, &format!("cases[{k}].events[{j}].t_s"))?;
                 store_mask(
