@@ -3,7 +3,7 @@
 <fmiModelDescription
   fmiVersion="2.0"
   modelName="hialpha_aero"
-  guid="{c2e9d1cf-8b8b-b64b-3e32-20c039130457}"
+  guid="{54cfd7d1-1dd5-b143-d138-17dec4233a35}"
   description="Unsteady aerodynamic coefficients (cl, cd, cm) at high angles of attack from hialpha-core: quasi-steady, Goman-Khrabrov separation lag, neural networks"
   generationTool="hialpha-fmu 0.1.0"
   variableNamingConvention="flat">

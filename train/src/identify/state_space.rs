@@ -89,29 +89,50 @@ impl Setup<'_> {
     }
 }
 
-/// Normal-equation pieces of one run.
+/// Normal-equation pieces of a set of runs, kept in the problem's block structure.
+///
+/// A coefficient's residual row is `wt_j (C_st + cd_j (x - xa) + cq_j q_hat - y_j)`: its table
+/// part is `wt_j f` with `f = [(1-w)(x-xa), w(x-xa), (1-w) q_hat, w q_hat]` on the coefficient's
+/// own nodes, and its shared part is `wt_j cd_j e` with `e` the sensitivity of `x - xa` to
+/// (alpha_star, width, tau1, tau2). `f` and `e` do not depend on the coefficient, so
+/// - the table block of J'J is block diagonal, block j = `wt_j^2 G`, `G = sum f f'` (one
+///   Gram matrix for all coefficients, accumulated once),
+/// - the shared block is `sum (sum_j wt_j^2 cd_j^2) e e'`,
+/// - the coupling of the shared parameters with table j is `sum wt_j^2 cd_j e f'`.
 struct Acc {
-    jtj: Vec<f64>,
+    /// Table Gram matrix G (n2 x n2, coefficient-local order: c_delta nodes, then C_q nodes).
+    g: Vec<f64>,
+    /// Shared block of J'J (NL x NL).
+    hnn: [f64; NL * NL],
+    /// Coupling blocks, coefficient j at `j * NL * n2`, row a (shared), column (local table).
+    hnl: Vec<f64>,
+    /// J'r (P, global parameter order).
     jtr: Vec<f64>,
     sse: f64,
     count: usize,
 }
 
 impl Acc {
-    fn new(p: usize, with_jac: bool) -> Self {
+    fn new(su: &Setup, with_jac: bool) -> Self {
+        let n2 = 2 * su.n;
+        let z = |len: usize| if with_jac { vec![0.0; len] } else { Vec::new() };
         Acc {
-            jtj: if with_jac {
-                vec![0.0; p * p]
-            } else {
-                Vec::new()
-            },
-            jtr: if with_jac { vec![0.0; p] } else { Vec::new() },
+            g: z(n2 * n2),
+            hnn: [0.0; NL * NL],
+            hnl: z(su.nc * NL * n2),
+            jtr: z(su.p),
             sse: 0.0,
             count: 0,
         }
     }
     fn add(&mut self, o: &Acc) {
-        for (a, b) in self.jtj.iter_mut().zip(&o.jtj) {
+        for (a, b) in self.g.iter_mut().zip(&o.g) {
+            *a += b;
+        }
+        for (a, b) in self.hnn.iter_mut().zip(&o.hnn) {
+            *a += b;
+        }
+        for (a, b) in self.hnl.iter_mut().zip(&o.hnl) {
             *a += b;
         }
         for (a, b) in self.jtr.iter_mut().zip(&o.jtr) {
@@ -133,9 +154,8 @@ fn x0_eval(grid: &Grid, s: &[f64], ds_da: &[f64], ds_dw: &[f64], z: f64) -> (f64
     (v, da, dw, grid.slope(s, z))
 }
 
-/// Simulates one run and accumulates J'J, J'r (when `jac`) and the weighted SSE.
-/// `nl_only_linear`: the Jacobian columns of the shared parameters are left out (the linear
-/// sub-problem of the start search).
+/// Simulates one run and accumulates the normal-equation pieces (when `jac`) and the weighted
+/// SSE. `linear_only`: the shared parameters' blocks are left out (the linear sub-problem).
 fn run_acc_into(
     su: &Setup,
     theta: &[f64],
@@ -145,6 +165,8 @@ fn run_acc_into(
     acc: &mut Acc,
 ) {
     let g = su.grid;
+    let n = su.n;
+    let n2 = 2 * n;
     let (astar, width, tau1, tau2) = (theta[0], theta[1], theta[2], theta[3]);
     let sig = sigmoid_table(g, astar, width);
     let ds_da: Vec<f64> = sig.iter().map(|v| v * (1.0 - v) / width).collect();
@@ -157,8 +179,6 @@ fn run_acc_into(
     let mut dx = [0.0; NL];
     let mut u_prev = 0.0;
     let mut du_prev = [0.0; NL];
-    let mut idx = [0usize; NL + 4];
-    let mut val = [0.0; NL + 4];
     for k in 0..s.len() {
         let a = s.alpha_rad[k];
         let v = s.airspeed_m_s[k].abs().max(0.5);
@@ -177,17 +197,19 @@ fn run_acc_into(
             let aa = dt / tau_s;
             let em1 = libm::expm1(-aa);
             let gg = 1.0 + em1 / aa;
-            let dem1 = -(1.0 + em1);
-            let dg = (dem1 * aa - em1) / (aa * aa);
-            let da_dtau1 = -aa / tau1;
             let xn = x + em1 * (x - u_prev) + gg * (u - u_prev);
-            let mut dxn = [0.0; NL];
-            for m in 0..NL {
-                dxn[m] = dx[m] * (1.0 + em1) - du_prev[m] * (em1 + gg) + du[m] * gg;
+            if !linear_only {
+                let dem1 = -(1.0 + em1);
+                let dg = (dem1 * aa - em1) / (aa * aa);
+                let da_dtau1 = -aa / tau1;
+                let mut dxn = [0.0; NL];
+                for m in 0..NL {
+                    dxn[m] = dx[m] * (1.0 + em1) - du_prev[m] * (em1 + gg) + du[m] * gg;
+                }
+                dxn[2] += (dem1 * (x - u_prev) + dg * (u - u_prev)) * da_dtau1;
+                dx = dxn;
             }
-            dxn[2] += (dem1 * (x - u_prev) + dg * (u - u_prev)) * da_dtau1;
             x = xn;
-            dx = dxn;
         }
         u_prev = u;
         du_prev = du;
@@ -196,6 +218,20 @@ fn run_acc_into(
         }
         let (xa, dxa_a, dxa_w, _) = x0_eval(g, &sig, &ds_da, &ds_dw, a);
         let (i, w) = g.locate(a);
+        let xd = x - xa;
+        let li = [i, i + 1, n + i, n + i + 1];
+        let fv = [(1.0 - w) * xd, w * xd, (1.0 - w) * qh, w * qh];
+        let e = [dx[0] - dxa_a, dx[1] - dxa_w, dx[2], dx[3]];
+        if jac {
+            for (r1, &l1) in li.iter().enumerate() {
+                let row = &mut acc.g[l1 * n2..(l1 + 1) * n2];
+                for (r2, &l2) in li.iter().enumerate() {
+                    row[l2] += fv[r1] * fv[r2];
+                }
+            }
+        }
+        let mut c2 = 0.0;
+        let mut cr = 0.0;
         for j in 0..su.nc {
             let ym = s.y[j][k];
             let od = su.off_delta(j);
@@ -204,38 +240,36 @@ fn run_acc_into(
             let cq = (1.0 - w) * theta[oq + i] + w * theta[oq + i + 1];
             let cst = (1.0 - w) * su.statics[j][i] + w * su.statics[j][i + 1];
             let wt = su.weights[j];
-            let r = wt * (cst + cd * (x - xa) + cq * qh - ym);
+            let r = wt * (cst + cd * xd + cq * qh - ym);
             acc.sse += r * r;
             acc.count += 1;
             if !jac {
                 continue;
             }
-            let mut m = 0;
+            let wr = wt * r;
+            for (&l, f) in li.iter().zip(&fv) {
+                acc.jtr[od + l] += f * wr;
+            }
             if !linear_only {
-                let d = [
-                    cd * (dx[0] - dxa_a),
-                    cd * (dx[1] - dxa_w),
-                    cd * dx[2],
-                    cd * dx[3],
-                ];
-                for (q, dv) in d.iter().enumerate() {
-                    idx[m] = q;
-                    val[m] = wt * dv;
-                    m += 1;
+                let c = wt * cd;
+                c2 += c * c;
+                cr += c * r;
+                let cw = c * wt;
+                let blk = &mut acc.hnl[j * NL * n2..(j + 1) * NL * n2];
+                for (q, ea) in e.iter().enumerate() {
+                    let row = &mut blk[q * n2..(q + 1) * n2];
+                    let ce = cw * ea;
+                    for (&l, f) in li.iter().zip(&fv) {
+                        row[l] += ce * f;
+                    }
                 }
             }
-            for (o, f) in [(od, x - xa), (oq, qh)] {
-                idx[m] = o + i;
-                val[m] = wt * (1.0 - w) * f;
-                idx[m + 1] = o + i + 1;
-                val[m + 1] = wt * w * f;
-                m += 2;
-            }
-            for r1 in 0..m {
-                acc.jtr[idx[r1]] += val[r1] * r;
-                let row = idx[r1] * su.p;
-                for r2 in 0..m {
-                    acc.jtj[row + idx[r2]] += val[r1] * val[r2];
+        }
+        if jac && !linear_only {
+            for q in 0..NL {
+                acc.jtr[q] += cr * e[q];
+                for t in 0..NL {
+                    acc.hnn[q * NL + t] += c2 * e[q] * e[t];
                 }
             }
         }
@@ -244,7 +278,7 @@ fn run_acc_into(
 
 /// Runs are summed in [`CHUNKS`] fixed contiguous chunks (each accumulated in run order, the
 /// chunks then added in order), so the result does not depend on the thread count, and only
-/// a few normal matrices are allocated and added per pass.
+/// a few accumulators are allocated and added per pass.
 const CHUNKS: usize = 8;
 
 fn total(su: &Setup, theta: &[f64], runs: &[Series], jac: bool, linear_only: bool) -> Acc {
@@ -252,45 +286,57 @@ fn total(su: &Setup, theta: &[f64], runs: &[Series], jac: bool, linear_only: boo
     let parts: Vec<Acc> = runs
         .par_chunks(size)
         .map(|chunk| {
-            let mut acc = Acc::new(su.p, jac);
+            let mut acc = Acc::new(su, jac);
             for s in chunk {
                 run_acc_into(su, theta, s, jac, linear_only, &mut acc);
             }
             acc
         })
         .collect();
-    let mut acc = Acc::new(su.p, jac);
+    let mut acc = Acc::new(su, jac);
     for p in &parts {
         acc.add(p);
     }
     acc
 }
 
-/// The penalty matrix R (smoothing of every table, a tiny ridge).
+/// The penalty of one coefficient's tables (2n x 2n, local order): second-difference
+/// smoothing of c_delta and C_q, and a tiny ridge. The shared parameters are not penalised,
+/// so the full penalty matrix is block diagonal with this block once per coefficient.
 fn penalty(su: &Setup, mu: f64) -> Vec<f64> {
-    let p = su.p;
-    let mut r = vec![0.0; p * p];
-    for j in 0..su.nc {
-        add_smoothing(&mut r, p, su.off_delta(j), su.n, mu);
-        add_smoothing(&mut r, p, su.off_q(j), su.n, mu);
-    }
-    for i in NL..p {
-        r[i * p + i] += 1e-6;
+    let n2 = 2 * su.n;
+    let mut r = vec![0.0; n2 * n2];
+    add_smoothing(&mut r, n2, 0, su.n, mu);
+    add_smoothing(&mut r, n2, su.n, su.n, mu);
+    for i in 0..n2 {
+        r[i * n2 + i] += 1e-6;
     }
     r
 }
 
-fn pen_value(r: &[f64], theta: &[f64], p: usize) -> (f64, Vec<f64>) {
-    let mut rt = vec![0.0; p];
-    for i in NL..p {
-        let mut s = 0.0;
-        for k in NL..p {
-            s += r[i * p + k] * theta[k];
+/// theta_j' R theta_j summed over the coefficients, and R theta (table part, global order).
+fn pen_value(su: &Setup, r: &[f64], theta: &[f64]) -> (f64, Vec<f64>) {
+    let n2 = 2 * su.n;
+    let mut rt = vec![0.0; su.p];
+    let mut v = 0.0;
+    for j in 0..su.nc {
+        let o = su.off_delta(j);
+        for i in 0..n2 {
+            let mut s = 0.0;
+            for k in 0..n2 {
+                s += r[i * n2 + k] * theta[o + k];
+            }
+            rt[o + i] = s;
+            v += theta[o + i] * s;
         }
-        rt[i] = s;
     }
-    let v = (NL..p).map(|i| theta[i] * rt[i]).sum();
     (v, rt)
+}
+
+/// Table block j of the penalised normal matrix: `wt_j^2 G + R`.
+fn table_block(su: &Setup, acc: &Acc, r: &[f64], j: usize) -> Vec<f64> {
+    let w2 = su.weights[j] * su.weights[j];
+    acc.g.iter().zip(r).map(|(g, r)| w2 * g + r).collect()
 }
 
 /// Bounds of the shared parameters: alpha_star within the grid, width 0.5..20 deg,
@@ -304,33 +350,70 @@ fn clamp(theta: &mut [f64], grid: &Grid) {
     theta[3] = theta[3].clamp(-20.0, 100.0);
 }
 
-/// Solves the linear sub-problem (tables) for fixed shared parameters, in place.
+/// Solves the linear sub-problem (tables) for fixed shared parameters, in place; one small
+/// system per coefficient (the table block is block diagonal).
 fn solve_linear(su: &Setup, theta: &mut [f64], runs: &[Series], r: &[f64]) -> f64 {
-    let p = su.p;
+    let n2 = 2 * su.n;
     let acc = total(su, theta, runs, true, true);
-    let (_, rt) = pen_value(r, theta, p);
-    let nlin = p - NL;
-    let mut h = vec![0.0; nlin * nlin];
-    let mut g = vec![0.0; nlin];
-    for i in 0..nlin {
-        g[i] = -(acc.jtr[NL + i] + rt[NL + i]);
-        for k in 0..nlin {
-            h[i * nlin + k] = acc.jtj[(NL + i) * p + NL + k] + r[(NL + i) * p + NL + k];
-        }
-    }
+    let (pen, rt) = pen_value(su, r, theta);
     // The objective is quadratic in the tables: f(d) = f0 - 2 g'd + d'Hd with g = -(J'r + R theta);
     // at the minimizer d = H^-1 g it is f0 - g'd.
-    let f0 = acc.sse + pen_value(r, theta, p).0;
-    match super::linalg::solve_spd(&h, &g, nlin) {
-        Some(d) => {
-            let gd: f64 = g.iter().zip(&d).map(|(a, b)| a * b).sum();
-            for i in 0..nlin {
-                theta[NL + i] += d[i];
-            }
-            (f0 - gd).max(0.0)
-        }
-        None => f0,
+    let f0 = acc.sse + pen;
+    let mut steps = Vec::with_capacity(su.nc);
+    let mut gd = 0.0;
+    for j in 0..su.nc {
+        let o = su.off_delta(j);
+        let h = table_block(su, &acc, r, j);
+        let g: Vec<f64> = (0..n2).map(|i| -(acc.jtr[o + i] + rt[o + i])).collect();
+        let Some(d) = super::linalg::solve_spd(&h, &g, n2) else {
+            return f0;
+        };
+        gd += g.iter().zip(&d).map(|(a, b)| a * b).sum::<f64>();
+        steps.push(d);
     }
+    for (j, d) in steps.iter().enumerate() {
+        let o = su.off_delta(j);
+        for i in 0..n2 {
+            theta[o + i] += d[i];
+        }
+    }
+    (f0 - gd).max(0.0)
+}
+
+/// The Schur complement of the table blocks in the penalised normal matrix,
+/// `S = H_nn - sum_j H_nj H_jj^-1 H_jn`, and the reduced gradient `g_n - sum_j H_nj H_jj^-1 g_j`
+/// (`g = J'r + R theta`). `None` when a table block is not positive definite.
+fn schur(su: &Setup, acc: &Acc, r: &[f64], theta: &[f64]) -> Option<([f64; NL * NL], [f64; NL])> {
+    let n2 = 2 * su.n;
+    let (_, rt) = pen_value(su, r, theta);
+    let mut hred = acc.hnn;
+    let mut gred = [0.0; NL];
+    gred.copy_from_slice(&acc.jtr[..NL]);
+    for j in 0..su.nc {
+        let o = su.off_delta(j);
+        let chol = Cholesky::new(&table_block(su, acc, r, j), n2)?;
+        let blk = &acc.hnl[j * NL * n2..(j + 1) * NL * n2];
+        let gl: Vec<f64> = (0..n2).map(|i| acc.jtr[o + i] + rt[o + i]).collect();
+        let xg = chol.solve(&gl);
+        for a in 0..NL {
+            let xa = chol.solve(&blk[a * n2..(a + 1) * n2]);
+            for b in 0..NL {
+                let hb: f64 = blk[b * n2..(b + 1) * n2]
+                    .iter()
+                    .zip(&xa)
+                    .map(|(h, x)| h * x)
+                    .sum();
+                hred[b * NL + a] -= hb;
+            }
+            let ga: f64 = blk[a * n2..(a + 1) * n2]
+                .iter()
+                .zip(&xg)
+                .map(|(h, x)| h * x)
+                .sum();
+            gred[a] -= ga;
+        }
+    }
+    Some((hred, gred))
 }
 
 /// Levenberg-Marquardt on the shared parameters, the tables projected out (variable
@@ -343,43 +426,17 @@ fn levenberg_marquardt(
     obj0: f64,
     theta0: Vec<f64>,
 ) -> (f64, Vec<f64>, usize) {
-    let p = su.p;
     let grid = su.grid;
     let mut obj = obj0;
     let mut theta = theta0;
     let mut lambda = 1e-3;
     let mut iterations = 0;
-    let nlin = p - NL;
     for it in 0..40 {
         iterations = it + 1;
         let acc = total(su, &theta, runs, true, false);
-        let (_, rt) = pen_value(r, &theta, p);
-        let g: Vec<f64> = (0..p).map(|i| acc.jtr[i] + rt[i]).collect();
-        let h = |i: usize, k: usize| acc.jtj[i * p + k] + r[i * p + k];
-        let mut hll = vec![0.0; nlin * nlin];
-        for i in 0..nlin {
-            for k in 0..nlin {
-                hll[i * nlin + k] = h(NL + i, NL + k);
-            }
-        }
-        let Some(chol) = Cholesky::new(&hll, nlin) else {
+        let Some((hred, gred)) = schur(su, &acc, r, &theta) else {
             break;
         };
-        // X = H_ll^-1 [H_ln | g_l]
-        let mut hred = [0.0; NL * NL];
-        let mut gred = [0.0; NL];
-        let gl: Vec<f64> = g[NL..].to_vec();
-        let xg = chol.solve(&gl);
-        for a in 0..NL {
-            let col: Vec<f64> = (0..nlin).map(|i| h(NL + i, a)).collect();
-            let xa = chol.solve(&col);
-            for b in 0..NL {
-                let hb: f64 = (0..nlin).map(|i| h(b, NL + i) * xa[i]).sum();
-                hred[b * NL + a] = h(b, a) - hb;
-            }
-            let ga: f64 = (0..nlin).map(|i| h(a, NL + i) * xg[i]).sum();
-            gred[a] = g[a] - ga;
-        }
         let mut improved = false;
         let mut converged = false;
         for _ in 0..12 {
@@ -500,23 +557,12 @@ pub fn identify(
     }
     let (obj, theta, iterations) = best.ok_or_else(|| anyhow::anyhow!("state_space: no fit"))?;
     let acc = total(&su, &theta, runs, true, false);
-    let mut h = vec![0.0; p * p];
-    for i in 0..p * p {
-        h[i] = acc.jtj[i] + r[i];
-    }
     let dof = (acc.count as f64 - p as f64).max(1.0);
     let s2 = obj / dof;
-    let var = match Cholesky::new(&h, p) {
-        Some(c) => {
-            // only the shared parameters' variances are needed
-            (0..NL)
-                .map(|i| {
-                    let mut e = vec![0.0; p];
-                    e[i] = 1.0;
-                    c.solve(&e)[i] * s2
-                })
-                .collect::<Vec<f64>>()
-        }
+    // The shared parameters' block of (J'J + R)^-1 is the inverse of the Schur complement of
+    // the table blocks.
+    let var = match schur(&su, &acc, &r, &theta).and_then(|(s, _)| Cholesky::new(&s, NL)) {
+        Some(c) => c.inverse_diagonal().iter().map(|v| v * s2).collect(),
         None => vec![f64::NAN; NL],
     };
     let se = |i: usize| var[i].max(0.0).sqrt();
