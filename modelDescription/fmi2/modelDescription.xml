@@ -3,7 +3,7 @@
 <fmiModelDescription
   fmiVersion="2.0"
   modelName="hialpha_aero"
-  guid="{54cfd7d1-1dd5-b143-d138-17dec4233a35}"
+  guid="{45dc5517-641c-d58b-d54e-6cfa98098971}"
   description="Unsteady aerodynamic coefficients (cl, cd, cm) at high angles of attack from hialpha-core: quasi-steady, Goman-Khrabrov separation lag, neural networks"
   generationTool="hialpha-fmu 0.1.0"
   variableNamingConvention="flat">
@@ -93,11 +93,11 @@
     </ScalarVariable>
     <!-- index 13 -->
     <ScalarVariable name="tau1" valueReference="12" causality="parameter" variability="tunable" initial="exact" description="Separation-lag relaxation time constant tau1, in units of c/V (0 = quasi-steady separation)">
-      <Real min="0" start="3.6265913259822606"/>
+      <Real min="0" start="3.6265913259822593"/>
     </ScalarVariable>
     <!-- index 14 -->
     <ScalarVariable name="tau2" valueReference="13" causality="parameter" variability="tunable" initial="exact" description="Separation-lag time delay tau2 of the quasi-steady separation point, in units of c/V">
-      <Real min="0" start="4.9459142750527905"/>
+      <Real min="0" start="4.945914275052792"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

@@ -3,7 +3,7 @@
 <fmiModelDescription
   fmiVersion="3.0"
   modelName="hialpha_aero"
-  instantiationToken="{54cfd7d1-1dd5-b143-d138-17dec4233a35}"
+  instantiationToken="{45dc5517-641c-d58b-d54e-6cfa98098971}"
   description="Unsteady aerodynamic coefficients (cl, cd, cm) at high angles of attack from hialpha-core: quasi-steady, Goman-Khrabrov separation lag, neural networks"
   generationTool="hialpha-fmu 0.1.0"
   variableNamingConvention="flat">
@@ -55,8 +55,8 @@
     <Int32 name="status_flags" valueReference="9" causality="output" variability="discrete" initial="calculated" description="Bitwise OR over the last step: 1 table clamped, 2 low airspeed, 4 delay history short, 8 network extrapolated"/>
     <Int32 name="model" valueReference="10" causality="parameter" variability="fixed" initial="exact" description="Model kind: 0 quasi-steady, 1 state-space (Goman-Khrabrov separation lag), 2 feed-forward network, 3 recurrent (NARX) network, 4 ONERA dynamic stall. Fixed before initialization; a kind the compiled-in model set lacks is refused with an error. This build (model set &quot;virtual TCR canard, seed 1, separation_lag&quot;) provides: 0, 1, 2, 3, 4." min="0" max="4" start="1"/>
     <Float64 name="reference_length_m" valueReference="11" causality="parameter" variability="fixed" initial="exact" description="Reference length c (chord) of the reduced rates q c/(2V) and of the time unit c/V; must be &gt; 0" unit="m" min="0" start="0.2729"/>
-    <Float64 name="tau1" valueReference="12" causality="parameter" variability="tunable" initial="exact" description="Separation-lag relaxation time constant tau1, in units of c/V (0 = quasi-steady separation)" min="0" start="3.6265913259822606"/>
-    <Float64 name="tau2" valueReference="13" causality="parameter" variability="tunable" initial="exact" description="Separation-lag time delay tau2 of the quasi-steady separation point, in units of c/V" min="0" start="4.9459142750527905"/>
+    <Float64 name="tau1" valueReference="12" causality="parameter" variability="tunable" initial="exact" description="Separation-lag relaxation time constant tau1, in units of c/V (0 = quasi-steady separation)" min="0" start="3.6265913259822593"/>
+    <Float64 name="tau2" valueReference="13" causality="parameter" variability="tunable" initial="exact" description="Separation-lag time delay tau2 of the quasi-steady separation point, in units of c/V" min="0" start="4.945914275052792"/>
   </ModelVariables>
   <ModelStructure>
     <Output valueReference="5"/> <!-- cl -->

@@ -73,10 +73,19 @@ pub fn alpha_range(c: &Campaign, runs: &[usize]) -> (f64, f64) {
 
 /// Least-squares fit of y = p0 + p1 sin(w t) + p2 cos(w t).
 fn harmonic(t: &[f64], y: &[f64], w: f64) -> [f64; 3] {
+    let sc: Vec<(f64, f64)> = t
+        .iter()
+        .map(|&ti| (libm::sin(w * ti), libm::cos(w * ti)))
+        .collect();
+    harmonic_of(&sc, y)
+}
+
+/// [`harmonic`] with sin(w t), cos(w t) given per sample.
+fn harmonic_of(sc: &[(f64, f64)], y: &[f64]) -> [f64; 3] {
     let mut a = [0.0; 9];
     let mut b = [0.0; 3];
-    for (&ti, &yi) in t.iter().zip(y) {
-        let r = [1.0, libm::sin(w * ti), libm::cos(w * ti)];
+    for (&(si, ci), &yi) in sc.iter().zip(y) {
+        let r = [1.0, si, ci];
         for i in 0..3 {
             b[i] += r[i] * yi;
             for j in 0..3 {
@@ -114,14 +123,18 @@ pub fn fourier(c: &Campaign, s: &Series) -> Option<Harmonics> {
     // The nominal frequency is rounded; the out-of-phase part is a few percent of the
     // in-phase one, so a small phase drift would leak into it. Refine the frequency to the
     // one whose harmonic fits alpha best (golden-section search within +-3 %).
-    let resid = |f: f64| {
+    // sin(w t), cos(w t) are computed once per trial frequency for the fit and its residual
+    let mut sc: Vec<(f64, f64)> = vec![(0.0, 0.0); s.len()];
+    let mut resid = |f: f64| {
         let w = 2.0 * std::f64::consts::PI * f;
-        let h = harmonic(&s.t_s, &s.alpha_rad, w);
-        s.t_s
-            .iter()
+        for (v, &t) in sc.iter_mut().zip(&s.t_s) {
+            *v = (libm::sin(w * t), libm::cos(w * t));
+        }
+        let h = harmonic_of(&sc, &s.alpha_rad);
+        sc.iter()
             .zip(&s.alpha_rad)
-            .map(|(t, a)| {
-                let e = a - h[0] - h[1] * libm::sin(w * t) - h[2] * libm::cos(w * t);
+            .map(|(&(si, ci), a)| {
+                let e = a - h[0] - h[1] * si - h[2] * ci;
                 e * e
             })
             .sum::<f64>()

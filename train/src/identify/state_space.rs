@@ -72,15 +72,85 @@ pub struct LagParameters {
 
 struct Setup<'a> {
     grid: &'a Grid,
-    c_m: f64,
-    statics: Vec<Vec<f64>>,
     weights: Vec<f64>,
     n: usize,
     nc: usize,
     p: usize,
+    /// The runs' data that does not depend on the parameters, computed once.
+    prep: Vec<Prepared>,
 }
 
-impl Setup<'_> {
+/// One run's parameter-independent data, per sample k.
+struct Prepared {
+    /// alpha (rad).
+    alpha: Vec<f64>,
+    /// Reduced alpha rate alpha_dot c/(2V) and pitch rate q c/(2V).
+    adh: Vec<f64>,
+    qh: Vec<f64>,
+    /// dt / (c/V) over the step ending at k (reduced time step; 0 at k = 0).
+    dt_red: Vec<f64>,
+    /// Table interval and weight of alpha.
+    loc: Vec<(usize, f64)>,
+    /// Whether the sample is fitted (after [`SETTLE_S`]).
+    fit: Vec<bool>,
+    /// y_j - C_st_j(alpha), at `k * nc + j`.
+    yres: Vec<f64>,
+}
+
+impl<'a> Setup<'a> {
+    fn new(
+        grid: &'a Grid,
+        c_m: f64,
+        statics: &[Vec<f64>],
+        weights: Vec<f64>,
+        runs: &[Series],
+    ) -> Self {
+        let n = grid.len();
+        let nc = weights.len();
+        let prep = runs
+            .iter()
+            .map(|s| {
+                let len = s.len();
+                let mut p = Prepared {
+                    alpha: s.alpha_rad.clone(),
+                    adh: Vec::with_capacity(len),
+                    qh: Vec::with_capacity(len),
+                    dt_red: Vec::with_capacity(len),
+                    loc: Vec::with_capacity(len),
+                    fit: Vec::with_capacity(len),
+                    yres: Vec::with_capacity(len * nc),
+                };
+                for k in 0..len {
+                    let a = s.alpha_rad[k];
+                    let v = s.airspeed_m_s[k].abs().max(0.5);
+                    let half_cv = c_m / (2.0 * v);
+                    p.adh.push(s.alpha_dot_rad_s[k] * half_cv);
+                    p.qh.push(s.q_rad_s[k] * half_cv);
+                    p.dt_red.push(if k == 0 {
+                        0.0
+                    } else {
+                        (s.t_s[k] - s.t_s[k - 1]) * v / c_m
+                    });
+                    let (i, w) = grid.locate(a);
+                    p.loc.push((i, w));
+                    p.fit.push(s.t_s[k] - s.t_s[0] >= SETTLE_S);
+                    for (j, st) in statics[..nc].iter().enumerate() {
+                        let cst = (1.0 - w) * st[i] + w * st[i + 1];
+                        p.yres.push(s.y[j][k] - cst);
+                    }
+                }
+                p
+            })
+            .collect();
+        Setup {
+            grid,
+            weights,
+            n,
+            nc,
+            p: NL + 2 * n * nc,
+            prep,
+        }
+    }
     fn off_delta(&self, j: usize) -> usize {
         NL + 2 * self.n * j
     }
@@ -143,23 +213,12 @@ impl Acc {
     }
 }
 
-/// d x0_table(z)/d(alpha_star, width) by interpolating the node derivatives; and the table's
-/// value and slope.
-#[inline]
-fn x0_eval(grid: &Grid, s: &[f64], ds_da: &[f64], ds_dw: &[f64], z: f64) -> (f64, f64, f64, f64) {
-    let (i, w) = grid.locate(z);
-    let v = (1.0 - w) * s[i] + w * s[i + 1];
-    let da = (1.0 - w) * ds_da[i] + w * ds_da[i + 1];
-    let dw = (1.0 - w) * ds_dw[i] + w * ds_dw[i + 1];
-    (v, da, dw, grid.slope(s, z))
-}
-
 /// Simulates one run and accumulates the normal-equation pieces (when `jac`) and the weighted
 /// SSE. `linear_only`: the shared parameters' blocks are left out (the linear sub-problem).
 fn run_acc_into(
     su: &Setup,
     theta: &[f64],
-    s: &Series,
+    s: &Prepared,
     jac: bool,
     linear_only: bool,
     acc: &mut Acc,
@@ -179,22 +238,27 @@ fn run_acc_into(
     let mut dx = [0.0; NL];
     let mut u_prev = 0.0;
     let mut du_prev = [0.0; NL];
-    for k in 0..s.len() {
-        let a = s.alpha_rad[k];
-        let v = s.airspeed_m_s[k].abs().max(0.5);
-        let half_cv = su.c_m / (2.0 * v);
-        let adh = s.alpha_dot_rad_s[k] * half_cv;
-        let qh = s.q_rad_s[k] * half_cv;
-        let z = a - 2.0 * tau2 * adh;
-        let (u, du_a, du_w, slope) = x0_eval(g, &sig, &ds_da, &ds_dw, z);
+    let (lo, hi) = (g.nodes[0], g.nodes[n - 1]);
+    for k in 0..s.adh.len() {
+        let adh = s.adh[k];
+        let qh = s.qh[k];
+        let z = s.alpha[k] - 2.0 * tau2 * adh;
+        // x0 table at z: value, derivatives by alpha_star and width, slope (0 outside)
+        let (iz, wz) = g.locate(z);
+        let u = (1.0 - wz) * sig[iz] + wz * sig[iz + 1];
+        let du_a = (1.0 - wz) * ds_da[iz] + wz * ds_da[iz + 1];
+        let du_w = (1.0 - wz) * ds_dw[iz] + wz * ds_dw[iz + 1];
+        let slope = if z < lo || z > hi {
+            0.0
+        } else {
+            (sig[iz + 1] - sig[iz]) / (g.nodes[iz + 1] - g.nodes[iz])
+        };
         let du = [du_a, du_w, 0.0, -2.0 * adh * slope];
         if k == 0 {
             x = u;
             dx = du;
         } else {
-            let dt = s.t_s[k] - s.t_s[k - 1];
-            let tau_s = tau1 * su.c_m / v;
-            let aa = dt / tau_s;
+            let aa = s.dt_red[k] / tau1;
             let em1 = libm::expm1(-aa);
             let gg = 1.0 + em1 / aa;
             let xn = x + em1 * (x - u_prev) + gg * (u - u_prev);
@@ -213,11 +277,13 @@ fn run_acc_into(
         }
         u_prev = u;
         du_prev = du;
-        if s.t_s[k] - s.t_s[0] < SETTLE_S {
+        if !s.fit[k] {
             continue;
         }
-        let (xa, dxa_a, dxa_w, _) = x0_eval(g, &sig, &ds_da, &ds_dw, a);
-        let (i, w) = g.locate(a);
+        let (i, w) = s.loc[k];
+        let xa = (1.0 - w) * sig[i] + w * sig[i + 1];
+        let dxa_a = (1.0 - w) * ds_da[i] + w * ds_da[i + 1];
+        let dxa_w = (1.0 - w) * ds_dw[i] + w * ds_dw[i + 1];
         let xd = x - xa;
         let li = [i, i + 1, n + i, n + i + 1];
         let fv = [(1.0 - w) * xd, w * xd, (1.0 - w) * qh, w * qh];
@@ -233,14 +299,12 @@ fn run_acc_into(
         let mut c2 = 0.0;
         let mut cr = 0.0;
         for j in 0..su.nc {
-            let ym = s.y[j][k];
             let od = su.off_delta(j);
             let oq = su.off_q(j);
             let cd = (1.0 - w) * theta[od + i] + w * theta[od + i + 1];
             let cq = (1.0 - w) * theta[oq + i] + w * theta[oq + i + 1];
-            let cst = (1.0 - w) * su.statics[j][i] + w * su.statics[j][i + 1];
             let wt = su.weights[j];
-            let r = wt * (cst + cd * xd + cq * qh - ym);
+            let r = wt * (cd * xd + cq * qh - s.yres[k * su.nc + j]);
             acc.sse += r * r;
             acc.count += 1;
             if !jac {
@@ -281,9 +345,10 @@ fn run_acc_into(
 /// a few accumulators are allocated and added per pass.
 const CHUNKS: usize = 8;
 
-fn total(su: &Setup, theta: &[f64], runs: &[Series], jac: bool, linear_only: bool) -> Acc {
-    let size = runs.len().div_ceil(CHUNKS).max(1);
-    let parts: Vec<Acc> = runs
+fn total(su: &Setup, theta: &[f64], jac: bool, linear_only: bool) -> Acc {
+    let size = su.prep.len().div_ceil(CHUNKS).max(1);
+    let parts: Vec<Acc> = su
+        .prep
         .par_chunks(size)
         .map(|chunk| {
             let mut acc = Acc::new(su, jac);
@@ -352,9 +417,9 @@ fn clamp(theta: &mut [f64], grid: &Grid) {
 
 /// Solves the linear sub-problem (tables) for fixed shared parameters, in place; one small
 /// system per coefficient (the table block is block diagonal).
-fn solve_linear(su: &Setup, theta: &mut [f64], runs: &[Series], r: &[f64]) -> f64 {
+fn solve_linear(su: &Setup, theta: &mut [f64], r: &[f64]) -> f64 {
     let n2 = 2 * su.n;
-    let acc = total(su, theta, runs, true, true);
+    let acc = total(su, theta, true, true);
     let (pen, rt) = pen_value(su, r, theta);
     // The objective is quadratic in the tables: f(d) = f0 - 2 g'd + d'Hd with g = -(J'r + R theta);
     // at the minimizer d = H^-1 g it is f0 - g'd.
@@ -421,7 +486,6 @@ fn schur(su: &Setup, acc: &Acc, r: &[f64], theta: &[f64]) -> Option<([f64; NL * 
 /// complement of the full normal matrix, H_nn - H_nl H_ll^-1 H_ln.
 fn levenberg_marquardt(
     su: &Setup,
-    runs: &[Series],
     r: &[f64],
     obj0: f64,
     theta0: Vec<f64>,
@@ -433,7 +497,7 @@ fn levenberg_marquardt(
     let mut iterations = 0;
     for it in 0..40 {
         iterations = it + 1;
-        let acc = total(su, &theta, runs, true, false);
+        let acc = total(su, &theta, true, false);
         let Some((hred, gred)) = schur(su, &acc, r, &theta) else {
             break;
         };
@@ -454,7 +518,7 @@ fn levenberg_marquardt(
                 trial[a] += d[a];
             }
             clamp(&mut trial, grid);
-            let tobj = solve_linear(su, &mut trial, runs, r);
+            let tobj = solve_linear(su, &mut trial, r);
             if tobj.is_finite() && tobj < obj {
                 converged = (obj - tobj) < 1e-9 * obj.max(1e-300);
                 theta = trial;
@@ -487,15 +551,14 @@ pub fn identify(
     }
     let n = grid.len();
     let nc = names.len();
-    let su = Setup {
-        grid,
-        c_m,
-        statics,
-        weights,
-        n,
-        nc,
-        p: NL + 2 * n * nc,
-    };
+    if statics.len() != nc || weights.len() != nc {
+        anyhow::bail!(
+            "state_space: {nc} coefficients but {} static tables and {} weights",
+            statics.len(),
+            weights.len()
+        );
+    }
+    let su = Setup::new(grid, c_m, &statics, weights, runs);
     let p = su.p;
     let r = penalty(&su, 1.0);
     // Start: a small grid over (alpha_star, tau1, tau2), tables solved exactly for each.
@@ -525,7 +588,7 @@ pub fn identify(
             th[1] = 3.0 * D2R;
             th[2] = t1;
             th[3] = t2;
-            let obj = solve_linear(&su, &mut th, runs, &r);
+            let obj = solve_linear(&su, &mut th, &r);
             (obj, th)
         })
         .filter(|(obj, _)| obj.is_finite())
@@ -547,7 +610,7 @@ pub fn identify(
     }
     let fits: Vec<(f64, Vec<f64>, usize)> = chosen
         .into_par_iter()
-        .map(|(obj0, th0)| levenberg_marquardt(&su, runs, &r, obj0, th0))
+        .map(|(obj0, th0)| levenberg_marquardt(&su, &r, obj0, th0))
         .collect();
     let mut best: Option<(f64, Vec<f64>, usize)> = None;
     for (o, th, it) in fits {
@@ -556,7 +619,7 @@ pub fn identify(
         }
     }
     let (obj, theta, iterations) = best.ok_or_else(|| anyhow::anyhow!("state_space: no fit"))?;
-    let acc = total(&su, &theta, runs, true, false);
+    let acc = total(&su, &theta, true, false);
     let dof = (acc.count as f64 - p as f64).max(1.0);
     let s2 = obj / dof;
     // The shared parameters' block of (J'J + R)^-1 is the inverse of the Schur complement of
@@ -581,7 +644,7 @@ pub fn identify(
         .enumerate()
         .map(|(j, name)| CoefficientTables {
             name: name.clone(),
-            c_static: su.statics[j].clone(),
+            c_static: statics[j].clone(),
             c_q: theta[su.off_q(j)..su.off_q(j) + n].to_vec(),
             c_alpha_dot: vec![0.0; n],
             c_delta: theta[su.off_delta(j)..su.off_delta(j) + n].to_vec(),
@@ -620,20 +683,11 @@ pub fn profile(
     runs: &[Series],
     shared: [f64; 4],
 ) -> f64 {
-    let n = grid.len();
-    let su = Setup {
-        grid,
-        c_m,
-        statics,
-        weights,
-        n,
-        nc,
-        p: NL + 2 * n * nc,
-    };
+    let su = Setup::new(grid, c_m, &statics[..nc], weights[..nc].to_vec(), runs);
     let r = penalty(&su, 1.0);
     let mut th = vec![0.0; su.p];
     th[..NL].copy_from_slice(&shared);
-    solve_linear(&su, &mut th, runs, &r)
+    solve_linear(&su, &mut th, &r)
 }
 
 #[cfg(test)]
@@ -677,15 +731,8 @@ mod tests {
     fn jacobian_matches_finite_differences() {
         let (grid, runs) = synthetic();
         let n = grid.len();
-        let su = Setup {
-            grid: &grid,
-            c_m: 0.27,
-            statics: vec![grid.nodes.iter().map(|a| 0.1 - 0.4 * a).collect()],
-            weights: vec![10.0],
-            n,
-            nc: 1,
-            p: NL + 2 * n,
-        };
+        let statics = vec![grid.nodes.iter().map(|a| 0.1 - 0.4 * a).collect()];
+        let su = Setup::new(&grid, 0.27, &statics, vec![10.0], &runs);
         let mut theta = vec![0.0; su.p];
         theta[0] = 31.0 * D2R;
         theta[1] = 3.0 * D2R;
@@ -695,7 +742,7 @@ mod tests {
             theta[NL + i] = 0.1 + 0.01 * i as f64;
             theta[NL + n + i] = -2.0 + 0.05 * i as f64;
         }
-        let acc = total(&su, &theta, &runs, true, false);
+        let acc = total(&su, &theta, true, false);
         for (m, h) in [
             (0usize, 1e-6),
             (1, 1e-7),
@@ -708,8 +755,8 @@ mod tests {
             tp[m] += h;
             let mut tm = theta.clone();
             tm[m] -= h;
-            let fp = total(&su, &tp, &runs, false, false).sse;
-            let fm = total(&su, &tm, &runs, false, false).sse;
+            let fp = total(&su, &tp, false, false).sse;
+            let fm = total(&su, &tm, false, false).sse;
             let fd = (fp - fm) / (2.0 * h) / 2.0; // d(sse)/dtheta = 2 J'r
             let an = acc.jtr[m];
             // tau2 moves the forcing's argument across the table's nodes, where the
