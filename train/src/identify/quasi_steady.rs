@@ -21,6 +21,7 @@ use super::data::{series, Series};
 use super::grid::{fit_table, Grid, D2R};
 use super::tables::{CoefficientTables, Form, TableModel};
 use crate::campaign::{Campaign, RunKind};
+use rayon::prelude::*;
 use serde::Serialize;
 
 /// Largest amplitude (deg) analysed as a small-amplitude oscillation.
@@ -214,16 +215,17 @@ pub fn identify(
     let mut fpts = Vec::new();
     // (mean_deg, per-coefficient damping)
     let mut damping: Vec<(f64, Vec<f64>)> = Vec::new();
-    for &i in train {
-        if c.runs[i].kind != RunKind::Oscillation {
-            continue;
-        }
-        let Some(s) = series(c, i, coefficients) else {
-            continue;
-        };
-        let Some((mean, amp, f, k, per)) = fourier(c, &s) else {
-            continue;
-        };
+    // The runs' Fourier analyses are independent: done in parallel, used in run order.
+    let analysed: Vec<(Series, Harmonics)> = train
+        .par_iter()
+        .filter(|&&i| c.runs[i].kind == RunKind::Oscillation)
+        .filter_map(|&i| {
+            let s = series(c, i, coefficients)?;
+            let h = fourier(c, &s)?;
+            Some((s, h))
+        })
+        .collect();
+    for (s, (mean, amp, f, k, per)) in analysed {
         if amp > SMALL_AMPLITUDE_DEG {
             continue;
         }
