@@ -72,15 +72,85 @@ pub struct LagParameters {
 
 struct Setup<'a> {
     grid: &'a Grid,
-    c_m: f64,
-    statics: Vec<Vec<f64>>,
     weights: Vec<f64>,
     n: usize,
     nc: usize,
     p: usize,
+    /// The runs' data that does not depend on the parameters, computed once.
+    prep: Vec<Prepared>,
 }
 
-impl Setup<'_> {
+/// One run's parameter-independent data, per sample k.
+struct Prepared {
+    /// alpha (rad).
+    alpha: Vec<f64>,
+    /// Reduced alpha rate alpha_dot c/(2V) and pitch rate q c/(2V).
+    adh: Vec<f64>,
+    qh: Vec<f64>,
+    /// dt / (c/V) over the step ending at k (reduced time step; 0 at k = 0).
+    dt_red: Vec<f64>,
+    /// Table interval and weight of alpha.
+    loc: Vec<(usize, f64)>,
+    /// Whether the sample is fitted (after [`SETTLE_S`]).
+    fit: Vec<bool>,
+    /// y_j - C_st_j(alpha), at `k * nc + j`.
+    yres: Vec<f64>,
+}
+
+impl<'a> Setup<'a> {
+    fn new(
+        grid: &'a Grid,
+        c_m: f64,
+        statics: &[Vec<f64>],
+        weights: Vec<f64>,
+        runs: &[Series],
+    ) -> Self {
+        let n = grid.len();
+        let nc = weights.len();
+        let prep = runs
+            .iter()
+            .map(|s| {
+                let len = s.len();
+                let mut p = Prepared {
+                    alpha: s.alpha_rad.clone(),
+                    adh: Vec::with_capacity(len),
+                    qh: Vec::with_capacity(len),
+                    dt_red: Vec::with_capacity(len),
+                    loc: Vec::with_capacity(len),
+                    fit: Vec::with_capacity(len),
+                    yres: Vec::with_capacity(len * nc),
+                };
+                for k in 0..len {
+                    let a = s.alpha_rad[k];
+                    let v = s.airspeed_m_s[k].abs().max(0.5);
+                    let half_cv = c_m / (2.0 * v);
+                    p.adh.push(s.alpha_dot_rad_s[k] * half_cv);
+                    p.qh.push(s.q_rad_s[k] * half_cv);
+                    p.dt_red.push(if k == 0 {
+                        0.0
+                    } else {
+                        (s.t_s[k] - s.t_s[k - 1]) * v / c_m
+                    });
+                    let (i, w) = grid.locate(a);
+                    p.loc.push((i, w));
+                    p.fit.push(s.t_s[k] - s.t_s[0] >= SETTLE_S);
+                    for (j, st) in statics[..nc].iter().enumerate() {
+                        let cst = (1.0 - w) * st[i] + w * st[i + 1];
+                        p.yres.push(s.y[j][k] - cst);
+                    }
+                }
+                p
+            })
+            .collect();
+        Setup {
+            grid,
+            weights,
+            n,
+            nc,
+            p: NL + 2 * n * nc,
+            prep,
+        }
+    }
     fn off_delta(&self, j: usize) -> usize {
         NL + 2 * self.n * j
     }
@@ -89,29 +159,50 @@ impl Setup<'_> {
     }
 }
 
-/// Normal-equation pieces of one run.
+/// Normal-equation pieces of a set of runs, kept in the problem's block structure.
+///
+/// A coefficient's residual row is `wt_j (C_st + cd_j (x - xa) + cq_j q_hat - y_j)`: its table
+/// part is `wt_j f` with `f = [(1-w)(x-xa), w(x-xa), (1-w) q_hat, w q_hat]` on the coefficient's
+/// own nodes, and its shared part is `wt_j cd_j e` with `e` the sensitivity of `x - xa` to
+/// (alpha_star, width, tau1, tau2). `f` and `e` do not depend on the coefficient, so
+/// - the table block of J'J is block diagonal, block j = `wt_j^2 G`, `G = sum f f'` (one
+///   Gram matrix for all coefficients, accumulated once),
+/// - the shared block is `sum (sum_j wt_j^2 cd_j^2) e e'`,
+/// - the coupling of the shared parameters with table j is `sum wt_j^2 cd_j e f'`.
 struct Acc {
-    jtj: Vec<f64>,
+    /// Table Gram matrix G (n2 x n2, coefficient-local order: c_delta nodes, then C_q nodes).
+    g: Vec<f64>,
+    /// Shared block of J'J (NL x NL).
+    hnn: [f64; NL * NL],
+    /// Coupling blocks, coefficient j at `j * NL * n2`, row a (shared), column (local table).
+    hnl: Vec<f64>,
+    /// J'r (P, global parameter order).
     jtr: Vec<f64>,
     sse: f64,
     count: usize,
 }
 
 impl Acc {
-    fn new(p: usize, with_jac: bool) -> Self {
+    fn new(su: &Setup, with_jac: bool) -> Self {
+        let n2 = 2 * su.n;
+        let z = |len: usize| if with_jac { vec![0.0; len] } else { Vec::new() };
         Acc {
-            jtj: if with_jac {
-                vec![0.0; p * p]
-            } else {
-                Vec::new()
-            },
-            jtr: if with_jac { vec![0.0; p] } else { Vec::new() },
+            g: z(n2 * n2),
+            hnn: [0.0; NL * NL],
+            hnl: z(su.nc * NL * n2),
+            jtr: z(su.p),
             sse: 0.0,
             count: 0,
         }
     }
     fn add(&mut self, o: &Acc) {
-        for (a, b) in self.jtj.iter_mut().zip(&o.jtj) {
+        for (a, b) in self.g.iter_mut().zip(&o.g) {
+            *a += b;
+        }
+        for (a, b) in self.hnn.iter_mut().zip(&o.hnn) {
+            *a += b;
+        }
+        for (a, b) in self.hnl.iter_mut().zip(&o.hnl) {
             *a += b;
         }
         for (a, b) in self.jtr.iter_mut().zip(&o.jtr) {
@@ -122,29 +213,19 @@ impl Acc {
     }
 }
 
-/// d x0_table(z)/d(alpha_star, width) by interpolating the node derivatives; and the table's
-/// value and slope.
-#[inline]
-fn x0_eval(grid: &Grid, s: &[f64], ds_da: &[f64], ds_dw: &[f64], z: f64) -> (f64, f64, f64, f64) {
-    let (i, w) = grid.locate(z);
-    let v = (1.0 - w) * s[i] + w * s[i + 1];
-    let da = (1.0 - w) * ds_da[i] + w * ds_da[i + 1];
-    let dw = (1.0 - w) * ds_dw[i] + w * ds_dw[i + 1];
-    (v, da, dw, grid.slope(s, z))
-}
-
-/// Simulates one run and accumulates J'J, J'r (when `jac`) and the weighted SSE.
-/// `nl_only_linear`: the Jacobian columns of the shared parameters are left out (the linear
-/// sub-problem of the start search).
+/// Simulates one run and accumulates the normal-equation pieces (when `jac`) and the weighted
+/// SSE. `linear_only`: the shared parameters' blocks are left out (the linear sub-problem).
 fn run_acc_into(
     su: &Setup,
     theta: &[f64],
-    s: &Series,
+    s: &Prepared,
     jac: bool,
     linear_only: bool,
     acc: &mut Acc,
 ) {
     let g = su.grid;
+    let n = su.n;
+    let n2 = 2 * n;
     let (astar, width, tau1, tau2) = (theta[0], theta[1], theta[2], theta[3]);
     let sig = sigmoid_table(g, astar, width);
     let ds_da: Vec<f64> = sig.iter().map(|v| v * (1.0 - v) / width).collect();
@@ -157,85 +238,102 @@ fn run_acc_into(
     let mut dx = [0.0; NL];
     let mut u_prev = 0.0;
     let mut du_prev = [0.0; NL];
-    let mut idx = [0usize; NL + 4];
-    let mut val = [0.0; NL + 4];
-    for k in 0..s.len() {
-        let a = s.alpha_rad[k];
-        let v = s.airspeed_m_s[k].abs().max(0.5);
-        let half_cv = su.c_m / (2.0 * v);
-        let adh = s.alpha_dot_rad_s[k] * half_cv;
-        let qh = s.q_rad_s[k] * half_cv;
-        let z = a - 2.0 * tau2 * adh;
-        let (u, du_a, du_w, slope) = x0_eval(g, &sig, &ds_da, &ds_dw, z);
+    let (lo, hi) = (g.nodes[0], g.nodes[n - 1]);
+    for k in 0..s.adh.len() {
+        let adh = s.adh[k];
+        let qh = s.qh[k];
+        let z = s.alpha[k] - 2.0 * tau2 * adh;
+        // x0 table at z: value, derivatives by alpha_star and width, slope (0 outside)
+        let (iz, wz) = g.locate(z);
+        let u = (1.0 - wz) * sig[iz] + wz * sig[iz + 1];
+        let du_a = (1.0 - wz) * ds_da[iz] + wz * ds_da[iz + 1];
+        let du_w = (1.0 - wz) * ds_dw[iz] + wz * ds_dw[iz + 1];
+        let slope = if z < lo || z > hi {
+            0.0
+        } else {
+            (sig[iz + 1] - sig[iz]) / (g.nodes[iz + 1] - g.nodes[iz])
+        };
         let du = [du_a, du_w, 0.0, -2.0 * adh * slope];
         if k == 0 {
             x = u;
             dx = du;
         } else {
-            let dt = s.t_s[k] - s.t_s[k - 1];
-            let tau_s = tau1 * su.c_m / v;
-            let aa = dt / tau_s;
+            let aa = s.dt_red[k] / tau1;
             let em1 = libm::expm1(-aa);
             let gg = 1.0 + em1 / aa;
-            let dem1 = -(1.0 + em1);
-            let dg = (dem1 * aa - em1) / (aa * aa);
-            let da_dtau1 = -aa / tau1;
             let xn = x + em1 * (x - u_prev) + gg * (u - u_prev);
-            let mut dxn = [0.0; NL];
-            for m in 0..NL {
-                dxn[m] = dx[m] * (1.0 + em1) - du_prev[m] * (em1 + gg) + du[m] * gg;
+            if !linear_only {
+                let dem1 = -(1.0 + em1);
+                let dg = (dem1 * aa - em1) / (aa * aa);
+                let da_dtau1 = -aa / tau1;
+                let mut dxn = [0.0; NL];
+                for m in 0..NL {
+                    dxn[m] = dx[m] * (1.0 + em1) - du_prev[m] * (em1 + gg) + du[m] * gg;
+                }
+                dxn[2] += (dem1 * (x - u_prev) + dg * (u - u_prev)) * da_dtau1;
+                dx = dxn;
             }
-            dxn[2] += (dem1 * (x - u_prev) + dg * (u - u_prev)) * da_dtau1;
             x = xn;
-            dx = dxn;
         }
         u_prev = u;
         du_prev = du;
-        if s.t_s[k] - s.t_s[0] < SETTLE_S {
+        if !s.fit[k] {
             continue;
         }
-        let (xa, dxa_a, dxa_w, _) = x0_eval(g, &sig, &ds_da, &ds_dw, a);
-        let (i, w) = g.locate(a);
+        let (i, w) = s.loc[k];
+        let xa = (1.0 - w) * sig[i] + w * sig[i + 1];
+        let dxa_a = (1.0 - w) * ds_da[i] + w * ds_da[i + 1];
+        let dxa_w = (1.0 - w) * ds_dw[i] + w * ds_dw[i + 1];
+        let xd = x - xa;
+        let li = [i, i + 1, n + i, n + i + 1];
+        let fv = [(1.0 - w) * xd, w * xd, (1.0 - w) * qh, w * qh];
+        let e = [dx[0] - dxa_a, dx[1] - dxa_w, dx[2], dx[3]];
+        if jac {
+            for (r1, &l1) in li.iter().enumerate() {
+                let row = &mut acc.g[l1 * n2..(l1 + 1) * n2];
+                for (r2, &l2) in li.iter().enumerate() {
+                    row[l2] += fv[r1] * fv[r2];
+                }
+            }
+        }
+        let mut c2 = 0.0;
+        let mut cr = 0.0;
         for j in 0..su.nc {
-            let ym = s.y[j][k];
             let od = su.off_delta(j);
             let oq = su.off_q(j);
             let cd = (1.0 - w) * theta[od + i] + w * theta[od + i + 1];
             let cq = (1.0 - w) * theta[oq + i] + w * theta[oq + i + 1];
-            let cst = (1.0 - w) * su.statics[j][i] + w * su.statics[j][i + 1];
             let wt = su.weights[j];
-            let r = wt * (cst + cd * (x - xa) + cq * qh - ym);
+            let r = wt * (cd * xd + cq * qh - s.yres[k * su.nc + j]);
             acc.sse += r * r;
             acc.count += 1;
             if !jac {
                 continue;
             }
-            let mut m = 0;
+            let wr = wt * r;
+            for (&l, f) in li.iter().zip(&fv) {
+                acc.jtr[od + l] += f * wr;
+            }
             if !linear_only {
-                let d = [
-                    cd * (dx[0] - dxa_a),
-                    cd * (dx[1] - dxa_w),
-                    cd * dx[2],
-                    cd * dx[3],
-                ];
-                for (q, dv) in d.iter().enumerate() {
-                    idx[m] = q;
-                    val[m] = wt * dv;
-                    m += 1;
+                let c = wt * cd;
+                c2 += c * c;
+                cr += c * r;
+                let cw = c * wt;
+                let blk = &mut acc.hnl[j * NL * n2..(j + 1) * NL * n2];
+                for (q, ea) in e.iter().enumerate() {
+                    let row = &mut blk[q * n2..(q + 1) * n2];
+                    let ce = cw * ea;
+                    for (&l, f) in li.iter().zip(&fv) {
+                        row[l] += ce * f;
+                    }
                 }
             }
-            for (o, f) in [(od, x - xa), (oq, qh)] {
-                idx[m] = o + i;
-                val[m] = wt * (1.0 - w) * f;
-                idx[m + 1] = o + i + 1;
-                val[m + 1] = wt * w * f;
-                m += 2;
-            }
-            for r1 in 0..m {
-                acc.jtr[idx[r1]] += val[r1] * r;
-                let row = idx[r1] * su.p;
-                for r2 in 0..m {
-                    acc.jtj[row + idx[r2]] += val[r1] * val[r2];
+        }
+        if jac && !linear_only {
+            for q in 0..NL {
+                acc.jtr[q] += cr * e[q];
+                for t in 0..NL {
+                    acc.hnn[q * NL + t] += c2 * e[q] * e[t];
                 }
             }
         }
@@ -244,53 +342,66 @@ fn run_acc_into(
 
 /// Runs are summed in [`CHUNKS`] fixed contiguous chunks (each accumulated in run order, the
 /// chunks then added in order), so the result does not depend on the thread count, and only
-/// a few normal matrices are allocated and added per pass.
+/// a few accumulators are allocated and added per pass.
 const CHUNKS: usize = 8;
 
-fn total(su: &Setup, theta: &[f64], runs: &[Series], jac: bool, linear_only: bool) -> Acc {
-    let size = runs.len().div_ceil(CHUNKS).max(1);
-    let parts: Vec<Acc> = runs
+fn total(su: &Setup, theta: &[f64], jac: bool, linear_only: bool) -> Acc {
+    let size = su.prep.len().div_ceil(CHUNKS).max(1);
+    let parts: Vec<Acc> = su
+        .prep
         .par_chunks(size)
         .map(|chunk| {
-            let mut acc = Acc::new(su.p, jac);
+            let mut acc = Acc::new(su, jac);
             for s in chunk {
                 run_acc_into(su, theta, s, jac, linear_only, &mut acc);
             }
             acc
         })
         .collect();
-    let mut acc = Acc::new(su.p, jac);
+    let mut acc = Acc::new(su, jac);
     for p in &parts {
         acc.add(p);
     }
     acc
 }
 
-/// The penalty matrix R (smoothing of every table, a tiny ridge).
+/// The penalty of one coefficient's tables (2n x 2n, local order): second-difference
+/// smoothing of c_delta and C_q, and a tiny ridge. The shared parameters are not penalised,
+/// so the full penalty matrix is block diagonal with this block once per coefficient.
 fn penalty(su: &Setup, mu: f64) -> Vec<f64> {
-    let p = su.p;
-    let mut r = vec![0.0; p * p];
-    for j in 0..su.nc {
-        add_smoothing(&mut r, p, su.off_delta(j), su.n, mu);
-        add_smoothing(&mut r, p, su.off_q(j), su.n, mu);
-    }
-    for i in NL..p {
-        r[i * p + i] += 1e-6;
+    let n2 = 2 * su.n;
+    let mut r = vec![0.0; n2 * n2];
+    add_smoothing(&mut r, n2, 0, su.n, mu);
+    add_smoothing(&mut r, n2, su.n, su.n, mu);
+    for i in 0..n2 {
+        r[i * n2 + i] += 1e-6;
     }
     r
 }
 
-fn pen_value(r: &[f64], theta: &[f64], p: usize) -> (f64, Vec<f64>) {
-    let mut rt = vec![0.0; p];
-    for i in NL..p {
-        let mut s = 0.0;
-        for k in NL..p {
-            s += r[i * p + k] * theta[k];
+/// theta_j' R theta_j summed over the coefficients, and R theta (table part, global order).
+fn pen_value(su: &Setup, r: &[f64], theta: &[f64]) -> (f64, Vec<f64>) {
+    let n2 = 2 * su.n;
+    let mut rt = vec![0.0; su.p];
+    let mut v = 0.0;
+    for j in 0..su.nc {
+        let o = su.off_delta(j);
+        for i in 0..n2 {
+            let mut s = 0.0;
+            for k in 0..n2 {
+                s += r[i * n2 + k] * theta[o + k];
+            }
+            rt[o + i] = s;
+            v += theta[o + i] * s;
         }
-        rt[i] = s;
     }
-    let v = (NL..p).map(|i| theta[i] * rt[i]).sum();
     (v, rt)
+}
+
+/// Table block j of the penalised normal matrix: `wt_j^2 G + R`.
+fn table_block(su: &Setup, acc: &Acc, r: &[f64], j: usize) -> Vec<f64> {
+    let w2 = su.weights[j] * su.weights[j];
+    acc.g.iter().zip(r).map(|(g, r)| w2 * g + r).collect()
 }
 
 /// Bounds of the shared parameters: alpha_star within the grid, width 0.5..20 deg,
@@ -304,33 +415,70 @@ fn clamp(theta: &mut [f64], grid: &Grid) {
     theta[3] = theta[3].clamp(-20.0, 100.0);
 }
 
-/// Solves the linear sub-problem (tables) for fixed shared parameters, in place.
-fn solve_linear(su: &Setup, theta: &mut [f64], runs: &[Series], r: &[f64]) -> f64 {
-    let p = su.p;
-    let acc = total(su, theta, runs, true, true);
-    let (_, rt) = pen_value(r, theta, p);
-    let nlin = p - NL;
-    let mut h = vec![0.0; nlin * nlin];
-    let mut g = vec![0.0; nlin];
-    for i in 0..nlin {
-        g[i] = -(acc.jtr[NL + i] + rt[NL + i]);
-        for k in 0..nlin {
-            h[i * nlin + k] = acc.jtj[(NL + i) * p + NL + k] + r[(NL + i) * p + NL + k];
-        }
-    }
+/// Solves the linear sub-problem (tables) for fixed shared parameters, in place; one small
+/// system per coefficient (the table block is block diagonal).
+fn solve_linear(su: &Setup, theta: &mut [f64], r: &[f64]) -> f64 {
+    let n2 = 2 * su.n;
+    let acc = total(su, theta, true, true);
+    let (pen, rt) = pen_value(su, r, theta);
     // The objective is quadratic in the tables: f(d) = f0 - 2 g'd + d'Hd with g = -(J'r + R theta);
     // at the minimizer d = H^-1 g it is f0 - g'd.
-    let f0 = acc.sse + pen_value(r, theta, p).0;
-    match super::linalg::solve_spd(&h, &g, nlin) {
-        Some(d) => {
-            let gd: f64 = g.iter().zip(&d).map(|(a, b)| a * b).sum();
-            for i in 0..nlin {
-                theta[NL + i] += d[i];
-            }
-            (f0 - gd).max(0.0)
-        }
-        None => f0,
+    let f0 = acc.sse + pen;
+    let mut steps = Vec::with_capacity(su.nc);
+    let mut gd = 0.0;
+    for j in 0..su.nc {
+        let o = su.off_delta(j);
+        let h = table_block(su, &acc, r, j);
+        let g: Vec<f64> = (0..n2).map(|i| -(acc.jtr[o + i] + rt[o + i])).collect();
+        let Some(d) = super::linalg::solve_spd(&h, &g, n2) else {
+            return f0;
+        };
+        gd += g.iter().zip(&d).map(|(a, b)| a * b).sum::<f64>();
+        steps.push(d);
     }
+    for (j, d) in steps.iter().enumerate() {
+        let o = su.off_delta(j);
+        for i in 0..n2 {
+            theta[o + i] += d[i];
+        }
+    }
+    (f0 - gd).max(0.0)
+}
+
+/// The Schur complement of the table blocks in the penalised normal matrix,
+/// `S = H_nn - sum_j H_nj H_jj^-1 H_jn`, and the reduced gradient `g_n - sum_j H_nj H_jj^-1 g_j`
+/// (`g = J'r + R theta`). `None` when a table block is not positive definite.
+fn schur(su: &Setup, acc: &Acc, r: &[f64], theta: &[f64]) -> Option<([f64; NL * NL], [f64; NL])> {
+    let n2 = 2 * su.n;
+    let (_, rt) = pen_value(su, r, theta);
+    let mut hred = acc.hnn;
+    let mut gred = [0.0; NL];
+    gred.copy_from_slice(&acc.jtr[..NL]);
+    for j in 0..su.nc {
+        let o = su.off_delta(j);
+        let chol = Cholesky::new(&table_block(su, acc, r, j), n2)?;
+        let blk = &acc.hnl[j * NL * n2..(j + 1) * NL * n2];
+        let gl: Vec<f64> = (0..n2).map(|i| acc.jtr[o + i] + rt[o + i]).collect();
+        let xg = chol.solve(&gl);
+        for a in 0..NL {
+            let xa = chol.solve(&blk[a * n2..(a + 1) * n2]);
+            for b in 0..NL {
+                let hb: f64 = blk[b * n2..(b + 1) * n2]
+                    .iter()
+                    .zip(&xa)
+                    .map(|(h, x)| h * x)
+                    .sum();
+                hred[b * NL + a] -= hb;
+            }
+            let ga: f64 = blk[a * n2..(a + 1) * n2]
+                .iter()
+                .zip(&xg)
+                .map(|(h, x)| h * x)
+                .sum();
+            gred[a] -= ga;
+        }
+    }
+    Some((hred, gred))
 }
 
 /// Levenberg-Marquardt on the shared parameters, the tables projected out (variable
@@ -338,48 +486,21 @@ fn solve_linear(su: &Setup, theta: &mut [f64], runs: &[Series], r: &[f64]) -> f6
 /// complement of the full normal matrix, H_nn - H_nl H_ll^-1 H_ln.
 fn levenberg_marquardt(
     su: &Setup,
-    runs: &[Series],
     r: &[f64],
     obj0: f64,
     theta0: Vec<f64>,
 ) -> (f64, Vec<f64>, usize) {
-    let p = su.p;
     let grid = su.grid;
     let mut obj = obj0;
     let mut theta = theta0;
     let mut lambda = 1e-3;
     let mut iterations = 0;
-    let nlin = p - NL;
     for it in 0..40 {
         iterations = it + 1;
-        let acc = total(su, &theta, runs, true, false);
-        let (_, rt) = pen_value(r, &theta, p);
-        let g: Vec<f64> = (0..p).map(|i| acc.jtr[i] + rt[i]).collect();
-        let h = |i: usize, k: usize| acc.jtj[i * p + k] + r[i * p + k];
-        let mut hll = vec![0.0; nlin * nlin];
-        for i in 0..nlin {
-            for k in 0..nlin {
-                hll[i * nlin + k] = h(NL + i, NL + k);
-            }
-        }
-        let Some(chol) = Cholesky::new(&hll, nlin) else {
+        let acc = total(su, &theta, true, false);
+        let Some((hred, gred)) = schur(su, &acc, r, &theta) else {
             break;
         };
-        // X = H_ll^-1 [H_ln | g_l]
-        let mut hred = [0.0; NL * NL];
-        let mut gred = [0.0; NL];
-        let gl: Vec<f64> = g[NL..].to_vec();
-        let xg = chol.solve(&gl);
-        for a in 0..NL {
-            let col: Vec<f64> = (0..nlin).map(|i| h(NL + i, a)).collect();
-            let xa = chol.solve(&col);
-            for b in 0..NL {
-                let hb: f64 = (0..nlin).map(|i| h(b, NL + i) * xa[i]).sum();
-                hred[b * NL + a] = h(b, a) - hb;
-            }
-            let ga: f64 = (0..nlin).map(|i| h(a, NL + i) * xg[i]).sum();
-            gred[a] = g[a] - ga;
-        }
         let mut improved = false;
         let mut converged = false;
         for _ in 0..12 {
@@ -397,7 +518,7 @@ fn levenberg_marquardt(
                 trial[a] += d[a];
             }
             clamp(&mut trial, grid);
-            let tobj = solve_linear(su, &mut trial, runs, r);
+            let tobj = solve_linear(su, &mut trial, r);
             if tobj.is_finite() && tobj < obj {
                 converged = (obj - tobj) < 1e-9 * obj.max(1e-300);
                 theta = trial;
@@ -430,15 +551,14 @@ pub fn identify(
     }
     let n = grid.len();
     let nc = names.len();
-    let su = Setup {
-        grid,
-        c_m,
-        statics,
-        weights,
-        n,
-        nc,
-        p: NL + 2 * n * nc,
-    };
+    if statics.len() != nc || weights.len() != nc {
+        anyhow::bail!(
+            "state_space: {nc} coefficients but {} static tables and {} weights",
+            statics.len(),
+            weights.len()
+        );
+    }
+    let su = Setup::new(grid, c_m, &statics, weights, runs);
     let p = su.p;
     let r = penalty(&su, 1.0);
     // Start: a small grid over (alpha_star, tau1, tau2), tables solved exactly for each.
@@ -468,7 +588,7 @@ pub fn identify(
             th[1] = 3.0 * D2R;
             th[2] = t1;
             th[3] = t2;
-            let obj = solve_linear(&su, &mut th, runs, &r);
+            let obj = solve_linear(&su, &mut th, &r);
             (obj, th)
         })
         .filter(|(obj, _)| obj.is_finite())
@@ -490,7 +610,7 @@ pub fn identify(
     }
     let fits: Vec<(f64, Vec<f64>, usize)> = chosen
         .into_par_iter()
-        .map(|(obj0, th0)| levenberg_marquardt(&su, runs, &r, obj0, th0))
+        .map(|(obj0, th0)| levenberg_marquardt(&su, &r, obj0, th0))
         .collect();
     let mut best: Option<(f64, Vec<f64>, usize)> = None;
     for (o, th, it) in fits {
@@ -499,24 +619,13 @@ pub fn identify(
         }
     }
     let (obj, theta, iterations) = best.ok_or_else(|| anyhow::anyhow!("state_space: no fit"))?;
-    let acc = total(&su, &theta, runs, true, false);
-    let mut h = vec![0.0; p * p];
-    for i in 0..p * p {
-        h[i] = acc.jtj[i] + r[i];
-    }
+    let acc = total(&su, &theta, true, false);
     let dof = (acc.count as f64 - p as f64).max(1.0);
     let s2 = obj / dof;
-    let var = match Cholesky::new(&h, p) {
-        Some(c) => {
-            // only the shared parameters' variances are needed
-            (0..NL)
-                .map(|i| {
-                    let mut e = vec![0.0; p];
-                    e[i] = 1.0;
-                    c.solve(&e)[i] * s2
-                })
-                .collect::<Vec<f64>>()
-        }
+    // The shared parameters' block of (J'J + R)^-1 is the inverse of the Schur complement of
+    // the table blocks.
+    let var = match schur(&su, &acc, &r, &theta).and_then(|(s, _)| Cholesky::new(&s, NL)) {
+        Some(c) => c.inverse_diagonal().iter().map(|v| v * s2).collect(),
         None => vec![f64::NAN; NL],
     };
     let se = |i: usize| var[i].max(0.0).sqrt();
@@ -535,7 +644,7 @@ pub fn identify(
         .enumerate()
         .map(|(j, name)| CoefficientTables {
             name: name.clone(),
-            c_static: su.statics[j].clone(),
+            c_static: statics[j].clone(),
             c_q: theta[su.off_q(j)..su.off_q(j) + n].to_vec(),
             c_alpha_dot: vec![0.0; n],
             c_delta: theta[su.off_delta(j)..su.off_delta(j) + n].to_vec(),
@@ -574,20 +683,11 @@ pub fn profile(
     runs: &[Series],
     shared: [f64; 4],
 ) -> f64 {
-    let n = grid.len();
-    let su = Setup {
-        grid,
-        c_m,
-        statics,
-        weights,
-        n,
-        nc,
-        p: NL + 2 * n * nc,
-    };
+    let su = Setup::new(grid, c_m, &statics[..nc], weights[..nc].to_vec(), runs);
     let r = penalty(&su, 1.0);
     let mut th = vec![0.0; su.p];
     th[..NL].copy_from_slice(&shared);
-    solve_linear(&su, &mut th, runs, &r)
+    solve_linear(&su, &mut th, &r)
 }
 
 #[cfg(test)]
@@ -631,15 +731,8 @@ mod tests {
     fn jacobian_matches_finite_differences() {
         let (grid, runs) = synthetic();
         let n = grid.len();
-        let su = Setup {
-            grid: &grid,
-            c_m: 0.27,
-            statics: vec![grid.nodes.iter().map(|a| 0.1 - 0.4 * a).collect()],
-            weights: vec![10.0],
-            n,
-            nc: 1,
-            p: NL + 2 * n,
-        };
+        let statics = vec![grid.nodes.iter().map(|a| 0.1 - 0.4 * a).collect()];
+        let su = Setup::new(&grid, 0.27, &statics, vec![10.0], &runs);
         let mut theta = vec![0.0; su.p];
         theta[0] = 31.0 * D2R;
         theta[1] = 3.0 * D2R;
@@ -649,7 +742,7 @@ mod tests {
             theta[NL + i] = 0.1 + 0.01 * i as f64;
             theta[NL + n + i] = -2.0 + 0.05 * i as f64;
         }
-        let acc = total(&su, &theta, &runs, true, false);
+        let acc = total(&su, &theta, true, false);
         for (m, h) in [
             (0usize, 1e-6),
             (1, 1e-7),
@@ -662,8 +755,8 @@ mod tests {
             tp[m] += h;
             let mut tm = theta.clone();
             tm[m] -= h;
-            let fp = total(&su, &tp, &runs, false, false).sse;
-            let fm = total(&su, &tm, &runs, false, false).sse;
+            let fp = total(&su, &tp, false, false).sse;
+            let fm = total(&su, &tm, false, false).sse;
             let fd = (fp - fm) / (2.0 * h) / 2.0; // d(sse)/dtheta = 2 J'r
             let an = acc.jtr[m];
             // tau2 moves the forcing's argument across the table's nodes, where the
