@@ -88,6 +88,11 @@ fn check_against_engine(d: &Diagnosis, out: &Path) -> CoreArtifact {
 /// `crate::...` paths resolve through `use` lines at the crate root) and runs it over `input`;
 /// returns one prediction a line.
 fn run_compiled(model_rs: &str, kind: usize, coef: &str, input: &str) -> Vec<f64> {
+    // One scratch crate at a time: the tests share the target directory (so hialpha-core is
+    // compiled once), and a concurrent build would replace this test's binary with another
+    // test's model between building and running it.
+    static BUILD: std::sync::Mutex<()> = std::sync::Mutex::new(());
+    let _one_at_a_time = BUILD.lock().unwrap_or_else(|e| e.into_inner());
     let t = tempfile::tempdir().unwrap();
     let d = t.path();
     std::fs::create_dir_all(d.join("src")).unwrap();
