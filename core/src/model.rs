@@ -183,6 +183,11 @@ impl<F: Real> CoefficientState<F> {
         self.output
     }
 
+    /// True on the separated branch of the static hysteresis block (false without one).
+    pub fn hysteresis_separated(&self) -> bool {
+        self.hysteresis.separated
+    }
+
     /// The separation-lag state x (meaningful for [`Dynamics::SeparationLag`] only).
     pub fn separation_lag_x(&self) -> F {
         self.lag.x
@@ -319,6 +324,23 @@ impl<'a, F: Real> CoefficientModel<'a, F> {
         self.initial_state_tuned(sample, c_m, &Tuning::NONE)
     }
 
+    /// [`CoefficientModel::initial_state`] with the static hysteresis block on a chosen branch
+    /// (`separated`) where alpha allows it: the separated branch above `alpha_down`, the
+    /// attached one below `alpha_up` (so inside the band either; outside it the only branch
+    /// there is, exactly as a step would switch). Without a hysteresis block it is
+    /// `initial_state`. A sequence of static points carries its branch along by passing the
+    /// previous point's [`CoefficientState::hysteresis_separated`].
+    pub fn initial_state_on_branch(
+        &self,
+        sample: &FlowSample<F>,
+        c_m: F,
+        separated: bool,
+    ) -> Result<CoefficientState<F>, StepError> {
+        check_inputs(sample, c_m, &Tuning::NONE)?;
+        let (r, flags) = sample.reduced(c_m);
+        Ok(self.settle_on(sample, &r, flags, &Tuning::NONE, Some(separated)))
+    }
+
     /// [`CoefficientModel::initial_state`] with parameter overrides.
     pub fn initial_state_tuned(
         &self,
@@ -399,8 +421,21 @@ impl<'a, F: Real> CoefficientModel<'a, F> {
         &self,
         sample: &FlowSample<F>,
         r: &Reduced<F>,
+        flags: Flags,
+        tuning: &Tuning<F>,
+    ) -> CoefficientState<F> {
+        self.settle_on(sample, r, flags, tuning, None)
+    }
+
+    /// The steady state, the hysteresis branch as asked where alpha allows it (`None`: the
+    /// block's own steady branch).
+    fn settle_on(
+        &self,
+        sample: &FlowSample<F>,
+        r: &Reduced<F>,
         mut flags: Flags,
         tuning: &Tuning<F>,
+        branch: Option<bool>,
     ) -> CoefficientState<F> {
         let alpha = sample.alpha_rad;
         let mut st = CoefficientState::default();
@@ -434,6 +469,11 @@ impl<'a, F: Real> CoefficientModel<'a, F> {
         flags.set_if(extrapolated, Flags::NETWORK_EXTRAPOLATED);
         if let Some(h) = &self.hysteresis {
             st.hysteresis = h.initial(alpha);
+            match branch {
+                Some(true) if alpha > h.alpha_down_rad => st.hysteresis.separated = true,
+                Some(false) if alpha < h.alpha_up_rad => st.hysteresis.separated = false,
+                _ => {}
+            }
         }
         let (c, x_sep) = self.blocks_before_delay(&st, sample, c, x_dyn, &mut flags);
         if let Some(d) = &self.delay {
@@ -716,6 +756,44 @@ mod tests {
         // A deflection beyond the control table is clamped and flagged.
         let o = m.step(&mut st, &sample(0.3, 3.0), 0.3, 0.01).unwrap();
         assert!(o.flags.contains(Flags::TABLE_CLAMPED));
+    }
+
+    #[test]
+    fn a_chosen_hysteresis_branch_holds_inside_the_band_only() {
+        let m = linear_qs().with_hysteresis(HysteresisParams {
+            alpha_up_rad: 0.5,
+            alpha_down_rad: 0.3,
+            increment: Table1::<f64>::from_const(&AX, &INC),
+        });
+        let at = |a: f64, sep: bool| {
+            m.initial_state_on_branch(&sample(a, 0.0), 0.3, sep)
+                .unwrap()
+        };
+        // (alpha, asked, branch): outside the band the asked branch gives way, as in a step.
+        for (a, asked, sep) in [
+            (0.4, true, true),
+            (0.4, false, false),
+            (0.3, true, false),
+            (0.5, false, true),
+            (0.6, false, true),
+            (0.1, true, false),
+        ] {
+            let st = at(a, asked);
+            assert_eq!(st.hysteresis_separated(), sep, "alpha {a} asked {asked}");
+            let expect = a + if sep { -0.3 } else { 0.0 };
+            assert!((st.output().value - expect).abs() < 1e-15);
+            // A step from a static point on that branch agrees with the block's own rule.
+            let mut s2 = st;
+            let o = m.step(&mut s2, &sample(a, 0.0), 0.3, 0.01).unwrap();
+            assert_eq!(o.value, st.output().value);
+        }
+        // The default steady branch is what initial_state gives.
+        let d = m.initial_state(&sample(0.4, 0.0), 0.3).unwrap();
+        assert!(!d.hysteresis_separated());
+        assert!(!linear_qs()
+            .initial_state_on_branch(&sample(0.4, 0.0), 0.3, true)
+            .unwrap()
+            .hysteresis_separated());
     }
 
     #[test]

@@ -1,52 +1,75 @@
 //! The extended model as an artefact: the diagnosis's final model expressed as a core model
 //! (`hialpha_core::model::CoefficientModel`), evaluated through the core on every run, and
 //! written as `model.json` and `model.rs` in the form `hialpha identify` writes (the shared
-//! emitter, [`crate::emit::model_rs`]), so the FMU and the C ABI can be built with exactly the
-//! model the report justifies.
+//! emitter, [`crate::emit::model_rs`], which writes the core's blocks as part of that form), so
+//! the FMU and the C ABI can be built with exactly the model the report justifies.
 //!
 //! # From the diagnosis structure to the core form
-//! The engine's model is `C = C_st(a) + C_q(a) q_hat + sum_e T_e(a) z_e(t)` with piecewise-linear
-//! tables on two grids (the static table's own and the coarse grid of the linear tables). The
-//! core artefact puts every table on the union of both grids, which represents each
-//! piecewise-linear table exactly (both clamp at their ends). Then:
+//! The engine's model is `C = C_st(a) + C_q(a) q_hat + sum_e T_e(a) z_e(t)`, then delay and
+//! balance filter, with piecewise-linear tables on two grids (the static table's own and the
+//! coarse grid of the linear tables). The core artefact puts every table on the union of both
+//! grids (plus the nodes named below), which represents each piecewise-linear table exactly
+//! (both clamp at their ends). Then, effect by effect:
 //! - no dynamic finding: the core's quasi-steady model (kind 0), `C_st + C_q q_hat` with
 //!   `C_alpha_dot = 0` (the engine's damping is one table against q_hat);
-//! - a separation lag: the core's Goman-Khrabrov model (kind 1),
+//! - separation_lag: the core's Goman-Khrabrov model (kind 1),
 //!   `tau1 dx/dt + x = x0(a - tau2 c/V da/dt)`, `C = C_st + c_delta (x - x0(a)) + C_q q_hat`,
-//!   with tau1, tau2 in c/V as found and the engine's table T_lag as c_delta. The engine's x0 is a
-//!   logistic; the core's is a table, so the logistic is sampled on the union grid refined to
-//!   [`X0_STEP_DEG`] across its transition (the one approximation of the artefact; the tests bound
-//!   the RMSE difference it makes).
+//!   tau1, tau2 in c/V as found, the engine's table T_lag as c_delta. The engine's x0 is a
+//!   logistic, the core's a table: the logistic is sampled on the grid refined to
+//!   [`X0_STEP_DEG`] across its transition (an approximation; the tests bound its effect);
+//! - time_delay / measurement_dynamics: the core's delay / second-order filter blocks, after
+//!   the dynamics as in the engine's `C_meas = H[C_aero(t - d)]`;
+//! - static_hysteresis: the engine adds `L(a) (b - 1/2)` inside the band
+//!   `[alpha_down, alpha_up]` (b = 1 separated, 0 attached; `L` = d0 + d1 (a - mid)/half) and
+//!   nothing outside it. The core block adds an increment on the separated branch only, so
+//!   the static table becomes `C_st - L/2` inside the band and the block's increment `L`
+//!   inside the band, 0 above it (the core is always separated there). Both steps at the band
+//!   ends are tabulated with nodes [`BAND_EDGE_RAD`] outside them. Initial branch: each run
+//!   starts on the branch the engine's structure starts it on
+//!   (`Structure::hysteresis_initial_branch`, today the branch nearest the first sample:
+//!   separated above the middle of the band), through
+//!   `CoefficientModel::initial_state_on_branch`; static runs are sequences of steady points
+//!   that carry the branch from point to point (each point's steady state on the previous
+//!   point's branch, switched by its alpha), as the engine does;
+//! - control_effect: the engine's `T(a) (delta - centre(a))` is the core's control increment
+//!   `T(a) delta` (a table over alpha x deflection, exact in delta: two deflection nodes at the
+//!   campaign's range widened by [`CONTROL_RANGE_MARGIN`], clamped beyond) with `-T(a)
+//!   centre(a)` moved into the static table, so the increment is 0 at zero deflection. The
+//!   product of two piecewise-linear tables is piecewise quadratic: it is tabulated on the
+//!   grid subdivided [`PRODUCT_SUBDIVISION`] times (an approximation). Column -> index in
+//!   `FlowSample::controls_rad`: `canard_deg` -> 0 (the canard of `AeroModel`), other columns
+//!   the next free index in name order; model.json lists the mapping. The engine's optional
+//!   lag interaction of a control (a product with the separation state) has no core form: it
+//!   is dropped and the model refitted without it (listed under `not_included`);
+//! - condition_effect: the core has no run conditions, so there is one model per level
+//!   (differing in the static table: `C_st + sum_l T_l(a) (1[level = l] - share_l(a))`,
+//!   again a product tabulated on the subdivided grid), the reference level being the default
+//!   model; a numeric condition gets one model per value found in the campaign. Each run is
+//!   evaluated with its level's model;
+//! - second_order_stall: not mapped (see [`omission_reason`]): the model is refitted without
+//!   it and the reason is listed under `core_model.not_included`.
 //!
-//! - a time delay / a measurement dynamics finding: the core's delay block
-//!   (`DelayParams { delay_s }`) / second-order filter block (`FilterParams`), applied after the
-//!   dynamics as in the engine's `C_meas = H[C_aero(t - d)]`. The shared emitter writes
-//!   dynamics only, so these two are added to its text in its own form (constants
-//!   `DELAY_S_F64`, `FILTER_NATURAL_FREQUENCY_HZ_F64`, `FILTER_DAMPING_RATIO_F64` and F32, and
-//!   `.with_delay(..)` / `.with_filter(..)` on the model literal), see [`model_rs`].
-//!
-//! Not expressed (listed in model.json under `core_model.not_included` with the reason):
-//! static hysteresis and control increments (core blocks exist, but their table forms are not
-//! mapped here, and the core's steady state cannot carry a hysteresis branch along a sequence
-//! of static points as the engine does), condition increments (one model per condition level;
-//! model.rs holds one), and the engine's second-order stall (a linear second-order filter of
-//! `(1 - x0(a - tau2 c/V da/dt)) (c0 + c1 u + c2 u^2)`, not the core's ONERA form, which filters
-//! `C_lin - C_st` of alpha with amplitude-dependent coefficients and which the emitter only takes
-//! as an ONERA model fitted by `identify`). The artefact is then the engine's structure without
-//! them, its linear tables refitted on the training runs by the engine, and its own held-out
-//! RMSE is reported beside the engine's final one (report.json key `artifact`).
+//! Whatever is left out, the artefact is then the engine's structure without it, its linear
+//! tables refitted by the engine on the training runs, and its own held-out RMSE is reported
+//! beside the engine's final one (report.json key `artifact`).
 
 use super::engine::Diagnosis;
 use super::prep::Series;
 use super::report::final_model_name;
 use super::search::{Data, Scored};
 use super::structure::{x0_logistic, ConditionCoding, Effect, Structure};
-use crate::emit::model_rs::{render, EmitSet, FORM_DOC};
+use crate::campaign::ConditionValue;
+use crate::emit::model_rs::{
+    render, Blocks, ControlBlock, EmitSet, HysteresisBlock, Levels, BLOCKS_DOC, FORM_DOC,
+};
 use crate::identify::grid::Grid as CoreGrid;
 use crate::identify::tables::{CoefficientTables, Form, LagTables, TableModel};
+use hialpha_core::blocks::control::ControlIncrement;
 use hialpha_core::blocks::delay::DelayParams;
 use hialpha_core::blocks::filter::FilterParams;
+use hialpha_core::blocks::hysteresis::HysteresisParams;
 use hialpha_core::model::CoefficientModel;
+use hialpha_core::table::{Table1, Table2};
 use hialpha_core::FlowSample;
 use serde_json::{json, Value};
 
@@ -54,6 +77,19 @@ const DEG: f64 = std::f64::consts::PI / 180.0;
 
 /// Node spacing (deg) of the x0 table across the logistic's transition (alpha_star +- 6 widths).
 pub const X0_STEP_DEG: f64 = 0.25;
+
+/// Distance (rad) of the node just outside each end of the hysteresis band, where the
+/// engine's increment steps: wide enough for distinct f32 nodes, narrow enough that no sample
+/// falls between (0.00057 deg).
+pub const BAND_EDGE_RAD: f64 = 1e-5;
+
+/// Subdivisions of each grid interval when a table is a product of two piecewise-linear ones
+/// (control centre, condition shares).
+pub const PRODUCT_SUBDIVISION: usize = 4;
+
+/// Deflection axis of a control increment: the campaign's range widened by this share of it
+/// (and by at least 1 deg) on each side.
+pub const CONTROL_RANGE_MARGIN: f64 = 0.5;
 
 /// A finding of the diagnosis that the core artefact does not hold, and why.
 #[derive(Debug, Clone, PartialEq)]
@@ -64,21 +100,37 @@ pub struct Omitted {
     pub reason: String,
 }
 
+/// One level of a run condition: its name and its static table (on the artefact's grid).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Level {
+    /// Level name (as the campaign writes it; numbers in Rust's shortest form).
+    pub name: String,
+    /// Static table of the level.
+    pub c_static: Vec<f64>,
+}
+
 /// The final model in the core's form, with its core-evaluated predictions.
 #[derive(Debug, Clone)]
 pub struct CoreArtifact {
-    /// The table model (one coefficient) the emitter writes.
+    /// The table model (one coefficient) the emitter writes: the default condition level's.
     pub model: TableModel,
     /// The core's pure delay block (s), when the final model has a time delay.
     pub delay_s: Option<f64>,
     /// The core's measurement filter block (natural frequency Hz, damping ratio).
     pub filter: Option<(f64, f64)>,
+    /// Every block (hysteresis, controls, delay, filter) as the emitter writes it.
+    pub blocks: Blocks,
+    /// Control column -> index in `FlowSample::controls_rad`.
+    pub control_columns: Vec<(String, usize)>,
+    /// Condition key and its levels (empty without a condition effect); `levels[default_level]`
+    /// is `model`.
+    pub condition: Option<(String, Vec<Level>, usize)>,
     /// Catalogue names of the findings the core model holds.
     pub included: Vec<String>,
-    /// Findings left out, with the reason.
+    /// Findings (or parts of them) left out, with the reason.
     pub not_included: Vec<Omitted>,
     /// The engine's score of the structure the artefact expresses (the final model itself when
-    /// nothing is left out, else that structure refitted without the omitted findings).
+    /// nothing is left out, else that structure refitted without the omitted parts).
     pub engine_scored: Scored,
     /// Core-evaluated prediction of every run (same order as `Diagnosis::series`).
     pub predictions: Vec<Vec<f64>>,
@@ -88,35 +140,33 @@ pub struct CoreArtifact {
     pub val_mse_core: Vec<f64>,
 }
 
-fn omission_reason(e: &Effect) -> Option<String> {
-    let blocks =
-        "the shared model.rs emitter (train/src/emit) writes no blocks, and this block's table form is not mapped onto the core's here";
+/// Why the artefact cannot hold effect `e` (`None`: it can).
+pub fn omission_reason(e: &Effect) -> Option<String> {
     match e {
-        Effect::SeparationLag { .. } => None,
-        Effect::TimeDelay { .. } | Effect::MeasurementDynamics { .. } => None,
-        Effect::StaticHysteresis { .. } => {
-            Some(format!("{blocks} (core::blocks::hysteresis exists; its steady state cannot carry the branch along a sequence of static points as the diagnosis does)"))
-        }
-        Effect::ControlEffect { .. } => {
-            Some(format!("{blocks} (core::blocks::control exists)"))
-        }
-        Effect::ConditionEffect { coding, .. } => Some(match coding {
-            ConditionCoding::Levels { .. } => {
-                "a condition increment needs one model per condition level; model.rs holds one model".into()
-            }
-            ConditionCoding::Numeric { .. } => {
-                "a numeric condition is not an input of the core model".into()
-            }
-        }),
         Effect::SecondOrderStall { .. } => Some(
-            "the engine's second-order stall filters (1 - x0(a - tau2 c/V da/dt)) times a quadratic in alpha; the core's ONERA form filters C_lin - C_st of alpha (no tau2) with amplitude-dependent coefficients, and the emitter only takes an ONERA model fitted by `identify`, so it is not mapped".into(),
+            "the engine's second-order stall filters (1 - x0(a - tau2 c/V da/dt)) (c0 + c1 u + c2 u^2) through a linear second-order system; the core's ONERA form filters C_lin - C_st of alpha (no tau2) with amplitude-dependent coefficients, and no faithful mapping or ONERA refit is implemented, so the model is refitted without it".into(),
         ),
+        _ => None,
     }
 }
 
-/// The union of the static and coarse grids, refined across the x0 transition; sorted,
-/// nodes closer than 1e-9 rad merged.
-fn union_grid(st: &Structure) -> Vec<f64> {
+/// Nodes of `v` sorted, those closer than 1e-7 rad to the previous one merged (so the f32
+/// tables stay strictly increasing).
+fn sorted_nodes(mut v: Vec<f64>) -> Vec<f64> {
+    v.sort_by(f64::total_cmp);
+    let mut out: Vec<f64> = Vec::with_capacity(v.len());
+    for x in v {
+        if out.last().is_none_or(|l| x - l > 1e-7) {
+            out.push(x);
+        }
+    }
+    out
+}
+
+/// The artefact's grid: the static and coarse grids and the grids of the effects' own tables,
+/// subdivided when a table is a product, refined across the x0 transition, and the nodes
+/// around the hysteresis band's ends.
+fn union_grid(st: &Structure, subdivide: bool) -> Vec<f64> {
     let mut v: Vec<f64> = st
         .c_static
         .grid
@@ -125,111 +175,359 @@ fn union_grid(st: &Structure) -> Vec<f64> {
         .chain(&st.grid.nodes)
         .copied()
         .collect();
-    let (lo, hi) = v
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
-            (a.min(*x), b.max(*x))
-        });
     for e in &st.effects {
-        if let Effect::SeparationLag {
-            alpha_star_rad,
-            width_rad,
-            ..
-        } = e
-        {
-            let a = (alpha_star_rad - 6.0 * width_rad).max(lo);
-            let b = (alpha_star_rad + 6.0 * width_rad).min(hi);
-            let n = ((b - a) / (X0_STEP_DEG * DEG)).ceil().max(0.0) as usize;
-            for k in 0..=n {
-                let x = a + (b - a) * k as f64 / n.max(1) as f64;
-                v.push(x);
+        match e {
+            Effect::ControlEffect { centre, .. } => v.extend(&centre.grid.nodes),
+            Effect::ConditionEffect {
+                coding: ConditionCoding::Levels { shares, .. },
+                ..
+            } => shares.iter().for_each(|s| v.extend(&s.grid.nodes)),
+            _ => {}
+        }
+    }
+    let mut v = sorted_nodes(v);
+    let (lo, hi) = (v[0], v[v.len() - 1]);
+    if subdivide {
+        let mut w = Vec::with_capacity(v.len() * PRODUCT_SUBDIVISION);
+        for p in v.windows(2) {
+            for k in 0..PRODUCT_SUBDIVISION {
+                w.push(p[0] + (p[1] - p[0]) * k as f64 / PRODUCT_SUBDIVISION as f64);
             }
         }
+        w.push(hi);
+        v = w;
     }
-    v.sort_by(f64::total_cmp);
-    let mut out: Vec<f64> = Vec::with_capacity(v.len());
-    for x in v {
-        if out.last().is_none_or(|l| x - l > 1e-9) {
-            out.push(x);
+    for e in &st.effects {
+        match e {
+            Effect::SeparationLag {
+                alpha_star_rad,
+                width_rad,
+                ..
+            } => {
+                let a = (alpha_star_rad - 6.0 * width_rad).max(lo);
+                let b = (alpha_star_rad + 6.0 * width_rad).min(hi);
+                let n = ((b - a) / (X0_STEP_DEG * DEG)).ceil().max(0.0) as usize;
+                for k in 0..=n {
+                    v.push(a + (b - a) * k as f64 / n.max(1) as f64);
+                }
+            }
+            Effect::StaticHysteresis {
+                alpha_up_rad,
+                alpha_down_rad,
+            } => {
+                for x in [
+                    alpha_down_rad - BAND_EDGE_RAD,
+                    *alpha_down_rad,
+                    *alpha_up_rad,
+                    alpha_up_rad + BAND_EDGE_RAD,
+                ] {
+                    // Band nodes win over grid nodes too close to them.
+                    v.retain(|y| (y - x).abs() > 1e-7);
+                    v.push(x);
+                }
+            }
+            _ => {}
         }
     }
-    out
+    sorted_nodes(v)
 }
 
-/// The table model of a structure whose only effects are separation lags (at most one).
-fn table_model(d: &Diagnosis, st: &Structure, theta: &[f64]) -> anyhow::Result<TableModel> {
-    let nodes = union_grid(st);
+/// Index in `FlowSample::controls_rad` of each control column: `canard_deg` 0, the others
+/// the next free index in name order.
+fn control_indices(columns: &[String]) -> anyhow::Result<Vec<(String, usize)>> {
+    let mut sorted: Vec<&String> = columns.iter().collect();
+    sorted.sort();
+    sorted.dedup();
+    let mut out: Vec<(String, usize)> = Vec::new();
+    if sorted.iter().any(|c| c.as_str() == "canard_deg") {
+        out.push(("canard_deg".into(), 0));
+    }
+    let mut next = usize::from(!out.is_empty());
+    for c in sorted.into_iter().filter(|c| c.as_str() != "canard_deg") {
+        out.push((c.clone(), next));
+        next += 1;
+    }
+    anyhow::ensure!(
+        out.len() <= hialpha_core::flow::MAX_CONTROLS,
+        "model artefact: {} control columns, the core takes {}",
+        out.len(),
+        hialpha_core::flow::MAX_CONTROLS
+    );
+    Ok(out)
+}
+
+/// How a run's condition picks its level model.
+#[derive(Debug, Clone)]
+enum LevelRule {
+    /// By level name; unknown names get the default.
+    Names,
+    /// By numeric value (bit-exact), else the default.
+    Values(Vec<f64>),
+}
+
+/// The expressed model: tables, blocks and the condition levels.
+struct Expressed {
+    model: TableModel,
+    blocks: Blocks,
+    control_columns: Vec<(String, usize)>,
+    condition: Option<(String, Vec<Level>, usize, LevelRule)>,
+}
+
+/// The core form of a structure and its solved linear unknowns.
+fn express(d: &Diagnosis, st: &Structure, theta: &[f64]) -> anyhow::Result<Expressed> {
+    let product = st.effects.iter().any(|e| {
+        matches!(
+            e,
+            Effect::ControlEffect { .. } | Effect::ConditionEffect { .. }
+        )
+    });
+    let nodes = union_grid(st, product);
     let layout = st.table_layout();
-    let tab = |label: &str| -> anyhow::Result<Vec<f64>> {
+    let slot = |label: &str| -> anyhow::Result<&[f64]> {
         let (_, start, len) = layout.iter().find(|(n, _, _)| n == label).ok_or_else(|| {
             anyhow::anyhow!("model artefact: no table {label:?} in the structure")
         })?;
-        let v = &theta[*start..start + len];
+        Ok(&theta[*start..start + len])
+    };
+    let tab = |label: &str| -> anyhow::Result<Vec<f64>> {
+        let v = slot(label)?;
         Ok(nodes.iter().map(|a| st.grid.eval(v, *a)).collect())
     };
-    let c_static: Vec<f64> = nodes.iter().map(|a| st.c_static.eval(*a)).collect();
+    let mut c_static: Vec<f64> = nodes.iter().map(|a| st.c_static.eval(*a)).collect();
     let c_q = tab("c_q")?;
-    let lag = st.effects.iter().find_map(|e| match e {
-        Effect::SeparationLag {
-            tau1,
-            tau2,
-            alpha_star_rad,
-            width_rad,
-        } => Some(LagTables {
-            x0: nodes
+    let mut blocks = Blocks {
+        coefficient: d.coefficient.clone(),
+        ..Blocks::default()
+    };
+    let mut lag = None;
+    let mut condition = None;
+    let columns: Vec<String> = st
+        .effects
+        .iter()
+        .filter_map(|e| match e {
+            Effect::ControlEffect { column, .. } => Some(column.clone()),
+            _ => None,
+        })
+        .collect();
+    let control_columns = control_indices(&columns)?;
+    for e in &st.effects {
+        match e {
+            Effect::SeparationLag {
+                tau1,
+                tau2,
+                alpha_star_rad,
+                width_rad,
+            } => {
+                lag = Some(LagTables {
+                    x0: nodes
+                        .iter()
+                        .map(|a| x0_logistic(*a, *alpha_star_rad, *width_rad))
+                        .collect(),
+                    tau1: *tau1,
+                    tau2: *tau2,
+                    alpha_star_rad: *alpha_star_rad,
+                    width_rad: *width_rad,
+                })
+            }
+            Effect::TimeDelay { delay_s } => blocks.delay_s = Some(*delay_s),
+            Effect::MeasurementDynamics {
+                natural_frequency_hz,
+                damping_ratio,
+            } => blocks.filter = Some((*natural_frequency_hz, *damping_ratio)),
+            Effect::StaticHysteresis {
+                alpha_up_rad: up,
+                alpha_down_rad: down,
+            } => {
+                let p = slot("static_hysteresis jump (d0, d1)")?;
+                let mid = 0.5 * (up + down);
+                let half = (0.5 * (up - down)).max(1e-6);
+                let mut inc = Vec::with_capacity(nodes.len());
+                for (a, c) in nodes.iter().zip(c_static.iter_mut()) {
+                    let l = p[0] + p[1] * (a - mid) / half;
+                    if *a >= *down && *a <= *up {
+                        *c -= 0.5 * l;
+                        inc.push(l);
+                    } else {
+                        inc.push(0.0);
+                    }
+                }
+                blocks.hysteresis = Some(HysteresisBlock {
+                    alpha_up_rad: *up,
+                    alpha_down_rad: *down,
+                    increment: inc,
+                });
+            }
+            Effect::ControlEffect { column, centre, .. } => {
+                let t = tab(&format!("control {column} (per rad)"))?;
+                for ((a, c), tv) in nodes.iter().zip(c_static.iter_mut()).zip(&t) {
+                    *c -= tv * centre.eval(*a);
+                }
+                let (mut lo, mut hi) = (0.0f64, 0.0f64);
+                for s in &d.series {
+                    for v in s.controls_rad.get(column).into_iter().flatten() {
+                        lo = lo.min(*v);
+                        hi = hi.max(*v);
+                    }
+                }
+                let m = (CONTROL_RANGE_MARGIN * (hi - lo)).max(DEG);
+                let axis = vec![lo - m, hi + m];
+                let increment = t
+                    .iter()
+                    .flat_map(|tv| [tv * axis[0], tv * axis[1]])
+                    .collect();
+                let index = control_columns
+                    .iter()
+                    .find(|(c, _)| c == column)
+                    .map(|c| c.1)
+                    .unwrap_or(0);
+                blocks.controls.push(ControlBlock {
+                    control_index: index,
+                    deflection_rad: axis,
+                    increment,
+                });
+            }
+            Effect::ConditionEffect { key, coding } => {
+                // filled in after the base static table is complete
+                condition = Some((key.clone(), coding.clone()));
+            }
+            Effect::SecondOrderStall { .. } => {
+                anyhow::bail!("model artefact: second_order_stall has no core form here")
+            }
+        }
+    }
+    let condition = match condition {
+        None => None,
+        Some((
+            key,
+            ConditionCoding::Levels {
+                reference,
+                levels,
+                shares,
+            },
+        )) => {
+            let tables = levels
                 .iter()
-                .map(|a| x0_logistic(*a, *alpha_star_rad, *width_rad))
-                .collect(),
-            tau1: *tau1,
-            tau2: *tau2,
-            alpha_star_rad: *alpha_star_rad,
-            width_rad: *width_rad,
-        }),
-        _ => None,
-    });
+                .map(|l| tab(&format!("condition {key}={l}")))
+                .collect::<anyhow::Result<Vec<_>>>()?;
+            let mut out = Vec::new();
+            for name in std::iter::once(&reference).chain(&levels) {
+                let mut c = c_static.clone();
+                for (j, l) in levels.iter().enumerate() {
+                    let at = if l == name { 1.0 } else { 0.0 };
+                    for ((a, cv), tv) in nodes.iter().zip(c.iter_mut()).zip(&tables[j]) {
+                        *cv += tv * (at - shares[j].eval(*a));
+                    }
+                }
+                out.push(Level {
+                    name: name.clone(),
+                    c_static: c,
+                });
+            }
+            Some((key, out, 0, LevelRule::Names))
+        }
+        Some((key, ConditionCoding::Numeric { mean, scale })) => {
+            let t = tab(&format!("condition {key} (per sd)"))?;
+            let mut values: Vec<f64> = Vec::new();
+            let mut count: Vec<usize> = Vec::new();
+            for (i, s) in d.series.iter().enumerate() {
+                if let Some(ConditionValue::Number(v)) = s.conditions.get(&key) {
+                    let j = match values.iter().position(|x| x.to_bits() == v.to_bits()) {
+                        Some(j) => j,
+                        None => {
+                            values.push(*v);
+                            count.push(0);
+                            values.len() - 1
+                        }
+                    };
+                    count[j] += usize::from(d.train.contains(&i));
+                }
+            }
+            anyhow::ensure!(
+                !values.is_empty(),
+                "model artefact: condition {key:?} has no numeric value in any run"
+            );
+            let mut order: Vec<usize> = (0..values.len()).collect();
+            order.sort_by(|a, b| values[*a].total_cmp(&values[*b]));
+            let values: Vec<f64> = order.iter().map(|&j| values[j]).collect();
+            let count: Vec<usize> = order.iter().map(|&j| count[j]).collect();
+            let default = (0..values.len())
+                .max_by_key(|&j| (count[j], std::cmp::Reverse(j)))
+                .unwrap_or(0);
+            let out = values
+                .iter()
+                .map(|v| Level {
+                    name: format!("{v}"),
+                    c_static: c_static
+                        .iter()
+                        .zip(&t)
+                        .map(|(c, tv)| c + tv * (v - mean) / scale)
+                        .collect(),
+                })
+                .collect();
+            Some((key, out, default, LevelRule::Values(values)))
+        }
+    };
+    if let Some((_, levels, default, _)) = &condition {
+        c_static = levels[*default].c_static.clone();
+    }
     let (form, c_delta) = match &lag {
         Some(_) => (Form::SeparationLag, tab("separation_lag c_delta")?),
         None => (Form::QuasiSteady, Vec::new()),
     };
     let n = nodes.len();
-    Ok(TableModel {
-        form,
-        grid: CoreGrid { nodes },
-        reference_length_m: d.reference_length_m,
-        coefficients: vec![CoefficientTables {
-            name: d.coefficient.clone(),
-            c_static,
-            c_q,
-            c_alpha_dot: if form == Form::QuasiSteady {
-                vec![0.0; n]
-            } else {
-                Vec::new()
-            },
-            c_delta,
-        }],
-        lag,
+    Ok(Expressed {
+        model: TableModel {
+            form,
+            grid: CoreGrid { nodes },
+            reference_length_m: d.reference_length_m,
+            coefficients: vec![CoefficientTables {
+                name: d.coefficient.clone(),
+                c_static,
+                c_q,
+                c_alpha_dot: if form == Form::QuasiSteady {
+                    vec![0.0; n]
+                } else {
+                    Vec::new()
+                },
+                c_delta,
+            }],
+            lag,
+        },
+        blocks,
+        control_columns,
+        condition,
     })
 }
 
-/// The core sample at k of a diagnosis series (q from q_hat = q c / (2 V)).
-fn sample(s: &Series, k: usize) -> FlowSample<f64> {
+/// The core sample at k of a diagnosis series (q from q_hat = q c / (2 V)), its control
+/// deflections at their `controls_rad` indices.
+pub fn sample(s: &Series, k: usize, controls: &[(String, usize)]) -> FlowSample<f64> {
+    let mut c = [0.0; hialpha_core::flow::MAX_CONTROLS];
+    for (col, i) in controls {
+        if let (Some(v), Some(slot)) = (s.controls_rad.get(col), c.get_mut(*i)) {
+            *slot = v[k];
+        }
+    }
     FlowSample {
         alpha_rad: s.alpha_rad[k],
         alpha_dot_rad_s: s.alpha_dot_rad_s[k],
         q_rad_s: 2.0 * s.q_hat[k] / s.c_over_v_s[k],
         airspeed_m_s: s.airspeed_m_s[k],
-        controls_rad: [0.0; 4],
+        controls_rad: c,
     }
 }
 
-/// Simulates a core model over one diagnosis run as a simulator would: a static run is a set
-/// of steady points (the steady state at each sample); a dynamic run starts in the steady
+/// Simulates a core model over one diagnosis run as a simulator would, the hysteresis block
+/// (if any) starting on `separated`: a static run is a sequence of steady points, each on the
+/// previous point's branch switched by its own alpha; a dynamic run starts in the steady
 /// state at its first sample (after the engine's warm-up periods, when the run has them, so
 /// both see the same history) and takes one core step a sample.
 pub fn predict_core(
     m: &CoefficientModel<'_, f64>,
     s: &Series,
     c_m: f64,
+    separated: bool,
+    controls: &[(String, usize)],
 ) -> anyhow::Result<Vec<f64>> {
     let (run, cut) = match &s.warm {
         Some((ext, n)) => (ext.as_ref(), *n),
@@ -239,160 +537,147 @@ pub fn predict_core(
         anyhow::anyhow!("run {} sample {k}: core step: {e:?}", s.id)
     };
     let mut out = Vec::with_capacity(run.len());
-    if run.is_static() {
-        for k in 0..run.len() {
-            let st = m
-                .initial_state(&sample(run, k), c_m)
+    let mut st = m
+        .initial_state_on_branch(&sample(run, 0, controls), c_m, separated)
+        .map_err(|e| err(0, e))?;
+    out.push(st.output().value);
+    for k in 1..run.len() {
+        let smp = sample(run, k, controls);
+        if run.is_static() {
+            st = m
+                .initial_state_on_branch(&smp, c_m, st.hysteresis_separated())
                 .map_err(|e| err(k, e))?;
             out.push(st.output().value);
-        }
-    } else {
-        let mut st = m
-            .initial_state(&sample(run, 0), c_m)
-            .map_err(|e| err(0, e))?;
-        out.push(st.output().value);
-        for k in 1..run.len() {
+        } else {
             let dt = run.t_s[k] - run.t_s[k - 1];
-            let o = m
-                .step(&mut st, &sample(run, k), c_m, dt)
-                .map_err(|e| err(k, e))?;
+            let o = m.step(&mut st, &smp, c_m, dt).map_err(|e| err(k, e))?;
             out.push(o.value);
         }
     }
     Ok(out.split_off(cut))
 }
 
-/// The dynamics with the core's delay and measurement-filter blocks (in the core's order:
-/// dynamics, then delay, then filter, as the engine's `H[C_aero(t - d)]`).
-pub fn with_blocks<'a>(
-    m: CoefficientModel<'a, f64>,
-    delay_s: Option<f64>,
-    filter: Option<(f64, f64)>,
-) -> CoefficientModel<'a, f64> {
-    let m = match delay_s {
-        Some(d) => m.with_delay(DelayParams { delay_s: d }),
-        None => m,
-    };
-    match filter {
-        Some((f, z)) => m.with_filter(FilterParams {
-            natural_frequency_hz: f,
-            damping_ratio: z,
-        }),
-        None => m,
-    }
+/// The core control increments of `b` on `grid`.
+fn control_increments<'a>(
+    grid: &'a [f64],
+    b: &'a Blocks,
+) -> anyhow::Result<Vec<ControlIncrement<'a, f64>>> {
+    b.controls
+        .iter()
+        .map(|c| {
+            let t = Table2::new(grid, &c.deflection_rad, &c.increment)
+                .map_err(|e| anyhow::anyhow!("control table: {e:?}"))?;
+            ControlIncrement::new(c.control_index, t)
+                .ok_or_else(|| anyhow::anyhow!("control index {}", c.control_index))
+        })
+        .collect()
 }
 
-/// Adds the delay and filter blocks to the emitter's text. The shared emitter writes no blocks,
-/// so its output is extended here, in its own form: `DELAY_S_F64`, `FILTER_NATURAL_FREQUENCY_HZ_F64`
-/// and `FILTER_DAMPING_RATIO_F64` (and F32) constants, `use` lines, and `.with_delay(..)` /
-/// `.with_filter(..)` on the coefficient's `CoefficientModel::new(..)` of both float types.
-fn add_blocks(text: &str, coef: &str, a: &CoreArtifact) -> anyhow::Result<String> {
-    if a.delay_s.is_none() && a.filter.is_none() {
-        return Ok(text.to_string());
+/// The dynamics with the blocks, in the core's order (hysteresis, controls, delay, filter: the
+/// engine's `H[C_aero(t - d)]`).
+pub fn with_blocks<'a>(
+    m: CoefficientModel<'a, f64>,
+    grid: &'a [f64],
+    b: &'a Blocks,
+    controls: &'a [ControlIncrement<'a, f64>],
+) -> anyhow::Result<CoefficientModel<'a, f64>> {
+    let mut m = m.with_controls(controls);
+    if let Some(h) = &b.hysteresis {
+        m = m.with_hysteresis(HysteresisParams {
+            alpha_up_rad: h.alpha_up_rad,
+            alpha_down_rad: h.alpha_down_rad,
+            increment: Table1::new(grid, &h.increment)
+                .map_err(|e| anyhow::anyhow!("hysteresis table: {e:?}"))?,
+        });
     }
-    let mut uses = String::new();
-    if a.delay_s.is_some() {
-        uses.push_str("use crate::blocks::delay::DelayParams;\n");
+    if let Some(d) = b.delay_s {
+        m = m.with_delay(DelayParams { delay_s: d });
     }
-    if a.filter.is_some() {
-        uses.push_str("use crate::blocks::filter::FilterParams;\n");
+    if let Some((f, z)) = b.filter {
+        m = m.with_filter(FilterParams {
+            natural_frequency_hz: f,
+            damping_ratio: z,
+        });
     }
-    let anchor = "use crate::model::{CoefficientModel, Dynamics};\n";
-    anyhow::ensure!(
-        text.contains(anchor),
-        "model.rs: the emitter's text has no line {anchor:?}"
-    );
-    let mut out = text.replacen(anchor, &format!("{uses}{anchor}"), 1);
-    for (ty, suffix) in [("f64", "F64"), ("f32", "F32")] {
-        let mut consts = String::new();
-        let num = |v: f64| {
-            if ty == "f32" {
-                format!("{:?}", v as f32)
-            } else {
-                format!("{v:?}")
-            }
-        };
-        if let Some(dl) = a.delay_s {
-            consts.push_str(&format!(
-                "/// Pure time delay (s) of the diagnosis's time_delay finding.\npub const DELAY_S_{suffix}: {ty} = {};\n",
-                num(dl)
-            ));
+    Ok(m)
+}
+
+/// Level index of run `s` (the default when its condition names no level of the list).
+fn level_of(s: &Series, key: &str, levels: &[Level], default: usize, rule: &LevelRule) -> usize {
+    match (rule, s.conditions.get(key)) {
+        (LevelRule::Names, Some(v)) => {
+            let n = super::split::level_name(v);
+            levels.iter().position(|l| l.name == n).unwrap_or(default)
         }
-        if let Some((f, z)) = a.filter {
-            consts.push_str(&format!(
-                "/// Measurement filter natural frequency (Hz) of the diagnosis's measurement_dynamics finding.\npub const FILTER_NATURAL_FREQUENCY_HZ_{suffix}: {ty} = {};\n/// Measurement filter damping ratio.\npub const FILTER_DAMPING_RATIO_{suffix}: {ty} = {};\n",
-                num(f),
-                num(z)
-            ));
-        }
-        let scalar_anchor = format!("pub const REFERENCE_LENGTH_M_{suffix}: {ty} = ");
-        let at = out
-            .find(&scalar_anchor)
-            .and_then(|i| out[i..].find('\n').map(|j| i + j + 1))
-            .ok_or_else(|| {
-                anyhow::anyhow!("model.rs: no {scalar_anchor:?} in the emitter's text")
-            })?;
-        out.insert_str(at, &consts);
-        let mut blocks = String::new();
-        if a.delay_s.is_some() {
-            blocks.push_str(&format!(
-                ".with_delay(DelayParams {{ delay_s: DELAY_S_{suffix} }})"
-            ));
-        }
-        if a.filter.is_some() {
-            blocks.push_str(&format!(
-                ".with_filter(FilterParams {{ natural_frequency_hz: FILTER_NATURAL_FREQUENCY_HZ_{suffix}, damping_ratio: FILTER_DAMPING_RATIO_{suffix} }})"
-            ));
-        }
-        // The coefficient's model literal of this float type: from `coef: Some(CoefficientModel::new(`
-        // to the first line `        }))),` after a `Table1::<ty>` line.
-        let open = format!("        {coef}: Some(CoefficientModel::new(");
-        let mut from = 0;
-        let mut done = false;
-        while let Some(i) = out[from..].find(&open).map(|i| i + from) {
-            let close = "\n        }))),\n";
-            let j = out[i..]
-                .find(close)
-                .map(|j| i + j)
-                .ok_or_else(|| anyhow::anyhow!("model.rs: unclosed model literal of {coef}"))?;
-            if out[i..j].contains(&format!("Table1::<{ty}>")) {
-                out.replace_range(j..j + close.len(), &format!("\n        }})){blocks}),\n"));
-                done = true;
-                break;
-            }
-            from = j;
-        }
-        anyhow::ensure!(
-            done,
-            "model.rs: no {ty} model literal of {coef} in the emitter's text"
-        );
+        (LevelRule::Values(vals), Some(ConditionValue::Number(v))) => vals
+            .iter()
+            .position(|x| x.to_bits() == v.to_bits())
+            .unwrap_or(default),
+        _ => default,
     }
-    Ok(out)
 }
 
 /// Expresses the diagnosis's final model in the core's form and evaluates it through the core.
 pub fn core_artifact(d: &Diagnosis) -> anyhow::Result<CoreArtifact> {
     let fin = &d.final_scored;
-    let mut included = Vec::new();
+    let has_lag = fin
+        .structure
+        .effects
+        .iter()
+        .any(|e| matches!(e, Effect::SeparationLag { .. }));
+    let mut included: Vec<String> = Vec::new();
     let mut not_included = Vec::new();
-    let mut kept = Vec::new();
+    let mut kept: Vec<Effect> = Vec::new();
+    let mut changed = false;
     for e in &fin.structure.effects {
-        match omission_reason(e) {
-            None if !kept.iter().any(|k: &Effect| k.name() == e.name()) => {
-                included.push(e.name().to_string());
-                kept.push(e.clone());
-            }
-            None => not_included.push(Omitted {
-                effect: e.name().into(),
-                reason: "the core model holds one block of each kind".into(),
-            }),
-            Some(reason) => not_included.push(Omitted {
+        if let Some(reason) = omission_reason(e) {
+            not_included.push(Omitted {
                 effect: e.name().into(),
                 reason,
-            }),
+            });
+            changed = true;
+            continue;
         }
+        let dup = kept.iter().any(|k| match (k, e) {
+            (Effect::ControlEffect { column: a, .. }, Effect::ControlEffect { column: b, .. }) => {
+                a == b
+            }
+            (Effect::ControlEffect { .. }, _) => false,
+            _ => k.name() == e.name(),
+        });
+        if dup {
+            not_included.push(Omitted {
+                effect: e.name().into(),
+                reason: "the core model holds one block of each kind (one condition key)".into(),
+            });
+            changed = true;
+            continue;
+        }
+        let e = match e {
+            Effect::ControlEffect {
+                column,
+                centre,
+                lag_interaction: true,
+            } if has_lag => {
+                not_included.push(Omitted {
+                    effect: e.name().into(),
+                    reason: format!("the lag interaction of {column} (a product of the deflection with the separation state x - x0) has no core form; the model is refitted without it"),
+                });
+                changed = true;
+                Effect::ControlEffect {
+                    column: column.clone(),
+                    centre: centre.clone(),
+                    lag_interaction: false,
+                }
+            }
+            _ => e.clone(),
+        };
+        if !included.iter().any(|n| n == e.name()) {
+            included.push(e.name().to_string());
+        }
+        kept.push(e);
     }
-    let engine_scored = if not_included.is_empty() {
+    let engine_scored = if !changed {
         fin.clone()
     } else {
         let st = Structure {
@@ -407,30 +692,46 @@ pub fn core_artifact(d: &Diagnosis) -> anyhow::Result<CoreArtifact> {
         };
         data.score(&st).ok_or_else(|| {
             anyhow::anyhow!(
-                "model artefact: the final model without its omitted findings cannot be solved"
+                "model artefact: the final model without its omitted parts cannot be solved"
             )
         })?
     };
-    let model = table_model(d, &engine_scored.structure, &engine_scored.theta)?;
-    let mut delay_s = None;
-    let mut filter = None;
-    for e in &engine_scored.structure.effects {
-        match e {
-            Effect::TimeDelay { delay_s: v } => delay_s = Some(*v),
-            Effect::MeasurementDynamics {
-                natural_frequency_hz,
-                damping_ratio,
-            } => filter = Some((*natural_frequency_hz, *damping_ratio)),
-            _ => {}
-        }
+    let st = &engine_scored.structure;
+    let ex = express(d, st, &engine_scored.theta)?;
+    // One table model per condition level (the default one is `ex.model`).
+    let models: Vec<TableModel> = match &ex.condition {
+        Some((_, levels, _, _)) => levels
+            .iter()
+            .map(|l| {
+                let mut m = ex.model.clone();
+                m.coefficients[0].c_static = l.c_static.clone();
+                m
+            })
+            .collect(),
+        None => vec![ex.model.clone()],
+    };
+    let grid = &ex.model.grid.nodes;
+    let ctl = control_increments(grid, &ex.blocks)?;
+    let cms = models
+        .iter()
+        .map(|m| with_blocks(m.core_model(0)?, grid, &ex.blocks, &ctl))
+        .collect::<anyhow::Result<Vec<_>>>()?;
+    for cm in &cms {
+        cm.check()
+            .map_err(|e| anyhow::anyhow!("model artefact: the core rejects the model: {e}"))?;
     }
-    let cm = with_blocks(model.core_model(0)?, delay_s, filter);
-    cm.check()
-        .map_err(|e| anyhow::anyhow!("model artefact: the core rejects the model: {e}"))?;
     let predictions = d
         .series
         .iter()
-        .map(|s| predict_core(&cm, s, d.reference_length_m))
+        .map(|s| {
+            let lv = match &ex.condition {
+                Some((key, levels, default, rule)) => level_of(s, key, levels, *default, rule),
+                None => 0,
+            };
+            let run = s.warm.as_ref().map_or(s, |w| w.0.as_ref());
+            let sep = st.hysteresis_initial_branch(run).unwrap_or(false);
+            predict_core(&cms[lv], s, d.reference_length_m, sep, &ex.control_columns)
+        })
         .collect::<anyhow::Result<Vec<_>>>()?;
     let val_mse_core: Vec<f64> = d
         .val
@@ -447,9 +748,12 @@ pub fn core_artifact(d: &Diagnosis) -> anyhow::Result<CoreArtifact> {
     let rmse_validation_core =
         (val_mse_core.iter().sum::<f64>() / val_mse_core.len().max(1) as f64).sqrt();
     Ok(CoreArtifact {
-        model,
-        delay_s,
-        filter,
+        delay_s: ex.blocks.delay_s,
+        filter: ex.blocks.filter,
+        model: ex.model,
+        blocks: ex.blocks,
+        control_columns: ex.control_columns,
+        condition: ex.condition.map(|(k, l, d, _)| (k, l, d)),
         included,
         not_included,
         engine_scored,
@@ -459,6 +763,9 @@ pub fn core_artifact(d: &Diagnosis) -> anyhow::Result<CoreArtifact> {
     })
 }
 
+/// The rule the artefact starts a run's hysteresis branch by (model.json states it).
+pub const INITIAL_BRANCH_RULE: &str = "each run starts on the branch the diagnosis engine starts it on (Structure::hysteresis_initial_branch: today the branch nearest the first sample, separated above the middle of the band), via CoefficientModel::initial_state_on_branch; static runs carry the branch from point to point. A simulator that does not choose gets the core's steady branch (attached inside the band).";
+
 /// The artefact's key in report.json: what the core model holds and its own held-out RMSE
 /// beside the engine's.
 pub fn report_entry(d: &Diagnosis, a: &CoreArtifact) -> Value {
@@ -466,13 +773,23 @@ pub fn report_entry(d: &Diagnosis, a: &CoreArtifact) -> Value {
         "model_kind": kind_name(&a.model),
         "delay_s": a.delay_s,
         "measurement_filter": a.filter.map(|(f, z)| json!({"natural_frequency_hz": f, "damping_ratio": z})),
+        "static_hysteresis": a.blocks.hysteresis.as_ref().map(|h| json!({
+            "alpha_up_rad": h.alpha_up_rad, "alpha_down_rad": h.alpha_down_rad,
+            "initial_branch": INITIAL_BRANCH_RULE,
+        })),
+        "controls_rad": a.control_columns.iter().map(|(c, i)| json!({"column": c, "index": i})).collect::<Vec<_>>(),
+        "condition_levels": a.condition.as_ref().map(|(k, l, def)| json!({
+            "key": k,
+            "levels": l.iter().map(|l| l.name.clone()).collect::<Vec<_>>(),
+            "default": l[*def].name,
+        })),
         "included": a.included,
         "not_included": a.not_included.iter().map(|o| json!({"effect": o.effect, "reason": o.reason})).collect::<Vec<_>>(),
         "rmse_validation_core": a.rmse_validation_core,
         "rmse_validation_engine_final": d.final_scored.rmse_validation,
         "rmse_validation_engine_expressed": a.engine_scored.rmse_validation,
         "rmse_validation_baseline": d.baseline_scored.rmse_validation,
-        "evaluated_by": "hialpha_core::model::CoefficientModel::step on every validation run",
+        "evaluated_by": "hialpha_core::model::CoefficientModel::step on every validation run (static runs: initial_state_on_branch point by point)",
     })
 }
 
@@ -484,8 +801,9 @@ fn kind_name(m: &TableModel) -> &'static str {
 }
 
 /// model.json: the core model's tables in `hialpha identify`'s layout (`alpha_grid_rad`,
-/// `quasi_steady` or `state_space` with `tables`), the diagnosis's view of the final model
-/// (`diagnosis`), and `core_model` (what is included, what is not and why, both RMSEs).
+/// `quasi_steady` or `state_space` with `tables`), the blocks (`blocks`), the condition levels'
+/// static tables, the diagnosis's view of the final model (`diagnosis`), and `core_model` (what
+/// is included, what is not and why, the control columns' indices, both RMSEs).
 pub fn model_json(d: &Diagnosis, a: &CoreArtifact) -> Value {
     let m = &a.model;
     let c = &m.coefficients[0];
@@ -498,6 +816,7 @@ pub fn model_json(d: &Diagnosis, a: &CoreArtifact) -> Value {
         Form::SeparationLag => o.insert("c_delta".into(), json!(c.c_delta)),
     };
     tables.insert(c.name.clone(), Value::Object(o));
+    let b = &a.blocks;
     let mut v = json!({
         "format": "model/1",
         "model": kind_name(m),
@@ -511,6 +830,28 @@ pub fn model_json(d: &Diagnosis, a: &CoreArtifact) -> Value {
         },
         "reference_length_m": d.reference_length_m,
         "alpha_grid_rad": m.grid.nodes,
+        "blocks": {
+            "static_hysteresis": b.hysteresis.as_ref().map(|h| json!({
+                "alpha_up_rad": h.alpha_up_rad,
+                "alpha_down_rad": h.alpha_down_rad,
+                "increment_separated": h.increment,
+                "initial_branch": INITIAL_BRANCH_RULE,
+            })),
+            "controls": b.controls.iter().map(|c| json!({
+                "column": a.control_columns.iter().find(|x| x.1 == c.control_index).map(|x| x.0.clone()),
+                "controls_rad_index": c.control_index,
+                "deflection_rad": c.deflection_rad,
+                "increment_alpha_major": c.increment,
+            })).collect::<Vec<_>>(),
+            "delay_s": b.delay_s,
+            "measurement_filter": b.filter.map(|(f, z)| json!({"natural_frequency_hz": f, "damping_ratio": z})),
+        },
+        "condition_levels": a.condition.as_ref().map(|(k, l, def)| json!({
+            "key": k,
+            "default": l[*def].name,
+            "rule": "a run at a level not listed uses the default level's model",
+            "levels": l.iter().map(|l| json!({"name": l.name, "c_static": l.c_static})).collect::<Vec<_>>(),
+        })),
         "core_model": report_entry(d, a),
         "diagnosis": {
             "final_model": final_model_name(d),
@@ -539,7 +880,8 @@ pub fn model_json(d: &Diagnosis, a: &CoreArtifact) -> Value {
     v
 }
 
-/// model.rs through the shared emitter (the form of `core/src/default_model.rs`).
+/// model.rs through the shared emitter (the form of `core/src/default_model.rs`, with blocks
+/// and condition levels).
 pub fn model_rs(d: &Diagnosis, a: &CoreArtifact) -> anyhow::Result<String> {
     anyhow::ensure!(
         ["cl", "cd", "cm"].contains(&d.coefficient.as_str()),
@@ -573,6 +915,19 @@ pub fn model_rs(d: &Diagnosis, a: &CoreArtifact) -> anyhow::Result<String> {
             }
         ),
     ];
+    for (c, i) in &a.control_columns {
+        header.push(format!("Control column {c} is `controls_rad[{i}]` (rad)."));
+    }
+    if a.blocks.hysteresis.is_some() {
+        header.push(format!("Hysteresis initial branch: {INITIAL_BRANCH_RULE}"));
+    }
+    if let Some((k, l, def)) = &a.condition {
+        header.push(format!(
+            "Condition {k:?}: one model set per level ({}); `AERO_SET_F64` is level {:?}, a level not listed uses it.",
+            l.iter().map(|l| format!("{:?}", l.name)).collect::<Vec<_>>().join(", "),
+            l[*def].name
+        ));
+    }
     for o in &a.not_included {
         header.push(format!("Not included: {} ({}).", o.effect, o.reason));
     }
@@ -584,6 +939,10 @@ pub fn model_rs(d: &Diagnosis, a: &CoreArtifact) -> anyhow::Result<String> {
     header.push("Generated text: do not edit; regenerate with the command that made it.".into());
     header.push(String::new());
     header.extend(FORM_DOC.iter().map(|s| s.to_string()));
+    if !a.blocks.is_empty() {
+        header.push(String::new());
+        header.extend(BLOCKS_DOC.iter().map(|s| s.to_string()));
+    }
     let set = EmitSet {
         name: format!("diagnose {}", d.campaign),
         header,
@@ -593,6 +952,14 @@ pub fn model_rs(d: &Diagnosis, a: &CoreArtifact) -> anyhow::Result<String> {
         ff: Vec::new(),
         rnn: Vec::new(),
         reference_length_m: d.reference_length_m,
+        blocks: vec![a.blocks.clone()],
+        levels: a.condition.as_ref().map(|(k, l, def)| Levels {
+            key: k.clone(),
+            coefficient: d.coefficient.clone(),
+            names: l.iter().map(|l| l.name.clone()).collect(),
+            default: *def,
+            statics: l.iter().map(|l| l.c_static.clone()).collect(),
+        }),
     };
-    add_blocks(&render(&set)?, &d.coefficient, a)
+    render(&set)
 }

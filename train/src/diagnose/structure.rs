@@ -469,6 +469,24 @@ impl Structure {
         out
     }
 
+    /// The hysteresis branch (true: separated) the structure starts run `s` on (`s` as it is
+    /// simulated: the warm-up extension when the run has one), `None` without a hysteresis
+    /// effect. The model artefact starts the core's hysteresis block on this branch, so it
+    /// follows whatever initial-branch rule [`hysteresis_branch`] applies.
+    pub fn hysteresis_initial_branch(&self, s: &Series) -> Option<bool> {
+        self.effects.iter().find_map(|e| match e {
+            Effect::StaticHysteresis {
+                alpha_up_rad,
+                alpha_down_rad,
+            } => Some(
+                hysteresis_branch(&s.alpha_rad, *alpha_up_rad, *alpha_down_rad)
+                    .first()
+                    .is_some_and(|b| *b > 0.5),
+            ),
+            _ => None,
+        })
+    }
+
     /// Whether control effect `e` acts also through the separation lag's state: a control
     /// surface's effectiveness may depend on the separation point, so with a lag it may act
     /// through the lagged flow state (its effectiveness depends on the separation point):

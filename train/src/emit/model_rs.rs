@@ -32,7 +32,95 @@ pub struct EmitSet<'a> {
     pub rnn: Vec<(String, &'a TrainedNarx)>,
     /// Reference length c (m) of the set (used when no table model gives it).
     pub reference_length_m: f64,
+    /// Blocks after the dynamics, per coefficient (`hialpha identify` has none; the
+    /// diagnosis's artefact adds what its findings need). Every kind of that coefficient
+    /// gets them.
+    pub blocks: Vec<Blocks>,
+    /// Condition levels: one more model set per level other than the default, differing in
+    /// the static table of one coefficient (`None` for `hialpha identify`).
+    pub levels: Option<Levels>,
 }
+
+/// Models per level of a run condition the core has no input for: the set itself is the
+/// model at `names[default]`; every other level `i` gets `<COEF>_STATIC_LEVEL<i>` and a set
+/// `AERO_SET_LEVEL<i>_F64` / `_F32` that uses it, found by name with
+/// `aero_set_for_level_f64(name)` (the table `CONDITION_LEVELS` lists them).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Levels {
+    /// Condition key (`surface`, ...).
+    pub key: String,
+    /// Coefficient whose static table depends on the level.
+    pub coefficient: String,
+    /// Level names, in the order of `CONDITION_LEVELS`.
+    pub names: Vec<String>,
+    /// Index of the level the set itself is.
+    pub default: usize,
+    /// Static table of each level on the set's alpha grid (`statics[default]` must be the
+    /// table model's own).
+    pub statics: Vec<Vec<f64>>,
+}
+
+/// The core blocks (`hialpha_core::blocks`) of one coefficient's models, applied in the core's
+/// order: static hysteresis, control increments, pure delay, measurement filter.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Blocks {
+    /// Coefficient (`cl`, `cd`, `cm`).
+    pub coefficient: String,
+    /// Static hysteresis (`HysteresisParams`).
+    pub hysteresis: Option<HysteresisBlock>,
+    /// Control increments (`ControlIncrement`), summed.
+    pub controls: Vec<ControlBlock>,
+    /// Pure time delay (s) (`DelayParams`).
+    pub delay_s: Option<f64>,
+    /// Measurement filter (`FilterParams`): (natural frequency Hz, damping ratio).
+    pub filter: Option<(f64, f64)>,
+}
+
+impl Blocks {
+    /// True when the coefficient gets no block.
+    pub fn is_empty(&self) -> bool {
+        self.hysteresis.is_none()
+            && self.controls.is_empty()
+            && self.delay_s.is_none()
+            && self.filter.is_none()
+    }
+}
+
+/// A static hysteresis block: switching angles and the separated-branch increment, tabulated
+/// on the set's alpha grid (`ALPHA_RAD`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct HysteresisBlock {
+    /// Attached -> separated, alpha rising (rad).
+    pub alpha_up_rad: f64,
+    /// Separated -> attached, alpha falling (rad), <= alpha_up_rad.
+    pub alpha_down_rad: f64,
+    /// Increment on the separated branch at each node of the set's alpha grid.
+    pub increment: Vec<f64>,
+}
+
+/// A control increment block: `dC = T(alpha, delta)` of `controls_rad[control_index]`, a
+/// bilinear table over the set's alpha grid (`ALPHA_RAD`) and its own deflection axis.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ControlBlock {
+    /// Index into `FlowSample::controls_rad` (< MAX_CONTROLS = 4).
+    pub control_index: usize,
+    /// Deflection axis (rad), strictly increasing.
+    pub deflection_rad: Vec<f64>,
+    /// Row-major increments: `increment[i * n_deflection + j] = T(alpha_i, delta_j)`.
+    pub increment: Vec<f64>,
+}
+
+/// The names of block items, added to the header of a model.rs that has blocks (kept apart
+/// from [`FORM_DOC`] so a model without blocks, such as the shipped default, keeps its bytes).
+pub const BLOCKS_DOC: &[&str] = &[
+    "Blocks (after the dynamics, in the core's order): `<COEF>_HYSTERESIS_ALPHA_UP_RAD`,",
+    "`<COEF>_HYSTERESIS_ALPHA_DOWN_RAD` (scalars) and `<COEF>_HYSTERESIS_INCREMENT` (table on",
+    "`ALPHA_RAD`) for `.with_hysteresis(..)`; `<COEF>_CONTROL<k>_DEFLECTION_RAD` and",
+    "`<COEF>_CONTROL<k>_INCREMENT` (row-major over `ALPHA_RAD` x deflection) gathered in",
+    "`<COEF>_CONTROLS: [ControlIncrement; N]` for `.with_controls(..)`; `<COEF>_DELAY_S` for",
+    "`.with_delay(..)`; `<COEF>_FILTER_NATURAL_FREQUENCY_HZ`, `<COEF>_FILTER_DAMPING_RATIO` for",
+    "`.with_filter(..)`.",
+];
 
 /// The documentation of the form, appended to every header (the core's default_model.rs is
 /// such a file, so this is where the form is documented).
@@ -235,6 +323,40 @@ pub fn render(set: &EmitSet) -> anyhow::Result<String> {
         None => None,
     };
 
+    let blocks = check_blocks(set, base_grid.map(|g| g.nodes.len()))?;
+    let levels = match &set.levels {
+        Some(l) => {
+            let upper = COEFS
+                .iter()
+                .find(|c| c.0 == l.coefficient)
+                .map(|c| c.1)
+                .ok_or_else(|| {
+                    anyhow::anyhow!("model.rs: levels of {:?}: only cl, cd, cm", l.coefficient)
+                })?;
+            let g = base_grid
+                .map(|g| g.nodes.len())
+                .ok_or_else(|| anyhow::anyhow!("model.rs: condition levels need a table model"))?;
+            anyhow::ensure!(
+                l.names.len() == l.statics.len() && l.default < l.names.len(),
+                "model.rs: condition {:?}: {} names, {} static tables, default {}",
+                l.key,
+                l.names.len(),
+                l.statics.len(),
+                l.default
+            );
+            anyhow::ensure!(
+                l.statics
+                    .iter()
+                    .all(|v| v.len() == g && v.iter().all(|x| x.is_finite())),
+                "model.rs: condition {:?}: every static table needs {g} finite values",
+                l.key
+            );
+            Some((upper, l))
+        }
+        None => None,
+    };
+    let has_controls = blocks.iter().any(|(_, b)| !b.controls.is_empty());
+
     let mut o = String::new();
     for l in &set.header {
         if l.is_empty() {
@@ -245,6 +367,18 @@ pub fn render(set: &EmitSet) -> anyhow::Result<String> {
     }
     let _ = writeln!(o);
     let _ = writeln!(o, "use crate::aero::{{AeroModelSet, CoefficientSet}};");
+    if has_controls {
+        let _ = writeln!(o, "use crate::blocks::control::ControlIncrement;");
+    }
+    if blocks.iter().any(|(_, b)| b.delay_s.is_some()) {
+        let _ = writeln!(o, "use crate::blocks::delay::DelayParams;");
+    }
+    if blocks.iter().any(|(_, b)| b.filter.is_some()) {
+        let _ = writeln!(o, "use crate::blocks::filter::FilterParams;");
+    }
+    if blocks.iter().any(|(_, b)| b.hysteresis.is_some()) {
+        let _ = writeln!(o, "use crate::blocks::hysteresis::HysteresisParams;");
+    }
     let _ = writeln!(o, "use crate::model::{{CoefficientModel, Dynamics}};");
     if !set.ff.is_empty() || !set.rnn.is_empty() {
         let _ = writeln!(o, "use crate::nn::mlp::Mlp;");
@@ -261,7 +395,9 @@ pub fn render(set: &EmitSet) -> anyhow::Result<String> {
     if set.state_space.is_some() {
         let _ = writeln!(o, "use crate::separation_lag::SeparationLagParams;");
     }
-    if base_grid.is_some() {
+    if has_controls {
+        let _ = writeln!(o, "use crate::table::{{Table1, Table2}};");
+    } else if base_grid.is_some() {
         let _ = writeln!(o, "use crate::table::Table1;");
     }
     let _ = writeln!(o);
@@ -309,6 +445,9 @@ pub fn render(set: &EmitSet) -> anyhow::Result<String> {
                 );
             }
         }
+        for (upper, b) in &blocks {
+            block_scalars(&mut o, upper, b, f32_);
+        }
     }
     let _ = writeln!(o);
     for f32_ in [false, true] {
@@ -334,6 +473,19 @@ pub fn render(set: &EmitSet) -> anyhow::Result<String> {
                 table(&mut o, &format!("{upper}_STATIC"), &c.c_static, f32_);
             }
             table(&mut o, &format!("{upper}_LINEAR"), &c.c_linear, f32_);
+        }
+        for (upper, b) in &blocks {
+            block_tables(&mut o, upper, b, f32_);
+        }
+        if let Some((upper, l)) = &levels {
+            for (i, v) in l
+                .statics
+                .iter()
+                .enumerate()
+                .filter(|(i, _)| *i != l.default)
+            {
+                table(&mut o, &format!("{upper}_STATIC_LEVEL{i}"), v, f32_);
+            }
         }
         for (n, w) in &set.ff {
             let upper = upper_of(n).unwrap_or("X");
@@ -380,96 +532,135 @@ pub fn render(set: &EmitSet) -> anyhow::Result<String> {
         } else {
             String::new()
         };
-        let _ = writeln!(o);
-        let _ = writeln!(o, "/// The identified model set in {ty}.");
-        let _ = writeln!(
-            o,
-            "pub static AERO_SET_{suffix}: AeroModelSet<'static, {ty}> = AeroModelSet {{"
-        );
-        let _ = writeln!(o, "    name: {:?},", set.name);
-        let _ = writeln!(o, "    reference_length_m: REFERENCE_LENGTH_M_{suffix},");
-        let _ = writeln!(o, "    models: [");
-        // One closure per kind: the model of coefficient `upper`, if the kind has one.
-        let kind_qs = |upper: &str| -> Option<String> {
-            set.quasi_steady?;
-            coefs
-                .iter()
-                .find(|c| c.upper == upper && c.c_alpha_dot.is_some())?;
-            Some(format!(
-                "Some(CoefficientModel::new(Dynamics::QuasiSteady(QuasiSteadyParams {{\n            c_static: {},\n            c_q: {},\n            c_alpha_dot: {},\n        }})){x_sep})",
-                t(&format!("{upper}_STATIC")),
-                t(&format!("{upper}_Q")),
-                t(&format!("{upper}_ALPHA_DOT"))
-            ))
-        };
-        let kind_ss = |upper: &str| -> Option<String> {
-            coefs
-                .iter()
-                .find(|c| c.upper == upper && c.c_delta.is_some())?;
-            Some(format!(
-                "Some(CoefficientModel::new(Dynamics::SeparationLag(SeparationLagParams {{\n            x0: {},\n            c_static: {},\n            c_delta: {},\n            c_q: {},\n            tau1: TAU1_{suffix},\n            tau2: TAU2_{suffix},\n        }})))",
-                t("X0"),
-                t(&format!("{upper}_STATIC")),
-                t(&format!("{upper}_DELTA")),
-                t(&format!("{upper}_Q"))
-            ))
-        };
-        let kind_ff = |upper: &str| -> Option<String> {
-            set.ff.iter().find(|(n, _)| upper_of(n) == Some(upper))?;
-            Some(format!(
-                "Some(CoefficientModel::new(Dynamics::FeedForward(&{upper}_FF_{suffix})){x_sep})"
-            ))
-        };
-        let kind_rnn = |upper: &str| -> Option<String> {
-            set.rnn.iter().find(|(n, _)| upper_of(n) == Some(upper))?;
-            Some(format!(
-                "Some(CoefficientModel::new(Dynamics::Recurrent(&{upper}_NARX_{suffix})){x_sep})"
-            ))
-        };
-        let kind_onera = |upper: &str| -> Option<String> {
-            onera.iter().find(|(u, _)| *u == upper)?;
-            let mut v = format!(
-                "Some(CoefficientModel::new(Dynamics::Onera(OneraParams {{\n            c_static: {},\n            c_linear: {},\n",
-                t(&format!("{upper}_STATIC")),
-                t(&format!("{upper}_LINEAR"))
-            );
-            for name in crate::identify::onera::NAMES {
+        let variants: Vec<usize> = std::iter::once(usize::MAX)
+            .chain(
+                levels
+                    .iter()
+                    .flat_map(|(_, l)| (0..l.names.len()).filter(|i| *i != l.default)),
+            )
+            .collect();
+        for variant in variants {
+            let ident = if variant == usize::MAX {
+                "AERO_SET".to_string()
+            } else {
+                format!("AERO_SET_LEVEL{variant}")
+            };
+            let stat = |upper: &str| match &levels {
+                Some((u, _)) if *u == upper && variant != usize::MAX => {
+                    format!("{upper}_STATIC_LEVEL{variant}")
+                }
+                _ => format!("{upper}_STATIC"),
+            };
+            let _ = writeln!(o);
+            if variant == usize::MAX {
+                let _ = writeln!(o, "/// The identified model set in {ty}.");
+            } else if let Some((_, l)) = &levels {
                 let _ = writeln!(
-                    v,
-                    "            {name}: {upper}_ONERA_{}_{suffix},",
-                    name.to_uppercase()
+                    o,
+                    "/// The model set in {ty} at condition {} = {:?}.",
+                    l.key, l.names[variant]
                 );
             }
-            v.push_str(&format!("        }})){x_sep})"));
-            Some(v)
-        };
-        let kinds: [(&KindFn, bool); 5] = [
-            (&kind_qs, set.quasi_steady.is_some()),
-            (&kind_ss, set.state_space.is_some()),
-            (&kind_ff, !set.ff.is_empty()),
-            (&kind_rnn, !set.rnn.is_empty()),
-            (&kind_onera, set.onera.is_some()),
-        ];
-        for (kind, present) in kinds {
-            if !present {
-                o.push_str("    None,\n");
-                continue;
-            }
-            o.push_str("    Some(CoefficientSet {\n");
-            for (lower, upper) in COEFS {
-                match kind(upper) {
-                    Some(m) => {
-                        let _ = writeln!(o, "        {lower}: {m},");
-                    }
-                    None => {
-                        let _ = writeln!(o, "        {lower}: None,");
+            let _ = writeln!(
+                o,
+                "pub static {ident}_{suffix}: AeroModelSet<'static, {ty}> = AeroModelSet {{"
+            );
+            let _ = writeln!(o, "    name: {:?},", set.name);
+            let _ = writeln!(o, "    reference_length_m: REFERENCE_LENGTH_M_{suffix},");
+            let _ = writeln!(o, "    models: [");
+            // One closure per kind: the model of coefficient `upper`, if the kind has one.
+            let blk = |upper: &str| -> String {
+                blocks
+                    .iter()
+                    .find(|(u, _)| *u == upper)
+                    .map(|(_, b)| block_calls(upper, b, ty, suffix))
+                    .unwrap_or_default()
+            };
+            let kind_qs = |upper: &str| -> Option<String> {
+                set.quasi_steady?;
+                coefs
+                    .iter()
+                    .find(|c| c.upper == upper && c.c_alpha_dot.is_some())?;
+                Some(format!(
+                    "Some(CoefficientModel::new(Dynamics::QuasiSteady(QuasiSteadyParams {{\n            c_static: {},\n            c_q: {},\n            c_alpha_dot: {},\n        }})){x_sep}{})",
+                    t(&stat(upper)),
+                    t(&format!("{upper}_Q")),
+                    t(&format!("{upper}_ALPHA_DOT")),
+                    blk(upper)
+                ))
+            };
+            let kind_ss = |upper: &str| -> Option<String> {
+                coefs
+                    .iter()
+                    .find(|c| c.upper == upper && c.c_delta.is_some())?;
+                Some(format!(
+                    "Some(CoefficientModel::new(Dynamics::SeparationLag(SeparationLagParams {{\n            x0: {},\n            c_static: {},\n            c_delta: {},\n            c_q: {},\n            tau1: TAU1_{suffix},\n            tau2: TAU2_{suffix},\n        }})){})",
+                    t("X0"),
+                    t(&stat(upper)),
+                    t(&format!("{upper}_DELTA")),
+                    t(&format!("{upper}_Q")),
+                    blk(upper)
+                ))
+            };
+            let kind_ff = |upper: &str| -> Option<String> {
+                set.ff.iter().find(|(n, _)| upper_of(n) == Some(upper))?;
+                Some(format!(
+                    "Some(CoefficientModel::new(Dynamics::FeedForward(&{upper}_FF_{suffix})){x_sep}{})",
+                    blk(upper)
+                ))
+            };
+            let kind_rnn = |upper: &str| -> Option<String> {
+                set.rnn.iter().find(|(n, _)| upper_of(n) == Some(upper))?;
+                Some(format!(
+                    "Some(CoefficientModel::new(Dynamics::Recurrent(&{upper}_NARX_{suffix})){x_sep}{})",
+                    blk(upper)
+                ))
+            };
+            let kind_onera = |upper: &str| -> Option<String> {
+                onera.iter().find(|(u, _)| *u == upper)?;
+                let mut v = format!(
+                    "Some(CoefficientModel::new(Dynamics::Onera(OneraParams {{\n            c_static: {},\n            c_linear: {},\n",
+                    t(&stat(upper)),
+                    t(&format!("{upper}_LINEAR"))
+                );
+                for name in crate::identify::onera::NAMES {
+                    let _ = writeln!(
+                        v,
+                        "            {name}: {upper}_ONERA_{}_{suffix},",
+                        name.to_uppercase()
+                    );
+                }
+                v.push_str(&format!("        }})){x_sep}{})", blk(upper)));
+                Some(v)
+            };
+            let kinds: [(&KindFn, bool); 5] = [
+                (&kind_qs, set.quasi_steady.is_some()),
+                (&kind_ss, set.state_space.is_some()),
+                (&kind_ff, !set.ff.is_empty()),
+                (&kind_rnn, !set.rnn.is_empty()),
+                (&kind_onera, set.onera.is_some()),
+            ];
+            for (kind, present) in kinds {
+                if !present {
+                    o.push_str("    None,\n");
+                    continue;
+                }
+                o.push_str("    Some(CoefficientSet {\n");
+                for (lower, upper) in COEFS {
+                    match kind(upper) {
+                        Some(m) => {
+                            let _ = writeln!(o, "        {lower}: {m},");
+                        }
+                        None => {
+                            let _ = writeln!(o, "        {lower}: None,");
+                        }
                     }
                 }
+                o.push_str("    }),\n");
             }
-            o.push_str("    }),\n");
+            let _ = writeln!(o, "    ],");
+            let _ = writeln!(o, "}};");
         }
-        let _ = writeln!(o, "    ],");
-        let _ = writeln!(o, "}};");
         let _ = writeln!(o);
         let _ = writeln!(o, "/// The identified model set in {ty}.");
         let _ = writeln!(
@@ -478,6 +669,253 @@ pub fn render(set: &EmitSet) -> anyhow::Result<String> {
         );
         let _ = writeln!(o, "    &AERO_SET_{suffix}");
         let _ = writeln!(o, "}}");
+        if let Some((_, l)) = &levels {
+            let _ = writeln!(o);
+            let _ = writeln!(
+                o,
+                "/// The model set in {ty} at level `level` of condition `CONDITION_KEY` (`None` for a level"
+            );
+            let _ = writeln!(o, "/// not in `CONDITION_LEVELS`).");
+            let _ = writeln!(
+                o,
+                "pub fn aero_set_for_level_{ty}(level: &str) -> Option<&'static AeroModelSet<'static, {ty}>> {{"
+            );
+            let _ = writeln!(o, "    match level {{");
+            for (i, n) in l.names.iter().enumerate() {
+                if i == l.default {
+                    let _ = writeln!(o, "        {n:?} => Some(&AERO_SET_{suffix}),");
+                } else {
+                    let _ = writeln!(o, "        {n:?} => Some(&AERO_SET_LEVEL{i}_{suffix}),");
+                }
+            }
+            let _ = writeln!(o, "        _ => None,");
+            let _ = writeln!(o, "    }}");
+            let _ = writeln!(o, "}}");
+        }
+    }
+    if let Some((_, l)) = &levels {
+        let _ = writeln!(o);
+        let _ = writeln!(o, "/// The run condition the model sets differ in.");
+        let _ = writeln!(o, "pub const CONDITION_KEY: &str = {:?};", l.key);
+        let _ = writeln!(
+            o,
+            "/// Its levels (`aero_set_for_level_f64` / `_f32` give each one's set); the default"
+        );
+        let _ = writeln!(
+            o,
+            "/// set `AERO_SET_F64` is level {:?}.",
+            l.names[l.default]
+        );
+        let _ = writeln!(
+            o,
+            "pub static CONDITION_LEVELS: [&str; {}] = [",
+            l.names.len()
+        );
+        for n in &l.names {
+            let _ = writeln!(o, "    {n:?},");
+        }
+        let _ = writeln!(o, "];");
     }
     Ok(o)
+}
+
+/// Checks the blocks against the set: known coefficients, one entry each, tables that fit the
+/// set's alpha grid (`n_alpha` nodes) and valid parameters. Returns them by upper-case name.
+fn check_blocks<'b>(
+    set: &'b EmitSet,
+    n_alpha: Option<usize>,
+) -> anyhow::Result<Vec<(&'static str, &'b Blocks)>> {
+    let mut out: Vec<(&'static str, &Blocks)> = Vec::new();
+    for b in set.blocks.iter().filter(|b| !b.is_empty()) {
+        let Some(&(_, upper)) = COEFS.iter().find(|c| c.0 == b.coefficient) else {
+            anyhow::bail!(
+                "model.rs: blocks of {:?}: only cl, cd, cm can be emitted",
+                b.coefficient
+            );
+        };
+        if out.iter().any(|(u, _)| *u == upper) {
+            anyhow::bail!("model.rs: two block sets for {:?}", b.coefficient);
+        }
+        let needs_grid = b.hysteresis.is_some() || !b.controls.is_empty();
+        let g = match (needs_grid, n_alpha) {
+            (true, None) => anyhow::bail!(
+                "model.rs: blocks of {:?}: hysteresis and control tables need a table model's alpha grid",
+                b.coefficient
+            ),
+            (_, g) => g.unwrap_or(0),
+        };
+        let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
+        if let Some(h) = &b.hysteresis {
+            anyhow::ensure!(
+                h.alpha_up_rad.is_finite()
+                    && h.alpha_down_rad.is_finite()
+                    && h.alpha_down_rad <= h.alpha_up_rad,
+                "model.rs: hysteresis of {:?}: alpha_down {} must be finite and <= alpha_up {}",
+                b.coefficient,
+                h.alpha_down_rad,
+                h.alpha_up_rad
+            );
+            anyhow::ensure!(
+                h.increment.len() == g && finite(&h.increment),
+                "model.rs: hysteresis of {:?}: increment has {} values (finite), the alpha grid {g}",
+                b.coefficient,
+                h.increment.len()
+            );
+        }
+        for (k, c) in b.controls.iter().enumerate() {
+            anyhow::ensure!(
+                c.control_index < hialpha_core::flow::MAX_CONTROLS,
+                "model.rs: control {k} of {:?}: index {} is not below MAX_CONTROLS",
+                b.coefficient,
+                c.control_index
+            );
+            let axis_ok = c.deflection_rad.len() >= 2
+                && finite(&c.deflection_rad)
+                && c.deflection_rad.windows(2).all(|w| w[1] > w[0]);
+            anyhow::ensure!(
+                axis_ok,
+                "model.rs: control {k} of {:?}: the deflection axis must have >= 2 increasing finite values",
+                b.coefficient
+            );
+            anyhow::ensure!(
+                c.increment.len() == g * c.deflection_rad.len() && finite(&c.increment),
+                "model.rs: control {k} of {:?}: {} increments (finite) for a {g} x {} grid",
+                b.coefficient,
+                c.increment.len(),
+                c.deflection_rad.len()
+            );
+        }
+        if let Some(d) = b.delay_s {
+            anyhow::ensure!(
+                d.is_finite() && d >= 0.0,
+                "model.rs: delay of {:?} must be finite and >= 0, got {d}",
+                b.coefficient
+            );
+        }
+        if let Some((f, z)) = b.filter {
+            anyhow::ensure!(
+                f.is_finite() && f > 0.0 && z.is_finite() && z >= 0.0,
+                "model.rs: filter of {:?}: frequency {f} Hz must be > 0, damping {z} >= 0",
+                b.coefficient
+            );
+        }
+        out.push((upper, b));
+    }
+    Ok(out)
+}
+
+fn block_scalars(o: &mut String, upper: &str, b: &Blocks, f32_: bool) {
+    if let Some(h) = &b.hysteresis {
+        scalar(
+            o,
+            &format!("Static hysteresis of {upper}: attached -> separated, alpha rising (rad)."),
+            &format!("{upper}_HYSTERESIS_ALPHA_UP_RAD"),
+            h.alpha_up_rad,
+            f32_,
+        );
+        scalar(
+            o,
+            &format!("Static hysteresis of {upper}: separated -> attached, alpha falling (rad)."),
+            &format!("{upper}_HYSTERESIS_ALPHA_DOWN_RAD"),
+            h.alpha_down_rad,
+            f32_,
+        );
+    }
+    if let Some(d) = b.delay_s {
+        scalar(
+            o,
+            &format!("Pure time delay of {upper} (s)."),
+            &format!("{upper}_DELAY_S"),
+            d,
+            f32_,
+        );
+    }
+    if let Some((f, z)) = b.filter {
+        scalar(
+            o,
+            &format!("Measurement filter of {upper}: natural frequency (Hz)."),
+            &format!("{upper}_FILTER_NATURAL_FREQUENCY_HZ"),
+            f,
+            f32_,
+        );
+        scalar(
+            o,
+            &format!("Measurement filter of {upper}: damping ratio."),
+            &format!("{upper}_FILTER_DAMPING_RATIO"),
+            z,
+            f32_,
+        );
+    }
+}
+
+fn block_tables(o: &mut String, upper: &str, b: &Blocks, f32_: bool) {
+    let (ty, suffix) = if f32_ { ("f32", "F32") } else { ("f64", "F64") };
+    if let Some(h) = &b.hysteresis {
+        table(
+            o,
+            &format!("{upper}_HYSTERESIS_INCREMENT"),
+            &h.increment,
+            f32_,
+        );
+    }
+    for (k, c) in b.controls.iter().enumerate() {
+        table(
+            o,
+            &format!("{upper}_CONTROL{k}_DEFLECTION_RAD"),
+            &c.deflection_rad,
+            f32_,
+        );
+        table(
+            o,
+            &format!("{upper}_CONTROL{k}_INCREMENT"),
+            &c.increment,
+            f32_,
+        );
+    }
+    if !b.controls.is_empty() {
+        let _ = writeln!(
+            o,
+            "/// Control increments of {upper} (see the module documentation)."
+        );
+        let _ = writeln!(
+            o,
+            "pub static {upper}_CONTROLS_{suffix}: [ControlIncrement<'static, {ty}>; {}] = [",
+            b.controls.len()
+        );
+        for (k, c) in b.controls.iter().enumerate() {
+            let _ = writeln!(
+                o,
+                "    ControlIncrement {{\n        control_index: {},\n        table: Table2::<{ty}>::from_const(&ALPHA_RAD_{suffix}, &{upper}_CONTROL{k}_DEFLECTION_RAD_{suffix}, &{upper}_CONTROL{k}_INCREMENT_{suffix}),\n    }},",
+                c.control_index
+            );
+        }
+        let _ = writeln!(o, "];");
+    }
+}
+
+/// The `.with_*(..)` calls of a coefficient's blocks, in the core's order.
+fn block_calls(upper: &str, b: &Blocks, ty: &str, suffix: &str) -> String {
+    let mut v = String::new();
+    if b.hysteresis.is_some() {
+        let _ = write!(
+            v,
+            "\n        .with_hysteresis(HysteresisParams {{\n            alpha_up_rad: {upper}_HYSTERESIS_ALPHA_UP_RAD_{suffix},\n            alpha_down_rad: {upper}_HYSTERESIS_ALPHA_DOWN_RAD_{suffix},\n            increment: Table1::<{ty}>::from_const(&ALPHA_RAD_{suffix}, &{upper}_HYSTERESIS_INCREMENT_{suffix}),\n        }})"
+        );
+    }
+    if !b.controls.is_empty() {
+        let _ = write!(v, "\n        .with_controls(&{upper}_CONTROLS_{suffix})");
+    }
+    if b.delay_s.is_some() {
+        let _ = write!(
+            v,
+            "\n        .with_delay(DelayParams {{ delay_s: {upper}_DELAY_S_{suffix} }})"
+        );
+    }
+    if b.filter.is_some() {
+        let _ = write!(
+            v,
+            "\n        .with_filter(FilterParams {{\n            natural_frequency_hz: {upper}_FILTER_NATURAL_FREQUENCY_HZ_{suffix},\n            damping_ratio: {upper}_FILTER_DAMPING_RATIO_{suffix},\n        }})"
+        );
+    }
+    v
 }

@@ -550,6 +550,8 @@ fn model_rs_text_with(
             .collect(),
         rnn: id.coefficients.iter().cloned().zip(id.rnn.iter()).collect(),
         reference_length_m: c.reference_length_m,
+        blocks: Vec::new(),
+        levels: None,
     };
     model_rs::render(&set)
 }
