@@ -6,7 +6,7 @@
 //! a finding the core form cannot hold is named in model.json with its reason.
 
 use hialpha_train::campaign::read_campaign;
-use hialpha_train::diagnose::artifact::{core_artifact, CoreArtifact};
+use hialpha_train::diagnose::artifact::{self, core_artifact, CoreArtifact};
 use hialpha_train::diagnose::{diagnose, write_outputs, Diagnosis, Options};
 use serde_json::Value;
 use std::fmt::Write as _;
@@ -17,6 +17,12 @@ use std::process::Command;
 /// the engine's: the only approximation is the logistic x0 sampled as a table (0.25 deg steps
 /// across its transition) and the core's own discretisation of the same lag equation.
 const RMSE_TOLERANCE: f64 = 0.03;
+
+/// The same bound for campaigns whose artefact has no lag (hysteresis, control, condition):
+/// there the only approximations are the products of two tables (control centre, condition
+/// shares) tabulated on a 4-times subdivided grid and the 1e-5 rad ramps at the hysteresis
+/// band's ends; measured (seed 1): hysteresis 4e-16, control 6e-6, condition 5e-5 relative.
+const BLOCK_RMSE_TOLERANCE: f64 = 1e-3;
 
 fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..")
@@ -41,6 +47,10 @@ fn names(d: &Diagnosis) -> Vec<&'static str> {
 
 /// The artefact against the engine and the baseline; its report.json and model.json entries.
 fn check_against_engine(d: &Diagnosis, out: &Path) -> CoreArtifact {
+    check_against_engine_within(d, out, RMSE_TOLERANCE)
+}
+
+fn check_against_engine_within(d: &Diagnosis, out: &Path, tol: f64) -> CoreArtifact {
     let a = core_artifact(d).unwrap();
     let (core, engine, base) = (
         a.rmse_validation_core,
@@ -53,7 +63,7 @@ fn check_against_engine(d: &Diagnosis, out: &Path) -> CoreArtifact {
         names(d)
     );
     assert!(
-        (core - engine).abs() <= RMSE_TOLERANCE * engine,
+        (core - engine).abs() <= tol * engine,
         "core {core} vs engine {engine}"
     );
     assert!(core < 0.75 * base, "core {core} vs baseline {base}");
@@ -87,7 +97,7 @@ fn check_against_engine(d: &Diagnosis, out: &Path) -> CoreArtifact {
 /// Builds `model_rs` into a scratch binary crate that depends on hialpha-core (the file's
 /// `crate::...` paths resolve through `use` lines at the crate root) and runs it over `input`;
 /// returns one prediction a line.
-fn run_compiled(model_rs: &str, kind: usize, coef: &str, input: &str) -> Vec<f64> {
+fn run_compiled(model_rs: &str, kind: usize, coef: &str, levels: bool, input: &str) -> Vec<f64> {
     // One scratch crate at a time: the tests share the target directory (so hialpha-core is
     // compiled once), and a concurrent build would replace this test's binary with another
     // test's model between building and running it.
@@ -107,6 +117,12 @@ fn run_compiled(model_rs: &str, kind: usize, coef: &str, input: &str) -> Vec<f64
     // Same dependency versions as the workspace, and no network.
     std::fs::copy(root().join("Cargo.lock"), d.join("Cargo.lock")).unwrap();
     std::fs::write(d.join("src/model.rs"), model_rs).unwrap();
+    // With condition levels each run names its level; the model set is looked up by it.
+    let set_of = if levels {
+        "generated::aero_set_for_level_f64(level).unwrap()"
+    } else {
+        "generated::aero_set_f64()"
+    };
     let main = format!(
         r#"// model.rs names `crate::aero`, `crate::model`, ...: the crate root provides them.
 #[allow(unused_imports)]
@@ -117,24 +133,31 @@ use hialpha_core::FlowSample;
 #[path = "model.rs"]
 mod generated;
 fn main() {{
-    let set = generated::aero_set_f64();
-    let _: &aero::AeroModelSet<'static, f64> = set;
-    let m: &model::CoefficientModel<'static, f64> = set.models[{kind}].as_ref().unwrap().{coef}.as_ref().unwrap();
-    let c_m = set.reference_length_m;
     let text = std::fs::read_to_string(std::env::args().nth(1).unwrap()).unwrap();
     let mut lines = text.lines();
     while let Some(h) = lines.next() {{
-        let h: Vec<usize> = h.split(' ').map(|v| v.parse().unwrap()).collect();
-        let (is_static, n) = (h[0] == 1, h[1]);
-        let mut st = None;
+        // is_static n initial_branch level
+        let mut h = h.splitn(4, ' ');
+        let is_static = h.next().unwrap() == "1";
+        let n: usize = h.next().unwrap().parse().unwrap();
+        let separated = h.next().unwrap() == "1";
+        #[allow(unused_variables)]
+        let level = h.next().unwrap();
+        let set = {set_of};
+        let _: &aero::AeroModelSet<'static, f64> = set;
+        let m: &model::CoefficientModel<'static, f64> = set.models[{kind}].as_ref().unwrap().{coef}.as_ref().unwrap();
+        let c_m = set.reference_length_m;
+        let mut st: Option<model::CoefficientState<f64>> = None;
         let mut t_prev = 0.0;
         for _ in 0..n {{
             let v: Vec<f64> = lines.next().unwrap().split(' ').map(|x| f64::from_bits(u64::from_str_radix(x, 16).unwrap())).collect();
-            let s = FlowSample {{ alpha_rad: v[1], alpha_dot_rad_s: v[2], q_rad_s: v[3], airspeed_m_s: v[4], controls_rad: [0.0; 4] }};
+            let s = FlowSample {{ alpha_rad: v[1], alpha_dot_rad_s: v[2], q_rad_s: v[3], airspeed_m_s: v[4], controls_rad: [v[5], v[6], v[7], v[8]] }};
             let y = match (&mut st, is_static) {{
                 (Some(x), false) => m.step(x, &s, c_m, v[0] - t_prev).unwrap().value,
-                _ => {{
-                    let x = m.initial_state(&s, c_m).unwrap();
+                (prev, _) => {{
+                    // static points carry the hysteresis branch from point to point
+                    let branch = prev.as_ref().map_or(separated, |p| p.hysteresis_separated());
+                    let x = m.initial_state_on_branch(&s, c_m, branch).unwrap();
                     let y = x.output().value;
                     st = Some(x);
                     y
@@ -187,22 +210,36 @@ fn check_compiled(d: &Diagnosis, a: &CoreArtifact, out: &Path) {
             Some((e, m)) => (e.as_ref(), *m),
             None => (s, 0),
         };
-        let _ = writeln!(input, "{} {}", u8::from(run.is_static()), run.len());
+        let level = match &a.condition {
+            Some((_, l, _)) => l[a.run_level[i]].name.as_str(),
+            None => "-",
+        };
+        let _ = writeln!(
+            input,
+            "{} {} {} {level}",
+            u8::from(run.is_static()),
+            run.len(),
+            u8::from(a.run_initial_branch[i])
+        );
         for k in 0..run.len() {
-            let q = 2.0 * run.q_hat[k] / run.c_over_v_s[k];
+            let f = artifact::sample(run, k, &a.control_columns);
             let v = [
                 run.t_s[k],
-                run.alpha_rad[k],
-                run.alpha_dot_rad_s[k],
-                q,
-                run.airspeed_m_s[k],
+                f.alpha_rad,
+                f.alpha_dot_rad_s,
+                f.q_rad_s,
+                f.airspeed_m_s,
+                f.controls_rad[0],
+                f.controls_rad[1],
+                f.controls_rad[2],
+                f.controls_rad[3],
             ];
             let w: Vec<String> = v.iter().map(|x| format!("{:x}", x.to_bits())).collect();
             let _ = writeln!(input, "{}", w.join(" "));
         }
         cuts.push((i, run.len(), cut));
     }
-    let got = run_compiled(&rs, kind, &d.coefficient, &input);
+    let got = run_compiled(&rs, kind, &d.coefficient, a.condition.is_some(), &input);
     let mut at = 0;
     let mut compared = 0;
     for (i, n, cut) in cuts {
@@ -262,50 +299,93 @@ fn a_delay_is_the_core_delay_block_and_compiles() {
     assert_eq!(a.included, ["time_delay"]);
     assert!(a.delay_s.is_some() && a.not_included.is_empty());
     let rs = std::fs::read_to_string(out.join("model.rs")).unwrap();
-    assert!(rs.contains(".with_delay(DelayParams { delay_s: DELAY_S_F64 })"));
-    assert!(rs.contains(".with_delay(DelayParams { delay_s: DELAY_S_F32 })"));
+    assert!(rs.contains(".with_delay(DelayParams { delay_s: CM_DELAY_S_F64 })"));
+    assert!(rs.contains(".with_delay(DelayParams { delay_s: CM_DELAY_S_F32 })"));
     check_compiled(&d, &a, &out);
 }
 
 #[test]
-fn a_hysteresis_is_named_as_not_included_and_the_rest_is_still_the_core_model() {
+fn a_hysteresis_is_the_core_hysteresis_block_and_compiles() {
     let t = tempfile::tempdir().unwrap();
     let d = generated(t.path(), "static_hysteresis", "1");
-    assert!(names(&d).contains(&"static_hysteresis"), "{:?}", names(&d));
+    assert_eq!(names(&d), ["static_hysteresis"]);
     let out = t.path().join("out");
-    write_outputs(&d, &out).unwrap();
-    let a = core_artifact(&d).unwrap();
-    let m: Value = serde_json::from_slice(&std::fs::read(out.join("model.json")).unwrap()).unwrap();
-    let omitted = m["core_model"]["not_included"].as_array().unwrap();
-    let h = omitted
-        .iter()
-        .find(|o| o["effect"] == "static_hysteresis")
-        .expect("static_hysteresis listed as not included");
-    assert!(h["reason"].as_str().unwrap().contains("emitter"));
-    assert!(!m["core_model"]["included"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .any(|e| e == "static_hysteresis"));
-    let rs = std::fs::read_to_string(out.join("model.rs")).unwrap();
-    assert!(!rs.contains("HysteresisParams") && rs.contains("Not included: static_hysteresis"));
-    // what model.rs holds is the final structure without the hysteresis, refitted; the core
-    // evaluates that structure as the engine does, and it is worse than the final model
+    let a = check_against_engine_within(&d, &out, BLOCK_RMSE_TOLERANCE);
+    assert_eq!(a.included, ["static_hysteresis"]);
+    assert!(a.not_included.is_empty());
+    let h = a.blocks.hysteresis.as_ref().unwrap();
+    let hialpha_train::diagnose::structure::Effect::StaticHysteresis {
+        alpha_up_rad,
+        alpha_down_rad,
+    } = d.findings[0].effect
+    else {
+        unreachable!()
+    };
+    assert_eq!(
+        (h.alpha_up_rad, h.alpha_down_rad),
+        (alpha_up_rad, alpha_down_rad)
+    );
+    // Some validation runs start on the separated branch inside the band, others attached:
+    // both initial branches are exercised (static runs carry theirs point to point).
     assert!(
-        (a.rmse_validation_core - a.engine_scored.rmse_validation).abs()
-            <= RMSE_TOLERANCE * a.engine_scored.rmse_validation,
-        "core {} vs engine's same structure {}",
-        a.rmse_validation_core,
-        a.engine_scored.rmse_validation
+        d.val.iter().any(|&i| a.run_initial_branch[i])
+            || d.train.iter().any(|&i| a.run_initial_branch[i])
     );
-    assert!(a.engine_scored.rmse_validation > d.final_scored.rmse_validation);
-    println!(
-        "hysteresis campaign: findings {:?}, core artefact {:.6e}, engine same structure {:.6e}, engine final {:.6e}",
-        names(&d),
-        a.rmse_validation_core,
-        a.engine_scored.rmse_validation,
-        d.final_scored.rmse_validation
+    let rs = std::fs::read_to_string(out.join("model.rs")).unwrap();
+    assert!(rs.contains(".with_hysteresis(HysteresisParams {"));
+    assert!(rs.contains("alpha_up_rad: CM_HYSTERESIS_ALPHA_UP_RAD_F32,"));
+    let m: Value = serde_json::from_slice(&std::fs::read(out.join("model.json")).unwrap()).unwrap();
+    assert_eq!(
+        m["blocks"]["static_hysteresis"]["alpha_up_rad"].as_f64(),
+        Some(alpha_up_rad)
     );
+    check_compiled(&d, &a, &out);
+}
+
+#[test]
+fn a_control_effect_is_the_core_control_block_and_compiles() {
+    let t = tempfile::tempdir().unwrap();
+    let d = generated(t.path(), "control_effect", "1");
+    assert_eq!(names(&d), ["control_effect"]);
+    let out = t.path().join("out");
+    let a = check_against_engine_within(&d, &out, BLOCK_RMSE_TOLERANCE);
+    assert_eq!(a.included, ["control_effect"]);
+    assert!(a.not_included.is_empty());
+    assert_eq!(a.control_columns, [("canard_deg".to_string(), 0)]);
+    let m: Value = serde_json::from_slice(&std::fs::read(out.join("model.json")).unwrap()).unwrap();
+    assert_eq!(m["blocks"]["controls"][0]["column"], "canard_deg");
+    assert_eq!(m["blocks"]["controls"][0]["controls_rad_index"], 0);
+    let rs = std::fs::read_to_string(out.join("model.rs")).unwrap();
+    assert!(rs.contains(".with_controls(&CM_CONTROLS_F64)"));
+    assert!(rs.contains("Control column canard_deg is `controls_rad[0]`"));
+    check_compiled(&d, &a, &out);
+}
+
+#[test]
+fn a_condition_effect_is_one_model_per_level_and_compiles() {
+    let t = tempfile::tempdir().unwrap();
+    let d = generated(t.path(), "condition_effect", "1");
+    assert_eq!(names(&d), ["condition_effect"]);
+    let out = t.path().join("out");
+    let a = check_against_engine_within(&d, &out, BLOCK_RMSE_TOLERANCE);
+    assert_eq!(a.included, ["condition_effect"]);
+    let (key, levels, default) = a.condition.as_ref().unwrap();
+    assert!(levels.len() >= 2);
+    // the validation runs use more than one level's model
+    let mut used: Vec<usize> = d.val.iter().map(|&i| a.run_level[i]).collect();
+    used.sort();
+    used.dedup();
+    assert!(used.len() >= 2, "validation levels {used:?}");
+    let m: Value = serde_json::from_slice(&std::fs::read(out.join("model.json")).unwrap()).unwrap();
+    assert_eq!(m["condition_levels"]["key"], key.as_str());
+    assert_eq!(
+        m["condition_levels"]["default"],
+        levels[*default].name.as_str()
+    );
+    let rs = std::fs::read_to_string(out.join("model.rs")).unwrap();
+    assert!(rs.contains("pub static CONDITION_LEVELS: [&str;"));
+    assert!(rs.contains("pub fn aero_set_for_level_f32(level: &str)"));
+    check_compiled(&d, &a, &out);
 }
 
 #[test]
@@ -318,9 +398,9 @@ fn a_balance_filter_is_the_core_filter_block_and_compiles() {
     assert_eq!(a.included, ["measurement_dynamics"]);
     assert!(a.filter.is_some() && a.not_included.is_empty());
     let rs = std::fs::read_to_string(out.join("model.rs")).unwrap();
-    assert!(rs.contains(
-        ".with_filter(FilterParams { natural_frequency_hz: FILTER_NATURAL_FREQUENCY_HZ_F64"
-    ));
+    assert!(rs.contains(".with_filter(FilterParams {"));
+    assert!(rs.contains("natural_frequency_hz: CM_FILTER_NATURAL_FREQUENCY_HZ_F64,"));
+    assert!(rs.contains("damping_ratio: CM_FILTER_DAMPING_RATIO_F32,"));
     check_compiled(&d, &a, &out);
 }
 
@@ -362,13 +442,18 @@ fn measured_osu_artefact_against_the_engine() {
             d.final_scored.rmse_validation,
             d.baseline_scored.rmse_validation
         );
-        let named: Vec<&str> = a
+        let mut named: Vec<&str> = a
             .included
             .iter()
             .map(String::as_str)
             .chain(a.not_included.iter().map(|o| o.effect.as_str()))
             .collect();
-        assert_eq!(named, names(&d), "{label}");
+        named.sort();
+        named.dedup();
+        let mut found = names(&d);
+        found.sort();
+        found.dedup();
+        assert_eq!(named, found, "{label}");
         assert!(
             (a.rmse_validation_core - a.engine_scored.rmse_validation).abs()
                 <= RMSE_TOLERANCE * a.engine_scored.rmse_validation,
@@ -386,10 +471,49 @@ fn measured_osu_artefact_against_the_engine() {
             );
         }
         if label == "all runs" {
-            assert!(a
-                .not_included
-                .iter()
-                .any(|o| o.effect == "condition_effect"));
+            // the roughness is a model per surface level
+            assert!(a.included.iter().any(|e| e == "condition_effect"));
+            let (key, levels, _) = a.condition.as_ref().unwrap();
+            assert_eq!(key, "surface");
+            assert!(levels.len() >= 2);
         }
     }
+}
+
+/// The engine's second-order stall has no core form here (see `artifact::omission_reason`):
+/// it is listed as not included, the artefact is the final structure without it, refitted,
+/// and the core evaluates that structure as the engine does. Its held-out RMSE is then far
+/// from the engine's final one (measured, seed 1: 6.58e-3 against 3.23e-3; baseline 6.12e-3).
+#[test]
+fn a_second_order_stall_is_named_as_not_included() {
+    let t = tempfile::tempdir().unwrap();
+    let d = generated(t.path(), "second_order_stall", "1");
+    assert!(names(&d).contains(&"second_order_stall"), "{:?}", names(&d));
+    let out = t.path().join("out");
+    write_outputs(&d, &out).unwrap();
+    let a = core_artifact(&d).unwrap();
+    let m: Value = serde_json::from_slice(&std::fs::read(out.join("model.json")).unwrap()).unwrap();
+    let omitted = m["core_model"]["not_included"].as_array().unwrap();
+    assert!(omitted
+        .iter()
+        .any(|o| o["effect"] == "second_order_stall"
+            && o["reason"].as_str().unwrap().contains("ONERA")));
+    let rs = std::fs::read_to_string(out.join("model.rs")).unwrap();
+    assert!(rs.contains("Not included: second_order_stall"));
+    assert!(
+        (a.rmse_validation_core - a.engine_scored.rmse_validation).abs()
+            <= RMSE_TOLERANCE * a.engine_scored.rmse_validation,
+        "core {} vs engine's same structure {}",
+        a.rmse_validation_core,
+        a.engine_scored.rmse_validation
+    );
+    assert!(a.engine_scored.rmse_validation > d.final_scored.rmse_validation);
+    println!(
+        "second-order stall campaign: findings {:?}, core artefact {:.6e}, engine same structure {:.6e}, engine final {:.6e}, baseline {:.6e}",
+        names(&d),
+        a.rmse_validation_core,
+        a.engine_scored.rmse_validation,
+        d.final_scored.rmse_validation,
+        d.baseline_scored.rmse_validation
+    );
 }

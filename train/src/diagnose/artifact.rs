@@ -134,6 +134,10 @@ pub struct CoreArtifact {
     pub engine_scored: Scored,
     /// Core-evaluated prediction of every run (same order as `Diagnosis::series`).
     pub predictions: Vec<Vec<f64>>,
+    /// Condition level (index into `condition`'s levels, 0 without) each run was evaluated with.
+    pub run_level: Vec<usize>,
+    /// Hysteresis branch (true: separated) each run started on (false without hysteresis).
+    pub run_initial_branch: Vec<bool>,
     /// Held-out RMSE of the core predictions: sqrt(mean over validation runs of each run's MSE).
     pub rmse_validation_core: f64,
     /// Per-validation-run MSE of the core predictions, in `Diagnosis::val` order.
@@ -720,17 +724,34 @@ pub fn core_artifact(d: &Diagnosis) -> anyhow::Result<CoreArtifact> {
         cm.check()
             .map_err(|e| anyhow::anyhow!("model artefact: the core rejects the model: {e}"))?;
     }
-    let predictions = d
+    let run_level: Vec<usize> = d
+        .series
+        .iter()
+        .map(|s| match &ex.condition {
+            Some((key, levels, default, rule)) => level_of(s, key, levels, *default, rule),
+            None => 0,
+        })
+        .collect();
+    let run_initial_branch: Vec<bool> = d
         .series
         .iter()
         .map(|s| {
-            let lv = match &ex.condition {
-                Some((key, levels, default, rule)) => level_of(s, key, levels, *default, rule),
-                None => 0,
-            };
             let run = s.warm.as_ref().map_or(s, |w| w.0.as_ref());
-            let sep = st.hysteresis_initial_branch(run).unwrap_or(false);
-            predict_core(&cms[lv], s, d.reference_length_m, sep, &ex.control_columns)
+            st.hysteresis_initial_branch(run).unwrap_or(false)
+        })
+        .collect();
+    let predictions = d
+        .series
+        .iter()
+        .enumerate()
+        .map(|(i, s)| {
+            predict_core(
+                &cms[run_level[i]],
+                s,
+                d.reference_length_m,
+                run_initial_branch[i],
+                &ex.control_columns,
+            )
         })
         .collect::<anyhow::Result<Vec<_>>>()?;
     let val_mse_core: Vec<f64> = d
@@ -758,6 +779,8 @@ pub fn core_artifact(d: &Diagnosis) -> anyhow::Result<CoreArtifact> {
         not_included,
         engine_scored,
         predictions,
+        run_level,
+        run_initial_branch,
         rmse_validation_core,
         val_mse_core,
     })
