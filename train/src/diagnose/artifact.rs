@@ -246,10 +246,9 @@ fn control_indices(columns: &[String]) -> anyhow::Result<Vec<(String, usize)>> {
     if sorted.iter().any(|c| c.as_str() == "canard_deg") {
         out.push(("canard_deg".into(), 0));
     }
-    let mut next = usize::from(!out.is_empty());
-    for c in sorted.into_iter().filter(|c| c.as_str() != "canard_deg") {
-        out.push((c.clone(), next));
-        next += 1;
+    let first = usize::from(!out.is_empty());
+    for (i, c) in (first..).zip(sorted.into_iter().filter(|c| c.as_str() != "canard_deg")) {
+        out.push((c.clone(), i));
     }
     anyhow::ensure!(
         out.len() <= hialpha_core::flow::MAX_CONTROLS,
