@@ -198,10 +198,7 @@ fn main() {{
 /// The compiled model.rs against the tool's core predictions on the validation runs.
 fn check_compiled(d: &Diagnosis, a: &CoreArtifact, out: &Path) {
     let rs = std::fs::read_to_string(out.join("model.rs")).unwrap();
-    let kind = match a.model.form {
-        hialpha_train::identify::tables::Form::QuasiSteady => 0,
-        hialpha_train::identify::tables::Form::SeparationLag => 1,
-    };
+    let kind = artifact::kind_index(a);
     let mut input = String::new();
     let mut cuts = Vec::new();
     for &i in &d.val {
@@ -480,40 +477,37 @@ fn measured_osu_artefact_against_the_engine() {
     }
 }
 
-/// The engine's second-order stall has no core form here (see `artifact::omission_reason`):
-/// it is listed as not included, the artefact is the final structure without it, refitted,
-/// and the core evaluates that structure as the engine does. Its held-out RMSE is then far
-/// from the engine's final one (measured, seed 1: 6.58e-3 against 3.23e-3; baseline 6.12e-3).
+/// Largest ratio of the ONERA artefact's held-out RMSE to the engine's on the second-order
+/// stall campaign. The core's ONERA form is not the engine's: its damping is one constant
+/// (`s + sigma`) where the engine has a table `C_q(alpha)`, it has no convective delay tau2, and
+/// its stall part's coefficients depend on the amplitude; so the refit cannot reproduce the
+/// engine and the bound is what was measured (seed 1: 3.54e-3 against 3.23e-3, ratio 1.094)
+/// with some margin, still far below the baseline (6.12e-3).
+const ONERA_RMSE_RATIO: f64 = 1.15;
+
+/// The engine's second-order stall becomes the core's ONERA model (kind 4), refitted through
+/// the core step on the training runs; the compiled model.rs reproduces it.
 #[test]
-fn a_second_order_stall_is_named_as_not_included() {
+fn a_second_order_stall_is_a_refitted_onera_model_and_compiles() {
     let t = tempfile::tempdir().unwrap();
     let d = generated(t.path(), "second_order_stall", "1");
-    assert!(names(&d).contains(&"second_order_stall"), "{:?}", names(&d));
+    assert_eq!(names(&d), ["second_order_stall"]);
     let out = t.path().join("out");
-    write_outputs(&d, &out).unwrap();
-    let a = core_artifact(&d).unwrap();
+    let a = check_against_engine_within(&d, &out, ONERA_RMSE_RATIO - 1.0);
+    assert_eq!(a.included, ["second_order_stall"]);
+    assert!(a.onera.is_some() && a.not_included.is_empty());
+    assert_eq!(artifact::kind_index(&a), 4);
     let m: Value = serde_json::from_slice(&std::fs::read(out.join("model.json")).unwrap()).unwrap();
-    let omitted = m["core_model"]["not_included"].as_array().unwrap();
-    assert!(omitted
-        .iter()
-        .any(|o| o["effect"] == "second_order_stall"
-            && o["reason"].as_str().unwrap().contains("ONERA")));
+    assert_eq!(m["model"], "onera");
+    assert!(m["onera"]["parameters"]["r0"].as_f64().unwrap().is_finite());
     let rs = std::fs::read_to_string(out.join("model.rs")).unwrap();
-    assert!(rs.contains("Not included: second_order_stall"));
-    assert!(
-        (a.rmse_validation_core - a.engine_scored.rmse_validation).abs()
-            <= RMSE_TOLERANCE * a.engine_scored.rmse_validation,
-        "core {} vs engine's same structure {}",
-        a.rmse_validation_core,
-        a.engine_scored.rmse_validation
-    );
-    assert!(a.engine_scored.rmse_validation > d.final_scored.rmse_validation);
+    assert!(rs.contains("Dynamics::Onera(OneraParams {"));
     println!(
-        "second-order stall campaign: findings {:?}, core artefact {:.6e}, engine same structure {:.6e}, engine final {:.6e}, baseline {:.6e}",
-        names(&d),
+        "second-order stall campaign: ONERA artefact {:.6e}, engine final {:.6e} (ratio {:.4}), baseline {:.6e}",
         a.rmse_validation_core,
-        a.engine_scored.rmse_validation,
         d.final_scored.rmse_validation,
+        a.rmse_validation_core / d.final_scored.rmse_validation,
         d.baseline_scored.rmse_validation
     );
+    check_compiled(&d, &a, &out);
 }

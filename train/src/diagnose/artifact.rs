@@ -46,8 +46,20 @@
 //!   again a product tabulated on the subdivided grid), the reference level being the default
 //!   model; a numeric condition gets one model per value found in the campaign. Each run is
 //!   evaluated with its level's model;
-//! - second_order_stall: not mapped (see [`omission_reason`]): the model is refitted without
-//!   it and the reason is listed under `core_model.not_included`.
+//! - second_order_stall: the engine's form (a linear second-order filter, time scale tau and
+//!   damping zeta in c/V, of `D_u = (1 - x0(a - tau2 c/V da/dt)) (c0 + c1 u + c2 u^2)`, adding
+//!   `y - D`) is not the core's ONERA form, so the core's ONERA model (kind 4) is fitted
+//!   instead: `C_st` the artefact's static table (which holds the steady stall increment D),
+//!   `C_lin = C_st - D` (so `dC = -D` and the stall part `C2` plays the engine's `y`), and
+//!   the eight scalars fitted by identification's output-error Levenberg-Marquardt through the
+//!   core step ([`crate::identify::onera::identify`]) on the dynamic training runs, its first
+//!   start the engine's time scale (a critically damped stall part of rate 1/(2 tau) in
+//!   reduced time). ONERA's damping is a constant (`s + sigma`) where the engine has
+//!   `C_q(alpha)`, it has no tau2, and its coefficients depend on the amplitude, so it is a
+//!   refit, not a copy: its held-out RMSE is reported beside the engine's. The fit sees the
+//!   dynamics alone (blocks, if any, are added after it). Not with a separation lag (the core
+//!   model has one dynamics) or a condition effect (no ONERA refit per level): then it is
+//!   left out (see [`omission_reason`]).
 //!
 //! Whatever is left out, the artefact is then the engine's structure without it, its linear
 //! tables refitted by the engine on the training runs, and its own held-out RMSE is reported
@@ -57,12 +69,13 @@ use super::engine::Diagnosis;
 use super::prep::Series;
 use super::report::final_model_name;
 use super::search::{Data, Scored};
-use super::structure::{x0_logistic, ConditionCoding, Effect, Structure};
+use super::structure::{x0_logistic, ConditionCoding, Effect, Structure, STALL_POLY_SCALE_RAD};
 use crate::campaign::ConditionValue;
 use crate::emit::model_rs::{
     render, Blocks, ControlBlock, EmitSet, HysteresisBlock, Levels, BLOCKS_DOC, FORM_DOC,
 };
 use crate::identify::grid::Grid as CoreGrid;
+use crate::identify::onera::OneraModel;
 use crate::identify::tables::{CoefficientTables, Form, LagTables, TableModel};
 use hialpha_core::blocks::control::ControlIncrement;
 use hialpha_core::blocks::delay::DelayParams;
@@ -112,8 +125,13 @@ pub struct Level {
 /// The final model in the core's form, with its core-evaluated predictions.
 #[derive(Debug, Clone)]
 pub struct CoreArtifact {
-    /// The table model (one coefficient) the emitter writes: the default condition level's.
+    /// The table model (one coefficient) the emitter writes: the default condition level's
+    /// (with a second-order stall: its static table and grid, and the damping table ONERA
+    /// does not hold).
     pub model: TableModel,
+    /// With a second-order stall: the core's ONERA model (kind 4) refitted on the training
+    /// runs, which model.rs then holds instead of `model`.
+    pub onera: Option<OneraModel>,
     /// The core's pure delay block (s), when the final model has a time delay.
     pub delay_s: Option<f64>,
     /// The core's measurement filter block (natural frequency Hz, damping ratio).
@@ -145,11 +163,17 @@ pub struct CoreArtifact {
 }
 
 /// Why the artefact cannot hold effect `e` (`None`: it can).
-pub fn omission_reason(e: &Effect) -> Option<String> {
+pub fn omission_reason(e: &Effect, st: &Structure) -> Option<String> {
+    let has = |f: fn(&Effect) -> bool| st.effects.iter().any(f);
     match e {
-        Effect::SecondOrderStall { .. } => Some(
-            "the engine's second-order stall filters (1 - x0(a - tau2 c/V da/dt)) (c0 + c1 u + c2 u^2) through a linear second-order system; the core's ONERA form filters C_lin - C_st of alpha (no tau2) with amplitude-dependent coefficients, and no faithful mapping or ONERA refit is implemented, so the model is refitted without it".into(),
-        ),
+        Effect::SecondOrderStall { .. }
+            if has(|e| matches!(e, Effect::SeparationLag { .. })) =>
+        {
+            Some("the core model has one dynamics and holds the separation lag; the second-order stall (to be refitted as the core's ONERA model) is left out and the model refitted without it".into())
+        }
+        Effect::SecondOrderStall { .. } if has(|e| matches!(e, Effect::ConditionEffect { .. })) => {
+            Some("an ONERA refit per condition level is not implemented: the model is refitted without the second-order stall".into())
+        }
         _ => None,
     }
 }
@@ -204,6 +228,11 @@ fn union_grid(st: &Structure, subdivide: bool) -> Vec<f64> {
     for e in &st.effects {
         match e {
             Effect::SeparationLag {
+                alpha_star_rad,
+                width_rad,
+                ..
+            }
+            | Effect::SecondOrderStall {
                 alpha_star_rad,
                 width_rad,
                 ..
@@ -274,6 +303,9 @@ struct Expressed {
     blocks: Blocks,
     control_columns: Vec<(String, usize)>,
     condition: Option<(String, Vec<Level>, usize, LevelRule)>,
+    /// Second-order stall: the engine's steady stall increment D(alpha) on the grid (the
+    /// static table holds it), its lag tables for the ONERA fit.
+    stall: Option<(Vec<f64>, LagTables)>,
 }
 
 /// The core form of a structure and its solved linear unknowns.
@@ -304,6 +336,7 @@ fn express(d: &Diagnosis, st: &Structure, theta: &[f64]) -> anyhow::Result<Expre
     };
     let mut lag = None;
     let mut condition = None;
+    let mut stall = None;
     let columns: Vec<String> = st
         .effects
         .iter()
@@ -393,8 +426,38 @@ fn express(d: &Diagnosis, st: &Structure, theta: &[f64]) -> anyhow::Result<Expre
                 // filled in after the base static table is complete
                 condition = Some((key.clone(), coding.clone()));
             }
-            Effect::SecondOrderStall { .. } => {
-                anyhow::bail!("model artefact: second_order_stall has no core form here")
+            Effect::SecondOrderStall {
+                tau,
+                zeta: _,
+                tau2,
+                alpha_star_rad,
+                width_rad,
+            } => {
+                let p = slot("second_order_stall dC (c0, c1, c2)")?;
+                let x0: Vec<f64> = nodes
+                    .iter()
+                    .map(|a| x0_logistic(*a, *alpha_star_rad, *width_rad))
+                    .collect();
+                let poly: Vec<f64> = nodes
+                    .iter()
+                    .map(|a| {
+                        let u = (a - alpha_star_rad) / STALL_POLY_SCALE_RAD;
+                        p[0] + p[1] * u + p[2] * u * u
+                    })
+                    .collect();
+                let dc: Vec<f64> = poly.iter().zip(&x0).map(|(q, x)| (1.0 - x) * q).collect();
+                stall = Some((
+                    dc,
+                    LagTables {
+                        x0,
+                        // the ONERA fit's first start is a critically damped stall part of
+                        // rate 1 / tau1 in reduced time 2Vt/c: the engine's 1 / (2 tau)
+                        tau1: 2.0 * tau,
+                        tau2: *tau2,
+                        alpha_star_rad: *alpha_star_rad,
+                        width_rad: *width_rad,
+                    },
+                ));
             }
         }
     }
@@ -499,7 +562,72 @@ fn express(d: &Diagnosis, st: &Structure, theta: &[f64]) -> anyhow::Result<Expre
         blocks,
         control_columns,
         condition,
+        stall,
     })
+}
+
+/// A diagnosis run as identification's series (the warm-up extension when it has one), with
+/// the same alpha rate and pitch rate the artefact's core evaluation uses.
+fn identify_series(s: &Series) -> crate::identify::data::Series {
+    let run = s.warm.as_ref().map_or(s, |w| w.0.as_ref());
+    crate::identify::data::Series {
+        run: run.index,
+        id: run.id.clone(),
+        t_s: run.t_s.clone(),
+        alpha_rad: run.alpha_rad.clone(),
+        alpha_dot_rad_s: run.alpha_dot_rad_s.clone(),
+        q_rad_s: (0..run.len())
+            .map(|k| 2.0 * run.q_hat[k] / run.c_over_v_s[k])
+            .collect(),
+        airspeed_m_s: run.airspeed_m_s.clone(),
+        y: vec![run.y.clone()],
+    }
+}
+
+/// The core's ONERA model fitted (identification's output-error Levenberg-Marquardt through the
+/// core step, [`crate::identify::onera::identify`]) on the dynamic training runs, with the
+/// static table of `m` and the attached-flow curve `C_lin = C_st - D` (the engine's stall
+/// increment removed), so `dC = C_lin - C_st = -D` drives the stall part as the engine's
+/// filtered `D` does.
+fn fit_onera(
+    d: &Diagnosis,
+    m: &TableModel,
+    dc: &[f64],
+    lag: &LagTables,
+) -> anyhow::Result<OneraModel> {
+    let mut ss = m.clone();
+    ss.form = Form::SeparationLag;
+    let c = &mut ss.coefficients[0];
+    // identify's C_lin = C_st + c_delta (1 - x0): c_delta = -D / (1 - x0), i.e. -poly
+    c.c_delta = dc
+        .iter()
+        .zip(&lag.x0)
+        .map(|(v, x)| {
+            if 1.0 - x > 1e-300 {
+                -v / (1.0 - x)
+            } else {
+                0.0
+            }
+        })
+        .collect();
+    c.c_alpha_dot = Vec::new();
+    ss.lag = Some(lag.clone());
+    let runs: Vec<crate::identify::data::Series> = d
+        .train
+        .iter()
+        .map(|&i| &d.series[i])
+        .filter(|s| !s.is_static())
+        .map(identify_series)
+        .collect();
+    let mut on = crate::identify::onera::identify(&ss, &runs)?;
+    // exactly the engine's curves (identify recomputes C_lin from the product)
+    on.coefficients[0].c_linear = m.coefficients[0]
+        .c_static
+        .iter()
+        .zip(dc)
+        .map(|(s, v)| s - v)
+        .collect();
+    Ok(on)
 }
 
 /// The core sample at k of a diagnosis series (q from q_hat = q c / (2 V)), its control
@@ -633,7 +761,7 @@ pub fn core_artifact(d: &Diagnosis) -> anyhow::Result<CoreArtifact> {
     let mut kept: Vec<Effect> = Vec::new();
     let mut changed = false;
     for e in &fin.structure.effects {
-        if let Some(reason) = omission_reason(e) {
+        if let Some(reason) = omission_reason(e, &fin.structure) {
             not_included.push(Omitted {
                 effect: e.name().into(),
                 reason,
@@ -715,10 +843,17 @@ pub fn core_artifact(d: &Diagnosis) -> anyhow::Result<CoreArtifact> {
     };
     let grid = &ex.model.grid.nodes;
     let ctl = control_increments(grid, &ex.blocks)?;
-    let cms = models
-        .iter()
-        .map(|m| with_blocks(m.core_model(0)?, grid, &ex.blocks, &ctl))
-        .collect::<anyhow::Result<Vec<_>>>()?;
+    let onera = match &ex.stall {
+        Some((dc, lag)) => Some(fit_onera(d, &ex.model, dc, lag)?),
+        None => None,
+    };
+    let cms = match &onera {
+        Some(on) => vec![with_blocks(on.core_model(0)?, grid, &ex.blocks, &ctl)?],
+        None => models
+            .iter()
+            .map(|m| with_blocks(m.core_model(0)?, grid, &ex.blocks, &ctl))
+            .collect::<anyhow::Result<Vec<_>>>()?,
+    };
     for cm in &cms {
         cm.check()
             .map_err(|e| anyhow::anyhow!("model artefact: the core rejects the model: {e}"))?;
@@ -771,6 +906,7 @@ pub fn core_artifact(d: &Diagnosis) -> anyhow::Result<CoreArtifact> {
         delay_s: ex.blocks.delay_s,
         filter: ex.blocks.filter,
         model: ex.model,
+        onera,
         blocks: ex.blocks,
         control_columns: ex.control_columns,
         condition: ex.condition.map(|(k, l, d, _)| (k, l, d)),
@@ -792,7 +928,7 @@ pub const INITIAL_BRANCH_RULE: &str = "each run starts on the branch the diagnos
 /// beside the engine's.
 pub fn report_entry(d: &Diagnosis, a: &CoreArtifact) -> Value {
     json!({
-        "model_kind": kind_name(&a.model),
+        "model_kind": kind_name(a),
         "delay_s": a.delay_s,
         "measurement_filter": a.filter.map(|(f, z)| json!({"natural_frequency_hz": f, "damping_ratio": z})),
         "static_hysteresis": a.blocks.hysteresis.as_ref().map(|h| json!({
@@ -815,10 +951,20 @@ pub fn report_entry(d: &Diagnosis, a: &CoreArtifact) -> Value {
     })
 }
 
-fn kind_name(m: &TableModel) -> &'static str {
-    match m.form {
-        Form::QuasiSteady => "quasi_steady",
-        Form::SeparationLag => "state_space",
+fn kind_name(a: &CoreArtifact) -> &'static str {
+    match (&a.onera, a.model.form) {
+        (Some(_), _) => "onera",
+        (None, Form::QuasiSteady) => "quasi_steady",
+        (None, Form::SeparationLag) => "state_space",
+    }
+}
+
+/// The model's `ModelKind` index in the model set (0 quasi-steady, 1 state space, 4 ONERA).
+pub fn kind_index(a: &CoreArtifact) -> usize {
+    match (&a.onera, a.model.form) {
+        (Some(_), _) => 4,
+        (None, Form::QuasiSteady) => 0,
+        (None, Form::SeparationLag) => 1,
     }
 }
 
@@ -841,7 +987,7 @@ pub fn model_json(d: &Diagnosis, a: &CoreArtifact) -> Value {
     let b = &a.blocks;
     let mut v = json!({
         "format": "model/1",
-        "model": kind_name(m),
+        "model": kind_name(a),
         "provenance": {
             "campaign": d.campaign,
             "data_hash": d.data_hash,
@@ -883,6 +1029,18 @@ pub fn model_json(d: &Diagnosis, a: &CoreArtifact) -> Value {
             }).collect::<Vec<_>>(),
         },
     });
+    if let Some(on) = &a.onera {
+        let k = &on.coefficients[0];
+        let names = crate::identify::onera::NAMES;
+        v["onera"] = json!({
+            "parameters": names.iter().zip(&k.theta).map(|(n, x)| (n.to_string(), json!(x))).collect::<serde_json::Map<_, _>>(),
+            "standard_errors": names.iter().zip(&k.theta_se).map(|(n, x)| (n.to_string(), json!(x.is_finite().then_some(*x)))).collect::<serde_json::Map<_, _>>(),
+            "tables": {c.name.clone(): {"c_static": k.c_static, "c_linear": k.c_linear}},
+            "fit": "identify's output-error Levenberg-Marquardt through the core step on the dynamic training runs; C_lin = C_st - D, D the diagnosis's steady stall increment",
+            "rmse_fit": k.rmse_fit,
+        });
+        return v;
+    }
     match m.form {
         Form::QuasiSteady => {
             v["quasi_steady"] = json!({"tables": Value::Object(tables)});
@@ -924,12 +1082,8 @@ pub fn model_rs(d: &Diagnosis, a: &CoreArtifact) -> anyhow::Result<String> {
         ),
         format!(
             "Core model: {} (kind {}), findings included: {}.",
-            kind_name(&a.model),
-            if a.model.form == Form::QuasiSteady {
-                0
-            } else {
-                1
-            },
+            kind_name(a),
+            kind_index(a),
             if a.included.is_empty() {
                 "none".to_string()
             } else {
@@ -968,9 +1122,9 @@ pub fn model_rs(d: &Diagnosis, a: &CoreArtifact) -> anyhow::Result<String> {
     let set = EmitSet {
         name: format!("diagnose {}", d.campaign),
         header,
-        quasi_steady: (a.model.form == Form::QuasiSteady).then_some(&a.model),
-        state_space: (a.model.form == Form::SeparationLag).then_some(&a.model),
-        onera: None,
+        quasi_steady: (a.onera.is_none() && a.model.form == Form::QuasiSteady).then_some(&a.model),
+        state_space: (a.onera.is_none() && a.model.form == Form::SeparationLag).then_some(&a.model),
+        onera: a.onera.as_ref(),
         ff: Vec::new(),
         rnn: Vec::new(),
         reference_length_m: d.reference_length_m,
