@@ -919,3 +919,94 @@ fn block_calls(upper: &str, b: &Blocks, ty: &str, suffix: &str) -> String {
     }
     v
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::identify::grid::Grid;
+    use crate::identify::tables::{CoefficientTables, Form};
+
+    fn qs() -> TableModel {
+        TableModel {
+            form: Form::QuasiSteady,
+            grid: Grid {
+                nodes: vec![0.0, 0.5, 1.0],
+            },
+            reference_length_m: 0.3,
+            coefficients: vec![CoefficientTables {
+                name: "cm".into(),
+                c_static: vec![0.0, -0.1, -0.3],
+                c_q: vec![-1.0; 3],
+                c_alpha_dot: vec![0.0; 3],
+                c_delta: Vec::new(),
+            }],
+            lag: None,
+        }
+    }
+
+    fn set<'a>(m: &'a TableModel, b: Blocks) -> EmitSet<'a> {
+        EmitSet {
+            name: "t".into(),
+            header: vec!["test".into()],
+            quasi_steady: Some(m),
+            state_space: None,
+            onera: None,
+            ff: Vec::new(),
+            rnn: Vec::new(),
+            reference_length_m: 0.3,
+            blocks: vec![b],
+            levels: None,
+        }
+    }
+
+    #[test]
+    fn no_blocks_is_the_plain_form_and_bad_blocks_are_refused_by_name() {
+        let m = qs();
+        let plain = render(&set(&m, Blocks::default())).unwrap();
+        assert!(!plain.contains("crate::blocks") && !plain.contains(".with_"));
+        let good = Blocks {
+            coefficient: "cm".into(),
+            hysteresis: Some(HysteresisBlock {
+                alpha_up_rad: 0.6,
+                alpha_down_rad: 0.4,
+                increment: vec![0.0, -0.1, 0.0],
+            }),
+            controls: vec![ControlBlock {
+                control_index: 0,
+                deflection_rad: vec![-0.5, 0.5],
+                increment: vec![-0.1, 0.1, -0.2, 0.2, -0.3, 0.3],
+            }],
+            delay_s: Some(0.02),
+            filter: Some((8.0, 0.6)),
+        };
+        let text = render(&set(&m, good.clone())).unwrap();
+        for s in [
+            "use crate::blocks::control::ControlIncrement;",
+            "use crate::table::{Table1, Table2};",
+            "pub static CM_CONTROLS_F32: [ControlIncrement<'static, f32>; 1] = [",
+            ".with_hysteresis(HysteresisParams {",
+            ".with_controls(&CM_CONTROLS_F64)",
+            ".with_delay(DelayParams { delay_s: CM_DELAY_S_F32 })",
+            "pub const CM_FILTER_DAMPING_RATIO_F64: f64 = 0.6;",
+        ] {
+            assert!(text.contains(s), "{s}");
+        }
+        let bad = |f: &dyn Fn(&mut Blocks), what: &str| {
+            let mut b = good.clone();
+            f(&mut b);
+            let e = render(&set(&m, b)).unwrap_err().to_string();
+            assert!(e.contains(what), "{e}");
+        };
+        bad(&|b| b.controls[0].control_index = 4, "MAX_CONTROLS");
+        bad(
+            &|b| b.controls[0].increment.pop().map(drop).unwrap_or(()),
+            "3 x 2 grid",
+        );
+        bad(
+            &|b| b.hysteresis.as_mut().unwrap().alpha_down_rad = 0.7,
+            "alpha_down",
+        );
+        bad(&|b| b.delay_s = Some(-1.0), "delay");
+        bad(&|b| b.coefficient = "cy".into(), "only cl, cd, cm");
+    }
+}
