@@ -750,6 +750,26 @@ fn level_of(s: &Series, key: &str, levels: &[Level], default: usize, rule: &Leve
 
 /// Expresses the diagnosis's final model in the core's form and evaluates it through the core.
 pub fn core_artifact(d: &Diagnosis) -> anyhow::Result<CoreArtifact> {
+    match core_artifact_with(d, None) {
+        // The ONERA refit can fail (e.g. no dynamic training run): the artefact is then the
+        // model without the second-order stall, the reason named, rather than no artefact.
+        Err(e) if is_onera_failure(&e) => core_artifact_with(
+            d,
+            Some(format!("the ONERA refit of the second-order stall failed ({e}); the model is refitted without it")),
+        ),
+        r => r,
+    }
+}
+
+/// Marks errors of the ONERA refit.
+const ONERA_FAILURE: &str = "model artefact: ONERA refit:";
+
+fn is_onera_failure(e: &anyhow::Error) -> bool {
+    e.to_string().starts_with(ONERA_FAILURE)
+}
+
+/// [`core_artifact`], the second-order stall left out for `omit_stall` (the reason) if given.
+fn core_artifact_with(d: &Diagnosis, omit_stall: Option<String>) -> anyhow::Result<CoreArtifact> {
     let fin = &d.final_scored;
     let has_lag = fin
         .structure
@@ -761,7 +781,27 @@ pub fn core_artifact(d: &Diagnosis) -> anyhow::Result<CoreArtifact> {
     let mut kept: Vec<Effect> = Vec::new();
     let mut changed = false;
     for e in &fin.structure.effects {
-        if let Some(reason) = omission_reason(e, &fin.structure) {
+        let reason = match (e, &omit_stall) {
+            (Effect::SecondOrderStall { .. }, Some(r)) => Some(r.clone()),
+            _ => omission_reason(e, &fin.structure),
+        };
+        // The core takes MAX_CONTROLS deflections (one control effect per column).
+        let columns_kept = kept
+            .iter()
+            .filter(|k| matches!(k, Effect::ControlEffect { .. }))
+            .count();
+        let reason = reason.or_else(|| match e {
+            Effect::ControlEffect { column, .. }
+                if columns_kept >= hialpha_core::flow::MAX_CONTROLS =>
+            {
+                Some(format!(
+                    "the core takes {} control deflections; {column} is one too many",
+                    hialpha_core::flow::MAX_CONTROLS
+                ))
+            }
+            _ => None,
+        });
+        if let Some(reason) = reason {
             not_included.push(Omitted {
                 effect: e.name().into(),
                 reason,
@@ -844,7 +884,9 @@ pub fn core_artifact(d: &Diagnosis) -> anyhow::Result<CoreArtifact> {
     let grid = &ex.model.grid.nodes;
     let ctl = control_increments(grid, &ex.blocks)?;
     let onera = match &ex.stall {
-        Some((dc, lag)) => Some(fit_onera(d, &ex.model, dc, lag)?),
+        Some((dc, lag)) => Some(
+            fit_onera(d, &ex.model, dc, lag).map_err(|e| anyhow::anyhow!("{ONERA_FAILURE} {e}"))?,
+        ),
         None => None,
     };
     let cms = match &onera {
