@@ -314,13 +314,14 @@ fn a_hysteresis_is_the_core_hysteresis_block_and_compiles() {
     let hialpha_train::diagnose::structure::Effect::StaticHysteresis {
         alpha_up_rad,
         alpha_down_rad,
-    } = d.findings[0].effect
+        ..
+    } = &d.findings[0].effect
     else {
         unreachable!()
     };
     assert_eq!(
         (h.alpha_up_rad, h.alpha_down_rad),
-        (alpha_up_rad, alpha_down_rad)
+        (*alpha_up_rad, *alpha_down_rad)
     );
     // Some validation runs start on the separated branch inside the band, others attached:
     // both initial branches are exercised (static runs carry theirs point to point).
@@ -334,7 +335,7 @@ fn a_hysteresis_is_the_core_hysteresis_block_and_compiles() {
     let m: Value = serde_json::from_slice(&std::fs::read(out.join("model.json")).unwrap()).unwrap();
     assert_eq!(
         m["blocks"]["static_hysteresis"]["alpha_up_rad"].as_f64(),
-        Some(alpha_up_rad)
+        Some(*alpha_up_rad)
     );
     check_compiled(&d, &a, &out);
 }

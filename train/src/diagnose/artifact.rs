@@ -247,6 +247,7 @@ fn union_grid(st: &Structure, subdivide: bool) -> Vec<f64> {
             Effect::StaticHysteresis {
                 alpha_up_rad,
                 alpha_down_rad,
+                ..
             } => {
                 for x in [
                     alpha_down_rad - BAND_EDGE_RAD,
@@ -373,6 +374,7 @@ fn express(d: &Diagnosis, st: &Structure, theta: &[f64]) -> anyhow::Result<Expre
             Effect::StaticHysteresis {
                 alpha_up_rad: up,
                 alpha_down_rad: down,
+                ..
             } => {
                 let p = slot("static_hysteresis jump (d0, d1)")?;
                 let mid = 0.5 * (up + down);

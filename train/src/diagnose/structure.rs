@@ -478,6 +478,7 @@ impl Structure {
             Effect::StaticHysteresis {
                 alpha_up_rad,
                 alpha_down_rad,
+                ..
             } => Some(
                 hysteresis_branch(&s.alpha_rad, *alpha_up_rad, *alpha_down_rad)
                     .first()
