@@ -63,6 +63,7 @@ fn check(names: &[&str], seed: u64) {
             Effect::StaticHysteresis {
                 alpha_up_rad,
                 alpha_down_rad,
+                ..
             } => {
                 let (up, down, _) = h.static_hysteresis.expect("hysteresis hidden");
                 assert!(

@@ -92,6 +92,7 @@ fn check(names: &[&str], seed: u64) {
             Effect::StaticHysteresis {
                 alpha_up_rad,
                 alpha_down_rad,
+                ..
             } => {
                 let up = truth_param(t, "static_hysteresis", "alpha_up_deg");
                 let down = truth_param(t, "static_hysteresis", "alpha_down_deg");
@@ -166,13 +167,10 @@ cases! {
     pair_delay_condition_seed_4: ["time_delay", "condition_effect"], 4;
 }
 
-// Known failure (run with --ignored): both effects are named, in the right order, with the
-// right parameters (switches 34.3/26.1 deg vs 34.0/25.8, balance 5.12 Hz vs 4.92), but the
-// filter's gain is 0.22 < 0.25 and the held-out RMSE stays at 0.021 against a noise floor of
-// 0.003: the runs that just touch alpha_up (22 +- 12 deg) and the small-amplitude runs inside
-// the loop keep large errors; the filtered jump near a slow turning point is not yet followed.
+// Hysteresis behind a balance filter: the switching angles are refitted once the filter is
+// known (fitted before it, the lower switch lands degrees off), and runs in the band start on
+// the branch their own first samples show.
 #[test]
-#[ignore = "hysteresis + balance filter: both named, filter gain 0.22 < 0.25, residual 7x noise"]
 fn pair_hysteresis_filter_seed_5() {
     check(&["static_hysteresis", "measurement_dynamics"], 5);
 }

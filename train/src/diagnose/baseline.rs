@@ -58,6 +58,22 @@ pub fn static_fit(
     train: &[usize],
     value: impl Fn(&Series, usize) -> f64,
 ) -> (Table, String) {
+    let (t, _, what) = static_fit_extra(series, train, value, 0, |_, _, _| {});
+    (t, what)
+}
+
+/// The static table's fit with `n_extra` more regressors beside the table (same source runs,
+/// grid, weights and smoothing of the table): `value = T(alpha) + sum_j c_j extra_j`, where
+/// `extra(series, i, out)` writes the extras of sample `i`. Returns T, the c_j and the source
+/// description. A static hysteresis uses it to fit the attached branch and the jump to the
+/// separated branch together (see `structure::hysteresis_static`).
+pub fn static_fit_extra(
+    series: &[Series],
+    train: &[usize],
+    value: impl Fn(&Series, usize) -> f64,
+    n_extra: usize,
+    extra: impl Fn(&Series, usize, &mut [f64]),
+) -> (Table, Vec<f64>, String) {
     let (lo, hi) = alpha_range(series);
     let span_deg = (hi - lo) / DEG;
     let mut sources: Vec<usize> = train
@@ -87,8 +103,8 @@ pub fn static_fit(
     let n_nodes = ((span_deg / 1.0).ceil() as usize + 1).clamp(4, (n_pts / 2).clamp(4, 121));
     let grid = Grid::uniform(lo, hi.max(lo + 1e-6), n_nodes);
     let g = grid.len();
-    let mut ne = Normal::new(g);
-    let mut row = vec![0.0; g];
+    let mut ne = Normal::new(g + n_extra);
+    let mut row = vec![0.0; g + n_extra];
     let mut nz = Vec::new();
     for &ri in &sources {
         let s = &series[ri];
@@ -99,13 +115,15 @@ pub fn static_fit(
             row.iter_mut().for_each(|v| *v = 0.0);
             row[k] = 1.0 - f;
             row[k + 1] += f;
+            extra(s, j, &mut row[g..]);
             ne.add_row(&row, *y, w, &mut nz);
         }
     }
     let mean_diag = (0..g).map(|i| ne.ata[i * g + i]).sum::<f64>() / g as f64;
     ne.add_smoothness(0, g, 1e-3 * mean_diag);
-    let values = ne.solve(1e-9).unwrap_or_else(|| vec![0.0; g]);
-    (Table { grid, values }, what)
+    let mut values = ne.solve(1e-9).unwrap_or_else(|| vec![0.0; g + n_extra]);
+    let coef = values.split_off(g);
+    (Table { grid, values }, coef, what)
 }
 
 /// The fundamental of an oscillation run: alpha = a0 + A sin(w t + phi); returns (A rad, phi).

@@ -480,6 +480,22 @@ pub fn diagnose(c: &Campaign, opts: &Options) -> anyhow::Result<Diagnosis> {
             before,
         });
         current = sc;
+        // An earlier static hysteresis's switching angles were fitted without the effect just
+        // added (a balance filter or delay shifts where the jumps appear): refit them with it
+        // in place, kept when the training cost falls and the held-out RMSE does not rise.
+        if let Some((st, j, se)) = search::refit_hysteresis(&data, &current.structure) {
+            if let Some(sc) = data.score(&st) {
+                if sc.train_mse < current.train_mse && sc.rmse_validation <= current.rmse_validation
+                {
+                    findings[j].effect = sc.structure.effects[j].clone();
+                    findings[j].se = se;
+                    if let Some(last) = findings.last_mut() {
+                        last.rmse_after = sc.rmse_validation;
+                    }
+                    current = sc;
+                }
+            }
+        }
     }
     // With two or more findings, refit the earlier ones' nonlinear parameters jointly; with a
     // separation lag and a control effect, also with the control acting through the lag's

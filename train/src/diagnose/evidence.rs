@@ -64,6 +64,7 @@ pub fn parameters(e: &Effect, se: &[f64]) -> (Map<String, Value>, Map<String, Va
         Effect::StaticHysteresis {
             alpha_up_rad,
             alpha_down_rad,
+            ..
         } => {
             put(
                 "alpha_up_deg",

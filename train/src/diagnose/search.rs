@@ -7,7 +7,10 @@
 use super::linalg::{scan_golden, spd_inverse, Normal};
 use super::metrics::autocorrelation;
 use super::prep::Series;
-use super::structure::{fit_linear, predict, residual_vector, Effect, Structure};
+use super::structure::{
+    default_initial_branch, fit_linear, hysteresis_static, predict, residual_vector, Effect,
+    LinearFit, Structure,
+};
 use rayon::prelude::*;
 
 const DEG: f64 = std::f64::consts::PI / 180.0;
@@ -60,14 +63,170 @@ impl Data<'_> {
             .collect()
     }
 
-    /// Solves the linear unknowns on training runs and scores on validation runs.
+    /// Solves the linear unknowns on training runs and scores on validation runs. A static
+    /// hysteresis's initial branches are estimated on every run that starts inside its band,
+    /// the held-out runs included (from their own samples before their first switch, with the
+    /// trained model: see [`Data::estimate_initial`]).
     pub fn score(&self, st: &Structure) -> Option<Scored> {
-        let lf = fit_linear(st, self.series, &self.train)?;
+        let (st, lf) = self.fit(st)?;
         if !lf.theta.iter().all(|v| v.is_finite()) {
             return None;
         }
-        let sc = self.score_with(st.clone(), lf.theta, lf.mse);
+        let (st, _) = self.estimate_initial(&st, &lf.theta, &self.val);
+        let sc = self.score_with(st, lf.theta, lf.mse);
         sc.rmse_validation.is_finite().then_some(sc)
+    }
+
+    /// The structure with every static hysteresis's static table and jump fitted for its
+    /// switching angles and initial branches (see [`hysteresis_static`]).
+    pub fn refresh(&self, st: &Structure) -> Structure {
+        let mut st = st.clone();
+        for e in st.effects.iter_mut() {
+            if let Effect::StaticHysteresis {
+                alpha_up_rad,
+                alpha_down_rad,
+                static_fit,
+                initial,
+            } = e
+            {
+                if static_fit.is_none() {
+                    *static_fit = Some(hysteresis_static(
+                        self.series,
+                        &self.train,
+                        *alpha_up_rad,
+                        *alpha_down_rad,
+                        initial,
+                    ));
+                }
+            }
+        }
+        st
+    }
+
+    /// Solves the linear unknowns on the training runs. With a static hysteresis, its is refreshed and the initial branch of every training run that starts inside the band
+    /// is estimated, alternating with the linear solve (each step lowers the training cost
+    /// for the other fixed, up to the default preference of [`Data::estimate_initial`]).
+    pub fn fit(&self, st: &Structure) -> Option<(Structure, LinearFit)> {
+        let mut st = self.refresh(st);
+        let mut lf = fit_linear(&st, self.series, &self.train)?;
+        if !st
+            .effects
+            .iter()
+            .any(|e| matches!(e, Effect::StaticHysteresis { .. }))
+        {
+            return Some((st, lf));
+        }
+        for _ in 0..INITIAL_BRANCH_ROUNDS {
+            let (next, changed) = self.estimate_initial(&st, &lf.theta, &self.train);
+            if !changed {
+                break;
+            }
+            let next = self.refresh(&next);
+            let Some(l2) = fit_linear(&next, self.series, &self.train) else {
+                break;
+            };
+            st = next;
+            lf = l2;
+        }
+        Some((st, lf))
+    }
+
+    /// Initial-state estimation of a static hysteresis: for each run of `runs` whose first
+    /// sample lies inside the band, the initial branch that explains the run better under
+    /// `theta`. Only the samples until the run's first switch (and what a filter or delay
+    /// carries on from them) differ between the two choices. The branch nearest to the first
+    /// sample is kept unless the other lowers the run's sum of squared errors by more than
+    /// [`INITIAL_BRANCH_MARGIN`] noise variances (a likelihood-ratio test, so that a free
+    /// choice per run cannot fit noise where there is no hysteresis). Returns the structure
+    /// and whether any estimate changed (when a training run's did, the static fit is cleared
+    /// for a refresh).
+    pub fn estimate_initial(
+        &self,
+        st: &Structure,
+        theta: &[f64],
+        runs: &[usize],
+    ) -> (Structure, bool) {
+        let Some(k) = st
+            .effects
+            .iter()
+            .position(|e| matches!(e, Effect::StaticHysteresis { .. }))
+        else {
+            return (st.clone(), false);
+        };
+        let Effect::StaticHysteresis {
+            alpha_up_rad: up,
+            alpha_down_rad: down,
+            initial,
+            ..
+        } = &st.effects[k]
+        else {
+            return (st.clone(), false);
+        };
+        let (up, down) = (*up, *down);
+        let e = &st.effects[k];
+        let chosen: Vec<(usize, f64)> = runs
+            .par_iter()
+            .filter_map(|&ri| {
+                let s = &self.series[ri];
+                let d = st.initial_branch_delta(s, theta)?;
+                let a0 = s.alpha_rad[0];
+                let cur = e.initial_branch(s.index, a0);
+                let def = default_initial_branch(a0, up, down);
+                let pred = predict(st, theta, s);
+                let (mut sse_cur, mut sse_flip) = (0.0, 0.0);
+                for i in 0..s.len() {
+                    let r = s.y[i] - pred[i];
+                    sse_cur += r * r;
+                    sse_flip += (r - d[i]) * (r - d[i]);
+                }
+                let (sse_def, sse_other) = if cur == def {
+                    (sse_cur, sse_flip)
+                } else {
+                    (sse_flip, sse_cur)
+                };
+                let var = if s.noise_sd.is_finite() && s.noise_sd > 0.0 {
+                    s.noise_sd * s.noise_sd
+                } else {
+                    sse_def.min(sse_other) / s.len().max(1) as f64
+                };
+                let b = if sse_other < sse_def - INITIAL_BRANCH_MARGIN * var {
+                    1.0 - def
+                } else {
+                    def
+                };
+                Some((s.index, b))
+            })
+            .collect();
+        let mut next = initial.clone();
+        // the static fit depends on the training runs' branches only
+        let refit_static = chosen.iter().any(|(i, b)| {
+            self.train.contains(i)
+                && initial
+                    .binary_search_by_key(i, |x| x.0)
+                    .map_or(true, |j| initial[j].1 != *b)
+        });
+        for (i, b) in chosen {
+            match next.binary_search_by_key(&i, |x| x.0) {
+                Ok(j) => next[j].1 = b,
+                Err(j) => next.insert(j, (i, b)),
+            }
+        }
+        if next == *initial {
+            return (st.clone(), false);
+        }
+        let mut out = st.clone();
+        if let Effect::StaticHysteresis {
+            static_fit,
+            initial,
+            ..
+        } = &mut out.effects[k]
+        {
+            *initial = next;
+            if refit_static {
+                *static_fit = None;
+            }
+        }
+        (out, true)
     }
 
     /// Scores given linear unknowns.
@@ -86,12 +245,20 @@ impl Data<'_> {
 
     /// Training cost of `st` (weighted MSE), infinite when it cannot be solved.
     fn cost(&self, st: &Structure) -> f64 {
-        fit_linear(st, self.series, &self.train)
-            .map(|f| f.mse)
+        self.fit(st)
+            .map(|f| f.1.mse)
             .filter(|v| v.is_finite())
             .unwrap_or(f64::INFINITY)
     }
 }
+
+/// Alternations of linear solve and initial-branch estimation in [`Data::fit`].
+const INITIAL_BRANCH_ROUNDS: usize = 2;
+
+/// A run's initial hysteresis branch departs from the nearest one only when that lowers the
+/// run's sum of squared errors by more than this many noise variances (chi-square with one
+/// degree of freedom: about a 3-sigma decision).
+pub const INITIAL_BRANCH_MARGIN: f64 = 9.0;
 
 /// A map between an unconstrained search vector u and an effect's nonlinear parameters.
 #[derive(Debug, Clone, Copy)]
@@ -286,7 +453,12 @@ fn lm_effect(
 
 /// Curvature-based standard errors of parameters searched without derivatives.
 fn curvature_se(data: &Data, st: &Structure, h: &[f64]) -> Vec<f64> {
-    let last = st.effects.last().cloned().expect("an effect");
+    curvature_se_at(data, st, st.effects.len() - 1, h)
+}
+
+/// Curvature-based standard errors of effect `which`'s nonlinear parameters.
+fn curvature_se_at(data: &Data, st: &Structure, which: usize, h: &[f64]) -> Vec<f64> {
+    let last = st.effects[which].clone();
     let p0 = last.nonlinear();
     let c0 = data.cost(st);
     let n: usize = data.train.iter().map(|&i| data.series[i].len()).sum();
@@ -299,7 +471,7 @@ fn curvature_se(data: &Data, st: &Structure, h: &[f64]) -> Vec<f64> {
                 let mut p = p0.clone();
                 p[k] += d;
                 let mut s = st.clone();
-                *s.effects.last_mut().expect("nonempty") = last.with_nonlinear(&p);
+                s.effects[which] = last.with_nonlinear(&p);
                 data.cost(&s) * n_runs
             };
             let (cp, cm) = (at(h[k]), at(-h[k]));
@@ -491,19 +663,46 @@ pub fn fit_hysteresis(data: &Data, base: &Structure) -> Option<(Structure, Vec<f
     let n_c = ((span / DEG) / 2.0).ceil().clamp(4.0, 40.0) as usize;
     for ic in 0..=n_c {
         let c = lo + span * ic as f64 / n_c as f64;
-        for hw in [1.0, 2.5, 5.0] {
+        for hw in [1.0, 2.0, 3.0, 4.5, 6.5] {
             trials.push(Effect::StaticHysteresis {
                 alpha_up_rad: c + hw * DEG,
                 alpha_down_rad: c - hw * DEG,
+                static_fit: None,
+                initial: Vec::new(),
             });
         }
     }
-    let mut st = best_of(data, base, trials)?;
-    for (round, reach) in [(0, 2.0 * DEG), (1, 0.6 * DEG)] {
-        let _ = round;
+    let st = best_of(data, base, trials)?;
+    let j = st.effects.len() - 1;
+    Some(hysteresis_coordinates(
+        data,
+        &st,
+        j,
+        &[3.0 * DEG, 1.0 * DEG, 0.35 * DEG],
+    ))
+}
+
+/// Coordinate searches (scan plus golden section) on the switching angles of the static
+/// hysteresis `which` of `st`, the other effects fixed, one pass for each reach (rad) about
+/// the current angles; returns the structure and the angles' standard errors. The cost is
+/// piecewise constant between the alphas the runs sample, so a scan comes before each
+/// golden section.
+fn hysteresis_coordinates(
+    data: &Data,
+    st: &Structure,
+    which: usize,
+    reaches: &[f64],
+) -> (Structure, Vec<f64>) {
+    let mut st = st.clone();
+    for &reach in reaches {
         for k in 0..2 {
-            let last = st.effects.last().cloned().expect("effect");
-            let p = last.nonlinear();
+            let eff = st.effects[which].clone();
+            let p = eff.nonlinear();
+            let at = |q: &[f64]| {
+                let mut s2 = st.clone();
+                s2.effects[which] = eff.with_nonlinear(q);
+                s2
+            };
             let (v, _) = scan_golden(
                 |x| {
                     let mut q = p.clone();
@@ -511,7 +710,7 @@ pub fn fit_hysteresis(data: &Data, base: &Structure) -> Option<(Structure, Vec<f
                     if q[0] <= q[1] + 0.05 * DEG {
                         return f64::INFINITY;
                     }
-                    data.cost(&with_last(base, last.with_nonlinear(&q)))
+                    data.cost(&at(&q))
                 },
                 p[k] - reach,
                 p[k] + reach,
@@ -520,11 +719,30 @@ pub fn fit_hysteresis(data: &Data, base: &Structure) -> Option<(Structure, Vec<f
             );
             let mut q = p.clone();
             q[k] = v;
-            st = with_last(base, last.with_nonlinear(&q));
+            let next = at(&q);
+            if data.cost(&next) <= data.cost(&st) {
+                st = next;
+            }
         }
     }
-    let se = curvature_se(data, &st, &[0.3 * DEG, 0.3 * DEG]);
-    Some((st, se))
+    let se = curvature_se_at(data, &st, which, &[0.3 * DEG, 0.3 * DEG]);
+    (st, se)
+}
+
+/// Refits the switching angles of an earlier static hysteresis of `st` with the effects
+/// added after it in place (a filter or delay moves the apparent switches: an angle fitted
+/// before they were known carries their lag). `None` when `st` has no hysteresis before its
+/// last effect.
+pub fn refit_hysteresis(data: &Data, st: &Structure) -> Option<(Structure, usize, Vec<f64>)> {
+    let j = st
+        .effects
+        .iter()
+        .position(|e| matches!(e, Effect::StaticHysteresis { .. }))?;
+    if j + 1 >= st.effects.len() {
+        return None;
+    }
+    let (next, se) = hysteresis_coordinates(data, st, j, &[3.0 * DEG, 1.0 * DEG, 0.35 * DEG]);
+    Some((next, j, se))
 }
 
 /// Fits a second-order measurement filter added to `base`.
@@ -577,6 +795,15 @@ pub fn polish(data: &Data, st: &Structure, se: &[Vec<f64>]) -> (Structure, Vec<V
             Effect::TimeDelay { .. } => Some((vec![Coord::Log], vec![0.02])),
             _ => None,
         };
+        if matches!(cur.effects[j], Effect::StaticHysteresis { .. }) {
+            let (next, e) = hysteresis_coordinates(data, &cur, j, &[1.0 * DEG, 0.35 * DEG]);
+            if data.cost(&next) <= data.cost(&cur) {
+                cur = next;
+                if let Some(slot) = ses.get_mut(j) {
+                    *slot = e;
+                }
+            }
+        }
         if let Some((coords, steps)) = spec {
             let (next, e) = lm_effect(data, &cur, j, &coords, &steps, 15);
             if data.cost(&next) <= data.cost(&cur) {

@@ -142,12 +142,33 @@ pub enum Effect {
         delay_s: f64,
     },
     /// Two branches switched by alpha: separated above alpha_up (rising), attached again
-    /// below alpha_down (falling).
+    /// below alpha_down (falling). With b(t) the branch (0 attached, 1 separated) the model is
+    /// `C = T(alpha) + b J_s(alpha) + 1[alpha_down < alpha < alpha_up] b dJ(alpha)`: T and the
+    /// jump J_s = d0 + d1 (alpha - mid) / half are fitted together on the static table's
+    /// source runs with their branches ([`hysteresis_static`]), replacing the static table,
+    /// so that neither the up-and-down static points nor the sweeps, which hold both
+    /// branches inside the band, smear the jump; dJ (a line, the linear unknowns) corrects
+    /// the jump inside the band from all training runs. Above alpha_up the static data
+    /// alone set the separated branch.
+    ///
+    /// A run whose first sample lies inside the band (alpha_down, alpha_up) may start on
+    /// either branch (the rig may have been pitched beyond alpha_up before recording, or come
+    /// from below): its initial branch is a per-run unknown (initial-state estimation, as in
+    /// output-error identification), estimated from the run's own samples until its first
+    /// switch (see `search::Data::fit`); `initial` holds those estimates.
     StaticHysteresis {
         /// Switch to the separated branch, alpha rising (rad).
         alpha_up_rad: f64,
         /// Switch back, alpha falling (rad).
         alpha_down_rad: f64,
+        /// The static table T and jump J_s (d0, d1) fitted with the branches, for these
+        /// angles and initial branches; `None` until computed (the model then uses the
+        /// baseline static table and no fixed jump).
+        static_fit: Option<(Table, [f64; 2])>,
+        /// Estimated initial branch (0 attached, 1 separated) of runs that start inside the
+        /// band, by run index in the campaign, sorted; a run not listed starts on the
+        /// branch nearest to its first sample ([`default_initial_branch`]).
+        initial: Vec<(usize, f64)>,
     },
     /// Second-order low-pass of the measured load: natural frequency (Hz), damping ratio.
     MeasurementDynamics {
@@ -192,6 +213,30 @@ impl Effect {
         }
     }
 
+    /// For a static hysteresis: the branch (0 attached, 1 separated) the record of run
+    /// `index`, first sample at `a0` (rad), starts on: its estimate when the run starts inside
+    /// the band and has one, else the nearest branch (outside the band alpha sets it anyway).
+    /// 0 for any other effect.
+    pub fn initial_branch(&self, index: usize, a0: f64) -> f64 {
+        match self {
+            Effect::StaticHysteresis {
+                alpha_up_rad,
+                alpha_down_rad,
+                initial,
+                ..
+            } => {
+                let fallback = default_initial_branch(a0, *alpha_up_rad, *alpha_down_rad);
+                if !starts_in_band(a0, *alpha_up_rad, *alpha_down_rad) {
+                    return fallback;
+                }
+                initial
+                    .binary_search_by_key(&index, |x| x.0)
+                    .map_or(fallback, |k| initial[k].1)
+            }
+            _ => 0.0,
+        }
+    }
+
     /// Number of linear tables the effect adds.
     pub fn n_tables(&self) -> usize {
         match self {
@@ -228,6 +273,7 @@ impl Effect {
             Effect::StaticHysteresis {
                 alpha_up_rad,
                 alpha_down_rad,
+                ..
             } => vec![*alpha_up_rad, *alpha_down_rad],
             Effect::MeasurementDynamics {
                 natural_frequency_hz,
@@ -256,9 +302,21 @@ impl Effect {
                 width_rad: p[4],
             },
             Effect::TimeDelay { .. } => Effect::TimeDelay { delay_s: p[0] },
-            Effect::StaticHysteresis { .. } => Effect::StaticHysteresis {
+            Effect::StaticHysteresis {
+                alpha_up_rad,
+                alpha_down_rad,
+                static_fit,
+                initial,
+            } => Effect::StaticHysteresis {
                 alpha_up_rad: p[0],
                 alpha_down_rad: p[1],
+                // the static fit belongs to the angles it was computed for
+                static_fit: if p[0] == *alpha_up_rad && p[1] == *alpha_down_rad {
+                    static_fit.clone()
+                } else {
+                    None
+                },
+                initial: initial.clone(),
             },
             Effect::MeasurementDynamics { .. } => Effect::MeasurementDynamics {
                 natural_frequency_hz: p[0],
@@ -487,12 +545,87 @@ impl Structure {
             .any(|e| matches!(e, Effect::SeparationLag { .. }))
     }
 
+    /// For a structure with a static hysteresis: the change of run `s`'s prediction (record
+    /// samples) under linear unknowns `theta` when its initial branch flips from the one the
+    /// structure gives it to the other. Only the samples before the run's first switch (and
+    /// what a delay or filter carries on from them) change. `None` without a hysteresis or
+    /// when the run starts outside the band (alpha sets its branch).
+    pub fn initial_branch_delta(&self, s: &Series, theta: &[f64]) -> Option<Vec<f64>> {
+        let e = self
+            .effects
+            .iter()
+            .find(|e| matches!(e, Effect::StaticHysteresis { .. }))?;
+        let Effect::StaticHysteresis {
+            alpha_up_rad: up,
+            alpha_down_rad: down,
+            ..
+        } = e
+        else {
+            return None;
+        };
+        let (ser, m) = match &s.warm {
+            Some((ext, m)) => (&**ext, *m),
+            None => (s, 0),
+        };
+        let a0 = ser.alpha_rad[m];
+        if !starts_in_band(a0, *up, *down) {
+            return None;
+        }
+        let start = self
+            .table_layout()
+            .iter()
+            .find(|t| t.0.starts_with("static_hysteresis"))?
+            .1;
+        let b0 = e.initial_branch(s.index, a0);
+        let br = run_branch(&ser.alpha_rad, m, *up, *down, b0);
+        let flip = run_branch(&ser.alpha_rad, m, *up, *down, 1.0 - b0);
+        let (mid, half) = band_line(*up, *down);
+        let js = match e {
+            Effect::StaticHysteresis {
+                static_fit: Some((_, js)),
+                ..
+            } => *js,
+            _ => [0.0; 2],
+        };
+        // the branches differ only inside the band (until the first exit from it)
+        let mut d: Vec<f64> = (0..ser.len())
+            .map(|i| {
+                let dz = flip[i] - br[i];
+                if dz == 0.0 {
+                    0.0
+                } else {
+                    let u = (ser.alpha_rad[i] - mid) / half;
+                    dz * (js[0] + js[1] * u + theta[start] + theta[start + 1] * u)
+                }
+            })
+            .collect();
+        if !ser.is_static() {
+            // the same linear dynamics, in the same order, as `design_raw`
+            for e in &self.effects {
+                if let Effect::TimeDelay { delay_s } = e {
+                    delay_in_place(&ser.t_s, &mut d, 1, *delay_s);
+                }
+            }
+            for e in &self.effects {
+                if let Effect::MeasurementDynamics {
+                    natural_frequency_hz,
+                    damping_ratio,
+                } = e
+                {
+                    let w = 2.0 * std::f64::consts::PI * natural_frequency_hz;
+                    filter_in_place(&ser.t_s, &mut d, 1, w, *damping_ratio);
+                }
+            }
+        }
+        Some(d.split_off(m))
+    }
+
     /// The design of one run (with its warm-up, if any, simulated and cut off).
     pub fn design(&self, s: &Series) -> Design {
         match &s.warm {
             Some((ext, m)) => {
-                let d = self.design_raw(ext);
                 let m = *m;
+                let d = self.design_raw(ext, m);
                 Design {
                     n: d.n - m,
                     p: d.p,
@@ -506,11 +639,13 @@ impl Structure {
                     val: d.val[m * d.k..].to_vec(),
                 }
             }
-            None => self.design_raw(s),
+            None => self.design_raw(s, 0),
         }
     }
 
-    fn slots(&self, s: &Series) -> Vec<Slot> {
+    /// The signals of every linear table over `s`, whose record starts at sample `m` (the
+    /// samples before it are a warm-up).
+    fn slots(&self, s: &Series, m: usize) -> Vec<Slot> {
         let n = s.len();
         let g = self.grid.len();
         let mut slots = vec![Slot {
@@ -578,20 +713,21 @@ impl Structure {
                 Effect::StaticHysteresis {
                     alpha_up_rad,
                     alpha_down_rad,
+                    ..
                 } => {
-                    let br = hysteresis_branch(&s.alpha_rad, *alpha_up_rad, *alpha_down_rad);
+                    let b0 = e.initial_branch(s.index, s.alpha_rad[m]);
+                    let br = run_branch(&s.alpha_rad, m, *alpha_up_rad, *alpha_down_rad, b0);
                     let z = (0..n)
                         .map(|i| {
                             let a = s.alpha_rad[i];
-                            if a >= *alpha_down_rad && a <= *alpha_up_rad {
-                                br[i] - 0.5
+                            if a > *alpha_down_rad && a < *alpha_up_rad {
+                                br[i]
                             } else {
                                 0.0
                             }
                         })
                         .collect();
-                    let mid = 0.5 * (alpha_up_rad + alpha_down_rad);
-                    let half = (0.5 * (alpha_up_rad - alpha_down_rad)).max(1e-6);
+                    let (mid, half) = band_line(*alpha_up_rad, *alpha_down_rad);
                     slots.push(Slot {
                         start,
                         basis: Basis::Line { mid, half },
@@ -675,12 +811,29 @@ impl Structure {
         slots
     }
 
-    fn design_raw(&self, s: &Series) -> Design {
+    fn design_raw(&self, s: &Series, m: usize) -> Design {
         let n = s.len();
         let p = self.n_linear();
-        let slots = self.slots(s);
+        let slots = self.slots(s, m);
         let k0 = 2 * slots.len();
         let mut fixed: Vec<f64> = s.alpha_rad.iter().map(|a| self.c_static.eval(*a)).collect();
+        for e in &self.effects {
+            if let Effect::StaticHysteresis {
+                alpha_up_rad: up,
+                alpha_down_rad: down,
+                static_fit: Some((table, js)),
+                ..
+            } = e
+            {
+                let b0 = e.initial_branch(s.index, s.alpha_rad[m]);
+                let br = run_branch(&s.alpha_rad, m, *up, *down, b0);
+                let (mid, half) = band_line(*up, *down);
+                for (i, f) in fixed.iter_mut().enumerate() {
+                    let a = s.alpha_rad[i];
+                    *f = table.eval(a) + br[i] * (js[0] + js[1] * (a - mid) / half);
+                }
+            }
+        }
         let mut idx = vec![0u32; n * k0];
         let mut val = vec![0.0; n * k0];
         for i in 0..n {
@@ -931,14 +1084,12 @@ pub fn second_order_slots(
     out
 }
 
-/// Branch (0 attached, 1 separated) of a two-branch static hysteresis along a path of alpha.
-/// The first sample takes the branch nearest to it (attached below the middle of the band).
-pub fn hysteresis_branch(alpha: &[f64], up: f64, down: f64) -> Vec<f64> {
-    let mut s = if alpha.first().copied().unwrap_or(0.0) > 0.5 * (up + down) {
-        1.0
-    } else {
-        0.0
-    };
+/// Branch (0 attached, 1 separated) of a two-branch static hysteresis along a path of alpha,
+/// starting on branch `b0`: separated from the first sample at or above `up`, attached again
+/// from the first at or below `down` (the switching rule of the truth tunnels and of
+/// `core::blocks::hysteresis`).
+pub fn hysteresis_branch(alpha: &[f64], up: f64, down: f64, b0: f64) -> Vec<f64> {
+    let mut s = b0;
     alpha
         .iter()
         .map(|&a| {
@@ -950,6 +1101,81 @@ pub fn hysteresis_branch(alpha: &[f64], up: f64, down: f64) -> Vec<f64> {
             s
         })
         .collect()
+}
+
+/// Whether a run whose first recorded sample is at `a0` may start on either branch: inside
+/// the open band (down, up), where the branch is not set by alpha.
+pub fn starts_in_band(a0: f64, up: f64, down: f64) -> bool {
+    a0 > down && a0 < up
+}
+
+/// The initial branch a run starting at `a0` takes when its own samples do not decide: the
+/// branch nearest to it (attached below the middle of the band).
+pub fn default_initial_branch(a0: f64, up: f64, down: f64) -> f64 {
+    if a0 > 0.5 * (up + down) {
+        1.0
+    } else {
+        0.0
+    }
+}
+
+/// Branch over a run whose record starts at sample `m` of `alpha` (the samples before are a
+/// warm-up of the run's own motion): the record starts on `b0` (its estimated initial
+/// branch), and so does the warm-up, so that a filter or delay enters the record from the
+/// branch the record starts on.
+pub fn run_branch(alpha: &[f64], m: usize, up: f64, down: f64, b0: f64) -> Vec<f64> {
+    let m = m.min(alpha.len());
+    let mut br = hysteresis_branch(&alpha[..m], up, down, b0);
+    br.extend(hysteresis_branch(&alpha[m..], up, down, b0));
+    br
+}
+
+/// Centre and half-width (rad) of a hysteresis band: the jump is a line d0 + d1 (alpha - mid) /
+/// half over it.
+pub fn band_line(up: f64, down: f64) -> (f64, f64) {
+    (0.5 * (up + down), (0.5 * (up - down)).max(1e-6))
+}
+
+/// The static table refitted with a hysteresis `(up, down)` (per-run initial branches
+/// `initial`, as in [`Effect::StaticHysteresis`]): on the static table's own source runs,
+/// grid, weights and smoothing ([`super::baseline::static_fit_extra`]), `C = T(alpha) + b J_s`
+/// with b each sample's branch along its run and J_s = d0 + d1 (alpha - mid) / half. Returns
+/// T and (d0, d1). Up-and-down static points and sweeps then hold both branches at the
+/// same alpha without the table zigzagging between them.
+pub fn hysteresis_static(
+    series: &[Series],
+    train: &[usize],
+    up: f64,
+    down: f64,
+    initial: &[(usize, f64)],
+) -> (Table, [f64; 2]) {
+    let e = Effect::StaticHysteresis {
+        alpha_up_rad: up,
+        alpha_down_rad: down,
+        static_fit: None,
+        initial: initial.to_vec(),
+    };
+    let branches: std::collections::BTreeMap<usize, Vec<f64>> = train
+        .iter()
+        .map(|&i| {
+            let s = &series[i];
+            let b0 = e.initial_branch(s.index, s.alpha_rad.first().copied().unwrap_or(0.0));
+            (s.index, hysteresis_branch(&s.alpha_rad, up, down, b0))
+        })
+        .collect();
+    let (mid, half) = band_line(up, down);
+    let (t, c, _) = super::baseline::static_fit_extra(
+        series,
+        train,
+        |s, i| s.y[i],
+        2,
+        |s, i, out| {
+            let b = branches.get(&s.index).map_or(0.0, |b| b[i]);
+            out[0] = b;
+            out[1] = b * (s.alpha_rad[i] - mid) / half;
+        },
+    );
+    (t, [c[0], c[1]])
 }
 
 /// Replaces each of the `m` interleaved series in `v` (row-major n x m) by its value at
