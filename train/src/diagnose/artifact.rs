@@ -19,18 +19,20 @@
 //!   [`X0_STEP_DEG`] across its transition (an approximation; the tests bound its effect);
 //! - time_delay / measurement_dynamics: the core's delay / second-order filter blocks, after
 //!   the dynamics as in the engine's `C_meas = H[C_aero(t - d)]`;
-//! - static_hysteresis: the engine adds `L(a) (b - 1/2)` inside the band
-//!   `[alpha_down, alpha_up]` (b = 1 separated, 0 attached; `L` = d0 + d1 (a - mid)/half) and
-//!   nothing outside it. The core block adds an increment on the separated branch only, so
-//!   the static table becomes `C_st - L/2` inside the band and the block's increment `L`
-//!   inside the band, 0 above it (the core is always separated there). Both steps at the band
-//!   ends are tabulated with nodes [`BAND_EDGE_RAD`] outside them. Initial branch: each run
-//!   starts on the branch the engine's structure starts it on
-//!   (`Structure::hysteresis_initial_branch`, today the branch nearest the first sample:
-//!   separated above the middle of the band), through
+//! - static_hysteresis: the engine's `C = T(a) + b J_s(a) + 1[alpha_down < a < alpha_up] b dJ(a)`
+//!   (b = 1 separated, 0 attached; T the static table fitted with the branches, `J_s` and
+//!   `dJ` lines `d0 + d1 (a - mid)/half`) is the core block exactly: the static table is T,
+//!   the block's separated-branch increment is `J_s + dJ` inside the open band and `J_s`
+//!   outside it (the core is separated above alpha_up, attached below alpha_down, as the
+//!   engine). The steps of `dJ` at the band's ends are tabulated with nodes
+//!   [`BAND_EDGE_RAD`] inside them. Initial branch: each run starts on the branch the engine
+//!   starts it on (`Structure::hysteresis_initial_branch`: the engine's per-run estimate
+//!   for a run starting inside the band, else the branch nearest the first sample), through
 //!   `CoefficientModel::initial_state_on_branch`; static runs are sequences of steady points
 //!   that carry the branch from point to point (each point's steady state on the previous
-//!   point's branch, switched by its alpha), as the engine does;
+//!   point's branch, switched by its alpha), as the engine does. The engine restarts the
+//!   branch at a record's first sample after its warm-up; the core carries it through the
+//!   warm-up (the same branch whenever the warm-up's motion ends where the record starts);
 //! - control_effect: the engine's `T(a) (delta - centre(a))` is the core's control increment
 //!   `T(a) delta` (a table over alpha x deflection, exact in delta: two deflection nodes at the
 //!   campaign's range widened by [`CONTROL_RANGE_MARGIN`], clamped beyond) with `-T(a)
@@ -91,7 +93,7 @@ const DEG: f64 = std::f64::consts::PI / 180.0;
 /// Node spacing (deg) of the x0 table across the logistic's transition (alpha_star +- 6 widths).
 pub const X0_STEP_DEG: f64 = 0.25;
 
-/// Distance (rad) of the node just outside each end of the hysteresis band, where the
+/// Distance (rad) of the node just inside each end of the hysteresis band, where the
 /// engine's increment steps: wide enough for distinct f32 nodes, narrow enough that no sample
 /// falls between (0.00057 deg).
 pub const BAND_EDGE_RAD: f64 = 1e-5;
@@ -206,6 +208,10 @@ fn union_grid(st: &Structure, subdivide: bool) -> Vec<f64> {
     for e in &st.effects {
         match e {
             Effect::ControlEffect { centre, .. } => v.extend(&centre.grid.nodes),
+            Effect::StaticHysteresis {
+                static_fit: Some((t, _)),
+                ..
+            } => v.extend(&t.grid.nodes),
             Effect::ConditionEffect {
                 coding: ConditionCoding::Levels { shares, .. },
                 ..
@@ -250,10 +256,10 @@ fn union_grid(st: &Structure, subdivide: bool) -> Vec<f64> {
                 ..
             } => {
                 for x in [
-                    alpha_down_rad - BAND_EDGE_RAD,
                     *alpha_down_rad,
+                    alpha_down_rad + BAND_EDGE_RAD,
+                    alpha_up_rad - BAND_EDGE_RAD,
                     *alpha_up_rad,
-                    alpha_up_rad + BAND_EDGE_RAD,
                 ] {
                     // Band nodes win over grid nodes too close to them.
                     v.retain(|y| (y - x).abs() > 1e-7);
@@ -374,21 +380,29 @@ fn express(d: &Diagnosis, st: &Structure, theta: &[f64]) -> anyhow::Result<Expre
             Effect::StaticHysteresis {
                 alpha_up_rad: up,
                 alpha_down_rad: down,
+                static_fit,
                 ..
             } => {
                 let p = slot("static_hysteresis jump (d0, d1)")?;
-                let mid = 0.5 * (up + down);
-                let half = (0.5 * (up - down)).max(1e-6);
-                let mut inc = Vec::with_capacity(nodes.len());
-                for (a, c) in nodes.iter().zip(c_static.iter_mut()) {
-                    let l = p[0] + p[1] * (a - mid) / half;
-                    if *a >= *down && *a <= *up {
-                        *c -= 0.5 * l;
-                        inc.push(l);
-                    } else {
-                        inc.push(0.0);
+                let (mid, half) = super::structure::band_line(*up, *down);
+                let js = match static_fit {
+                    Some((t, js)) => {
+                        // the engine's static table T, fitted with the branches
+                        for (a, c) in nodes.iter().zip(c_static.iter_mut()) {
+                            *c += t.eval(*a) - st.c_static.eval(*a);
+                        }
+                        *js
                     }
-                }
+                    None => [0.0; 2],
+                };
+                let inc = nodes
+                    .iter()
+                    .map(|a| {
+                        let u = (a - mid) / half;
+                        let inside = *a > *down && *a < *up;
+                        js[0] + js[1] * u + if inside { p[0] + p[1] * u } else { 0.0 }
+                    })
+                    .collect();
                 blocks.hysteresis = Some(HysteresisBlock {
                     alpha_up_rad: *up,
                     alpha_down_rad: *down,
@@ -913,10 +927,7 @@ fn core_artifact_with(d: &Diagnosis, omit_stall: Option<String>) -> anyhow::Resu
     let run_initial_branch: Vec<bool> = d
         .series
         .iter()
-        .map(|s| {
-            let run = s.warm.as_ref().map_or(s, |w| w.0.as_ref());
-            st.hysteresis_initial_branch(run).unwrap_or(false)
-        })
+        .map(|s| st.hysteresis_initial_branch(s).unwrap_or(false))
         .collect();
     let predictions = d
         .series

@@ -527,23 +527,21 @@ impl Structure {
         out
     }
 
-    /// The hysteresis branch (true: separated) the structure starts run `s` on (`s` as it is
-    /// simulated: the warm-up extension when the run has one), `None` without a hysteresis
-    /// effect. The model artefact starts the core's hysteresis block on this branch, so it
-    /// follows whatever initial-branch rule [`hysteresis_branch`] applies.
+    /// The hysteresis branch (true: separated) the structure starts run `s`'s record on (and
+    /// its warm-up, see [`run_branch`]), `None` without a hysteresis effect. The model artefact
+    /// starts the core's hysteresis block on this branch, so it follows the engine's
+    /// initial-branch rule ([`Effect::initial_branch`]).
     pub fn hysteresis_initial_branch(&self, s: &Series) -> Option<bool> {
-        self.effects.iter().find_map(|e| match e {
-            Effect::StaticHysteresis {
-                alpha_up_rad,
-                alpha_down_rad,
-                ..
-            } => Some(
-                hysteresis_branch(&s.alpha_rad, *alpha_up_rad, *alpha_down_rad)
-                    .first()
-                    .is_some_and(|b| *b > 0.5),
-            ),
-            _ => None,
-        })
+        let e = self
+            .effects
+            .iter()
+            .find(|e| matches!(e, Effect::StaticHysteresis { .. }))?;
+        let (ser, m) = match &s.warm {
+            Some((ext, m)) => (&**ext, *m),
+            None => (s, 0),
+        };
+        let a0 = ser.alpha_rad.get(m).copied().unwrap_or(0.0);
+        Some(e.initial_branch(s.index, a0) > 0.5)
     }
 
     /// Whether control effect `e` acts also through the separation lag's state: a control
