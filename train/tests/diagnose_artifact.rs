@@ -403,10 +403,10 @@ fn a_balance_filter_is_the_core_filter_block_and_compiles() {
 }
 
 /// Measured data (OSU S809, Cl): the artefact's core model against the engine. All runs: the
-/// roughness (condition `surface`) is named as not included, the rest is the core model and
-/// its core RMSE is the engine's for the same structure; clean Re 1e6 runs: the named dynamic
-/// stall, when it is a separation lag, is all in the core model (its RMSE the engine's final
-/// one). Both clearly below the baseline.
+/// roughness (condition `surface`) is one model per surface level; clean Re 1e6 runs: the
+/// named dynamic stall. Every finding is accounted for (held or named as not included), the
+/// core RMSE is the engine's for the structure it holds (the final one when nothing is left
+/// out), and both are clearly below the baseline.
 #[test]
 fn measured_osu_artefact_against_the_engine() {
     let shared = std::env::var_os("HIALPHA_SHARED_DIR")
