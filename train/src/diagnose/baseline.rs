@@ -119,7 +119,8 @@ pub fn static_fit_extra(
             ne.add_row(&row, *y, w, &mut nz);
         }
     }
-    let mean_diag = (0..g).map(|i| ne.ata[i * g + i]).sum::<f64>() / g as f64;
+    let p = g + n_extra;
+    let mean_diag = (0..g).map(|i| ne.ata[i * p + i]).sum::<f64>() / g as f64;
     ne.add_smoothness(0, g, 1e-3 * mean_diag);
     let mut values = ne.solve(1e-9).unwrap_or_else(|| vec![0.0; g + n_extra]);
     let coef = values.split_off(g);

@@ -125,6 +125,39 @@ fn pm(p: &Map<String, Value>, s: &Map<String, Value>, name: &str) -> String {
     }
 }
 
+/// How the initial branches of runs starting inside a hysteresis band were chosen, in words
+/// (empty when no run starts inside it).
+fn initial_branches(d: &Diagnosis, e: &Effect) -> String {
+    let Effect::StaticHysteresis {
+        alpha_up_rad,
+        alpha_down_rad,
+        initial,
+        ..
+    } = e
+    else {
+        return String::new();
+    };
+    if initial.is_empty() {
+        return String::new();
+    }
+    let sep = initial.iter().filter(|x| x.1 > 0.5).count();
+    let other = initial
+        .iter()
+        .filter(|(i, b)| {
+            d.series.get(*i).is_some_and(|s| {
+                let a0 = s.alpha_rad.first().copied().unwrap_or(0.0);
+                super::structure::default_initial_branch(a0, *alpha_up_rad, *alpha_down_rad) != *b
+            })
+        })
+        .count();
+    format!(
+        " {} runs start inside the band, where alpha does not set the branch; each run's initial branch was estimated from its own samples until its first switch (initial-state estimation, as in output-error identification; held-out runs likewise, with the trained model), keeping the branch nearest to the first sample unless the other lowers that run's squared error by more than {} noise variances: {sep} start on the separated branch, {} on the attached one, {other} of them on the branch farther from their first sample.",
+        initial.len(),
+        super::search::INITIAL_BRANCH_MARGIN,
+        initial.len() - sep
+    )
+}
+
 /// The evidence paragraph of finding `i`.
 pub fn evidence(d: &Diagnosis, i: usize) -> String {
     let f = &d.findings[i];
@@ -171,10 +204,13 @@ pub fn evidence(d: &Diagnosis, i: usize) -> String {
             "The whole response lags the motion by a fixed time: {phases}, rising in proportion to k rather than levelling off; {slow_fast}. A pure delay of {} s fits.",
             pm(&p, &s, "delay_s")
         ),
-        Effect::StaticHysteresis { .. } => format!(
+        Effect::StaticHysteresis { .. } => {
+            let base = format!(
             "The error does not fade with rate: {slow_fast}, and the mean residual differs between rising and falling alpha by {:.4} on average over the alpha bands, in the static points as well. Two flow branches switched at alpha_up = {} deg (rising) and alpha_down = {} deg (falling) fit.",
             sig.up_down_split, pm(&p, &s, "alpha_up_deg"), pm(&p, &s, "alpha_down_deg")
-        ),
+            );
+            format!("{base}{}", initial_branches(d, &f.effect))
+        }
         Effect::MeasurementDynamics { .. } => format!(
             "The error follows the frequency in Hz, not the reduced frequency, across airspeeds: {collapse}; {phases}. A second-order balance response with natural frequency {} Hz and damping ratio {} fits.",
             pm(&p, &s, "natural_frequency_hz"), pm(&p, &s, "damping_ratio")
