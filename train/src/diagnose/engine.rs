@@ -422,14 +422,32 @@ pub fn diagnose(c: &Campaign, opts: &Options) -> anyhow::Result<Diagnosis> {
         if !has("measurement_dynamics") {
             fits.extend(search::fit_measurement(&data, st));
         }
+        // Earlier findings' nonlinear parameters, refitted around each candidate without
+        // nonlinear parameters of its own (control, condition), with their standard errors.
+        let mut repolished: Vec<Option<Vec<Vec<f64>>>> = vec![None; fits.len()];
+        let earlier_nonlinear = st.effects.iter().any(|e| !e.nonlinear().is_empty());
         for e in controls.iter().chain(&conditions) {
             if !st.effects.contains(e) {
-                fits.push(search::fit_linear_effect(st, e.clone()));
+                let (cand, se) = search::fit_linear_effect(st, e.clone());
+                if earlier_nonlinear {
+                    // Fitted before this effect was in the model, a lag (or delay, filter)
+                    // has absorbed part of its increment; judged with those parameters
+                    // frozen, a real condition or control effect can look inconsistent over
+                    // runs. So it is judged with them refitted around it.
+                    let ses: Vec<Vec<f64>> = findings.iter().map(|f| f.se.clone()).collect();
+                    let (pst, pses) = search::polish(&data, &cand, &ses);
+                    fits.push((pst, se));
+                    repolished.push(Some(pses));
+                } else {
+                    fits.push((cand, se));
+                    repolished.push(None);
+                }
             }
         }
-        let mut scored: Vec<(Scored, Candidate)> = fits
+        let mut scored: Vec<(Scored, Candidate, Option<Vec<Vec<f64>>>)> = fits
             .into_iter()
-            .filter_map(|(s, se)| {
+            .zip(repolished)
+            .filter_map(|((s, se), pses)| {
                 let mut sc = data.score(&s)?;
                 sc.se = se;
                 let (g, imp, wor, ok) = significance(&data, &ref_mse, &sc, ref_rmse);
@@ -445,7 +463,7 @@ pub fn diagnose(c: &Campaign, opts: &Options) -> anyhow::Result<Diagnosis> {
                     runs_worsened: wor,
                     significant: ok,
                 };
-                Some((sc, cand))
+                Some((sc, cand, pses))
             })
             .collect();
         scored.sort_by(|a, b| a.0.rmse_validation.total_cmp(&b.0.rmse_validation));
@@ -467,7 +485,15 @@ pub fn diagnose(c: &Campaign, opts: &Options) -> anyhow::Result<Diagnosis> {
         let pick = scored.iter().position(|x| x.1.significant);
         rounds.push(scored.iter().map(|x| x.1.clone()).collect::<Vec<_>>());
         let Some(pick) = pick else { break };
-        let (sc, _) = scored.swap_remove(pick);
+        let (sc, _, pses) = scored.swap_remove(pick);
+        if let Some(pses) = pses {
+            for (k, f) in findings.iter_mut().enumerate() {
+                f.effect = sc.structure.effects[k].clone();
+                if let Some(e) = pses.get(k) {
+                    f.se = e.clone();
+                }
+            }
+        }
         let effect = sc.structure.effects.last().cloned().expect("effect");
         let (_, res) = residuals(&current.structure, &current.theta, &series);
         let before = measure(&series, &res);
