@@ -3,13 +3,12 @@
 //! Runs are grouped into strata by kind, by every categorical run condition (numeric
 //! conditions with at most four distinct values count as categorical; a key whose value differs
 //! in every run is a label, not a covariate, and is ignored) and by amplitude class (small
-//! <= 3.5 deg, large). Inside a stratum runs are ordered by the class of their measured
-//! frequency (values within 5 % of a neighbour share a class), of their mean angle (within
-//! 1 deg) and of their airspeed (within 5 %), ties by the SHA-256 of the id, so neither file
-//! order, id spelling nor the scatter of measured values about a nominal test point decides
-//! which runs are held out; every third run from the second on is held
+//! <= 3.5 deg, large). Inside a stratum runs are ordered by their measured frequency, mean
+//! angle and airspeed (ties by the SHA-256 of the id), so neither file order nor id spelling
+//! of a generator decides which runs are held out; every third run from the second on is held
 //! out, which spreads the held-out runs over the frequencies and keeps the slowest and the
-//! fastest in training. Static runs are held out only from strata with three or more of them,
+//! fastest in training. No mean angle (runs within 1 deg of a neighbour) loses all its runs of a
+//! stratum to validation: the first of them in that order stays in training. Static runs are held out only from strata with three or more of them,
 //! because the static table is the baseline's foundation.
 
 use super::prep::Series;
@@ -18,7 +17,7 @@ use sha2::{Digest, Sha256};
 use std::collections::BTreeMap;
 
 /// The split rule's name, as written in the report.
-pub const SPLIT_RULE: &str = "stratified-by-run/3: strata = kind x categorical conditions x amplitude class (<= 3.5 deg); in each stratum runs ordered by class of measured frequency (5 %), mean angle (1 deg), airspeed (5 %) (ties: SHA-256 of the id); positions 2, 5, 8, ... held out; static runs only from strata of three or more";
+pub const SPLIT_RULE: &str = "stratified-by-run/3: strata = kind x categorical conditions x amplitude class (<= 3.5 deg); in each stratum runs ordered by measured frequency, mean angle, airspeed (ties: SHA-256 of the id); positions 2, 5, 8, ... held out, except that each mean angle (1 deg) keeps a training run; static runs only from strata of three or more";
 
 /// Keys of conditions that act as categories (for strata and condition effects), with the
 /// spelling of each run's level.
@@ -57,30 +56,6 @@ fn hash_id(id: &str) -> [u8; 32] {
     h.finalize().into()
 }
 
-/// Class index of each member's `value`: sorted values join the previous class when within
-/// `rel` times its last value or `abs` of it (single linkage).
-fn classes(
-    members: &[usize],
-    value: impl Fn(usize) -> f64,
-    rel: f64,
-    abs: f64,
-) -> BTreeMap<usize, usize> {
-    let mut v: Vec<(f64, usize)> = members.iter().map(|&i| (value(i), i)).collect();
-    v.sort_by(|a, b| a.0.total_cmp(&b.0));
-    let mut out = BTreeMap::new();
-    let mut class = 0;
-    for (k, &(x, i)) in v.iter().enumerate() {
-        if k > 0 {
-            let prev = v[k - 1].0;
-            if x - prev > (rel * prev.abs()).max(abs) {
-                class += 1;
-            }
-        }
-        out.insert(i, class);
-    }
-    out
-}
-
 /// Returns, for each series, true when it is held out for validation.
 pub fn split(series: &[Series]) -> Vec<bool> {
     let cats = categorical_keys(series);
@@ -107,25 +82,14 @@ pub fn split(series: &[Series]) -> Vec<bool> {
         // Systematic sampling along frequency (then mean angle, airspeed, and the id's hash
         // for ties): every third run from the second on, so held-out runs spread over the
         // frequencies and the lowest and highest stay in training (no extrapolation).
-        // Measured frequencies, mean angles and airspeeds of one nominal test point scatter
-        // (jittered clocks, runs that start from rest, drifting airspeed): ordering by the raw
-        // values would let that scatter, not the test plan, decide the order, and could hold
-        // out every run at one mean angle (a hole in the damping table). So each is first
-        // reduced to its class (values within a tolerance of their neighbour share one).
-        let f_class = classes(
-            members,
-            |i| series[i].motion.frequency_hz.unwrap_or(0.0),
-            0.05,
-            1e-3,
-        );
-        let m_class = classes(members, |i| series[i].motion.mean_deg, 0.0, 1.0);
-        let v_class = classes(members, |i| series[i].motion.airspeed_m_s, 0.05, 0.5);
         members.sort_by(|&a, &b| {
-            f_class[&a]
-                .cmp(&f_class[&b])
-                .then(m_class[&a].cmp(&m_class[&b]))
-                .then(v_class[&a].cmp(&v_class[&b]))
-                .then(hash_id(&series[a].id).cmp(&hash_id(&series[b].id)))
+            let (sa, sb) = (&series[a], &series[b]);
+            let fa = sa.motion.frequency_hz.unwrap_or(0.0);
+            let fb = sb.motion.frequency_hz.unwrap_or(0.0);
+            fa.total_cmp(&fb)
+                .then(sa.motion.mean_deg.total_cmp(&sb.motion.mean_deg))
+                .then(sa.motion.airspeed_m_s.total_cmp(&sb.motion.airspeed_m_s))
+                .then(hash_id(&sa.id).cmp(&hash_id(&sb.id)))
         });
         let n = members.len();
         let is_static = series[members[0]].is_static();
@@ -137,6 +101,43 @@ pub fn split(series: &[Series]) -> Vec<bool> {
                 held[i] = true;
             }
         }
+        if !is_static {
+            keep_each_mean_angle(series, members, &mut held);
+        }
     }
     held
+}
+
+/// Mean angles of one stratum within this of a neighbour (deg) form one test point.
+const MEAN_CLASS_DEG: f64 = 1.0;
+
+/// Returns to training the first held-out run of every mean-angle class (sorted means, gaps
+/// up to [`MEAN_CLASS_DEG`]) that would otherwise lose all its runs to validation: measured
+/// frequencies of one nominal test point scatter (jittered clocks, runs that start from rest),
+/// so the ordering along frequency can line up every run at one mean angle for validation, and
+/// the baseline's damping table would have a hole there.
+fn keep_each_mean_angle(series: &[Series], members: &[usize], held: &mut [bool]) {
+    let mut by_mean: Vec<usize> = members.to_vec();
+    by_mean.sort_by(|&a, &b| {
+        series[a]
+            .motion
+            .mean_deg
+            .total_cmp(&series[b].motion.mean_deg)
+    });
+    let mut start = 0;
+    for k in 1..=by_mean.len() {
+        let gap = k == by_mean.len()
+            || series[by_mean[k]].motion.mean_deg - series[by_mean[k - 1]].motion.mean_deg
+                > MEAN_CLASS_DEG;
+        if gap {
+            let class = &by_mean[start..k];
+            if class.len() >= 2 && class.iter().all(|&i| held[i]) {
+                // the first of the class in the stratum's own (frequency) order
+                if let Some(&i) = members.iter().find(|i| class.contains(i)) {
+                    held[i] = false;
+                }
+            }
+            start = k;
+        }
+    }
 }
