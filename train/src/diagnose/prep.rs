@@ -38,10 +38,11 @@ pub struct Series {
     pub conditions: BTreeMap<String, ConditionValue>,
     /// Robust estimate of the measurement noise (standard deviation) of `y`.
     pub noise_sd: f64,
-    /// For oscillations: the run with whole periods of its own samples prepended (times
-    /// shifted back), and how many samples were prepended. Dynamic states are simulated
-    /// through that warm-up so that they enter the record in periodic steady state, as the
-    /// tunnel's were, instead of starting from rest.
+    /// For oscillations whose motion is periodic from the first sample: the run with whole
+    /// periods of its own samples prepended (times shifted back), and how many samples were
+    /// prepended. Dynamic states are simulated through that warm-up so that they enter the
+    /// record in periodic steady state, as the rig's were, instead of starting from rest. An
+    /// oscillation that starts from rest inside the record gets none.
     pub warm: Option<(Box<Series>, usize)>,
 }
 
@@ -197,6 +198,9 @@ fn warm_up(s: &Series) -> Option<(Box<Series>, usize)> {
     if whole < 1.0 {
         return None;
     }
+    if !periodic_from_start(s, period) {
+        return None;
+    }
     let w = (WARM_UP_S / period).ceil().clamp(1.0, whole);
     // Shift by whole periods, rounded to a sample time so the seam step is a normal one.
     let target = t0 + whole * period;
@@ -238,6 +242,38 @@ fn warm_up(s: &Series) -> Option<(Box<Series>, usize)> {
         return None;
     }
     Some((Box::new(e), m))
+}
+
+/// Whether the motion over the record's first period repeats one period later (to 10 % of
+/// the amplitude, RMS): a rig already oscillating when the record began. An oscillation
+/// started from rest inside the record (its amplitude still building up) is not, and its
+/// states start steady at the first sample, as they were.
+fn periodic_from_start(s: &Series, period: f64) -> bool {
+    let (t, a) = (&s.t_s, &s.alpha_rad);
+    let n = t.len();
+    let amp = s.motion.amplitude_deg * DEG;
+    if n < 4 || amp <= 0.0 || t[n - 1] - t[0] < 2.0 * period {
+        return true;
+    }
+    let mut j = 0;
+    let (mut sum, mut cnt) = (0.0, 0usize);
+    for i in 0..n {
+        let tt = t[i] + period;
+        if t[i] > t[0] + period {
+            break;
+        }
+        while j + 1 < n && t[j + 1] < tt {
+            j += 1;
+        }
+        if j + 1 >= n {
+            break;
+        }
+        let f = (tt - t[j]) / (t[j + 1] - t[j]);
+        let later = a[j] * (1.0 - f) + a[j + 1] * f;
+        sum += (later - a[i]) * (later - a[i]);
+        cnt += 1;
+    }
+    cnt == 0 || (sum / cnt as f64).sqrt() <= 0.1 * amp
 }
 
 /// Central differences (one-sided at the ends).
