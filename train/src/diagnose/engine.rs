@@ -533,7 +533,23 @@ pub fn diagnose(c: &Campaign, opts: &Options) -> anyhow::Result<Diagnosis> {
             variants.push((inter, 1.0 - MIN_INTERACTION_GAIN));
         }
         for (st, factor) in variants {
-            let (pst, pses) = search::polish(&data, &st, &ses);
+            let (mut pst, mut pses) = search::polish(&data, &st, &ses);
+            // The lag also from scratch, the others in place: kept when it fits the training
+            // runs better than the local polish.
+            if let Some((fresh, se)) = search::refit_lag_fresh(&data, &pst) {
+                if data.training_cost(&fresh) < data.training_cost(&pst) {
+                    if let Some(j) = fresh
+                        .effects
+                        .iter()
+                        .position(|e| e.name() == "separation_lag")
+                    {
+                        if let Some(slot) = pses.get_mut(j) {
+                            *slot = se;
+                        }
+                    }
+                    pst = fresh;
+                }
+            }
             if let Some(sc) = data.score(&pst) {
                 let bar = best
                     .as_ref()

@@ -85,6 +85,11 @@ impl Data<'_> {
     }
 
     /// Training cost of `st` (weighted MSE), infinite when it cannot be solved.
+    pub fn training_cost(&self, st: &Structure) -> f64 {
+        self.cost(st)
+    }
+
+    /// Training cost of `st` (weighted MSE), infinite when it cannot be solved.
     fn cost(&self, st: &Structure) -> f64 {
         fit_linear(st, self.series, &self.train)
             .map(|f| f.mse)
@@ -593,4 +598,21 @@ pub fn polish(data: &Data, st: &Structure, se: &[Vec<f64>]) -> (Structure, Vec<V
 /// Adds an effect with no nonlinear parameters (control, condition).
 pub fn fit_linear_effect(base: &Structure, e: Effect) -> (Structure, Vec<f64>) {
     (with_last(base, e), Vec::new())
+}
+
+/// Refits the separation lag of `st` from scratch (coarse scan and multi-start LM, as when it
+/// was first found) with every other effect in place, keeping its place in the structure. A
+/// lag found before a later effect was in the model may sit in a local minimum that the later
+/// effect's residual created (a negative tau2, say); a local polish does not leave it.
+pub fn refit_lag_fresh(data: &Data, st: &Structure) -> Option<(Structure, Vec<f64>)> {
+    let j = st
+        .effects
+        .iter()
+        .position(|e| matches!(e, Effect::SeparationLag { .. }))?;
+    let mut rest = st.clone();
+    rest.effects.remove(j);
+    let (mut fresh, se) = fit_separation_lag(data, &rest)?;
+    let lag = fresh.effects.pop()?;
+    fresh.effects.insert(j, lag);
+    Some((fresh, se))
 }
