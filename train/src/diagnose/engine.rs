@@ -57,6 +57,10 @@ pub struct Candidate {
     pub significant: bool,
 }
 
+/// A scored candidate, with the earlier findings' standard errors when they were refitted
+/// around it.
+type ScoredCandidate = (Scored, Candidate, Option<Vec<Vec<f64>>>);
+
 /// One finding: an effect added to the model.
 #[derive(Debug, Clone)]
 pub struct Finding {
@@ -444,7 +448,7 @@ pub fn diagnose(c: &Campaign, opts: &Options) -> anyhow::Result<Diagnosis> {
                 }
             }
         }
-        let mut scored: Vec<(Scored, Candidate, Option<Vec<Vec<f64>>>)> = fits
+        let mut scored: Vec<ScoredCandidate> = fits
             .into_iter()
             .zip(repolished)
             .filter_map(|((s, se), pses)| {
