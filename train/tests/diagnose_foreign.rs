@@ -8,7 +8,7 @@
 
 mod foreign_tunnel;
 
-use foreign_tunnel::{write_campaign, Hidden};
+use foreign_tunnel::{write_campaign, Hidden, Layout};
 use serde_json::Value;
 use std::process::Command;
 
@@ -54,11 +54,20 @@ fn summary(r: &Value) -> String {
 
 /// Writes the campaign, runs the binary, checks report.json against the contract.
 fn check(names: &[&str], seed: u64, coefficient: &str) {
+    check_layout(names, seed, coefficient, Layout::default());
+}
+
+fn check_layout(names: &[&str], seed: u64, coefficient: &str, layout: Layout) {
     let h = Hidden::draw(names, seed);
     let tmp = tempfile::tempdir().expect("tempdir");
     // FOREIGN_KEEP_DIR=/some/dir keeps the campaign and the report there, for a look.
     let root = match std::env::var_os("FOREIGN_KEEP_DIR") {
-        Some(d) => std::path::PathBuf::from(d).join(format!("{}-{seed}", names.join("+"))),
+        Some(d) => std::path::PathBuf::from(d).join(format!(
+            "{}-{seed}-{}{}",
+            names.join("+"),
+            layout.static_polars as u8,
+            layout.small_amplitude as u8
+        )),
         None => tmp.path().to_path_buf(),
     };
     let _ = std::fs::remove_dir_all(&root);
@@ -66,7 +75,7 @@ fn check(names: &[&str], seed: u64, coefficient: &str) {
     let out = root.join("out");
     std::fs::create_dir_all(&camp).unwrap();
     let name = format!("lab B {} seed {seed}", names.join("+"));
-    write_campaign(&camp, &h, seed, &name);
+    write_campaign(&camp, &h, seed, &name, layout);
     let o = Command::new(env!("CARGO_BIN_EXE_hialpha"))
         .arg("diagnose")
         .arg(&camp)
@@ -183,4 +192,46 @@ cases! {
 #[ignore = "hysteresis: alpha_up 22.6 vs 20.0 deg, gain 0.17; a run starting inside the band takes the wrong branch"]
 fn static_hysteresis_seed_1() {
     check(&["static_hysteresis"], 1, "cm");
+}
+
+// A lab that flew no derivative (small-amplitude) oscillations: the baseline has no damping
+// (C_q = 0, held-out RMSE about 13 x noise on clean data, reported as unexplained), and the
+// findings are judged against the damping refitted by least squares.
+const NO_SMALL: Layout = Layout {
+    static_polars: true,
+    small_amplitude: false,
+};
+// A lab that flew no static polars: the static table comes from the two sweeps.
+const NO_POLARS: Layout = Layout {
+    static_polars: false,
+    small_amplitude: true,
+};
+
+#[test]
+fn clean_no_small_amplitude_seed_1() {
+    check_layout(&[], 1, "cm", NO_SMALL);
+}
+#[test]
+fn separation_lag_no_small_amplitude_seed_1() {
+    check_layout(&["separation_lag"], 1, "cm", NO_SMALL);
+}
+#[test]
+fn clean_no_polars_seed_2() {
+    check_layout(&[], 2, "cn", NO_POLARS);
+}
+#[test]
+fn control_effect_no_polars_seed_1() {
+    check_layout(&["control_effect"], 1, "cm", NO_POLARS);
+}
+
+// Known failure (run with --ignored), left to the static-hysteresis rework: without static
+// polars (sweeps up and down as separate runs, oscillations, free runs) the hidden hysteresis
+// (19.46 / 13.90 deg) is named a separation lag instead: tau1 8.16, tau2 -0.97 (negative: no
+// physical convective delay), x0 width at its 0.5 deg floor (a step), alpha_star 20.6 deg,
+// gain 0.25, held-out RMSE 0.0085 -> 0.0064 against noise 0.0048; the hysteresis candidate
+// did not fit as well. With the polars (static_hysteresis_seed_2) it is named right.
+#[test]
+#[ignore = "hysteresis without static polars named a separation lag (tau2 -0.97, x0 a step)"]
+fn static_hysteresis_no_polars_seed_2() {
+    check_layout(&["static_hysteresis"], 2, "cm", NO_POLARS);
 }

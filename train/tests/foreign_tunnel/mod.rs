@@ -325,7 +325,25 @@ struct Plan {
     nominal: Option<(f64, f64, f64)>,
 }
 
-fn plans(rng: &mut Rng) -> Vec<Plan> {
+/// Which parts of the test matrix a lab flew.
+#[derive(Debug, Clone, Copy)]
+pub struct Layout {
+    /// The three static polars.
+    pub static_polars: bool,
+    /// The eight small-amplitude (derivative) oscillations.
+    pub small_amplitude: bool,
+}
+
+impl Default for Layout {
+    fn default() -> Self {
+        Layout {
+            static_polars: true,
+            small_amplitude: true,
+        }
+    }
+}
+
+fn plans(rng: &mut Rng, layout: Layout) -> Vec<Plan> {
     let mut p = Vec::new();
     let base = |kind, motion, dur, rate, v0| Plan {
         kind,
@@ -349,7 +367,12 @@ fn plans(rng: &mut Rng) -> Vec<Plan> {
     let mut pts = up.clone();
     pts.extend(down);
     pts.extend([0.0, 0.0, 4.0]);
-    for (elev, v) in [(0.0, 40.0), (-5.0, 40.0), (0.0, 60.0)] {
+    let polars: &[(f64, f64)] = if layout.static_polars {
+        &[(0.0, 40.0), (-5.0, 40.0), (0.0, 60.0)]
+    } else {
+        &[]
+    };
+    for &(elev, v) in polars {
         let mut s = base(Kind::Static, Motion::Knots(vec![(0.0, 0.0)]), 0.0, 0.0, v);
         s.points = pts.clone();
         s.elevator_deg = elev;
@@ -369,7 +392,12 @@ fn plans(rng: &mut Rng) -> Vec<Plan> {
         p.push(s);
     }
     // Small-amplitude oscillations (2 deg): four mean angles, two frequencies, V 40 / 20.
-    for (j, &m) in [0.0, 9.0, 16.0, 23.0].iter().enumerate() {
+    let means: &[f64] = if layout.small_amplitude {
+        &[0.0, 9.0, 16.0, 23.0]
+    } else {
+        &[]
+    };
+    for (j, &m) in means.iter().enumerate() {
         for (i, &(f, v)) in [(1.5, 40.0), (4.0, 20.0)].iter().enumerate() {
             let from_rest = (i + j) % 2 == 0;
             let mut s = base(
@@ -693,9 +721,15 @@ fn fmt(v: f64, dp: usize) -> String {
 
 /// Writes the campaign with `hidden` into `dir` (which must exist). Returns the run ids in
 /// the order listed.
-pub fn write_campaign(dir: &Path, hidden: &Hidden, seed: u64, name: &str) -> Vec<String> {
+pub fn write_campaign(
+    dir: &Path,
+    hidden: &Hidden,
+    seed: u64,
+    name: &str,
+    layout: Layout,
+) -> Vec<String> {
     let mut rng = Rng::new(seed.wrapping_add(0xA5A5));
-    let mut all = plans(&mut rng);
+    let mut all = plans(&mut rng, layout);
     // Shuffle (Fisher-Yates): the listed order is not the test order of any kind.
     for i in (1..all.len()).rev() {
         let j = (rng.unit() * (i + 1) as f64) as usize;
