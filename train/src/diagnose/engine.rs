@@ -57,6 +57,10 @@ pub struct Candidate {
     pub significant: bool,
 }
 
+/// A scored candidate, with the earlier findings' standard errors when they were refitted
+/// around it.
+type ScoredCandidate = (Scored, Candidate, Option<Vec<Vec<f64>>>);
+
 /// One finding: an effect added to the model.
 #[derive(Debug, Clone)]
 pub struct Finding {
@@ -422,14 +426,32 @@ pub fn diagnose(c: &Campaign, opts: &Options) -> anyhow::Result<Diagnosis> {
         if !has("measurement_dynamics") {
             fits.extend(search::fit_measurement(&data, st));
         }
+        // Earlier findings' nonlinear parameters, refitted around each candidate without
+        // nonlinear parameters of its own (control, condition), with their standard errors.
+        let mut repolished: Vec<Option<Vec<Vec<f64>>>> = vec![None; fits.len()];
+        let earlier_nonlinear = st.effects.iter().any(|e| !e.nonlinear().is_empty());
         for e in controls.iter().chain(&conditions) {
             if !st.effects.contains(e) {
-                fits.push(search::fit_linear_effect(st, e.clone()));
+                let (cand, se) = search::fit_linear_effect(st, e.clone());
+                if earlier_nonlinear {
+                    // Fitted before this effect was in the model, a lag (or delay, filter)
+                    // has absorbed part of its increment; judged with those parameters
+                    // frozen, a real condition or control effect can look inconsistent over
+                    // runs. So it is judged with them refitted around it.
+                    let ses: Vec<Vec<f64>> = findings.iter().map(|f| f.se.clone()).collect();
+                    let (pst, pses) = search::polish(&data, &cand, &ses);
+                    fits.push((pst, se));
+                    repolished.push(Some(pses));
+                } else {
+                    fits.push((cand, se));
+                    repolished.push(None);
+                }
             }
         }
-        let mut scored: Vec<(Scored, Candidate)> = fits
+        let mut scored: Vec<ScoredCandidate> = fits
             .into_iter()
-            .filter_map(|(s, se)| {
+            .zip(repolished)
+            .filter_map(|((s, se), pses)| {
                 let mut sc = data.score(&s)?;
                 sc.se = se;
                 let (g, imp, wor, ok) = significance(&data, &ref_mse, &sc, ref_rmse);
@@ -445,7 +467,7 @@ pub fn diagnose(c: &Campaign, opts: &Options) -> anyhow::Result<Diagnosis> {
                     runs_worsened: wor,
                     significant: ok,
                 };
-                Some((sc, cand))
+                Some((sc, cand, pses))
             })
             .collect();
         scored.sort_by(|a, b| a.0.rmse_validation.total_cmp(&b.0.rmse_validation));
@@ -467,7 +489,15 @@ pub fn diagnose(c: &Campaign, opts: &Options) -> anyhow::Result<Diagnosis> {
         let pick = scored.iter().position(|x| x.1.significant);
         rounds.push(scored.iter().map(|x| x.1.clone()).collect::<Vec<_>>());
         let Some(pick) = pick else { break };
-        let (sc, _) = scored.swap_remove(pick);
+        let (sc, _, pses) = scored.swap_remove(pick);
+        if let Some(pses) = pses {
+            for (k, f) in findings.iter_mut().enumerate() {
+                f.effect = sc.structure.effects[k].clone();
+                if let Some(e) = pses.get(k) {
+                    f.se = e.clone();
+                }
+            }
+        }
         let effect = sc.structure.effects.last().cloned().expect("effect");
         let (_, res) = residuals(&current.structure, &current.theta, &series);
         let before = measure(&series, &res);
@@ -523,7 +553,23 @@ pub fn diagnose(c: &Campaign, opts: &Options) -> anyhow::Result<Diagnosis> {
             variants.push((inter, 1.0 - MIN_INTERACTION_GAIN));
         }
         for (st, factor) in variants {
-            let (pst, pses) = search::polish(&data, &st, &ses);
+            let (mut pst, mut pses) = search::polish(&data, &st, &ses);
+            // The lag also from scratch, the others in place: kept when it fits the training
+            // runs better than the local polish.
+            if let Some((fresh, se)) = search::refit_lag_fresh(&data, &pst) {
+                if data.training_cost(&fresh) < data.training_cost(&pst) {
+                    if let Some(j) = fresh
+                        .effects
+                        .iter()
+                        .position(|e| e.name() == "separation_lag")
+                    {
+                        if let Some(slot) = pses.get_mut(j) {
+                            *slot = se;
+                        }
+                    }
+                    pst = fresh;
+                }
+            }
             if let Some(sc) = data.score(&pst) {
                 let bar = best
                     .as_ref()

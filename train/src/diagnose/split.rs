@@ -7,7 +7,8 @@
 //! angle and airspeed (ties by the SHA-256 of the id), so neither file order nor id spelling
 //! of a generator decides which runs are held out; every third run from the second on is held
 //! out, which spreads the held-out runs over the frequencies and keeps the slowest and the
-//! fastest in training. Static runs are held out only from strata with three or more of them,
+//! fastest in training. No mean angle (runs within 1 deg of a neighbour) loses all its runs of a
+//! stratum to validation: the first of them in that order stays in training. Static runs are held out only from strata with three or more of them,
 //! because the static table is the baseline's foundation.
 
 use super::prep::Series;
@@ -16,7 +17,7 @@ use sha2::{Digest, Sha256};
 use std::collections::BTreeMap;
 
 /// The split rule's name, as written in the report.
-pub const SPLIT_RULE: &str = "stratified-by-run/2: strata = kind x categorical conditions x amplitude class (<= 3.5 deg); in each stratum runs ordered by measured frequency, mean angle, airspeed (ties: SHA-256 of the id); positions 2, 5, 8, ... held out; static runs only from strata of three or more";
+pub const SPLIT_RULE: &str = "stratified-by-run/3: strata = kind x categorical conditions x amplitude class (<= 3.5 deg); in each stratum runs ordered by measured frequency, mean angle, airspeed (ties: SHA-256 of the id); positions 2, 5, 8, ... held out, except that each mean angle (1 deg) keeps a training run; static runs only from strata of three or more";
 
 /// Keys of conditions that act as categories (for strata and condition effects), with the
 /// spelling of each run's level.
@@ -100,6 +101,43 @@ pub fn split(series: &[Series]) -> Vec<bool> {
                 held[i] = true;
             }
         }
+        if !is_static {
+            keep_each_mean_angle(series, members, &mut held);
+        }
     }
     held
+}
+
+/// Mean angles of one stratum within this of a neighbour (deg) form one test point.
+const MEAN_CLASS_DEG: f64 = 1.0;
+
+/// Returns to training the first held-out run of every mean-angle class (sorted means, gaps
+/// up to [`MEAN_CLASS_DEG`]) that would otherwise lose all its runs to validation: measured
+/// frequencies of one nominal test point scatter (jittered clocks, runs that start from rest),
+/// so the ordering along frequency can line up every run at one mean angle for validation, and
+/// the baseline's damping table would have a hole there.
+fn keep_each_mean_angle(series: &[Series], members: &[usize], held: &mut [bool]) {
+    let mut by_mean: Vec<usize> = members.to_vec();
+    by_mean.sort_by(|&a, &b| {
+        series[a]
+            .motion
+            .mean_deg
+            .total_cmp(&series[b].motion.mean_deg)
+    });
+    let mut start = 0;
+    for k in 1..=by_mean.len() {
+        let gap = k == by_mean.len()
+            || series[by_mean[k]].motion.mean_deg - series[by_mean[k - 1]].motion.mean_deg
+                > MEAN_CLASS_DEG;
+        if gap {
+            let class = &by_mean[start..k];
+            if class.len() >= 2 && class.iter().all(|&i| held[i]) {
+                // the first of the class in the stratum's own (frequency) order
+                if let Some(&i) = members.iter().find(|i| class.contains(i)) {
+                    held[i] = false;
+                }
+            }
+            start = k;
+        }
+    }
 }
