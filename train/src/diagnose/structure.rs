@@ -10,8 +10,11 @@
 //!
 //! where C_st is the fixed static table, C_q and every T_e are piecewise-linear tables on the
 //! coarse grid (their node values are the linear unknowns), z_e is the effect's own signal
-//! (x - x0 for a separation lag, s - 1/2 for a hysteresis branch, a deflection, a condition
-//! indicator), d is an optional pure delay and H an optional second-order measurement filter.
+//! (x - x0 for a separation lag, the branch b inside the band for a hysteresis, a deflection,
+//! a condition indicator), d is an optional pure delay and H an optional second-order
+//! measurement filter. A static hysteresis also replaces C_st by a static table refitted with
+//! its branches plus a fixed jump b J_s (see [`Effect::StaticHysteresis`]), and holds the
+//! estimated initial branch of each run that starts inside its band.
 //! Delay and filter are linear, so for fixed nonlinear parameters the measured coefficient is
 //! linear in the table values: they are solved exactly (variable projection), and only the few
 //! nonlinear parameters are searched.
