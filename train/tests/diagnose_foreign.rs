@@ -181,15 +181,9 @@ cases! {
     pair_filter_control_seed_4: ["measurement_dynamics", "control_effect"], 4, "cm";
 }
 
-// Known failure (run with --ignored), left to the static-hysteresis rework (initial branch per
-// run): switches 19.98 / 13.08 deg hidden, fitted 22.60 / 13.09 (alpha_up 2.6 deg off), gain
-// 0.17 < 0.25 over the quasi-steady baseline (held-out RMSE 0.0100 -> 0.0083, damping refitted
-// alone 0.0082, noise 0.0051), so not significant. Held-out runs that get worse with it: the
-// free run held at 18 deg inside the band (0.0081 -> 0.0127; the truth starts it on the
-// attached branch, as a run approached from below is, the engine on the separated one because
-// 18 deg lies above the middle of its band) and a static polar (0.0037 -> 0.0056).
+// Runs start inside the band here (a free run held at 18 deg): the per-run initial branch
+// estimate decides which branch they start on.
 #[test]
-#[ignore = "hysteresis: alpha_up 22.6 vs 20.0 deg, gain 0.17; a run starting inside the band takes the wrong branch"]
 fn static_hysteresis_seed_1() {
     check(&["static_hysteresis"], 1, "cm");
 }
@@ -224,14 +218,9 @@ fn control_effect_no_polars_seed_1() {
     check_layout(&["control_effect"], 1, "cm", NO_POLARS);
 }
 
-// Known failure (run with --ignored), left to the static-hysteresis rework: without static
-// polars (sweeps up and down as separate runs, oscillations, free runs) the hidden hysteresis
-// (19.46 / 13.90 deg) is named a separation lag instead: tau1 8.16, tau2 -0.97 (negative: no
-// physical convective delay), x0 width at its 0.5 deg floor (a step), alpha_star 20.6 deg,
-// gain 0.25, held-out RMSE 0.0085 -> 0.0064 against noise 0.0048; the hysteresis candidate
-// did not fit as well. With the polars (static_hysteresis_seed_2) it is named right.
+// Without static polars (sweeps up and down as separate runs, oscillations, free runs): the
+// hysteresis must still be told from a separation lag.
 #[test]
-#[ignore = "hysteresis without static polars named a separation lag (tau2 -0.97, x0 a step)"]
 fn static_hysteresis_no_polars_seed_2() {
     check_layout(&["static_hysteresis"], 2, "cm", NO_POLARS);
 }
