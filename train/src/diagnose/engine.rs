@@ -417,18 +417,44 @@ pub fn diagnose(c: &Campaign, opts: &Options) -> anyhow::Result<Diagnosis> {
                 fits.push(f);
             }
         }
-        if !has("time_delay") {
-            fits.extend(search::fit_time_delay(&data, st));
-        }
         if !has("static_hysteresis") {
             fits.extend(search::fit_hysteresis(&data, st));
         }
-        if !has("measurement_dynamics") {
-            fits.extend(search::fit_measurement(&data, st));
-        }
-        // Earlier findings' nonlinear parameters, refitted around each candidate without
-        // nonlinear parameters of its own (control, condition), with their standard errors.
+        // Earlier findings' nonlinear parameters, refitted around each candidate, with their
+        // standard errors (None: kept as they were).
         let mut repolished: Vec<Option<Vec<Vec<f64>>>> = vec![None; fits.len()];
+        // A delay and a balance filter trade phase: the one found first has absorbed part of
+        // the other's, so the later one is fitted with the earlier one refitted jointly, kept
+        // when that fits the training runs better than with it frozen.
+        let ses: Vec<Vec<f64>> = findings.iter().map(|f| f.se.clone()).collect();
+        for (name, delay) in [("time_delay", true), ("measurement_dynamics", false)] {
+            if has(name) {
+                continue;
+            }
+            let frozen = if delay {
+                search::fit_time_delay(&data, st)
+            } else {
+                search::fit_measurement(&data, st)
+            };
+            let joint = search::fit_timing_joint(&data, st, delay, &ses);
+            match (frozen, joint) {
+                (Some(f), Some((jst, jse, jses)))
+                    if data.training_cost(&jst) < data.training_cost(&f.0) =>
+                {
+                    fits.push((jst, jse));
+                    repolished.push(Some(jses));
+                }
+                (Some(f), _) => {
+                    fits.push(f);
+                    repolished.push(None);
+                }
+                (None, Some((jst, jse, jses))) => {
+                    fits.push((jst, jse));
+                    repolished.push(Some(jses));
+                }
+                (None, None) => {}
+            }
+        }
         let earlier_nonlinear = st.effects.iter().any(|e| !e.nonlinear().is_empty());
         for e in controls.iter().chain(&conditions) {
             if !st.effects.contains(e) {
@@ -438,7 +464,6 @@ pub fn diagnose(c: &Campaign, opts: &Options) -> anyhow::Result<Diagnosis> {
                     // has absorbed part of its increment; judged with those parameters
                     // frozen, a real condition or control effect can look inconsistent over
                     // runs. So it is judged with them refitted around it.
-                    let ses: Vec<Vec<f64>> = findings.iter().map(|f| f.se.clone()).collect();
                     let (pst, pses) = search::polish(&data, &cand, &ses);
                     fits.push((pst, se));
                     repolished.push(Some(pses));

@@ -335,12 +335,32 @@ fn lm_effect(
     steps: &[f64],
     max_iter: usize,
 ) -> (Structure, Vec<f64>) {
-    let last = start.effects[which].clone();
+    lm_effects(data, start, &[which], coords, steps, max_iter)
+}
+
+/// Levenberg-Marquardt over the nonlinear parameters of the effects `which` jointly (others
+/// fixed); `coords` and `steps` run over their parameters in that order, and so do the
+/// returned standard errors.
+fn lm_effects(
+    data: &Data,
+    start: &Structure,
+    which: &[usize],
+    coords: &[Coord],
+    steps: &[f64],
+    max_iter: usize,
+) -> (Structure, Vec<f64>) {
+    let olds: Vec<Effect> = which.iter().map(|&w| start.effects[w].clone()).collect();
+    let counts: Vec<usize> = olds.iter().map(|e| e.nonlinear().len()).collect();
     let q = coords.len();
+    debug_assert_eq!(counts.iter().sum::<usize>(), q);
     let build = |u: &[f64]| {
         let p: Vec<f64> = u.iter().zip(coords).map(|(v, c)| c.to_p(*v)).collect();
         let mut st = start.clone();
-        st.effects[which] = last.with_nonlinear(&p);
+        let mut at = 0;
+        for ((&w, e), &n) in which.iter().zip(&olds).zip(&counts) {
+            st.effects[w] = e.with_nonlinear(&p[at..at + n]);
+            at += n;
+        }
         st
     };
     let resid = |u: &[f64]| -> Option<Vec<f64>> {
@@ -348,11 +368,11 @@ fn lm_effect(
         let lf = fit_linear(&st, data.series, &data.train)?;
         Some(residual_vector(&st, &lf.theta, data.series, &data.train))
     };
-    let mut u: Vec<f64> = last
-        .nonlinear()
+    let mut u: Vec<f64> = olds
         .iter()
+        .flat_map(|e| e.nonlinear())
         .zip(coords)
-        .map(|(p, c)| c.to_u(*p))
+        .map(|(p, c)| c.to_u(p))
         .collect();
     let Some(mut r) = resid(&u) else {
         return (start.clone(), vec![f64::NAN; q]);
@@ -842,4 +862,89 @@ pub fn refit_lag_fresh(data: &Data, st: &Structure) -> Option<(Structure, Vec<f6
     let lag = fresh.effects.pop()?;
     fresh.effects.insert(j, lag);
     Some((fresh, se))
+}
+
+/// Fits a timing effect (a pure delay or a second-order measurement filter) added to `base`
+/// when `base` already holds the other one, with the earlier one refitted jointly. Returns the
+/// structure, the new effect's standard errors and `ses` (the earlier effects' standard errors)
+/// with the earlier timing effect's replaced; `None` when `base` holds no earlier timing effect
+/// of the other kind.
+///
+/// Why: at the low reduced frequencies of a campaign a second-order filter's phase is close to
+/// that of a pure delay of 2 zeta / omega_n (and a delay's phase is what a filter of lower
+/// natural frequency shows there), so whichever of the two was found first has absorbed the
+/// other's low-frequency phase: a delay found first is too long by about that group delay, a
+/// filter found first too slow. With the earlier one frozen the later one has only the
+/// high-frequency difference (magnitude peak and roll-off against a linear phase) left to
+/// explain and looks insignificant. So the later one is fitted from several starts of the
+/// earlier one's parameter (the delay shortened, the filter quickened), then both jointly.
+pub fn fit_timing_joint(
+    data: &Data,
+    base: &Structure,
+    delay_candidate: bool,
+    ses: &[Vec<f64>],
+) -> Option<(Structure, Vec<f64>, Vec<Vec<f64>>)> {
+    let j = base.effects.iter().position(|e| {
+        if delay_candidate {
+            matches!(e, Effect::MeasurementDynamics { .. })
+        } else {
+            matches!(e, Effect::TimeDelay { .. })
+        }
+    })?;
+    let factors: &[f64] = if delay_candidate {
+        &[1.0, 1.5, 2.5]
+    } else {
+        &[1.0, 0.7, 0.4, 0.15]
+    };
+    let starts: Vec<Structure> = factors
+        .par_iter()
+        .filter_map(|&f| {
+            let mut b = base.clone();
+            b.effects[j] = match &b.effects[j] {
+                Effect::TimeDelay { delay_s } => Effect::TimeDelay {
+                    delay_s: delay_s * f,
+                },
+                Effect::MeasurementDynamics {
+                    natural_frequency_hz,
+                    damping_ratio,
+                } => Effect::MeasurementDynamics {
+                    natural_frequency_hz: natural_frequency_hz * f,
+                    damping_ratio: *damping_ratio,
+                },
+                other => other.clone(),
+            };
+            let fit = if delay_candidate {
+                fit_time_delay(data, &b)
+            } else {
+                fit_measurement(data, &b)
+            };
+            fit.map(|x| x.0)
+        })
+        .collect();
+    let last = base.effects.len();
+    let spec = |e: &Effect| -> (Vec<Coord>, Vec<f64>) {
+        match e {
+            Effect::TimeDelay { .. } => (vec![Coord::Log], vec![0.02]),
+            _ => (vec![Coord::Log, Coord::Log], vec![0.02, 0.03]),
+        }
+    };
+    let best = starts
+        .par_iter()
+        .map(|st| {
+            let (mut coords, mut steps) = spec(&st.effects[j]);
+            let (c2, s2) = spec(&st.effects[last]);
+            coords.extend(c2);
+            steps.extend(s2);
+            let (fit, se) = lm_effects(data, st, &[j, last], &coords, &steps, 30);
+            (data.cost(&fit), fit, se)
+        })
+        .filter(|c| c.0.is_finite())
+        .min_by(|a, b| a.0.total_cmp(&b.0))?;
+    let (_, st, se) = best;
+    let n_j = st.effects[j].nonlinear().len();
+    let mut out = ses.to_vec();
+    if let Some(slot) = out.get_mut(j) {
+        *slot = se[..n_j].to_vec();
+    }
+    Some((st, se[n_j..].to_vec(), out))
 }
