@@ -940,7 +940,16 @@ pub fn fit_timing_joint(
         })
         .filter(|c| c.0.is_finite())
         .min_by(|a, b| a.0.total_cmp(&b.0))?;
-    let (_, st, se) = best;
+    let (cost, st, se) = best;
+    // The new effect must earn its place by itself: against the earlier one refitted alone
+    // (without it), it has to cut the training RMSE by the significance step, or a joint fit
+    // would credit the earlier effect's refit to a null new one (a delay of zero, say).
+    let (c_j, s_j) = spec(&base.effects[j]);
+    let (alone, _) = lm_effect(data, base, j, &c_j, &s_j, 30);
+    let alone_cost = data.cost(&alone).min(data.cost(base));
+    if !(cost.sqrt() <= (1.0 - super::engine::MIN_STEP_GAIN) * alone_cost.sqrt()) {
+        return None;
+    }
     let n_j = st.effects[j].nonlinear().len();
     let mut out = ses.to_vec();
     if let Some(slot) = out.get_mut(j) {
