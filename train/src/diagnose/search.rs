@@ -947,7 +947,9 @@ pub fn fit_timing_joint(
     let (c_j, s_j) = spec(&base.effects[j]);
     let (alone, _) = lm_effect(data, base, j, &c_j, &s_j, 30);
     let alone_cost = data.cost(&alone).min(data.cost(base));
-    if !(cost.sqrt() <= (1.0 - super::engine::MIN_STEP_GAIN) * alone_cost.sqrt()) {
+    // (false also when a cost is not a number)
+    let earns = cost.sqrt() <= (1.0 - super::engine::MIN_STEP_GAIN) * alone_cost.sqrt();
+    if !earns {
         return None;
     }
     let n_j = st.effects[j].nonlinear().len();
