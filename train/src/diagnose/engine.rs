@@ -20,7 +20,7 @@ pub const LARGE_STEP_GAIN: f64 = 0.25;
 /// Held-out RMSE within this factor of the noise floor: nothing left to explain.
 pub const NOISE_FLOOR_FACTOR: f64 = 1.15;
 /// The significance rule, in words, for the report.
-pub const SIGNIFICANCE_RULE: &str = "an extension is added when (1) the held-out RMSE is at least 1.15 x the noise floor (estimated from second differences of the measured coefficient in the held-out runs), (2) it cuts the held-out RMSE by at least 12 % against the current model, and the first finding also by at least 10 % against the quasi-steady model with its damping refitted by least squares (so that a better damping fit alone never counts as a finding), and (3) the cut is consistent over runs: among held-out runs whose MSE changes by more than 4 %, at least three in four improve (two in three when the cut is 25 % or more)";
+pub const SIGNIFICANCE_RULE: &str = "an extension is added when (1) the held-out RMSE is at least 1.15 x the noise floor (estimated from second differences of the measured coefficient in the held-out runs), (2) it cuts the held-out RMSE by at least 12 % against the current model, and the first finding also by at least 10 % against the quasi-steady model with its damping refitted by least squares (so that a better damping fit alone never counts as a finding), and (3) the cut is consistent over runs: among held-out runs whose MSE changes by more than 4 %, at least three in four improve (two in three when the cut is 25 % or more); once every finding is in and refitted, a control or condition effect is kept only while removing it (the other findings refitted without it) raises the held-out RMSE by at least 12 %";
 
 /// Options of a diagnosis.
 #[derive(Debug, Clone)]
@@ -593,6 +593,7 @@ pub fn diagnose(c: &Campaign, opts: &Options) -> anyhow::Result<Diagnosis> {
             }
         }
     }
+    prune_linear_findings(&data, &mut findings, &mut current);
     let (base_pred, base_res) =
         residuals(&baseline_scored.structure, &baseline_scored.theta, &series);
     let (fin_pred, fin_res) = residuals(&current.structure, &current.theta, &series);
@@ -664,6 +665,58 @@ pub fn diagnose(c: &Campaign, opts: &Options) -> anyhow::Result<Diagnosis> {
     }
     d.run_time_s = t0.elapsed().as_secs_f64();
     Ok(d)
+}
+
+/// Backward check of the control and condition findings once every finding is in the model
+/// and refitted: each must still cut the held-out RMSE by [`MIN_STEP_GAIN`] against the model
+/// without it, the other findings' nonlinear parameters refitted in its absence. Accepted in
+/// a round where an earlier lag, delay or filter was still mis-fitted (a delay found before
+/// the lag carries part of the lag's phase, say), a per-run offset or a control increment
+/// can stand in for that error; once the dynamic findings are right it no longer earns its
+/// place. The weakest such finding is dropped first, and the check repeats.
+fn prune_linear_findings(data: &Data, findings: &mut Vec<Finding>, current: &mut Scored) {
+    while findings.len() >= 2 {
+        let ses: Vec<Vec<f64>> = findings.iter().map(|f| f.se.clone()).collect();
+        let mut weakest: Option<(f64, usize, Scored, Vec<Vec<f64>>)> = None;
+        for k in 0..findings.len() {
+            let e = &current.structure.effects[k];
+            if !matches!(
+                e,
+                Effect::ControlEffect { .. } | Effect::ConditionEffect { .. }
+            ) {
+                continue;
+            }
+            let mut st = current.structure.clone();
+            st.effects.remove(k);
+            let mut rest = ses.clone();
+            rest.remove(k);
+            let (pst, pses) = search::polish(data, &st, &rest);
+            let Some(sc) = data.score(&pst) else { continue };
+            let gain = 1.0 - current.rmse_validation / sc.rmse_validation;
+            if gain < MIN_STEP_GAIN && weakest.as_ref().is_none_or(|w| gain < w.0) {
+                weakest = Some((gain, k, sc, pses));
+            }
+        }
+        let Some((_, k, sc, pses)) = weakest else {
+            break;
+        };
+        let gone = findings.remove(k);
+        // Keep the chain of held-out RMSEs continuous: the next finding now starts where
+        // the removed one did.
+        if let Some(next) = findings.get_mut(k) {
+            next.rmse_before = gone.rmse_before;
+        }
+        for (j, f) in findings.iter_mut().enumerate() {
+            f.effect = sc.structure.effects[j].clone();
+            if let Some(e) = pses.get(j) {
+                f.se = e.clone();
+            }
+        }
+        if let Some(last) = findings.last_mut() {
+            last.rmse_after = sc.rmse_validation;
+        }
+        *current = sc;
+    }
 }
 
 fn describe_residual(sig: &Signatures, w: &Whiteness, rmse: f64, noise: f64) -> String {
