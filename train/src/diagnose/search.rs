@@ -275,10 +275,6 @@ enum Coord {
     /// p = min + exp(u), for parameters with a lower bound (an x0 width of zero is a step,
     /// a degenerate corner of the search).
     LogMin(f64),
-    /// p = |u|, for parameters bounded below by zero that may sit on the bound (a
-    /// convective delay tau2 of zero): unlike exp(u), the bound is reached at a finite u
-    /// with a non-zero slope on either side.
-    Abs,
 }
 
 impl Coord {
@@ -287,7 +283,6 @@ impl Coord {
             Coord::Lin => u,
             Coord::Log => u.clamp(-30.0, 30.0).exp(),
             Coord::LogMin(m) => m + u.clamp(-30.0, 30.0).exp(),
-            Coord::Abs => u.abs(),
         }
     }
     fn to_u(self, p: f64) -> f64 {
@@ -295,13 +290,12 @@ impl Coord {
             Coord::Lin => p,
             Coord::Log => p.max(1e-12).ln(),
             Coord::LogMin(m) => (p - m).max(1e-12).ln(),
-            Coord::Abs => p.max(0.0),
         }
     }
     /// dp/du.
     fn deriv(self, u: f64) -> f64 {
         match self {
-            Coord::Lin | Coord::Abs => 1.0,
+            Coord::Lin => 1.0,
             Coord::Log | Coord::LogMin(_) => u.clamp(-30.0, 30.0).exp(),
         }
     }
@@ -570,16 +564,6 @@ fn dynamic_range(data: &Data) -> ((f64, f64), f64) {
     ((lo, hi), fmax)
 }
 
-/// Search coordinates of a separation lag's (tau1, tau2, alpha_star, width). tau2 >= 0: the
-/// separation point follows alpha delayed by a convective time (Goman-Khrabrov), and a
-/// negative tau2 (x0 evaluated at a predicted alpha, a phase lead) is not a physical lag.
-/// Left free, tau2 goes negative to absorb the phase of a balance filter or time delay
-/// found after the lag, or the jumps of a static hysteresis, and the lag then fits a
-/// curve rather than the separation dynamics.
-const LAG_COORDS: [Coord; 4] = [Coord::Log, Coord::Abs, Coord::Lin, Coord::LogMin(MIN_WIDTH)];
-/// Finite-difference steps of [`LAG_COORDS`].
-const LAG_STEPS: [f64; 4] = [0.02, 0.05, 0.2 * DEG, 0.03];
-
 /// Fits a separation lag (first order) added to `base`.
 pub fn fit_separation_lag(data: &Data, base: &Structure) -> Option<(Structure, Vec<f64>)> {
     let ((lo, hi), _) = dynamic_range(data);
@@ -599,7 +583,8 @@ pub fn fit_separation_lag(data: &Data, base: &Structure) -> Option<(Structure, V
         }
     }
     let starts = best_n(data, base, trials, 3);
-    multi_lm(data, starts, &LAG_COORDS, &LAG_STEPS, 30)
+    let coords = [Coord::Log, Coord::Lin, Coord::Lin, Coord::LogMin(MIN_WIDTH)];
+    multi_lm(data, starts, &coords, &[0.02, 0.05, 0.2 * DEG, 0.03], 30)
 }
 
 /// Fits second-order separation dynamics added to `base`, starting from a fitted lag.
@@ -795,7 +780,10 @@ pub fn polish(data: &Data, st: &Structure, se: &[Vec<f64>]) -> (Structure, Vec<V
     let mut ses = se.to_vec();
     for j in 0..cur.effects.len() {
         let spec: Option<(Vec<Coord>, Vec<f64>)> = match &cur.effects[j] {
-            Effect::SeparationLag { .. } => Some((LAG_COORDS.to_vec(), LAG_STEPS.to_vec())),
+            Effect::SeparationLag { .. } => Some((
+                vec![Coord::Log, Coord::Lin, Coord::Lin, Coord::LogMin(MIN_WIDTH)],
+                vec![0.02, 0.05, 0.2 * DEG, 0.03],
+            )),
             Effect::SecondOrderStall { .. } => Some((
                 vec![
                     Coord::Log,
