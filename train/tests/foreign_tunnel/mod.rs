@@ -31,6 +31,8 @@
 //! increment through C2'' + a C2' + r C2 = -r dC in reduced time 2Vt/c, with a = a0 (1 +
 //! 0.4 (dC/dC_ref)^2), nonlinear in the load).
 
+pub mod contract;
+
 use std::fmt::Write as _;
 use std::path::Path;
 
