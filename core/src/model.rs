@@ -226,6 +226,10 @@ pub struct CoefficientModel<'a, F> {
     pub hysteresis: Option<HysteresisParams<'a, F>>,
     /// Control-surface increments (any number, summed).
     pub controls: &'a [ControlIncrement<'a, F>],
+    /// Pitch-damping increment `C_q(alpha) q_hat` (`q_hat = q c / 2V`) added to the dynamics'
+    /// output: for dynamics whose own damping is one constant (ONERA's `s + sigma`) when the
+    /// data's damping depends on alpha.
+    pub damping: Option<Table1<'a, F>>,
     /// Pure time delay of the aerodynamic response.
     pub delay: Option<DelayParams<F>>,
     /// Measurement filter.
@@ -240,6 +244,7 @@ impl<'a, F: Real> CoefficientModel<'a, F> {
             x_sep_table: None,
             hysteresis: None,
             controls: &[],
+            damping: None,
             delay: None,
             filter: None,
         }
@@ -260,6 +265,12 @@ impl<'a, F: Real> CoefficientModel<'a, F> {
     /// Adds control-surface increments.
     pub const fn with_controls(mut self, controls: &'a [ControlIncrement<'a, F>]) -> Self {
         self.controls = controls;
+        self
+    }
+
+    /// Adds a pitch-damping increment table `C_q(alpha)` (times `q_hat`).
+    pub const fn with_damping(mut self, c_q: Table1<'a, F>) -> Self {
+        self.damping = Some(c_q);
         self
     }
 
@@ -379,13 +390,14 @@ impl<'a, F: Real> CoefficientModel<'a, F> {
         Ok(self.advance(state, sample, &r, flags, dt_s, tuning))
     }
 
-    /// Hysteresis increment, control increments and the separation output, after the
-    /// dynamics gave `(c, x_dyn)`; the hysteresis branch in `st` is already up to date.
+    /// Hysteresis increment, control and damping increments and the separation output, after
+    /// the dynamics gave `(c, x_dyn)`; the hysteresis branch in `st` is already up to date.
     #[inline]
     fn blocks_before_delay(
         &self,
         st: &CoefficientState<F>,
         sample: &FlowSample<F>,
+        q_hat: F,
         c: F,
         x_dyn: Option<F>,
         flags: &mut Flags,
@@ -403,6 +415,11 @@ impl<'a, F: Real> CoefficientModel<'a, F> {
             let (inc, clamped) = ctl.eval(alpha, &sample.controls_rad);
             c += inc;
             flags.set_if(clamped, Flags::TABLE_CLAMPED);
+        }
+        if let Some(t) = &self.damping {
+            let l = t.eval(alpha);
+            c += l.value * q_hat;
+            flags.set_if(l.clamped, Flags::TABLE_CLAMPED);
         }
         let x_sep = match (x_dyn, x_h, &self.x_sep_table) {
             (Some(x), _, _) | (None, Some(x), _) => x,
@@ -475,7 +492,7 @@ impl<'a, F: Real> CoefficientModel<'a, F> {
                 _ => {}
             }
         }
-        let (c, x_sep) = self.blocks_before_delay(&st, sample, c, x_dyn, &mut flags);
+        let (c, x_sep) = self.blocks_before_delay(&st, sample, r.q_hat, c, x_dyn, &mut flags);
         if let Some(d) = &self.delay {
             st.delay = d.initial(c);
         }
@@ -535,7 +552,7 @@ impl<'a, F: Real> CoefficientModel<'a, F> {
         if let Some(h) = &self.hysteresis {
             h.update(&mut st.hysteresis, alpha);
         }
-        let (mut c, x_sep) = self.blocks_before_delay(st, sample, c, x_dyn, &mut flags);
+        let (mut c, x_sep) = self.blocks_before_delay(st, sample, r.q_hat, c, x_dyn, &mut flags);
         if let Some(d) = &self.delay {
             let (v, short) = d.step(&mut st.delay, c, dt_s);
             c = v;
@@ -755,6 +772,30 @@ mod tests {
         }
         // A deflection beyond the control table is clamped and flagged.
         let o = m.step(&mut st, &sample(0.3, 3.0), 0.3, 0.01).unwrap();
+        assert!(o.flags.contains(Flags::TABLE_CLAMPED));
+    }
+
+    static DAMP: [f64; 2] = [-6.0, -3.0]; // C_q from -6 at alpha -1 to -3 at alpha 2
+
+    #[test]
+    fn the_damping_block_adds_c_q_of_alpha_times_q_hat() {
+        let m = linear_qs().with_damping(Table1::<f64>::from_const(&AX, &DAMP));
+        assert!(m.check().is_ok());
+        let (c_m, v) = (0.3, 30.0);
+        let at = |a: f64, q: f64| FlowSample::pitch(a, q, v);
+        let mut st = m.initial_state(&at(0.5, 0.0), c_m).unwrap();
+        assert!((st.output().value - 0.5).abs() < 1e-15);
+        for (a, q) in [(0.5, 2.0), (1.1, -3.0), (-0.4, 1.5)] {
+            let o = m.step(&mut st, &at(a, q), c_m, 0.01).unwrap();
+            let c_q = -6.0 + 3.0 * (a + 1.0) / 3.0;
+            let q_hat = q * c_m / (2.0 * v);
+            assert!(
+                (o.value - (a + c_q * q_hat)).abs() < 1e-14,
+                "alpha {a}: {o:?}"
+            );
+        }
+        // Beyond its table the damping is clamped and flagged.
+        let o = m.step(&mut st, &at(2.5, 1.0), c_m, 0.01).unwrap();
         assert!(o.flags.contains(Flags::TABLE_CLAMPED));
     }
 

@@ -28,12 +28,16 @@ fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..")
 }
 
-fn generated(dir: &Path, effect: &str, seed: &str) -> Diagnosis {
+/// `effects`: one catalogue name, or several joined by `+`.
+fn generated(dir: &Path, effects: &str, seed: &str) -> Diagnosis {
     let camp = dir.join("campaign");
-    let o = Command::new(env!("CARGO_BIN_EXE_hialpha"))
-        .arg("generate")
-        .arg(&camp)
-        .args(["--effect", effect, "--seed", seed, "--coefficients", "cm"])
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_hialpha"));
+    cmd.arg("generate").arg(&camp);
+    for e in effects.split('+') {
+        cmd.args(["--effect", e]);
+    }
+    let o = cmd
+        .args(["--seed", seed, "--coefficients", "cm"])
         .output()
         .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
@@ -487,24 +491,48 @@ fn measured_osu_artefact_against_the_engine() {
 const ONERA_RMSE_RATIO: f64 = 1.15;
 
 /// The engine's second-order stall becomes the core's ONERA model (kind 4), refitted through
-/// the core step on the training runs; the compiled model.rs reproduces it.
+/// the core step on the training runs, here beside a condition effect: one ONERA model per
+/// condition level (shared scalars, each level's own C_st and C_lin = C_st - D); the compiled
+/// model.rs reproduces every level.
 #[test]
-fn a_second_order_stall_is_a_refitted_onera_model_and_compiles() {
+fn a_second_order_stall_is_a_refitted_onera_model_per_condition_level_and_compiles() {
     let t = tempfile::tempdir().unwrap();
-    let d = generated(t.path(), "second_order_stall", "1");
-    assert_eq!(names(&d), ["second_order_stall"]);
+    let d = generated(t.path(), "second_order_stall+condition_effect", "1");
+    let mut found = names(&d);
+    found.sort();
+    assert_eq!(found, ["condition_effect", "second_order_stall"]);
     let out = t.path().join("out");
     let a = check_against_engine_within(&d, &out, ONERA_RMSE_RATIO - 1.0);
-    assert_eq!(a.included, ["second_order_stall"]);
+    let mut held = a.included.clone();
+    held.sort();
+    assert_eq!(held, ["condition_effect", "second_order_stall"]);
     assert!(a.onera.is_some() && a.not_included.is_empty());
     assert_eq!(artifact::kind_index(&a), 4);
+    let (_, levels, _) = a.condition.as_ref().unwrap();
+    assert!(levels.len() >= 2);
+    let on = &a.onera.as_ref().unwrap().coefficients[0];
+    for l in levels {
+        // each level's ONERA tables differ from the default's by the level's static shift only
+        let shift: Vec<f64> = l
+            .c_static
+            .iter()
+            .zip(&on.c_static)
+            .map(|(a, b)| a - b)
+            .collect();
+        for ((lin, lin0), s) in l.c_linear.iter().zip(&on.c_linear).zip(&shift) {
+            assert!((lin - lin0 - s).abs() < 1e-12, "level {}", l.name);
+        }
+    }
+    assert!(levels.iter().any(|l| l.c_static != on.c_static));
     let m: Value = serde_json::from_slice(&std::fs::read(out.join("model.json")).unwrap()).unwrap();
     assert_eq!(m["model"], "onera");
     assert!(m["onera"]["parameters"]["r0"].as_f64().unwrap().is_finite());
+    assert!(m["condition_levels"]["levels"][1]["c_linear"].is_array());
     let rs = std::fs::read_to_string(out.join("model.rs")).unwrap();
     assert!(rs.contains("Dynamics::Onera(OneraParams {"));
+    assert!(rs.contains("_LINEAR_LEVEL1_F64"));
     println!(
-        "second-order stall campaign: ONERA artefact {:.6e}, engine final {:.6e} (ratio {:.4}), baseline {:.6e}",
+        "second-order stall + condition campaign: ONERA artefact {:.6e}, engine final {:.6e} (ratio {:.4}), baseline {:.6e}",
         a.rmse_validation_core,
         d.final_scored.rmse_validation,
         a.rmse_validation_core / d.final_scored.rmse_validation,

@@ -56,12 +56,19 @@
 //!   the eight scalars fitted by identification's output-error Levenberg-Marquardt through the
 //!   core step ([`crate::identify::onera::identify`]) on the dynamic training runs, its first
 //!   start the engine's time scale (a critically damped stall part of rate 1/(2 tau) in
-//!   reduced time). ONERA's damping is a constant (`s + sigma`) where the engine has
-//!   `C_q(alpha)`, it has no tau2, and its coefficients depend on the amplitude, so it is a
-//!   refit, not a copy: its held-out RMSE is reported beside the engine's. The fit sees the
-//!   dynamics alone (blocks, if any, are added after it). Not with a separation lag (the core
-//!   model has one dynamics) or a condition effect (no ONERA refit per level): then it is
-//!   left out (see [`omission_reason`]).
+//!   reduced time) and another made of the engine's filter (`r0 = 1/(2 tau)`,
+//!   `a0 = zeta / tau`, no amplitude dependence). ONERA's own damping is a constant
+//!   (`s + sigma`), so the engine's `C_q(alpha)` goes beside it as the core's damping block
+//!   (`C_q(alpha) q_hat`; without it, on a tunnel whose damping halves at stall, the refit was
+//!   4x the engine's error). ONERA has no tau2 and its coefficients depend on the amplitude,
+//!   so it is a refit, not a copy: its held-out RMSE is reported beside the engine's. The fit
+//!   sees the dynamics alone: the additive blocks (damping, control increments) are taken off
+//!   the data first, the others (delay, filter) are added after it. With a condition effect each level
+//!   has its own ONERA model: the condition moves the static table only (the engine's D and
+//!   its dynamics are common to all levels), so the eight scalars are fitted once, on the
+//!   dynamic training runs of the level with the most of them, and every level gets its own
+//!   `C_st` and `C_lin = C_st - D`. Not with a separation lag (the core model has one
+//!   dynamics): then it is left out (see [`omission_reason`]).
 //!
 //! Whatever is left out, the artefact is then the engine's structure without it, its linear
 //! tables refitted by the engine on the training runs, and its own held-out RMSE is reported
@@ -83,7 +90,8 @@ use hialpha_core::blocks::control::ControlIncrement;
 use hialpha_core::blocks::delay::DelayParams;
 use hialpha_core::blocks::filter::FilterParams;
 use hialpha_core::blocks::hysteresis::HysteresisParams;
-use hialpha_core::model::CoefficientModel;
+use hialpha_core::model::{CoefficientModel, Dynamics};
+use hialpha_core::quasi_steady::QuasiSteadyParams;
 use hialpha_core::table::{Table1, Table2};
 use hialpha_core::FlowSample;
 use serde_json::{json, Value};
@@ -122,6 +130,9 @@ pub struct Level {
     pub name: String,
     /// Static table of the level.
     pub c_static: Vec<f64>,
+    /// With a second-order stall: the level's ONERA attached-flow table `C_lin = C_st - D`
+    /// (empty otherwise).
+    pub c_linear: Vec<f64>,
 }
 
 /// The final model in the core's form, with its core-evaluated predictions.
@@ -172,9 +183,6 @@ pub fn omission_reason(e: &Effect, st: &Structure) -> Option<String> {
             if has(|e| matches!(e, Effect::SeparationLag { .. })) =>
         {
             Some("the core model has one dynamics and holds the separation lag; the second-order stall (to be refitted as the core's ONERA model) is left out and the model refitted without it".into())
-        }
-        Effect::SecondOrderStall { .. } if has(|e| matches!(e, Effect::ConditionEffect { .. })) => {
-            Some("an ONERA refit per condition level is not implemented: the model is refitted without the second-order stall".into())
         }
         _ => None,
     }
@@ -312,7 +320,7 @@ struct Expressed {
     condition: Option<(String, Vec<Level>, usize, LevelRule)>,
     /// Second-order stall: the engine's steady stall increment D(alpha) on the grid (the
     /// static table holds it), its lag tables for the ONERA fit.
-    stall: Option<(Vec<f64>, LagTables)>,
+    stall: Option<(Vec<f64>, LagTables, StallFilter)>,
 }
 
 /// The core form of a structure and its solved linear unknowns.
@@ -444,7 +452,7 @@ fn express(d: &Diagnosis, st: &Structure, theta: &[f64]) -> anyhow::Result<Expre
             }
             Effect::SecondOrderStall {
                 tau,
-                zeta: _,
+                zeta,
                 tau2,
                 alpha_star_rad,
                 width_rad,
@@ -472,6 +480,10 @@ fn express(d: &Diagnosis, st: &Structure, theta: &[f64]) -> anyhow::Result<Expre
                         tau2: *tau2,
                         alpha_star_rad: *alpha_star_rad,
                         width_rad: *width_rad,
+                    },
+                    StallFilter {
+                        tau: *tau,
+                        zeta: *zeta,
                     },
                 ));
             }
@@ -503,6 +515,7 @@ fn express(d: &Diagnosis, st: &Structure, theta: &[f64]) -> anyhow::Result<Expre
                 out.push(Level {
                     name: name.clone(),
                     c_static: c,
+                    c_linear: Vec::new(),
                 });
             }
             Some((key, out, 0, LevelRule::Names))
@@ -544,6 +557,7 @@ fn express(d: &Diagnosis, st: &Structure, theta: &[f64]) -> anyhow::Result<Expre
                         .zip(&t)
                         .map(|(c, tv)| c + tv * (v - mean) / scale)
                         .collect(),
+                    c_linear: Vec::new(),
                 })
                 .collect();
             Some((key, out, default, LevelRule::Values(values)))
@@ -604,12 +618,17 @@ fn identify_series(s: &Series) -> crate::identify::data::Series {
 /// core step, [`crate::identify::onera::identify`]) on the dynamic training runs, with the
 /// static table of `m` and the attached-flow curve `C_lin = C_st - D` (the engine's stall
 /// increment removed), so `dC = C_lin - C_st = -D` drives the stall part as the engine's
-/// filtered `D` does.
+/// filtered `D` does; on the dynamic training runs of condition level `level`, each sample's
+/// `additive` blocks (damping and control increments, with their control columns) taken off
+/// the measured value first; from identify's own starts and one made of the engine's filter.
 fn fit_onera(
     d: &Diagnosis,
     m: &TableModel,
     dc: &[f64],
     lag: &LagTables,
+    filter: StallFilter,
+    additive: (&CoefficientModel<'_, f64>, &[(String, usize)]),
+    (run_level, level): (&[usize], usize),
 ) -> anyhow::Result<OneraModel> {
     let mut ss = m.clone();
     ss.form = Form::SeparationLag;
@@ -628,14 +647,44 @@ fn fit_onera(
         .collect();
     c.c_alpha_dot = Vec::new();
     ss.lag = Some(lag.clone());
+    // The additive blocks beside the ONERA model (the damping C_q(alpha) q_hat, ONERA's own
+    // being the constant s + sigma, and the control increments) are the engine's: ONERA is
+    // fitted to the data without them (their steady value at each sample).
     let runs: Vec<crate::identify::data::Series> = d
         .train
         .iter()
+        .filter(|&&i| run_level[i] == level)
         .map(|&i| &d.series[i])
         .filter(|s| !s.is_static())
-        .map(identify_series)
+        .map(|s| {
+            let mut r = identify_series(s);
+            let src = s.warm.as_ref().map_or(s, |w| w.0.as_ref());
+            for (k, y) in r.y[0].iter_mut().enumerate() {
+                let at = sample(src, k, additive.1);
+                if let Ok(st) = additive.0.initial_state(&at, d.reference_length_m) {
+                    *y -= st.output().value;
+                }
+            }
+            r
+        })
         .collect();
-    let mut on = crate::identify::onera::identify(&ss, &runs)?;
+    // A start that is the engine's model as nearly as ONERA can be: its stall filter (time
+    // scale tau, damping zeta in c/V, so in reduced time 2Vt/c the natural frequency
+    // r0 = 1/(2 tau) and the damping a0 = 2 zeta r0 = zeta/tau), no amplitude dependence, a
+    // fast circulatory part (the engine's attached flow has no lag) and no damping of its
+    // own (the block holds it).
+    let r0 = 1.0 / (2.0 * filter.tau.max(1e-3));
+    let engine_start = [
+        ENGINE_START_LAMBDA,
+        0.0,
+        0.0,
+        2.0 * filter.zeta.max(0.0) * r0,
+        0.0,
+        r0,
+        0.0,
+        0.0,
+    ];
+    let mut on = crate::identify::onera::identify_from(&ss, &runs, &[engine_start])?;
     // exactly the engine's curves (identify recomputes C_lin from the product)
     on.coefficients[0].c_linear = m.coefficients[0]
         .c_static
@@ -645,6 +694,18 @@ fn fit_onera(
         .collect();
     Ok(on)
 }
+
+/// The engine's second-order stall filter: time scale and damping ratio, in c/V.
+#[derive(Debug, Clone, Copy)]
+struct StallFilter {
+    tau: f64,
+    zeta: f64,
+}
+
+/// Circulatory rate lambda (per unit reduced time) of the ONERA start taken from the engine,
+/// whose attached flow is quasi-steady: a lag of half a unit of reduced time, short beside
+/// the stall part's.
+const ENGINE_START_LAMBDA: f64 = 2.0;
 
 /// The core sample at k of a diagnosis series (q from q_hat = q c / (2 V)), its control
 /// deflections at their `controls_rad` indices.
@@ -736,6 +797,11 @@ pub fn with_blocks<'a>(
             increment: Table1::new(grid, &h.increment)
                 .map_err(|e| anyhow::anyhow!("hysteresis table: {e:?}"))?,
         });
+    }
+    if let Some(t) = &b.damping {
+        m = m.with_damping(
+            Table1::new(grid, t).map_err(|e| anyhow::anyhow!("damping table: {e:?}"))?,
+        );
     }
     if let Some(d) = b.delay_s {
         m = m.with_delay(DelayParams { delay_s: d });
@@ -884,7 +950,11 @@ fn core_artifact_with(d: &Diagnosis, omit_stall: Option<String>) -> anyhow::Resu
         })?
     };
     let st = &engine_scored.structure;
-    let ex = express(d, st, &engine_scored.theta)?;
+    let mut ex = express(d, st, &engine_scored.theta)?;
+    if ex.stall.is_some() {
+        // ONERA's own damping is a constant: the engine's C_q(alpha) goes with it as a block.
+        ex.blocks.damping = Some(ex.model.coefficients[0].c_q.clone());
+    }
     // One table model per condition level (the default one is `ex.model`).
     let models: Vec<TableModel> = match &ex.condition {
         Some((_, levels, _, _)) => levels
@@ -899,23 +969,6 @@ fn core_artifact_with(d: &Diagnosis, omit_stall: Option<String>) -> anyhow::Resu
     };
     let grid = &ex.model.grid.nodes;
     let ctl = control_increments(grid, &ex.blocks)?;
-    let onera = match &ex.stall {
-        Some((dc, lag)) => Some(
-            fit_onera(d, &ex.model, dc, lag).map_err(|e| anyhow::anyhow!("{ONERA_FAILURE} {e}"))?,
-        ),
-        None => None,
-    };
-    let cms = match &onera {
-        Some(on) => vec![with_blocks(on.core_model(0)?, grid, &ex.blocks, &ctl)?],
-        None => models
-            .iter()
-            .map(|m| with_blocks(m.core_model(0)?, grid, &ex.blocks, &ctl))
-            .collect::<anyhow::Result<Vec<_>>>()?,
-    };
-    for cm in &cms {
-        cm.check()
-            .map_err(|e| anyhow::anyhow!("model artefact: the core rejects the model: {e}"))?;
-    }
     let run_level: Vec<usize> = d
         .series
         .iter()
@@ -924,6 +977,87 @@ fn core_artifact_with(d: &Diagnosis, omit_stall: Option<String>) -> anyhow::Resu
             None => 0,
         })
         .collect();
+    // The ONERA model of every level. The condition moves the static table only (as in the
+    // engine, where the stall increment D and its dynamics are common to all levels), so the
+    // eight ONERA scalars are fitted once, on the dynamic training runs of the level that has
+    // the most of them (all runs without a condition), and each level gets its own static
+    // table and C_lin = C_st - D.
+    let onera_levels: Vec<OneraModel> = match &ex.stall {
+        Some((dc, lag, filter)) => {
+            let dynamic_training = |l: usize| {
+                d.train
+                    .iter()
+                    .filter(|&&i| run_level[i] == l && !d.series[i].is_static())
+                    .count()
+            };
+            let fit_level = (0..models.len())
+                .max_by_key(|&l| (dynamic_training(l), std::cmp::Reverse(l)))
+                .unwrap_or(0);
+            // the additive blocks alone: zero quasi-steady dynamics, the controls and damping
+            let zeros = vec![0.0; grid.len()];
+            let zero = Table1::new(grid, &zeros)
+                .map_err(|e| anyhow::anyhow!("{ONERA_FAILURE} zero table: {e:?}"))?;
+            let add_blocks = Blocks {
+                coefficient: ex.blocks.coefficient.clone(),
+                controls: ex.blocks.controls.clone(),
+                damping: ex.blocks.damping.clone(),
+                ..Blocks::default()
+            };
+            let additive = with_blocks(
+                CoefficientModel::new(Dynamics::QuasiSteady(QuasiSteadyParams {
+                    c_static: zero,
+                    c_q: zero,
+                    c_alpha_dot: zero,
+                })),
+                grid,
+                &add_blocks,
+                &ctl,
+            )?;
+            let on = fit_onera(
+                d,
+                &models[fit_level],
+                dc,
+                lag,
+                *filter,
+                (&additive, &ex.control_columns),
+                (&run_level, fit_level),
+            )
+            .map_err(|e| anyhow::anyhow!("{ONERA_FAILURE} {e}"))?;
+            models
+                .iter()
+                .map(|m| {
+                    let mut o = on.clone();
+                    let k = &mut o.coefficients[0];
+                    k.c_static = m.coefficients[0].c_static.clone();
+                    k.c_linear = k.c_static.iter().zip(dc).map(|(s, v)| s - v).collect();
+                    o
+                })
+                .collect()
+        }
+        None => Vec::new(),
+    };
+    let cms = if onera_levels.is_empty() {
+        models
+            .iter()
+            .map(|m| with_blocks(m.core_model(0)?, grid, &ex.blocks, &ctl))
+            .collect::<anyhow::Result<Vec<_>>>()?
+    } else {
+        onera_levels
+            .iter()
+            .map(|on| with_blocks(on.core_model(0)?, grid, &ex.blocks, &ctl))
+            .collect::<anyhow::Result<Vec<_>>>()?
+    };
+    let default_level = ex.condition.as_ref().map_or(0, |c| c.2);
+    let onera = onera_levels.get(default_level).cloned();
+    if let Some((_, levels, _, _)) = &mut ex.condition {
+        for (l, on) in levels.iter_mut().zip(&onera_levels) {
+            l.c_linear = on.coefficients[0].c_linear.clone();
+        }
+    }
+    for cm in &cms {
+        cm.check()
+            .map_err(|e| anyhow::anyhow!("model artefact: the core rejects the model: {e}"))?;
+    }
     let run_initial_branch: Vec<bool> = d
         .series
         .iter()
@@ -1073,7 +1207,13 @@ pub fn model_json(d: &Diagnosis, a: &CoreArtifact) -> Value {
             "key": k,
             "default": l[*def].name,
             "rule": "a run at a level not listed uses the default level's model",
-            "levels": l.iter().map(|l| json!({"name": l.name, "c_static": l.c_static})).collect::<Vec<_>>(),
+            "levels": l.iter().map(|l| {
+                let mut v = json!({"name": l.name, "c_static": l.c_static});
+                if !l.c_linear.is_empty() {
+                    v["c_linear"] = json!(l.c_linear);
+                }
+                v
+            }).collect::<Vec<_>>(),
         })),
         "core_model": report_entry(d, a),
         "diagnosis": {
@@ -1091,7 +1231,7 @@ pub fn model_json(d: &Diagnosis, a: &CoreArtifact) -> Value {
             "parameters": names.iter().zip(&k.theta).map(|(n, x)| (n.to_string(), json!(x))).collect::<serde_json::Map<_, _>>(),
             "standard_errors": names.iter().zip(&k.theta_se).map(|(n, x)| (n.to_string(), json!(x.is_finite().then_some(*x)))).collect::<serde_json::Map<_, _>>(),
             "tables": {c.name.clone(): {"c_static": k.c_static, "c_linear": k.c_linear}},
-            "fit": "identify's output-error Levenberg-Marquardt through the core step on the dynamic training runs; C_lin = C_st - D, D the diagnosis's steady stall increment",
+            "fit": "identify's output-error Levenberg-Marquardt through the core step on the dynamic training runs (of the condition level with the most of them), the damping and control blocks taken off the data; C_lin = C_st - D, D the diagnosis's steady stall increment",
             "rmse_fit": k.rmse_fit,
         });
         return v;
@@ -1190,6 +1330,11 @@ pub fn model_rs(d: &Diagnosis, a: &CoreArtifact) -> anyhow::Result<String> {
             names: l.iter().map(|l| l.name.clone()).collect(),
             default: *def,
             statics: l.iter().map(|l| l.c_static.clone()).collect(),
+            linears: if a.onera.is_some() {
+                l.iter().map(|l| l.c_linear.clone()).collect()
+            } else {
+                Vec::new()
+            },
         }),
     };
     render(&set)

@@ -58,10 +58,13 @@ pub struct Levels {
     /// Static table of each level on the set's alpha grid (`statics[default]` must be the
     /// table model's own).
     pub statics: Vec<Vec<f64>>,
+    /// With an ONERA model of that coefficient: each level's attached-flow table `C_lin`
+    /// (`linears[default]` the ONERA model's own); empty otherwise.
+    pub linears: Vec<Vec<f64>>,
 }
 
 /// The core blocks (`hialpha_core::blocks`) of one coefficient's models, applied in the core's
-/// order: static hysteresis, control increments, pure delay, measurement filter.
+/// order: static hysteresis, control increments, damping, pure delay, measurement filter.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Blocks {
     /// Coefficient (`cl`, `cd`, `cm`).
@@ -70,6 +73,9 @@ pub struct Blocks {
     pub hysteresis: Option<HysteresisBlock>,
     /// Control increments (`ControlIncrement`), summed.
     pub controls: Vec<ControlBlock>,
+    /// Pitch-damping increment `C_q(alpha)` on the set's alpha grid, times `q_hat`
+    /// (`.with_damping(..)`; for dynamics whose own damping is a constant).
+    pub damping: Option<Vec<f64>>,
     /// Pure time delay (s) (`DelayParams`).
     pub delay_s: Option<f64>,
     /// Measurement filter (`FilterParams`): (natural frequency Hz, damping ratio).
@@ -81,6 +87,7 @@ impl Blocks {
     pub fn is_empty(&self) -> bool {
         self.hysteresis.is_none()
             && self.controls.is_empty()
+            && self.damping.is_none()
             && self.delay_s.is_none()
             && self.filter.is_none()
     }
@@ -117,7 +124,8 @@ pub const BLOCKS_DOC: &[&str] = &[
     "`<COEF>_HYSTERESIS_ALPHA_DOWN_RAD` (scalars) and `<COEF>_HYSTERESIS_INCREMENT` (table on",
     "`ALPHA_RAD`) for `.with_hysteresis(..)`; `<COEF>_CONTROL<k>_DEFLECTION_RAD` and",
     "`<COEF>_CONTROL<k>_INCREMENT` (row-major over `ALPHA_RAD` x deflection) gathered in",
-    "`<COEF>_CONTROLS: [ControlIncrement; N]` for `.with_controls(..)`; `<COEF>_DELAY_S` for",
+    "`<COEF>_CONTROLS: [ControlIncrement; N]` for `.with_controls(..)`; `<COEF>_DAMPING` (table",
+    "on `ALPHA_RAD`, times q_hat) for `.with_damping(..)`; `<COEF>_DELAY_S` for",
     "`.with_delay(..)`; `<COEF>_FILTER_NATURAL_FREQUENCY_HZ`, `<COEF>_FILTER_DAMPING_RATIO` for",
     "`.with_filter(..)`.",
 ];
@@ -351,6 +359,21 @@ pub fn render(set: &EmitSet) -> anyhow::Result<String> {
                 "model.rs: condition {:?}: every static table needs {g} finite values",
                 l.key
             );
+            let has_onera = set
+                .onera
+                .is_some_and(|m| m.index_of(&l.coefficient).is_some());
+            anyhow::ensure!(
+                if has_onera {
+                    l.linears.len() == l.names.len()
+                        && l.linears
+                            .iter()
+                            .all(|v| v.len() == g && v.iter().all(|x| x.is_finite()))
+                } else {
+                    l.linears.is_empty()
+                },
+                "model.rs: condition {:?}: an ONERA model needs one finite C_lin table of {g} values per level (and only then)",
+                l.key
+            );
             Some((upper, l))
         }
         None => None,
@@ -486,6 +509,14 @@ pub fn render(set: &EmitSet) -> anyhow::Result<String> {
             {
                 table(&mut o, &format!("{upper}_STATIC_LEVEL{i}"), v, f32_);
             }
+            for (i, v) in l
+                .linears
+                .iter()
+                .enumerate()
+                .filter(|(i, _)| *i != l.default)
+            {
+                table(&mut o, &format!("{upper}_LINEAR_LEVEL{i}"), v, f32_);
+            }
         }
         for (n, w) in &set.ff {
             let upper = upper_of(n).unwrap_or("X");
@@ -550,6 +581,12 @@ pub fn render(set: &EmitSet) -> anyhow::Result<String> {
                     format!("{upper}_STATIC_LEVEL{variant}")
                 }
                 _ => format!("{upper}_STATIC"),
+            };
+            let linear = |upper: &str| match &levels {
+                Some((u, l)) if *u == upper && variant != usize::MAX && !l.linears.is_empty() => {
+                    format!("{upper}_LINEAR_LEVEL{variant}")
+                }
+                _ => format!("{upper}_LINEAR"),
             };
             let _ = writeln!(o);
             if variant == usize::MAX {
@@ -621,7 +658,7 @@ pub fn render(set: &EmitSet) -> anyhow::Result<String> {
                 let mut v = format!(
                     "Some(CoefficientModel::new(Dynamics::Onera(OneraParams {{\n            c_static: {},\n            c_linear: {},\n",
                     t(&stat(upper)),
-                    t(&format!("{upper}_LINEAR"))
+                    t(&linear(upper))
                 );
                 for name in crate::identify::onera::NAMES {
                     let _ = writeln!(
@@ -736,10 +773,10 @@ fn check_blocks<'b>(
         if out.iter().any(|(u, _)| *u == upper) {
             anyhow::bail!("model.rs: two block sets for {:?}", b.coefficient);
         }
-        let needs_grid = b.hysteresis.is_some() || !b.controls.is_empty();
+        let needs_grid = b.hysteresis.is_some() || !b.controls.is_empty() || b.damping.is_some();
         let g = match (needs_grid, n_alpha) {
             (true, None) => anyhow::bail!(
-                "model.rs: blocks of {:?}: hysteresis and control tables need a table model's alpha grid",
+                "model.rs: blocks of {:?}: hysteresis, control and damping tables need a table model's alpha grid",
                 b.coefficient
             ),
             (_, g) => g.unwrap_or(0),
@@ -783,6 +820,14 @@ fn check_blocks<'b>(
                 b.coefficient,
                 c.increment.len(),
                 c.deflection_rad.len()
+            );
+        }
+        if let Some(t) = &b.damping {
+            anyhow::ensure!(
+                t.len() == g && finite(t),
+                "model.rs: damping of {:?}: {} values (finite), the alpha grid {g}",
+                b.coefficient,
+                t.len()
             );
         }
         if let Some(d) = b.delay_s {
@@ -891,6 +936,9 @@ fn block_tables(o: &mut String, upper: &str, b: &Blocks, f32_: bool) {
         }
         let _ = writeln!(o, "];");
     }
+    if let Some(t) = &b.damping {
+        table(o, &format!("{upper}_DAMPING"), t, f32_);
+    }
 }
 
 /// The `.with_*(..)` calls of a coefficient's blocks, in the core's order.
@@ -904,6 +952,12 @@ fn block_calls(upper: &str, b: &Blocks, ty: &str, suffix: &str) -> String {
     }
     if !b.controls.is_empty() {
         let _ = write!(v, "\n        .with_controls(&{upper}_CONTROLS_{suffix})");
+    }
+    if b.damping.is_some() {
+        let _ = write!(
+            v,
+            "\n        .with_damping(Table1::<{ty}>::from_const(&ALPHA_RAD_{suffix}, &{upper}_DAMPING_{suffix}))"
+        );
     }
     if b.delay_s.is_some() {
         let _ = write!(
@@ -976,6 +1030,7 @@ mod tests {
                 deflection_rad: vec![-0.5, 0.5],
                 increment: vec![-0.1, 0.1, -0.2, 0.2, -0.3, 0.3],
             }],
+            damping: Some(vec![-6.0, -4.5, -3.0]),
             delay_s: Some(0.02),
             filter: Some((8.0, 0.6)),
         };
@@ -988,6 +1043,8 @@ mod tests {
             ".with_controls(&CM_CONTROLS_F64)",
             ".with_delay(DelayParams { delay_s: CM_DELAY_S_F32 })",
             "pub const CM_FILTER_DAMPING_RATIO_F64: f64 = 0.6;",
+            ".with_damping(Table1::<f32>::from_const(&ALPHA_RAD_F32, &CM_DAMPING_F32))",
+            "pub static CM_DAMPING_F64: [f64; 3] = [",
         ] {
             assert!(text.contains(s), "{s}");
         }
@@ -1007,6 +1064,7 @@ mod tests {
             "alpha_down",
         );
         bad(&|b| b.delay_s = Some(-1.0), "delay");
+        bad(&|b| b.damping = Some(vec![-6.0, f64::NAN, -3.0]), "damping");
         bad(&|b| b.coefficient = "cy".into(), "only cl, cd, cm");
     }
 }

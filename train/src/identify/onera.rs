@@ -311,6 +311,16 @@ fn starts(tau1: f64) -> [[f64; NP]; 2] {
 /// Fits the ONERA scalars of every coefficient of the Goman-Khrabrov model `ss` (whose static
 /// and attached-flow curves it takes) to the dynamic training runs.
 pub fn identify(ss: &TableModel, runs: &[Series]) -> anyhow::Result<OneraModel> {
+    identify_from(ss, runs, &[])
+}
+
+/// [`identify`] with more starting points (`[lambda, s, sigma, a0, a2, r0, r2, e2]`, e.g. from
+/// another model of the same data) beside its own; LM runs from the start of least SSE.
+pub fn identify_from(
+    ss: &TableModel,
+    runs: &[Series],
+    extra_starts: &[[f64; NP]],
+) -> anyhow::Result<OneraModel> {
     if runs.is_empty() {
         anyhow::bail!("onera: no dynamic training run (oscillation, sweep or free) to fit");
     }
@@ -338,7 +348,10 @@ pub fn identify(ss: &TableModel, runs: &[Series]) -> anyhow::Result<OneraModel> 
         // LM from the better start (the starts are compared by their plain f64 SSE, which
         // costs a ninth of a Jacobian pass).
         let mut start: Option<([f64; NP], f64)> = None;
-        for s0 in starts(lag.tau1) {
+        for s0 in starts(lag.tau1)
+            .into_iter()
+            .chain(extra_starts.iter().copied())
+        {
             if let Some(a) = pr.total(&s0, false) {
                 if start.as_ref().is_none_or(|b| a.sse < b.1) {
                     start = Some((s0, a.sse));
