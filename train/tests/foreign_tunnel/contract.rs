@@ -147,4 +147,31 @@ pub fn check_layout(names: &[&str], seed: u64, coefficient: &str, layout: Layout
             other => panic!("unexpected finding {other}\n{why}"),
         }
     }
+    // The artefact (model.json / model.rs) holds every finding and is, evaluated through the
+    // core, the reported model: its held-out RMSE within 3 % of the engine's final one (15 %
+    // for a second-order stall, which the core holds as a refitted ONERA model).
+    let a = &r["artifact"];
+    let left_out = a["not_included"].as_array().expect("artifact.not_included");
+    assert!(
+        left_out.is_empty(),
+        "artefact leaves out {left_out:?}\n{why}"
+    );
+    let number = |v: &Value, key: &str| {
+        v[key]
+            .as_f64()
+            .unwrap_or_else(|| panic!("report.json: no number {key} in {v}"))
+    };
+    let (core, engine) = (
+        number(a, "rmse_validation_core"),
+        number(&r["final"], "rmse_validation"),
+    );
+    let tolerance = if a["model_kind"] == "onera" {
+        0.15
+    } else {
+        0.03
+    };
+    assert!(
+        core <= engine * (1.0 + tolerance),
+        "artefact held-out RMSE {core} vs the engine's {engine}\n{why}"
+    );
 }
