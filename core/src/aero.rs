@@ -361,7 +361,7 @@ impl<'a, F: Real> AeroModel<'a, F> {
                 coefficients: [CoefficientState::default(); 3],
             },
         };
-        m.settle(&AeroInput::default());
+        m.settle(&AeroInput::default(), None);
         Ok(m)
     }
 
@@ -431,12 +431,12 @@ impl<'a, F: Real> AeroModel<'a, F> {
         self.tuning = Tuning::NONE;
     }
 
-    fn settle(&mut self, input: &AeroInput<F>) {
+    fn settle(&mut self, input: &AeroInput<F>, branch: Option<bool>) {
         let sample = input.sample(F::ZERO);
         let (r, flags) = sample.reduced(self.reference_length_m);
         for (i, st) in self.state.coefficients.iter_mut().enumerate() {
             *st = match self.models.get(i) {
-                Some(m) => m.settle(&sample, &r, flags, &self.tuning),
+                Some(m) => m.settle_on(&sample, &r, flags, &self.tuning, branch),
                 None => CoefficientState::default(),
             };
         }
@@ -447,7 +447,22 @@ impl<'a, F: Real> AeroModel<'a, F> {
     /// `Err(NonFiniteInput)` leaves the state unchanged.
     pub fn reset(&mut self, input: &AeroInput<F>) -> Result<AeroOutput<F>, StepError> {
         input.check_finite()?;
-        self.settle(input);
+        self.settle(input, None);
+        Ok(self.output())
+    }
+
+    /// [`AeroModel::reset`] with every static hysteresis block on a chosen branch
+    /// (`separated`) where alpha allows it: inside a block's band either branch, outside it the
+    /// only one there is (as [`CoefficientModel::initial_state_on_branch`]). A model without
+    /// hysteresis resets exactly as [`AeroModel::reset`]; `reset` itself puts a block on its
+    /// attached branch inside the band.
+    pub fn reset_on_branch(
+        &mut self,
+        input: &AeroInput<F>,
+        separated: bool,
+    ) -> Result<AeroOutput<F>, StepError> {
+        input.check_finite()?;
+        self.settle(input, Some(separated));
         Ok(self.output())
     }
 
@@ -515,7 +530,11 @@ impl<'a, F: Real> AeroModel<'a, F> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::blocks::hysteresis::HysteresisParams;
     use crate::default_model::{aero_set_f32, aero_set_f64};
+    use crate::model::Dynamics;
+    use crate::quasi_steady::QuasiSteadyParams;
+    use crate::table::Table1;
 
     fn input(alpha_rad: f64) -> AeroInput<f64> {
         AeroInput {
@@ -537,6 +556,78 @@ mod tests {
                 canard_rad: F::ZERO,
             };
             m.step(&inp, F::from_f64(1e-3)).unwrap();
+        }
+    }
+
+    static HX: [f64; 2] = [0.0, 1.0];
+    static HS: [f64; 2] = [0.0, 1.0]; // C_st = alpha
+    static HZ: [f64; 2] = [0.0, 0.0];
+    static HJ: [f64; 2] = [-0.2, -0.2];
+    const HYST_CM: CoefficientModel<'static, f64> =
+        CoefficientModel::new(Dynamics::QuasiSteady(QuasiSteadyParams {
+            c_static: Table1::<f64>::from_const(&HX, &HS),
+            c_q: Table1::<f64>::from_const(&HX, &HZ),
+            c_alpha_dot: Table1::<f64>::from_const(&HX, &HZ),
+        }))
+        .with_hysteresis(HysteresisParams {
+            alpha_up_rad: 0.5,
+            alpha_down_rad: 0.3,
+            increment: Table1::<f64>::from_const(&HX, &HJ),
+        });
+    static HYST_SET: AeroModelSet<'static, f64> = AeroModelSet {
+        name: "hysteresis test",
+        reference_length_m: 0.3,
+        models: [
+            Some(CoefficientSet {
+                cl: None,
+                cd: None,
+                cm: Some(HYST_CM),
+            }),
+            None,
+            None,
+            None,
+            None,
+        ],
+    };
+
+    #[test]
+    fn reset_on_branch_chooses_the_hysteresis_branch_inside_the_band() {
+        let mut m = AeroModel::new(&HYST_SET, ModelKind::QuasiSteady).unwrap();
+        let at = |a: f64| AeroInput {
+            q_rad_s: 0.0,
+            ..input(a)
+        };
+        // (alpha, asked separated, cm): the asked branch inside the band, the only one outside
+        for (a, sep, cm) in [
+            (0.4, true, 0.2),
+            (0.4, false, 0.4),
+            (0.6, false, 0.4),
+            (0.2, true, 0.2),
+        ] {
+            let o = m.reset_on_branch(&at(a), sep).unwrap();
+            assert!(
+                (o.cm - cm).abs() < 1e-15,
+                "alpha {a} separated {sep}: {o:?}"
+            );
+        }
+        // plain reset: attached inside the band; the chosen branch persists in the band
+        assert!((m.reset(&at(0.4)).unwrap().cm - 0.4).abs() < 1e-15);
+        m.reset_on_branch(&at(0.4), true).unwrap();
+        let o = m.step(&at(0.35), 0.01).unwrap();
+        assert!((o.cm - 0.15).abs() < 1e-15, "{o:?}");
+        // bad input leaves the state
+        let before = m.state();
+        assert!(m.reset_on_branch(&at(f64::NAN), false).is_err());
+        assert_eq!(m.state(), before);
+        // without hysteresis it is reset, bit for bit
+        for kind in ModelKind::ALL {
+            let mut a = AeroModel::new(aero_set_f64(), kind).unwrap();
+            let mut b = AeroModel::new(aero_set_f64(), kind).unwrap();
+            assert_eq!(
+                a.reset(&input(0.45)).unwrap(),
+                b.reset_on_branch(&input(0.45), true).unwrap()
+            );
+            assert_eq!(a.state(), b.state());
         }
     }
 

@@ -446,7 +446,7 @@ impl<'a, F: Real> CoefficientModel<'a, F> {
 
     /// The steady state, the hysteresis branch as asked where alpha allows it (`None`: the
     /// block's own steady branch).
-    fn settle_on(
+    pub(crate) fn settle_on(
         &self,
         sample: &FlowSample<F>,
         r: &Reduced<F>,

@@ -587,6 +587,25 @@ HialphaStatus hialpha_aero_reset(struct HialphaAeroModel *model,
                                  double airspeed_m_s,
                                  double canard_deg);
 
+// `hialpha_aero_reset` with the static hysteresis of the model (a diagnosis's
+// `static_hysteresis` block compiled in) on a chosen branch: `separated` nonzero starts it
+// separated, zero attached, wherever alpha lies inside the band between `alpha_down` and
+// `alpha_up` (outside the band there is one branch, which is taken). `hialpha_aero_reset`
+// starts it attached inside the band. A model without hysteresis resets exactly as
+// `hialpha_aero_reset`. Units as there.
+//
+// Errors: `HIALPHA_ERR_NULL_POINTER`, `HIALPHA_ERR_INVALID_HANDLE`,
+// `HIALPHA_ERR_NON_FINITE_INPUT` (state and outputs unchanged).
+//
+// # Safety
+// `model` NULL or a live handle from create/init.
+HialphaStatus hialpha_aero_reset_on_branch(struct HialphaAeroModel *model,
+                                           double alpha_deg,
+                                           double q_deg_s,
+                                           double airspeed_m_s,
+                                           double canard_deg,
+                                           int separated);
+
 // Advance the model by `dt_s` seconds to the flow given (the flow at the END of the step;
 // dalpha/dt over the step is the secant from the previous alpha). Units as
 // `hialpha_aero_reset`. Read the new outputs with `hialpha_aero_get_output`.
@@ -798,6 +817,25 @@ HialphaStatus hialpha_aero_f32_reset(struct HialphaAeroModelF32 *model,
                                      float q_deg_s,
                                      float airspeed_m_s,
                                      float canard_deg);
+
+// `hialpha_aero_f32_reset` with the static hysteresis of the model (a diagnosis's
+// `static_hysteresis` block compiled in) on a chosen branch: `separated` nonzero starts it
+// separated, zero attached, wherever alpha lies inside the band between `alpha_down` and
+// `alpha_up` (outside the band there is one branch, which is taken). `hialpha_aero_f32_reset`
+// starts it attached inside the band. A model without hysteresis resets exactly as
+// `hialpha_aero_f32_reset`. Units as there.
+//
+// Errors: `HIALPHA_ERR_NULL_POINTER`, `HIALPHA_ERR_INVALID_HANDLE`,
+// `HIALPHA_ERR_NON_FINITE_INPUT` (state and outputs unchanged).
+//
+// # Safety
+// `model` NULL or a live handle from create/init.
+HialphaStatus hialpha_aero_f32_reset_on_branch(struct HialphaAeroModelF32 *model,
+                                               float alpha_deg,
+                                               float q_deg_s,
+                                               float airspeed_m_s,
+                                               float canard_deg,
+                                               int separated);
 
 // Advance the model by `dt_s` seconds to the flow given (the flow at the END of the step;
 // dalpha/dt over the step is the secant from the previous alpha). Units as

@@ -349,6 +349,37 @@ pub unsafe extern "C" fn hialpha_aero_reset(
     ffi_guard!(unsafe { with_mut(model, |h| h.reset(input)) })
 }
 
+/// `hialpha_aero_reset` with the static hysteresis of the model (a diagnosis's
+/// `static_hysteresis` block compiled in) on a chosen branch: `separated` nonzero starts it
+/// separated, zero attached, wherever alpha lies inside the band between `alpha_down` and
+/// `alpha_up` (outside the band there is one branch, which is taken). `hialpha_aero_reset`
+/// starts it attached inside the band. A model without hysteresis resets exactly as
+/// `hialpha_aero_reset`. Units as there.
+///
+/// Errors: `HIALPHA_ERR_NULL_POINTER`, `HIALPHA_ERR_INVALID_HANDLE`,
+/// `HIALPHA_ERR_NON_FINITE_INPUT` (state and outputs unchanged).
+///
+/// # Safety
+/// `model` NULL or a live handle from create/init.
+#[no_mangle]
+pub unsafe extern "C" fn hialpha_aero_reset_on_branch(
+    model: *mut HialphaAeroModel,
+    alpha_deg: f64,
+    q_deg_s: f64,
+    airspeed_m_s: f64,
+    canard_deg: f64,
+    separated: core::ffi::c_int,
+) -> HialphaStatus {
+    let input = DegInput {
+        alpha_deg,
+        q_deg_s,
+        airspeed_m_s,
+        canard_deg,
+    };
+    // SAFETY: forwarded contract.
+    ffi_guard!(unsafe { with_mut(model, |h| h.reset_on_branch(input, separated != 0)) })
+}
+
 /// Advance the model by `dt_s` seconds to the flow given (the flow at the END of the step;
 /// dalpha/dt over the step is the secant from the previous alpha). Units as
 /// `hialpha_aero_reset`. Read the new outputs with `hialpha_aero_get_output`.

@@ -252,6 +252,18 @@ impl<F: Family> Handle<F> {
         Ok(())
     }
 
+    /// [`Self::reset`] with every static hysteresis block on the chosen branch where alpha
+    /// allows it. On error nothing changes.
+    pub(crate) fn reset_on_branch(
+        &mut self,
+        input: DegInput<F>,
+        separated: bool,
+    ) -> Result<(), Error> {
+        self.model.reset_on_branch(&input.to_input(), separated)?;
+        self.ready = true;
+        Ok(())
+    }
+
     /// One step of `dt_s` ending at `input`. On error nothing changes.
     #[inline]
     pub(crate) fn step(&mut self, dt_s: F, input: DegInput<F>) -> Result<(), Error> {

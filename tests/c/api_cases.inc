@@ -114,6 +114,7 @@ static void SUFFIX(null_pointers)(MODEL *m) {
     CHECK_STATUS(FN(get_reference_length_m)(NULL, &r), HIALPHA_ERR_NULL_POINTER);
     CHECK_STATUS(FN(get_reference_length_m)(m, NULL), HIALPHA_ERR_NULL_POINTER);
     CHECK_STATUS(FN(reset)(NULL, 1, 0, 20, 0), HIALPHA_ERR_NULL_POINTER);
+    CHECK_STATUS(FN(reset_on_branch)(NULL, 1, 0, 20, 0, 1), HIALPHA_ERR_NULL_POINTER);
     CHECK_STATUS(FN(step)(NULL, (REAL)0.01, 1, 0, 20, 0), HIALPHA_ERR_NULL_POINTER);
     CHECK_STATUS(FN(get_output)(NULL, &out), HIALPHA_ERR_NULL_POINTER);
     CHECK_STATUS(FN(get_output)(m, NULL), HIALPHA_ERR_NULL_POINTER);
@@ -214,6 +215,7 @@ static void SUFFIX(life)(MODEL *m, HialphaModelKind kind) {
     CHECK_STATUS(FN(step)(m, (REAL)NAN, a, q, v, d), HIALPHA_ERR_INVALID_STEP_SIZE);
     CHECK_STATUS(FN(step)(m, (REAL)INFINITY, a, q, v, d), HIALPHA_ERR_INVALID_STEP_SIZE);
     CHECK_STATUS(FN(reset)(m, a, q, (REAL)NAN, d), HIALPHA_ERR_NON_FINITE_INPUT);
+    CHECK_STATUS(FN(reset_on_branch)(m, a, (REAL)NAN, v, d, 1), HIALPHA_ERR_NON_FINITE_INPUT);
     SUFFIX(check_unchanged)(m, snap, &before);
 
     /* Refused snapshots: wrong size, corrupted header, wrong kind, NaN outputs. */
@@ -254,6 +256,14 @@ static void SUFFIX(life)(MODEL *m, HialphaModelKind kind) {
     SUFFIX(run)(m, 1, 120);
     CHECK_STATUS(FN(get_output)(m, &out), HIALPHA_OK);
     CHECK(SUFFIX(same_output)(&out, &before));
+    /* The shipped models have no hysteresis block: a reset on either branch is the reset. */
+    for (k = 0; k < 2; k++) {
+        SUFFIX(flow_at)(0, &a, &q, &v, &d);
+        CHECK_STATUS(FN(reset_on_branch)(m, a, q, v, d, k), HIALPHA_OK);
+        SUFFIX(run)(m, 1, 120);
+        CHECK_STATUS(FN(get_output)(m, &out), HIALPHA_OK);
+        CHECK(SUFFIX(same_output)(&out, &before));
+    }
 
     /* Extreme but finite inputs are accepted and flagged, never crash. */
     CHECK_STATUS(FN(step)(m, (REAL)0.01, 170, 5000, (REAL)0.0, -80), HIALPHA_OK);
