@@ -619,6 +619,7 @@ pub fn diagnose(c: &Campaign, opts: &Options) -> anyhow::Result<Diagnosis> {
         }
     }
     prune_linear_findings(&data, &mut findings, &mut current);
+    restate_chain(&data, &mut findings, &current);
     let (base_pred, base_res) =
         residuals(&baseline_scored.structure, &baseline_scored.theta, &series);
     let (fin_pred, fin_res) = residuals(&current.structure, &current.theta, &series);
@@ -742,6 +743,45 @@ fn prune_linear_findings(data: &Data, findings: &mut Vec<Finding>, current: &mut
         }
         *current = sc;
     }
+}
+
+/// States each finding's held-out RMSEs for the model as reported: `rmse_after` of finding k
+/// is the held-out RMSE of the baseline's static table with findings 1..k at their final
+/// nonlinear parameters (linear tables solved again on the training runs), `rmse_before` that
+/// of findings 1..k-1 (the baseline for the first), and the last one's `rmse_after` the final
+/// model's. Findings keep the order in which they were added, and `gain` stays 1 -
+/// rmse_after / rmse_before on the held-out runs.
+///
+/// Why: an earlier finding's parameters are refitted once later effects are in the model (the
+/// joint polish, a delay and a filter refitted together, a hysteresis's switches refitted
+/// with a filter in place), and the report gives those final parameters. The RMSE recorded
+/// when it was added belongs to the parameters it had then, which can be a different model:
+/// a balance filter added before an unmodelled separation lag settles as a group delay (27
+/// Hz, damping 1.03, where the truth is 8 Hz, 0.2), and its gain then says nothing about the
+/// filter the report names. A prefix that cannot be solved keeps its recorded figures.
+fn restate_chain(data: &Data, findings: &mut [Finding], current: &Scored) {
+    let n = findings.len();
+    if n < 2 {
+        return;
+    }
+    let st = &current.structure;
+    // The findings are the structure's effects, in order (one each).
+    if st.effects.len() != n {
+        return;
+    }
+    let prefix: Vec<Option<f64>> = (1..n)
+        .map(|k| {
+            let mut p = st.clone();
+            p.effects.truncate(k);
+            data.score(&p).map(|sc| sc.rmse_validation)
+        })
+        .collect();
+    for (k, r) in prefix.into_iter().enumerate() {
+        let Some(r) = r else { continue };
+        findings[k].rmse_after = r;
+        findings[k + 1].rmse_before = r;
+    }
+    findings[n - 1].rmse_after = current.rmse_validation;
 }
 
 fn describe_residual(sig: &Signatures, w: &Whiteness, rmse: f64, noise: f64) -> String {
