@@ -52,7 +52,19 @@ pub fn check(names: &[&str], seed: u64, coefficient: &str) {
 }
 
 pub fn check_layout(names: &[&str], seed: u64, coefficient: &str, layout: Layout) {
-    let h = Hidden::draw(names, seed);
+    let (h, v) = Hidden::draw_valid(names, seed, coefficient, layout);
+    if Hidden::draw(names, seed) != h {
+        eprintln!("{names:?} seed {seed}: redrawn under the draw-validity rule");
+    }
+    eprintln!(
+        "{names:?} seed {seed}: noise RMS {:.5}; effect RMS beyond quasi-steady / noise: {}",
+        v.noise,
+        v.effects
+            .iter()
+            .map(|(n, e)| format!("{n} {:.2}", e / v.noise))
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
     let tmp = tempfile::tempdir().expect("tempdir");
     // FOREIGN_KEEP_DIR=/some/dir keeps the campaign and the report there, for a look.
     let root = match std::env::var_os("FOREIGN_KEEP_DIR") {

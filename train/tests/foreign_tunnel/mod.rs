@@ -30,6 +30,22 @@
 //! increment, a `nose = tripped` increment, and an ONERA-like second-order stall (the stall
 //! increment through C2'' + a C2' + r C2 = -r dC in reduced time 2Vt/c, with a = a0 (1 +
 //! 0.4 (dC/dC_ref)^2), nonlinear in the load).
+//!
+//! Draw validity (`Hidden::draw_valid`, what the tests use): a case is a valid test of the
+//! issue-4 contract only if the truth itself could pass its gain rule (each finding >= 0.25 on
+//! held-out runs). For every hidden effect, the part of the noiseless truth it makes (truth
+//! with every hidden effect minus truth with that one removed, on the campaign's own runs),
+//! less what a quasi-steady model C_st(alpha) + C_q(alpha) q_hat fitted to that part by least
+//! squares carries of it (a static curve absorbs the single-valued part of a hysteresis, a
+//! damping table the in-phase part of a slow lag), must have an RMS over all runs (each run
+//! weighing the same) of at least the campaign's white-noise RMS for the coefficient
+//! diagnosed. Errors add in quadrature, so an effect's gain is largest when it is added
+//! last, and a perfect model then gains 1 - noise / sqrt(noise^2 + part^2) >= 1 - 1/sqrt(2)
+//! = 0.29. An effect that breaks the rule has its parameters redrawn (the others kept) from a
+//! generator seeded by the case seed, the effect and the attempt, at most `MAX_REDRAWS`
+//! times, then the case panics. The rule reads the truth only, never the engine. No draw of
+//! the current single-effect and pair cases breaks it (smallest part: the hysteresis of
+//! `static_hysteresis_no_polars_seed_2`, 1.04 x noise; of seeds 10 and 11, 1.35 and 1.37).
 
 pub mod contract;
 
@@ -92,7 +108,7 @@ impl Rng {
 }
 
 /// The hidden effects and their true parameters.
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone, Default, PartialEq)]
 pub struct Hidden {
     /// (tau1, tau2) in c/V.
     pub lag: Option<(f64, f64)>,
@@ -110,29 +126,352 @@ pub struct Hidden {
     pub onera: Option<(f64, f64)>,
 }
 
+/// The effects of the catalogue, in the order [`Hidden::draw`] draws them when listed so.
+const CATALOGUE: [&str; 7] = [
+    "separation_lag",
+    "time_delay",
+    "static_hysteresis",
+    "measurement_dynamics",
+    "control_effect",
+    "condition_effect",
+    "second_order_stall",
+];
+
+/// Node spacing (deg) of the quasi-steady tables of the draw-validity rule (finer than any
+/// diagnosis's tables, so that the rule errs towards calling a draw invalid).
+pub const QS_NODE_DEG: f64 = 1.0;
+
+/// Largest number of redraws of one case's parameters under the draw-validity rule.
+pub const MAX_REDRAWS: usize = 12;
+
 impl Hidden {
+    /// The first draw of a case: each named effect's parameters, in the order named, from one
+    /// generator seeded by the case seed. See [`Hidden::draw_valid`] for the draw a test uses.
     pub fn draw(names: &[&str], seed: u64) -> Hidden {
         let mut r = Rng::new(seed ^ 0xF0F0_1234);
         let mut h = Hidden::default();
         for n in names {
-            match *n {
-                "separation_lag" => h.lag = Some((r.range(2.5, 8.0), r.range(1.0, 3.5))),
-                "time_delay" => h.delay_s = Some(r.range(0.015, 0.045)),
-                "static_hysteresis" => {
-                    let down = r.range(13.0, 16.0);
-                    h.hysteresis = Some((down + r.range(4.0, 7.0), down, r.range(0.035, 0.055)))
-                }
-                "measurement_dynamics" => {
-                    h.balance = Some((r.range(7.0, 14.0), r.range(0.15, 0.4)))
-                }
-                "control_effect" => h.elevator = Some(-r.range(0.008, 0.011)),
-                "condition_effect" => h.nose = Some(r.range(0.035, 0.05)),
-                "second_order_stall" => h.onera = Some((r.range(0.11, 0.17), r.range(0.18, 0.3))),
-                other => panic!("foreign tunnel: no effect {other}"),
-            }
+            h.draw_one(n, &mut r);
         }
         h
     }
+
+    fn draw_one(&mut self, name: &str, r: &mut Rng) {
+        match name {
+            "separation_lag" => self.lag = Some((r.range(2.5, 8.0), r.range(1.0, 3.5))),
+            "time_delay" => self.delay_s = Some(r.range(0.015, 0.045)),
+            "static_hysteresis" => {
+                let down = r.range(13.0, 16.0);
+                self.hysteresis = Some((down + r.range(4.0, 7.0), down, r.range(0.035, 0.055)))
+            }
+            "measurement_dynamics" => self.balance = Some((r.range(7.0, 14.0), r.range(0.15, 0.4))),
+            "control_effect" => self.elevator = Some(-r.range(0.008, 0.011)),
+            "condition_effect" => self.nose = Some(r.range(0.035, 0.05)),
+            "second_order_stall" => self.onera = Some((r.range(0.11, 0.17), r.range(0.18, 0.3))),
+            other => panic!("foreign tunnel: no effect {other}"),
+        }
+    }
+
+    /// The same truth without effect `name`.
+    pub fn without(&self, name: &str) -> Hidden {
+        let mut h = self.clone();
+        match name {
+            "separation_lag" => h.lag = None,
+            "time_delay" => h.delay_s = None,
+            "static_hysteresis" => h.hysteresis = None,
+            "measurement_dynamics" => h.balance = None,
+            "control_effect" => h.elevator = None,
+            "condition_effect" => h.nose = None,
+            "second_order_stall" => h.onera = None,
+            other => panic!("foreign tunnel: no effect {other}"),
+        }
+        h
+    }
+
+    /// The draw of a case that a test uses: [`Hidden::draw`], then the draw-validity rule.
+    ///
+    /// Rule: for every hidden effect, the RMS over all runs of the campaign (each run weighs
+    /// the same, as in the diagnosis's held-out RMSE) of the noiseless truth with every hidden
+    /// effect minus the noiseless truth with that effect removed must be at least the
+    /// campaign's noise RMS (white measurement noise, same weighting; the per-run balance
+    /// bias left out), for the coefficient diagnosed. Errors add in quadrature, so an
+    /// effect's gain is largest when it is added last, and then, for a perfect model, it is
+    /// 1 - noise / sqrt(noise^2 + effect^2) >= 1 - 1 / sqrt(2) = 0.29: a draw that breaks
+    /// the rule is one that even the generator's own truth could not pass under the 0.25 gain
+    /// rule of issue 4, an invalid test case rather than an engine failure. An effect that
+    /// breaks it has its parameters redrawn (the other effects' kept) from a generator seeded
+    /// by the case seed, the effect and the attempt, until every effect passes; at most
+    /// [`MAX_REDRAWS`] attempts, then a panic naming the case. The rule uses the truth alone,
+    /// never the engine.
+    pub fn draw_valid(
+        names: &[&str],
+        seed: u64,
+        coefficient: &str,
+        layout: Layout,
+    ) -> (Hidden, Validity) {
+        let mut h = Hidden::draw(names, seed);
+        for attempt in 0..=MAX_REDRAWS {
+            let v = validity(&h, names, seed, coefficient, layout);
+            let bad: Vec<String> = v
+                .effects
+                .iter()
+                .filter(|e| e.1 < v.noise)
+                .map(|e| e.0.clone())
+                .collect();
+            if bad.is_empty() {
+                return (h, v);
+            }
+            if attempt == MAX_REDRAWS {
+                panic!(
+                    "foreign tunnel: no valid draw of {names:?} seed {seed} ({coefficient}) in {MAX_REDRAWS} redraws: noise RMS {:.5}, effect RMS beyond quasi-steady {:?}, last draw {h:?}",
+                    v.noise, v.effects
+                );
+            }
+            for name in bad {
+                let k = CATALOGUE.iter().position(|c| *c == name).unwrap_or(0) as u64;
+                let sub = seed
+                    ^ 0x0DD5_EED5
+                    ^ 0x9E37_79B9_7F4A_7C15u64.wrapping_mul(1 + k + 8 * attempt as u64);
+                h.draw_one(&name, &mut Rng::new(sub));
+            }
+        }
+        unreachable!("the last attempt returns or panics")
+    }
+}
+
+/// What the draw-validity rule measures: the noise RMS of a campaign and, for each hidden
+/// effect, the RMS of its part of the noiseless truth; and the same run by run.
+#[derive(Debug, Clone)]
+pub struct Validity {
+    /// RMS of the white measurement noise (coefficient units; runs weighted equally).
+    pub noise: f64,
+    /// (effect, RMS over all runs of truth minus truth without it).
+    pub effects: Vec<(String, f64)>,
+    /// Each run, in the order the campaign lists them: its kind, noise sd, and the RMS of
+    /// each effect's part (in the order of `effects`).
+    pub runs: Vec<(&'static str, f64, Vec<f64>)>,
+}
+
+/// The plans of the campaign [`write_campaign`] writes for this seed and layout, in the
+/// order it lists them, and the campaign's generator after drawing them (it goes on to draw
+/// ids, clocks and noise).
+fn listed_plans(seed: u64, layout: Layout) -> (Rng, Vec<Plan>) {
+    let mut rng = Rng::new(seed.wrapping_add(0xA5A5));
+    let mut all = plans(&mut rng, layout);
+    // Shuffle (Fisher-Yates): the listed order is not the test order of any kind.
+    for i in (1..all.len()).rev() {
+        let j = (rng.unit() * (i + 1) as f64) as usize;
+        all.swap(i, j.min(i));
+    }
+    (rng, all)
+}
+
+/// The figures of the draw-validity rule (see [`Hidden::draw_valid`]) for `h` on the runs of
+/// the campaign that [`write_campaign`] writes for this seed and layout. The runs are the
+/// same plans (motions, rates, airspeeds, settings); the samples are taken on each run's
+/// nominal clock, without the jitter, which moves these RMS values by far less than the rule
+/// resolves.
+pub fn validity(
+    h: &Hidden,
+    names: &[&str],
+    seed: u64,
+    coefficient: &str,
+    layout: Layout,
+) -> Validity {
+    let cf = COEFS
+        .iter()
+        .find(|c| c.name == coefficient)
+        .unwrap_or_else(|| panic!("foreign tunnel: no coefficient {coefficient}"));
+    let (_, all) = listed_plans(seed, layout);
+    let times: Vec<Vec<f64>> = all
+        .iter()
+        .map(|p| {
+            if p.kind == Kind::Static {
+                vec![0.0; p.points.len()]
+            } else {
+                let n = (p.duration_s * p.rate_hz).round() as usize;
+                (0..n).map(|i| i as f64 / p.rate_hz).collect()
+            }
+        })
+        .collect();
+    let series = |h: &Hidden| -> Vec<Vec<f64>> {
+        all.iter()
+            .zip(&times)
+            .map(|(p, t)| truth_series(p, h, cf, p.nose, t))
+            .collect()
+    };
+    // (a clean campaign has no effect to measure)
+    let full = if names.is_empty() {
+        Vec::new()
+    } else {
+        series(h)
+    };
+    let n_runs = all.len() as f64;
+    let sd: Vec<f64> = all
+        .iter()
+        .map(|p| noise_of(p.kind) * cf.scale.abs())
+        .collect();
+    let noise = (sd.iter().map(|v| v * v).sum::<f64>() / n_runs).sqrt();
+    // The quasi-steady regressors of every sample: (alpha deg, q_hat).
+    let qs: Vec<Vec<(f64, f64)>> = all
+        .iter()
+        .zip(&times)
+        .map(|(p, t)| {
+            if p.kind == Kind::Static {
+                p.points.iter().map(|&a| (a, 0.0)).collect()
+            } else {
+                t.iter()
+                    .map(|&ti| {
+                        let (a, adot) = p.motion.at(ti);
+                        (a / DEG, 0.5 * adot * CHORD_M / airspeed_at(p, ti))
+                    })
+                    .collect()
+            }
+        })
+        .collect();
+    // Per effect, per run: mean square of the effect's part less what a quasi-steady model
+    // carries of it.
+    let parts: Vec<Vec<f64>> = names
+        .iter()
+        .map(|n| {
+            let rest = series(&h.without(n));
+            let d: Vec<Vec<f64>> = full
+                .iter()
+                .zip(&rest)
+                .map(|(a, b)| a.iter().zip(b).map(|(x, y)| x - y).collect())
+                .collect();
+            let r = quasi_steady_residual(&qs, &d);
+            r.iter()
+                .map(|ri| ri.iter().map(|v| v * v).sum::<f64>() / ri.len() as f64)
+                .collect()
+        })
+        .collect();
+    let effects = names
+        .iter()
+        .zip(&parts)
+        .map(|(n, ms)| (n.to_string(), (ms.iter().sum::<f64>() / n_runs).sqrt()))
+        .collect();
+    let runs = all
+        .iter()
+        .enumerate()
+        .map(|(i, p)| {
+            let kind = match p.kind {
+                Kind::Static => "static",
+                Kind::Sweep => "sweep",
+                Kind::Small => "small",
+                Kind::Large => "large",
+                Kind::Free => "free",
+            };
+            (kind, sd[i], parts.iter().map(|ms| ms[i].sqrt()).collect())
+        })
+        .collect();
+    Validity {
+        noise,
+        effects,
+        runs,
+    }
+}
+
+/// `d` less its least-squares fit by the quasi-steady model of issue 4's baseline, C_st(alpha)
+/// + C_q(alpha) q_hat (seed paper Eq. 1; in these pitch motions q = alpha_dot, so one damping
+/// table stands for both), both tables piecewise linear in alpha on nodes [`QS_NODE_DEG`]
+/// apart, over every sample of every run (regressors `qs`: alpha in deg, q_hat), each run
+/// weighing the same. What is left is the part of an effect that no quasi-steady model can
+/// carry.
+fn quasi_steady_residual(qs: &[Vec<(f64, f64)>], d: &[Vec<f64>]) -> Vec<Vec<f64>> {
+    let lo = qs
+        .iter()
+        .flatten()
+        .map(|x| x.0)
+        .fold(f64::INFINITY, f64::min);
+    let hi = qs
+        .iter()
+        .flatten()
+        .map(|x| x.0)
+        .fold(f64::NEG_INFINITY, f64::max);
+    let nodes = ((hi - lo) / QS_NODE_DEG).ceil() as usize + 1;
+    let m = 2 * nodes;
+    // hat-function entries of a sample's row: (column, value)
+    let row = |a: f64, q: f64| -> [(usize, f64); 4] {
+        let u = ((a - lo) / QS_NODE_DEG).clamp(0.0, (nodes - 1) as f64);
+        let k = (u.floor() as usize).min(nodes.saturating_sub(2));
+        let f = u - k as f64;
+        let k1 = (k + 1).min(nodes - 1);
+        [
+            (k, 1.0 - f),
+            (k1, f),
+            (nodes + k, (1.0 - f) * q),
+            (nodes + k1, f * q),
+        ]
+    };
+    let mut ata = vec![0.0; m * m];
+    let mut atb = vec![0.0; m];
+    for (qi, di) in qs.iter().zip(d) {
+        let w = 1.0 / di.len() as f64;
+        for (&(a, q), &v) in qi.iter().zip(di) {
+            let r = row(a, q);
+            for &(i, x) in &r {
+                atb[i] += w * x * v;
+                for &(j, y) in &r {
+                    ata[i * m + j] += w * x * y;
+                }
+            }
+        }
+    }
+    // A small ridge keeps nodes no sample touches (and damping nodes of static-only angles)
+    // at zero.
+    let scale = (0..m).map(|i| ata[i * m + i]).fold(0.0, f64::max);
+    for i in 0..m {
+        ata[i * m + i] += 1e-10 * scale.max(1e-300);
+    }
+    let theta = cholesky_solve(&mut ata, &atb, m);
+    qs.iter()
+        .zip(d)
+        .map(|(qi, di)| {
+            qi.iter()
+                .zip(di)
+                .map(|(&(a, q), &v)| v - row(a, q).iter().map(|&(i, x)| x * theta[i]).sum::<f64>())
+                .collect()
+        })
+        .collect()
+}
+
+/// Solves the symmetric positive definite system `a x = b` (a, m x m row-major, is
+/// overwritten by its Cholesky factor).
+fn cholesky_solve(a: &mut [f64], b: &[f64], m: usize) -> Vec<f64> {
+    for j in 0..m {
+        let mut s = a[j * m + j];
+        for k in 0..j {
+            s -= a[j * m + k] * a[j * m + k];
+        }
+        assert!(
+            s > 0.0,
+            "foreign tunnel: quasi-steady normal equations not definite"
+        );
+        let l = s.sqrt();
+        a[j * m + j] = l;
+        for i in j + 1..m {
+            let mut t = a[i * m + j];
+            for k in 0..j {
+                t -= a[i * m + k] * a[j * m + k];
+            }
+            a[i * m + j] = t / l;
+        }
+    }
+    let mut y = b.to_vec();
+    for i in 0..m {
+        for k in 0..i {
+            y[i] -= a[i * m + k] * y[k];
+        }
+        y[i] /= a[i * m + i];
+    }
+    for i in (0..m).rev() {
+        for k in i + 1..m {
+            y[i] -= a[k * m + i] * y[k];
+        }
+        y[i] /= a[i * m + i];
+    }
+    y
 }
 
 /// One coefficient's tables.
@@ -730,13 +1069,7 @@ pub fn write_campaign(
     name: &str,
     layout: Layout,
 ) -> Vec<String> {
-    let mut rng = Rng::new(seed.wrapping_add(0xA5A5));
-    let mut all = plans(&mut rng, layout);
-    // Shuffle (Fisher-Yates): the listed order is not the test order of any kind.
-    for i in (1..all.len()).rev() {
-        let j = (rng.unit() * (i + 1) as f64) as usize;
-        all.swap(i, j.min(i));
-    }
+    let (mut rng, all) = listed_plans(seed, layout);
     std::fs::create_dir_all(dir.join("polars")).unwrap();
     std::fs::create_dir_all(dir.join("dyn")).unwrap();
     let mut toml = String::new();
