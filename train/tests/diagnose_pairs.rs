@@ -7,11 +7,13 @@
 //! right column or condition, each finding's held-out gain >= 0.25, no finding on clean data.
 //!
 //! Every case's parameters pass the foreign tunnel's draw-validity rule (see that module and
-//! `Hidden::draw_valid`): for each hidden effect, the part of the noiseless truth it makes,
-//! less what a quasi-steady model C_st(alpha) + C_q(alpha) q_hat fitted to that part carries,
-//! has an RMS over all runs of at least the campaign's noise RMS, so that a perfect model
-//! adding that effect last would gain at least 1 - 1/sqrt(2) = 0.29. A draw that breaks it is
-//! redrawn (deterministically from the case seed); none of the cases below needed that.
+//! `Hidden::draw_valid`): for each hidden effect, its part of the noiseless truth, less what
+//! the rest of the truth with quasi-steady tables of its own (C_st(alpha) + C_q(alpha) q_hat
+//! through the rest's delay and balance filter) carries of it, has an RMS over all runs of at
+//! least the campaign's measurement-error RMS, so that a perfect model adding that effect
+//! last gains at least 1 - 1/sqrt(2) = 0.29. A draw that breaks it is an invalid test case,
+//! redrawn deterministically from the case seed: of the cases below only p_hyst_filter_10
+//! (hysteresis 19.68 / 15.18 deg at 0.84 x noise, redrawn 22.14 / 15.71 deg at 1.02 x).
 
 mod foreign_tunnel;
 
@@ -30,6 +32,7 @@ cases! {
     p_lag_control_7: ["separation_lag", "control_effect"], 7, "cm";
     p_delay_control_8: ["time_delay", "control_effect"], 8, "cn";
     p_hyst_control_9: ["static_hysteresis", "control_effect"], 9, "cm";
+    p_hyst_filter_10: ["static_hysteresis", "measurement_dynamics"], 10, "cm";
     p_delay_filter_12: ["time_delay", "measurement_dynamics"], 12, "cm";
     p_cond_control_13: ["condition_effect", "control_effect"], 13, "cm";
     p_stall_condition_14: ["second_order_stall", "condition_effect"], 14, "cm";
@@ -38,27 +41,16 @@ cases! {
     p_stall_control_16: ["second_order_stall", "control_effect"], 16, "cm";
 }
 
-// The two cases below fail only the gain rule of the hysteresis, added second; every parameter
-// is within the contract and the final held-out RMSE is at the noise floor. Their draws are
-// valid (the hysteresis's part beyond quasi-steady is 1.35 and 1.37 x noise over all runs,
-// 1.37 and 1.47 x on the held-out runs): the truth says a perfect model would gain about 0.4.
-// But the diagnosis's own model class, given the TRUE parameters (2026-12-14, h-gainorder),
-// gains only 0.181 (seed 10: filter 9.342 Hz / 0.300, held-out 0.00591 -> 0.00484) and 0.237
-// (seed 11: delay 0.02022 s, 0.00669 -> 0.00510) with the hysteresis: without it, the static
-// table and damping table solved with the filter or delay in place already carry more of the
-// hysteresis on the held-out runs (about 0.8 x noise of it is left) than the quasi-steady
-// projection of the truth leaves. Measured by the engine: seed 10, filter 9.316 Hz / 0.300
-// (gain 0.87), hysteresis 15.34 / 19.70 deg vs 15.18 / 19.68, gain 0.166; seed 11, delay
-// 0.02033 s (gain 0.81), hysteresis 14.27 / 19.41 deg vs 14.34 / 19.43, gain 0.228.
-
+// Fails only the gain rule of the hysteresis, added second, on a valid draw at the margin (its
+// part beyond quasi-steady 1.01 x the error RMS over all runs, 1.0 x on the held-out runs: a
+// perfect model would gain about 0.28). Measured (2026-12-14, h-gainorder): delay 0.02033 s
+// vs 0.02022 (gain 0.81), hysteresis 14.27 / 19.41 deg vs 14.34 / 19.43, held-out RMSE
+// 0.00674 -> 0.00515, gain 0.228; the diagnosis's model with the TRUE delay and switches
+// gains 0.237 (0.00669 -> 0.00510): its final model sits at about 1.07 x the generator's own
+// error floor on those runs (0.0048, noise and zero bias), which uses up the margin between
+// 0.28 and 0.25.
 #[test]
-#[ignore = "hysteresis gain 0.166 < 0.25 (0.181 with the true parameters in the engine's model), all parameters within contract, final RMSE 1.07 x noise"]
-fn p_hyst_filter_10() {
-    check(&["static_hysteresis", "measurement_dynamics"], 10, "cm");
-}
-
-#[test]
-#[ignore = "hysteresis gain 0.228 < 0.25 (0.237 with the true parameters in the engine's model), all parameters within contract, final RMSE 1.01 x noise"]
+#[ignore = "hysteresis gain 0.228 < 0.25 on a valid draw at the margin (0.237 with the true parameters in the engine's model), all parameters within contract"]
 fn p_hyst_delay_11() {
     check(&["static_hysteresis", "time_delay"], 11, "cm");
 }

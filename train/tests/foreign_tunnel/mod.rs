@@ -32,20 +32,27 @@
 //! 0.4 (dC/dC_ref)^2), nonlinear in the load).
 //!
 //! Draw validity (`Hidden::draw_valid`, what the tests use): a case is a valid test of the
-//! issue-4 contract only if the truth itself could pass its gain rule (each finding >= 0.25 on
-//! held-out runs). For every hidden effect, the part of the noiseless truth it makes (truth
+//! issue-4 contract only if the truth itself could pass its gain rule (each finding >= 0.25
+//! on held-out runs). For every hidden effect, take its part of the noiseless truth (truth
 //! with every hidden effect minus truth with that one removed, on the campaign's own runs),
-//! less what a quasi-steady model C_st(alpha) + C_q(alpha) q_hat fitted to that part by least
-//! squares carries of it (a static curve absorbs the single-valued part of a hysteresis, a
-//! damping table the in-phase part of a slow lag), must have an RMS over all runs (each run
-//! weighing the same) of at least the campaign's white-noise RMS for the coefficient
-//! diagnosed. Errors add in quadrature, so an effect's gain is largest when it is added
-//! last, and a perfect model then gains 1 - noise / sqrt(noise^2 + part^2) >= 1 - 1/sqrt(2)
-//! = 0.29. An effect that breaks the rule has its parameters redrawn (the others kept) from a
-//! generator seeded by the case seed, the effect and the attempt, at most `MAX_REDRAWS`
-//! times, then the case panics. The rule reads the truth only, never the engine. No draw of
-//! the current single-effect and pair cases breaks it (smallest part: the hysteresis of
-//! `static_hysteresis_no_polars_seed_2`, 1.04 x noise; of seeds 10 and 11, 1.35 and 1.37).
+//! less what the rest of the truth could carry of it with quasi-steady tables of its own
+//! choosing (a least-squares fit of C_st(alpha) + C_q(alpha) q_hat seen through the rest's
+//! delay and balance filter: a static curve absorbs the single-valued part of a hysteresis,
+//! a damping table the out-of-phase part of a slow lag). Its RMS over all runs (each run
+//! weighing the same, as in the diagnosis's held-out RMSE) must be at least the campaign's
+//! measurement-error RMS (white noise and per-run zero bias) for the coefficient diagnosed.
+//! Errors add in quadrature, so an effect's gain is largest when it is added last, and a
+//! perfect model then gains 1 - noise / sqrt(noise^2 + part^2) >= 1 - 1/sqrt(2) = 0.29. An
+//! effect that breaks the rule has its parameters redrawn (the others kept) from a generator
+//! seeded by the case seed, the effect and the attempt, at most `MAX_REDRAWS` times, then the
+//! case panics. The rule reads the truth only, never the engine.
+//!
+//! Draws the rule changed (2026-12-14): the hysteresis of `static_hysteresis` seed 2, both
+//! layouts (19.46 / 13.90 deg, jump 0.036: 0.82 and 0.76 x noise; redrawn 22.76 / 15.93 deg,
+//! jump 0.045: 1.06 and 1.01 x), and of the pair `static_hysteresis + measurement_dynamics`
+//! seed 10 (19.68 / 15.18 deg, jump 0.044: 0.84 x; redrawn 22.14 / 15.71 deg, jump 0.046:
+//! 1.02 x). Every other case's first draw passes (the closest, the hysteresis of pair seed
+//! 11, at 1.01 x; every other effect at 1.19 x or more).
 
 pub mod contract;
 
@@ -188,21 +195,17 @@ impl Hidden {
         h
     }
 
-    /// The draw of a case that a test uses: [`Hidden::draw`], then the draw-validity rule.
-    ///
-    /// Rule: for every hidden effect, the RMS over all runs of the campaign (each run weighs
-    /// the same, as in the diagnosis's held-out RMSE) of the noiseless truth with every hidden
-    /// effect minus the noiseless truth with that effect removed must be at least the
-    /// campaign's noise RMS (white measurement noise, same weighting; the per-run balance
-    /// bias left out), for the coefficient diagnosed. Errors add in quadrature, so an
-    /// effect's gain is largest when it is added last, and then, for a perfect model, it is
-    /// 1 - noise / sqrt(noise^2 + effect^2) >= 1 - 1 / sqrt(2) = 0.29: a draw that breaks
-    /// the rule is one that even the generator's own truth could not pass under the 0.25 gain
-    /// rule of issue 4, an invalid test case rather than an engine failure. An effect that
-    /// breaks it has its parameters redrawn (the other effects' kept) from a generator seeded
-    /// by the case seed, the effect and the attempt, until every effect passes; at most
-    /// [`MAX_REDRAWS`] attempts, then a panic naming the case. The rule uses the truth alone,
-    /// never the engine.
+    /// The draw of a case that a test uses: [`Hidden::draw`], then the draw-validity rule of
+    /// the module doc: for every hidden effect, the RMS over all runs of its part of the
+    /// noiseless truth beyond what the rest of the truth with quasi-steady tables of its own
+    /// carries ([`validity`]) must be at least the campaign's measurement-error RMS, so that
+    /// a perfect model adding it last gains at least 1 - 1/sqrt(2) = 0.29 on average; a
+    /// draw that breaks it is one the generator's own truth could not pass under the 0.25
+    /// gain rule, an invalid test case rather than an engine failure. An effect that breaks
+    /// it has its parameters redrawn (the other effects' kept) from a generator seeded by the
+    /// case seed, the effect and the attempt, until every effect passes; at most
+    /// [`MAX_REDRAWS`] attempts, then a panic naming the case. Returns the draw and its
+    /// figures.
     pub fn draw_valid(
         names: &[&str],
         seed: u64,
@@ -243,11 +246,12 @@ impl Hidden {
 /// effect, the RMS of its part of the noiseless truth; and the same run by run.
 #[derive(Debug, Clone)]
 pub struct Validity {
-    /// RMS of the white measurement noise (coefficient units; runs weighted equally).
+    /// RMS of the measurement error (white noise and the per-run zero bias; coefficient
+    /// units; runs weighted equally).
     pub noise: f64,
     /// (effect, RMS over all runs of truth minus truth without it).
     pub effects: Vec<(String, f64)>,
-    /// Each run, in the order the campaign lists them: its kind, noise sd, and the RMS of
+    /// Each run, in the order the campaign lists them: its kind, error sd, and the RMS of
     /// each effect's part (in the order of `effects`).
     pub runs: Vec<(&'static str, f64, Vec<f64>)>,
 }
@@ -309,38 +313,23 @@ pub fn validity(
     let n_runs = all.len() as f64;
     let sd: Vec<f64> = all
         .iter()
-        .map(|p| noise_of(p.kind) * cf.scale.abs())
+        .map(|p| noise_of(p.kind).hypot(BIAS_SD) * cf.scale.abs())
         .collect();
     let noise = (sd.iter().map(|v| v * v).sum::<f64>() / n_runs).sqrt();
-    // The quasi-steady regressors of every sample: (alpha deg, q_hat).
-    let qs: Vec<Vec<(f64, f64)>> = all
-        .iter()
-        .zip(&times)
-        .map(|(p, t)| {
-            if p.kind == Kind::Static {
-                p.points.iter().map(|&a| (a, 0.0)).collect()
-            } else {
-                t.iter()
-                    .map(|&ti| {
-                        let (a, adot) = p.motion.at(ti);
-                        (a / DEG, 0.5 * adot * CHORD_M / airspeed_at(p, ti))
-                    })
-                    .collect()
-            }
-        })
-        .collect();
-    // Per effect, per run: mean square of the effect's part less what a quasi-steady model
+    // Per effect, per run: mean square of the effect's part less what a quasi-steady
+    // correction, through the same delay and balance filter as the rest of the truth,
     // carries of it.
     let parts: Vec<Vec<f64>> = names
         .iter()
         .map(|n| {
-            let rest = series(&h.without(n));
+            let rest_h = h.without(n);
+            let rest = series(&rest_h);
             let d: Vec<Vec<f64>> = full
                 .iter()
                 .zip(&rest)
                 .map(|(a, b)| a.iter().zip(b).map(|(x, y)| x - y).collect())
                 .collect();
-            let r = quasi_steady_residual(&qs, &d);
+            let r = quasi_steady_residual(&all, &times, &rest_h, &d);
             r.iter()
                 .map(|ri| ri.iter().map(|v| v * v).sum::<f64>() / ri.len() as f64)
                 .collect()
@@ -372,49 +361,97 @@ pub fn validity(
     }
 }
 
-/// `d` less its least-squares fit by the quasi-steady model of issue 4's baseline, C_st(alpha)
-/// + C_q(alpha) q_hat (seed paper Eq. 1; in these pitch motions q = alpha_dot, so one damping
-/// table stands for both), both tables piecewise linear in alpha on nodes [`QS_NODE_DEG`]
-/// apart, over every sample of every run (regressors `qs`: alpha in deg, q_hat), each run
-/// weighing the same. What is left is the part of an effect that no quasi-steady model can
-/// carry.
-fn quasi_steady_residual(qs: &[Vec<(f64, f64)>], d: &[Vec<f64>]) -> Vec<Vec<f64>> {
-    let lo = qs
+/// `d` (one vector per run of `all`, at `times`) less its least-squares fit by a quasi-steady
+/// correction C_st(alpha) + C_q(alpha) q_hat (issue 4's baseline, seed paper Eq. 1; in these
+/// pitch motions q = alpha_dot, so one damping table stands for both) seen through the
+/// measurement chain of `rest` (its delay, then its balance filter, as the truth applies
+/// them to everything it measures): both tables piecewise linear in alpha on nodes
+/// [`QS_NODE_DEG`] apart, fitted over every sample of every run, each run weighing the same.
+/// What is left is the part of an effect that the rest of the truth with quasi-steady tables
+/// of its own choosing cannot carry.
+fn quasi_steady_residual(
+    all: &[Plan],
+    times: &[Vec<f64>],
+    rest: &Hidden,
+    d: &[Vec<f64>],
+) -> Vec<Vec<f64>> {
+    let delay = rest.delay_s.unwrap_or(0.0);
+    // (alpha deg, q_hat) of each sample, as seen at the balance: delayed, and from 0.5 s
+    // before the record so that a filter has settled.
+    let warm = |p: &Plan| -> usize {
+        if p.kind == Kind::Static || rest.balance.is_none() {
+            0
+        } else {
+            (0.5 * p.rate_hz).ceil() as usize
+        }
+    };
+    let reg: Vec<Vec<(f64, f64)>> = all
+        .iter()
+        .zip(times)
+        .map(|(p, t)| {
+            if p.kind == Kind::Static {
+                return p.points.iter().map(|&a| (a, 0.0)).collect();
+            }
+            let k = warm(p);
+            (0..k + t.len())
+                .map(|i| {
+                    let ti = (i as f64 - k as f64) / p.rate_hz - delay;
+                    let (a, adot) = p.motion.at(ti);
+                    (a / DEG, 0.5 * adot * CHORD_M / airspeed_at(p, ti))
+                })
+                .collect()
+        })
+        .collect();
+    let lo = reg
         .iter()
         .flatten()
         .map(|x| x.0)
         .fold(f64::INFINITY, f64::min);
-    let hi = qs
+    let hi = reg
         .iter()
         .flatten()
         .map(|x| x.0)
         .fold(f64::NEG_INFINITY, f64::max);
     let nodes = ((hi - lo) / QS_NODE_DEG).ceil() as usize + 1;
     let m = 2 * nodes;
-    // hat-function entries of a sample's row: (column, value)
-    let row = |a: f64, q: f64| -> [(usize, f64); 4] {
+    let hat = |a: f64| -> [(usize, f64); 2] {
         let u = ((a - lo) / QS_NODE_DEG).clamp(0.0, (nodes - 1) as f64);
         let k = (u.floor() as usize).min(nodes.saturating_sub(2));
         let f = u - k as f64;
-        let k1 = (k + 1).min(nodes - 1);
-        [
-            (k, 1.0 - f),
-            (k1, f),
-            (nodes + k, (1.0 - f) * q),
-            (nodes + k1, f * q),
-        ]
+        [(k, 1.0 - f), ((k + 1).min(nodes - 1), f)]
     };
+    // Each run's design: the columns it touches, each a signal over the run's samples.
+    let designs: Vec<Vec<(usize, Vec<f64>)>> = all
+        .iter()
+        .zip(&reg)
+        .zip(d)
+        .map(|((p, rg), di)| {
+            let mut cols: std::collections::BTreeMap<usize, Vec<f64>> = Default::default();
+            for (i, &(a, q)) in rg.iter().enumerate() {
+                for (j, w) in hat(a) {
+                    cols.entry(j).or_insert_with(|| vec![0.0; rg.len()])[i] += w;
+                    cols.entry(nodes + j).or_insert_with(|| vec![0.0; rg.len()])[i] += w * q;
+                }
+            }
+            let k = warm(p);
+            cols.into_iter()
+                .map(|(j, mut z)| {
+                    if let (Some((fnat, zeta)), false) = (rest.balance, p.kind == Kind::Static) {
+                        z = second_order_lowpass(&z, 1.0 / p.rate_hz, fnat, zeta);
+                    }
+                    (j, z[k..k + di.len()].to_vec())
+                })
+                .collect()
+        })
+        .collect();
     let mut ata = vec![0.0; m * m];
     let mut atb = vec![0.0; m];
-    for (qi, di) in qs.iter().zip(d) {
+    for (cols, di) in designs.iter().zip(d) {
         let w = 1.0 / di.len() as f64;
-        for (&(a, q), &v) in qi.iter().zip(di) {
-            let r = row(a, q);
-            for &(i, x) in &r {
-                atb[i] += w * x * v;
-                for &(j, y) in &r {
-                    ata[i * m + j] += w * x * y;
-                }
+        for (ja, za) in cols {
+            atb[*ja] += w * za.iter().zip(di).map(|(x, y)| x * y).sum::<f64>();
+            for (jb, zb) in cols {
+                ata[ja * m + jb] += w * za.iter().zip(zb).map(|(x, y)| x * y).sum::<f64>();
             }
         }
     }
@@ -425,15 +462,47 @@ fn quasi_steady_residual(qs: &[Vec<(f64, f64)>], d: &[Vec<f64>]) -> Vec<Vec<f64>
         ata[i * m + i] += 1e-10 * scale.max(1e-300);
     }
     let theta = cholesky_solve(&mut ata, &atb, m);
-    qs.iter()
+    designs
+        .iter()
         .zip(d)
-        .map(|(qi, di)| {
-            qi.iter()
-                .zip(di)
-                .map(|(&(a, q), &v)| v - row(a, q).iter().map(|&(i, x)| x * theta[i]).sum::<f64>())
-                .collect()
+        .map(|(cols, di)| {
+            let mut r = di.clone();
+            for (j, z) in cols {
+                for (ri, zi) in r.iter_mut().zip(z) {
+                    *ri -= theta[*j] * zi;
+                }
+            }
+            r
         })
         .collect()
+}
+
+/// The balance filter y'' + 2 zeta w y' + w^2 y = w^2 u (w = 2 pi `fnat_hz`) over samples `u`
+/// `dt_s` apart (u linear between them), from rest at u[0]; RK4 with at least 40 steps a
+/// period of the filter.
+fn second_order_lowpass(u: &[f64], dt_s: f64, fnat_hz: f64, zeta: f64) -> Vec<f64> {
+    let w = TWO_PI * fnat_hz;
+    let n_sub = ((dt_s * fnat_hz * 40.0).ceil() as usize).max(1);
+    let h = dt_s / n_sub as f64;
+    let f = |y: [f64; 2], u: f64| [y[1], w * w * (u - y[0]) - 2.0 * zeta * w * y[1]];
+    let mut y = [u[0], 0.0];
+    let mut out = Vec::with_capacity(u.len());
+    out.push(y[0]);
+    for i in 1..u.len() {
+        for k in 0..n_sub {
+            let ua = u[i - 1] + (u[i] - u[i - 1]) * k as f64 / n_sub as f64;
+            let um = u[i - 1] + (u[i] - u[i - 1]) * (k as f64 + 0.5) / n_sub as f64;
+            let ub = u[i - 1] + (u[i] - u[i - 1]) * (k as f64 + 1.0) / n_sub as f64;
+            let k1 = f(y, ua);
+            let k2 = f([y[0] + 0.5 * h * k1[0], y[1] + 0.5 * h * k1[1]], um);
+            let k3 = f([y[0] + 0.5 * h * k2[0], y[1] + 0.5 * h * k2[1]], um);
+            let k4 = f([y[0] + h * k3[0], y[1] + h * k3[1]], ub);
+            y[0] += h / 6.0 * (k1[0] + 2.0 * k2[0] + 2.0 * k3[0] + k4[0]);
+            y[1] += h / 6.0 * (k1[1] + 2.0 * k2[1] + 2.0 * k3[1] + k4[1]);
+        }
+        out.push(y[0]);
+    }
+    out
 }
 
 /// Solves the symmetric positive definite system `a x = b` (a, m x m row-major, is
@@ -1045,6 +1114,9 @@ fn truth_series(p: &Plan, h: &Hidden, cf: &Coef, nose_level: &str, times: &[f64]
         .collect()
 }
 
+/// Standard deviation of the balance zero bias of a run (cm units), one draw per run.
+const BIAS_SD: f64 = 0.0012;
+
 /// Noise (cm units, 1 sigma) of each kind of run.
 fn noise_of(kind: Kind) -> f64 {
     match kind {
@@ -1150,7 +1222,7 @@ pub fn write_campaign(
         let mut cols: Vec<Vec<f64>> = Vec::new();
         for cf in &COEFS {
             let y = truth_series(p, hidden, cf, p.nose, &times);
-            let bias = 0.0012 * cf.scale.abs() * rng.normal();
+            let bias = BIAS_SD * cf.scale.abs() * rng.normal();
             cols.push(
                 y.iter()
                     .map(|v| v + bias + noise * cf.scale.abs() * rng.normal())
