@@ -243,17 +243,15 @@ impl Hidden {
 }
 
 /// What the draw-validity rule measures: the noise RMS of a campaign and, for each hidden
-/// effect, the RMS of its part of the noiseless truth; and the same run by run.
+/// effect, the RMS of its part of the noiseless truth.
 #[derive(Debug, Clone)]
 pub struct Validity {
     /// RMS of the measurement error (white noise and the per-run zero bias; coefficient
     /// units; runs weighted equally).
     pub noise: f64,
-    /// (effect, RMS over all runs of truth minus truth without it).
+    /// (effect, RMS over all runs of its part of the truth beyond what the rest of the truth
+    /// with quasi-steady tables of its own carries).
     pub effects: Vec<(String, f64)>,
-    /// Each run, in the order the campaign lists them: its kind, error sd, and the RMS of
-    /// each effect's part (in the order of `effects`).
-    pub runs: Vec<(&'static str, f64, Vec<f64>)>,
 }
 
 /// The plans of the campaign [`write_campaign`] writes for this seed and layout, in the
@@ -340,25 +338,7 @@ pub fn validity(
         .zip(&parts)
         .map(|(n, ms)| (n.to_string(), (ms.iter().sum::<f64>() / n_runs).sqrt()))
         .collect();
-    let runs = all
-        .iter()
-        .enumerate()
-        .map(|(i, p)| {
-            let kind = match p.kind {
-                Kind::Static => "static",
-                Kind::Sweep => "sweep",
-                Kind::Small => "small",
-                Kind::Large => "large",
-                Kind::Free => "free",
-            };
-            (kind, sd[i], parts.iter().map(|ms| ms[i].sqrt()).collect())
-        })
-        .collect();
-    Validity {
-        noise,
-        effects,
-        runs,
-    }
+    Validity { noise, effects }
 }
 
 /// `d` (one vector per run of `all`, at `times`) less its least-squares fit by a quasi-steady
