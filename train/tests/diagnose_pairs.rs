@@ -5,6 +5,15 @@
 //! contract of issue 4: exactly the hidden effects named, tau1 within 15 %, tau2 within 25 %,
 //! delay within 15 %, hysteresis angles within 1.5 deg, balance frequency within 10 %, the
 //! right column or condition, each finding's held-out gain >= 0.25, no finding on clean data.
+//!
+//! Every case's parameters pass the foreign tunnel's draw-validity rule (see that module and
+//! `Hidden::draw_valid`): for each hidden effect, its part of the noiseless truth, less what
+//! the rest of the truth with quasi-steady tables of its own (C_st(alpha) + C_q(alpha) q_hat
+//! through the rest's delay and balance filter) carries of it, has an RMS over all runs of at
+//! least the campaign's measurement-error RMS, so that a perfect model adding that effect
+//! last gains at least 1 - 1/sqrt(2) = 0.29. A draw that breaks it is an invalid test case,
+//! redrawn deterministically from the case seed: of the cases below only p_hyst_filter_10
+//! (hysteresis 19.68 / 15.18 deg at 0.84 x noise, redrawn 22.14 / 15.71 deg at 1.02 x).
 
 mod foreign_tunnel;
 
@@ -19,11 +28,11 @@ macro_rules! cases {
 cases! {
     #[ignore = "tau2 not identified next to a delay: fitted -0.28 vs truth 1.32 (0.003 with tau2 bounded at zero); tau1 5.05 vs 5.08 and delay 0.0359 vs 0.0359 s right, no false finding"]
     p_lag_delay_5: ["separation_lag", "time_delay"], 5, "cm";
-    #[ignore = "parameters right (f_n 7.95 vs 7.96 Hz, tau1 7.23 vs 7.48, tau2 1.73 vs 1.62), no false finding, but the filter, found first, has a forward gain of 0.237 < 0.25"]
     p_lag_filter_6: ["separation_lag", "measurement_dynamics"], 6, "cm";
     p_lag_control_7: ["separation_lag", "control_effect"], 7, "cm";
     p_delay_control_8: ["time_delay", "control_effect"], 8, "cn";
     p_hyst_control_9: ["static_hysteresis", "control_effect"], 9, "cm";
+    p_hyst_filter_10: ["static_hysteresis", "measurement_dynamics"], 10, "cm";
     p_delay_filter_12: ["time_delay", "measurement_dynamics"], 12, "cm";
     p_cond_control_13: ["condition_effect", "control_effect"], 13, "cm";
     p_stall_condition_14: ["second_order_stall", "condition_effect"], 14, "cm";
@@ -32,25 +41,16 @@ cases! {
     p_stall_control_16: ["second_order_stall", "control_effect"], 16, "cm";
 }
 
-// The two cases below fail only the gain rule, and no model could pass it: `gain` is
-// 1 - rmse_after / rmse_before on the held-out runs (diagnosis-report.md), so a finding added
-// when the held-out RMSE is r_before can gain at most 1 - noise / r_before. Measured
-// (2026-12-14, h-dfpairs): seed 10, balance filter found first (9.316 Hz vs 9.342, zeta 0.300
-// vs 0.300, gain 0.87), then the hysteresis at 15.34/19.70 deg vs 15.18/19.68; held-out RMSE
-// 0.00597 -> 0.00492 against a noise floor of 0.00459 (final 1.07 x noise): gain 0.176, at most
-// 0.23 for a perfect fit. Seed 11, delay 0.02033 s vs 0.02022 (gain 0.81), hysteresis
-// 14.27/19.41 deg vs 14.34/19.43; held-out RMSE 0.00674 -> 0.00515 against 0.00509 (1.01 x
-// noise): gain 0.235, at most 0.245. The hysteresis drawn here carries too little of the
-// held-out error beside the noise for the 0.25 rule; every parameter is within the contract.
-
+// Fails only the gain rule of the hysteresis, added second, on a valid draw at the margin (its
+// part beyond quasi-steady 1.01 x the error RMS over all runs, 1.0 x on the held-out runs: a
+// perfect model would gain about 0.28). Measured (2026-12-14, h-gainorder): delay 0.02033 s
+// vs 0.02022 (gain 0.81), hysteresis 14.27 / 19.41 deg vs 14.34 / 19.43, held-out RMSE
+// 0.00674 -> 0.00515, gain 0.228; the diagnosis's model with the TRUE delay and switches
+// gains 0.237 (0.00669 -> 0.00510): its final model sits at about 1.07 x the generator's own
+// error floor on those runs (0.0048, noise and zero bias), which uses up the margin between
+// 0.28 and 0.25.
 #[test]
-#[ignore = "gain capped by the noise floor: at most 1 - 0.00459/0.00597 = 0.23 (measured 0.176, final RMSE 1.07 x noise, all parameters within contract)"]
-fn p_hyst_filter_10() {
-    check(&["static_hysteresis", "measurement_dynamics"], 10, "cm");
-}
-
-#[test]
-#[ignore = "gain capped by the noise floor: at most 1 - 0.00509/0.00674 = 0.245 (measured 0.235, final RMSE 1.01 x noise, all parameters within contract)"]
+#[ignore = "hysteresis gain 0.228 < 0.25 on a valid draw at the margin (0.237 with the true parameters in the engine's model), all parameters within contract"]
 fn p_hyst_delay_11() {
     check(&["static_hysteresis", "time_delay"], 11, "cm");
 }
