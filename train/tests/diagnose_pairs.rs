@@ -17,7 +17,7 @@ macro_rules! cases {
 }
 
 cases! {
-    #[ignore = "tau2 not identified next to a delay: fitted -0.28 vs truth 1.32 (0.003 with tau2 bounded at zero); tau1 5.05 vs 5.08 and delay 0.0359 vs 0.0359 s right, no false finding"]
+    #[ignore = "tau2 biased, not a local minimum: fitted -0.28 vs truth 1.32 c/V (tau1 5.05 vs 5.08, delay 0.0359 vs 0.0359 s right). Training cost at the truth (x0 refitted) 2.494e-5 vs 2.461e-5 fitted, held-out RMSE 5.090e-3 vs 5.114e-3; the tau2 profile falls monotonically to negative tau2 (2.458e-5 at -0.6, 2.598e-5 at 3.0) with the delay at 0.0359-0.0360 s throughout, also on noise-free data and with the true x0 shape and static table. Cause: the tables' smoothness penalty, scaled by the mean diagonal over all unknowns, weighs about 150 x harder on C_q (own 7.5e-5, mean 1.2e-2); scaled per table tau2 is 0.99 (25.3 % off) but two testbed lag cases then overshoot (1.82 vs 1.33, 2.23 vs 1.78)"]
     p_lag_delay_5: ["separation_lag", "time_delay"], 5, "cm";
     #[ignore = "parameters right (f_n 7.95 vs 7.96 Hz, tau1 7.23 vs 7.48, tau2 1.73 vs 1.62), no false finding, but the filter, found first, has a forward gain of 0.237 < 0.25"]
     p_lag_filter_6: ["separation_lag", "measurement_dynamics"], 6, "cm";
@@ -27,7 +27,6 @@ cases! {
     p_delay_filter_12: ["time_delay", "measurement_dynamics"], 12, "cm";
     p_cond_control_13: ["condition_effect", "control_effect"], 13, "cm";
     p_stall_condition_14: ["second_order_stall", "condition_effect"], 14, "cm";
-    #[ignore = "tau2 fitted -0.66 vs truth 2.23 (tau1 5.16 vs 4.84 and switches 13.62/20.60 vs 13.63/20.60 right); passes with tau2 bounded at zero (commit 6025046), which moves the OSU clean artefact 3.4 % off its engine"]
     p_lag_hyst_15: ["separation_lag", "static_hysteresis"], 15, "cm";
     p_stall_control_16: ["second_order_stall", "control_effect"], 16, "cm";
 }

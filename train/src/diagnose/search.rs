@@ -349,6 +349,12 @@ fn lm_effects(
     steps: &[f64],
     max_iter: usize,
 ) -> (Structure, Vec<f64>) {
+    // The residual below solves the linear unknowns directly; a static hysteresis whose
+    // static table and jump were cleared (its angles moved since) would enter it without
+    // them, and the search would then fit these effects to the hysteresis's jumps (a lag's
+    // tau2 went to -0.66 c/V against a truth of 2.23 on the foreign tunnel's lag +
+    // hysteresis campaign, seed 15). So they are fitted first, as the training cost does.
+    let start = &data.refresh(start);
     let olds: Vec<Effect> = which.iter().map(|&w| start.effects[w].clone()).collect();
     let counts: Vec<usize> = olds.iter().map(|e| e.nonlinear().len()).collect();
     let q = coords.len();
