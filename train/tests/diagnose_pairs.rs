@@ -10,10 +10,10 @@
 //! `Hidden::draw_valid`): for each hidden effect, its part of the noiseless truth, less what
 //! the rest of the truth with quasi-steady tables of its own (C_st(alpha) + C_q(alpha) q_hat
 //! through the rest's delay and balance filter) carries of it, has an RMS over all runs of at
-//! least the campaign's measurement-error RMS, so that a perfect model adding that effect
-//! last gains at least 1 - 1/sqrt(2) = 0.29. A draw that breaks it is an invalid test case,
-//! redrawn deterministically from the case seed: of the cases below only p_hyst_filter_10
-//! (hysteresis 19.68 / 15.18 deg at 0.84 x noise, redrawn 22.14 / 15.71 deg at 1.02 x).
+//! least `VALIDITY_MARGIN` (1.2) times the campaign's measurement-error RMS, so that a
+//! perfect model adding that effect last gains at least 0.36. A draw that breaks it is an
+//! invalid test case, redrawn deterministically from the case seed. The rule reads only the
+//! generator's truth; which cases it redraws is printed by each case (`--nocapture`).
 
 mod foreign_tunnel;
 
@@ -40,16 +40,7 @@ cases! {
     p_stall_control_16: ["second_order_stall", "control_effect"], 16, "cm";
 }
 
-// Fails only the gain rule of the hysteresis, added second, on a valid draw at the margin (its
-// part beyond quasi-steady 1.01 x the error RMS over all runs, 1.0 x on the held-out runs: a
-// perfect model would gain about 0.28). Measured (2026-12-14, h-gainorder): delay 0.02033 s
-// vs 0.02022 (gain 0.81), hysteresis 14.27 / 19.41 deg vs 14.34 / 19.43, held-out RMSE
-// 0.00674 -> 0.00515, gain 0.228; the diagnosis's model with the TRUE delay and switches
-// gains 0.237 (0.00669 -> 0.00510): its final model sits at about 1.07 x the generator's own
-// error floor on those runs (0.0048, noise and zero bias), which uses up the margin between
-// 0.28 and 0.25.
 #[test]
-#[ignore = "hysteresis gain 0.228 < 0.25 on a valid draw at the margin (0.237 with the true parameters in the engine's model), all parameters within contract"]
 fn p_hyst_delay_11() {
     check(&["static_hysteresis", "time_delay"], 11, "cm");
 }

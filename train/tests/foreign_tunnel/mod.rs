@@ -39,20 +39,26 @@
 //! choosing (a least-squares fit of C_st(alpha) + C_q(alpha) q_hat seen through the rest's
 //! delay and balance filter: a static curve absorbs the single-valued part of a hysteresis,
 //! a damping table the out-of-phase part of a slow lag). Its RMS over all runs (each run
-//! weighing the same, as in the diagnosis's held-out RMSE) must be at least the campaign's
-//! measurement-error RMS (white noise and per-run zero bias) for the coefficient diagnosed.
-//! Errors add in quadrature, so an effect's gain is largest when it is added last, and a
-//! perfect model then gains 1 - noise / sqrt(noise^2 + part^2) >= 1 - 1/sqrt(2) = 0.29. An
+//! weighing the same, as in the diagnosis's held-out RMSE) must be at least
+//! [`VALIDITY_MARGIN`] times the campaign's measurement-error RMS (white noise and per-run
+//! zero bias) for the coefficient diagnosed. Errors add in quadrature, so an effect's gain is
+//! largest when it is added last, and a perfect model then gains 1 - noise / sqrt(noise^2 +
+//! part^2) >= 1 - 1/sqrt(1 + 1.2^2) = 0.36. The margin above 1 is there because the rule's
+//! quasi-steady fit is a lower bound on what a model's tables absorb: on the hysteresis +
+//! delay pair at seed 11 (first draw, part 1.01 x noise by the rule) the diagnosis's own
+//! tables left 0.86 x noise on the held-out runs, its final model sat at 1.005 x noise, and
+//! the hysteresis gained 0.234 (< 0.25) with every parameter right. An
 //! effect that breaks the rule has its parameters redrawn (the others kept) from a generator
 //! seeded by the case seed, the effect and the attempt, at most `MAX_REDRAWS` times, then the
 //! case panics. The rule reads the truth only, never the engine.
 //!
-//! Draws the rule changed (2026-12-14): the hysteresis of `static_hysteresis` seed 2, both
-//! layouts (19.46 / 13.90 deg, jump 0.036: 0.82 and 0.76 x noise; redrawn 22.76 / 15.93 deg,
-//! jump 0.045: 1.06 and 1.01 x), and of the pair `static_hysteresis + measurement_dynamics`
-//! seed 10 (19.68 / 15.18 deg, jump 0.044: 0.84 x; redrawn 22.14 / 15.71 deg, jump 0.046:
-//! 1.02 x). Every other case's first draw passes (the closest, the hysteresis of pair seed
-//! 11, at 1.01 x; every other effect at 1.19 x or more).
+//! The hysteresis jump is drawn in 0.05-0.075 (coefficient-scale units; it was 0.035-0.055,
+//! where with this tunnel's noise no draw of the pair seed 11 met the margin in 12 redraws:
+//! the hysteresis parts were 0.8-1.3 x noise, so the jumps were below what a tunnel's balance
+//! resolves clearly at stall). With it the rule redraws the hysteresis of
+//! `static_hysteresis` seed 2 (redrawn part 1.47 x noise) and of the pair with the balance
+//! filter at seed 10 (1.41 x); every other case's first draw passes (the closest, the pair
+//! with the delay at seed 11, at 1.40 x).
 
 pub mod contract;
 
@@ -151,6 +157,10 @@ pub const QS_NODE_DEG: f64 = 1.0;
 /// Largest number of redraws of one case's parameters under the draw-validity rule.
 pub const MAX_REDRAWS: usize = 12;
 
+/// The draw-validity rule's margin: every hidden effect's part beyond quasi-steady must be at
+/// least this many times the measurement-error RMS (see the module doc).
+pub const VALIDITY_MARGIN: f64 = 1.2;
+
 impl Hidden {
     /// The first draw of a case: each named effect's parameters, in the order named, from one
     /// generator seeded by the case seed. See [`Hidden::draw_valid`] for the draw a test uses.
@@ -169,7 +179,7 @@ impl Hidden {
             "time_delay" => self.delay_s = Some(r.range(0.015, 0.045)),
             "static_hysteresis" => {
                 let down = r.range(13.0, 16.0);
-                self.hysteresis = Some((down + r.range(4.0, 7.0), down, r.range(0.035, 0.055)))
+                self.hysteresis = Some((down + r.range(4.0, 7.0), down, r.range(0.05, 0.075)))
             }
             "measurement_dynamics" => self.balance = Some((r.range(7.0, 14.0), r.range(0.15, 0.4))),
             "control_effect" => self.elevator = Some(-r.range(0.008, 0.011)),
@@ -218,7 +228,7 @@ impl Hidden {
             let bad: Vec<String> = v
                 .effects
                 .iter()
-                .filter(|e| e.1 < v.noise)
+                .filter(|e| e.1 < VALIDITY_MARGIN * v.noise)
                 .map(|e| e.0.clone())
                 .collect();
             if bad.is_empty() {
