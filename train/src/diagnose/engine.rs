@@ -552,6 +552,9 @@ pub fn diagnose(c: &Campaign, opts: &Options) -> anyhow::Result<Diagnosis> {
             }
         }
     }
+    if findings.len() >= 2 {
+        prefer_lag_over_stall(&data, &mut findings, &mut current);
+    }
     // With two or more findings, refit the earlier ones' nonlinear parameters jointly; with a
     // separation lag and a control effect, also with the control acting through the lag's
     // state, kept only when it cuts the held-out RMSE by MIN_INTERACTION_GAIN more.
@@ -619,7 +622,7 @@ pub fn diagnose(c: &Campaign, opts: &Options) -> anyhow::Result<Diagnosis> {
         }
     }
     prune_linear_findings(&data, &mut findings, &mut current);
-    restate_chain(&data, &mut findings, &current);
+    state_gains(&data, &mut findings, &current);
     let (base_pred, base_res) =
         residuals(&baseline_scored.structure, &baseline_scored.theta, &series);
     let (fin_pred, fin_res) = residuals(&current.structure, &current.theta, &series);
@@ -693,6 +696,52 @@ pub fn diagnose(c: &Campaign, opts: &Options) -> anyhow::Result<Diagnosis> {
     Ok(d)
 }
 
+/// Backward check of a second-order stall found beside other effects: the first-order
+/// separation lag is fitted in its place with the other findings in the model, both models are
+/// polished (every nonlinear parameter refitted in place), and the stall stays only when its
+/// held-out RMSE is [`MIN_STEP_GAIN`] below the lag's, the parsimony each round applies.
+///
+/// Why: in the first round a lag's phase and a delay's, a balance filter's or an unmodelled
+/// control's are all still in the residual, and a second-order response (one more time
+/// constant, a damping ratio) can stand in for a first-order lag plus that other phase, so it
+/// wins the round clearly; once the other effect is in the model that advantage is gone.
+fn prefer_lag_over_stall(data: &Data, findings: &mut [Finding], current: &mut Scored) {
+    let Some(j) = current
+        .structure
+        .effects
+        .iter()
+        .position(|e| matches!(e, Effect::SecondOrderStall { .. }))
+    else {
+        return;
+    };
+    let Some((lag_st, lag_se)) = search::lag_for_stall(data, &current.structure) else {
+        return;
+    };
+    let ses: Vec<Vec<f64>> = findings.iter().map(|f| f.se.clone()).collect();
+    let (stall_st, stall_ses) = search::polish(data, &current.structure, &ses);
+    let mut lag_ses = ses.clone();
+    lag_ses[j] = lag_se;
+    let (lag_st, lag_ses) = search::polish(data, &lag_st, &lag_ses);
+    let (Some(stall), Some(lag)) = (data.score(&stall_st), data.score(&lag_st)) else {
+        return;
+    };
+    let (sc, pses) = if stall.rmse_validation < (1.0 - MIN_STEP_GAIN) * lag.rmse_validation {
+        (stall, stall_ses)
+    } else {
+        (lag, lag_ses)
+    };
+    for (k, f) in findings.iter_mut().enumerate() {
+        f.effect = sc.structure.effects[k].clone();
+        if let Some(e) = pses.get(k) {
+            f.se = e.clone();
+        }
+    }
+    if let Some(last) = findings.last_mut() {
+        last.rmse_after = sc.rmse_validation;
+    }
+    *current = sc;
+}
+
 /// Backward check of the control and condition findings once every finding is in the model
 /// and refitted: each must still cut the held-out RMSE by [`MIN_STEP_GAIN`] against the model
 /// without it, the other findings' nonlinear parameters refitted in its absence. Accepted in
@@ -745,43 +794,48 @@ fn prune_linear_findings(data: &Data, findings: &mut Vec<Finding>, current: &mut
     }
 }
 
-/// States each finding's held-out RMSEs for the model as reported: `rmse_after` of finding k
-/// is the held-out RMSE of the baseline's static table with findings 1..k at their final
-/// nonlinear parameters (linear tables solved again on the training runs), `rmse_before` that
-/// of findings 1..k-1 (the baseline for the first), and the last one's `rmse_after` the final
-/// model's. Findings keep the order in which they were added, and `gain` stays 1 -
-/// rmse_after / rmse_before on the held-out runs.
+/// States each finding's held-out gain as what it adds to the model as reported. With two or
+/// more findings, `rmse_after` of every finding is the final model's held-out RMSE and
+/// `rmse_before` that of the final model without it, the other findings' nonlinear parameters
+/// refitted in its absence (one pass of [`search::polish`] from their final values, linear
+/// tables solved again on the training runs); `gain` stays 1 - rmse_after / rmse_before on
+/// the held-out runs. With one finding, before is the baseline and after the final model, as
+/// recorded. Findings keep the order in which the search added them; the rounds' own
+/// figures stay in the report's candidate tables. A model that cannot be solved keeps the
+/// recorded figures.
 ///
-/// Why: an earlier finding's parameters are refitted once later effects are in the model (the
-/// joint polish, a delay and a filter refitted together, a hysteresis's switches refitted
-/// with a filter in place), and the report gives those final parameters. The RMSE recorded
-/// when it was added belongs to the parameters it had then, which can be a different model:
-/// a balance filter added before an unmodelled separation lag settles as a group delay (27
-/// Hz, damping 1.03, where the truth is 8 Hz, 0.2), and its gain then says nothing about the
-/// filter the report names. A prefix that cannot be solved keeps its recorded figures.
-fn restate_chain(data: &Data, findings: &mut [Finding], current: &Scored) {
+/// Why: the search adds effects with the parameters of their round, and those are refitted
+/// once later effects are in the model, so what a finding did when it was added belongs to a
+/// model the report no longer gives (a balance filter added before an unmodelled separation
+/// lag settles as a group delay: 27 Hz, damping 1.03, where the truth is 8 Hz, 0.2). A chain
+/// of the reported models, each adding one finding to the ones before, does not fix it when
+/// two effects only explain the data together: a 0.036 s delay and a 9 Hz, 0.18 balance
+/// filter each alone cut the held-out RMSE by 24 % and 19 % and together by 93 %; an elevator
+/// increment and a tripped nose whose increments cancel on some runs, by 20 % and 18 % alone.
+/// Whichever is first looks insignificant, although the final model loses 76-84 % without
+/// either. What each finding adds to the final model is the question the report answers.
+fn state_gains(data: &Data, findings: &mut [Finding], current: &Scored) {
     let n = findings.len();
-    if n < 2 {
-        return;
-    }
-    let st = &current.structure;
     // The findings are the structure's effects, in order (one each).
-    if st.effects.len() != n {
+    if n < 2 || current.structure.effects.len() != n {
         return;
     }
-    let prefix: Vec<Option<f64>> = (1..n)
+    let ses: Vec<Vec<f64>> = findings.iter().map(|f| f.se.clone()).collect();
+    let without: Vec<Option<f64>> = (0..n)
         .map(|k| {
-            let mut p = st.clone();
-            p.effects.truncate(k);
-            data.score(&p).map(|sc| sc.rmse_validation)
+            let mut st = current.structure.clone();
+            st.effects.remove(k);
+            let mut rest = ses.clone();
+            rest.remove(k);
+            let (pst, _) = search::polish(data, &st, &rest);
+            data.score(&pst).map(|sc| sc.rmse_validation)
         })
         .collect();
-    for (k, r) in prefix.into_iter().enumerate() {
+    for (f, r) in findings.iter_mut().zip(without) {
         let Some(r) = r else { continue };
-        findings[k].rmse_after = r;
-        findings[k + 1].rmse_before = r;
+        f.rmse_before = r;
+        f.rmse_after = current.rmse_validation;
     }
-    findings[n - 1].rmse_after = current.rmse_validation;
 }
 
 fn describe_residual(sig: &Signatures, w: &Whiteness, rmse: f64, noise: f64) -> String {

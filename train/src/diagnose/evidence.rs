@@ -187,10 +187,17 @@ pub fn evidence(d: &Diagnosis, i: usize) -> String {
         "the size of that out-of-phase residual ranks with k at rho = {:.2} and with f in Hz at rho = {:.2} (Spearman)",
         sig.spearman_k, sig.spearman_f
     );
-    let tail = format!(
-        " Adding it cuts the held-out RMSE from {:.4} to {:.4} (gain {:.2}).",
-        f.rmse_before, f.rmse_after, gain
-    );
+    let tail = if d.findings.len() >= 2 {
+        format!(
+            " Without it (the other findings refitted) the final model's held-out RMSE would be {:.4}; with it, {:.4} (gain {:.2}).",
+            f.rmse_before, f.rmse_after, gain
+        )
+    } else {
+        format!(
+            " Adding it cuts the held-out RMSE from {:.4} to {:.4} (gain {:.2}).",
+            f.rmse_before, f.rmse_after, gain
+        )
+    };
     let body = match &f.effect {
         Effect::SeparationLag { .. } => format!(
             "The error grows with the speed of the motion and fades in quasi-static runs: {slow_fast}; {phases}. A first-order lag of the separation point fits with tau1 = {} and tau2 = {} (c/V), x0 = 0.5 at alpha = {} deg.",

@@ -371,10 +371,15 @@ figure{{display:inline-block;margin:6px}} .finding{{border:1px solid #ddd;paddin
             .collect();
         let _ = write!(
             h,
-            "<div class=\"finding\"><h3>{}. {}</h3><p><b>Parameters:</b> {}<br><b>Held-out RMSE:</b> {:.4} &rarr; {:.4} (gain {:.2})</p><p>{}</p></div>",
+            "<div class=\"finding\"><h3>{}. {}</h3><p><b>Parameters:</b> {}<br><b>Held-out RMSE{}:</b> {:.4} &rarr; {:.4} (gain {:.2})</p><p>{}</p></div>",
             i + 1,
             esc(&effect_label(&f.effect)),
             params.join(", "),
+            if d.findings.len() >= 2 {
+                " of the final model without it and with it"
+            } else {
+                ""
+            },
             f.rmse_before,
             f.rmse_after,
             1.0 - f.rmse_after / f.rmse_before,

@@ -133,7 +133,12 @@ pub fn markdown_report(d: &Diagnosis) -> String {
         }
         let _ = writeln!(
             m,
-            "- held-out RMSE {:.4} -> {:.4}, gain {:.2}\n\n{}\n",
+            "- held-out RMSE {} {:.4} -> {:.4}, gain {:.2}\n\n{}\n",
+            if d.findings.len() >= 2 {
+                "of the final model without it and with it:"
+            } else {
+                "before and after:"
+            },
             f.rmse_before,
             f.rmse_after,
             1.0 - f.rmse_after / f.rmse_before,

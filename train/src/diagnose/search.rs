@@ -862,12 +862,29 @@ pub fn refit_lag_fresh(data: &Data, st: &Structure) -> Option<(Structure, Vec<f6
         .effects
         .iter()
         .position(|e| matches!(e, Effect::SeparationLag { .. }))?;
+    lag_in_place_of(data, st, j)
+}
+
+/// The structure with effect `j` replaced by a separation lag fitted from scratch with every
+/// other effect in place, at place `j`.
+fn lag_in_place_of(data: &Data, st: &Structure, j: usize) -> Option<(Structure, Vec<f64>)> {
     let mut rest = st.clone();
     rest.effects.remove(j);
     let (mut fresh, se) = fit_separation_lag(data, &rest)?;
     let lag = fresh.effects.pop()?;
     fresh.effects.insert(j, lag);
     Some((fresh, se))
+}
+
+/// The structure with its second-order stall replaced by a first-order separation lag fitted
+/// from scratch (coarse scan and multi-start LM) with every other effect in place, at the
+/// stall's place in the structure; `None` when it holds no second-order stall.
+pub fn lag_for_stall(data: &Data, st: &Structure) -> Option<(Structure, Vec<f64>)> {
+    let j = st
+        .effects
+        .iter()
+        .position(|e| matches!(e, Effect::SecondOrderStall { .. }))?;
+    lag_in_place_of(data, st, j)
 }
 
 /// Fits a timing effect (a pure delay or a second-order measurement filter) added to `base`
