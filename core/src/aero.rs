@@ -774,8 +774,8 @@ mod tests {
     #[test]
     fn serialized_sizes() {
         // Documented figures (README, C header): keep in sync when the state changes.
-        assert_eq!(AeroState::<f64>::SERIALIZED_LEN, 2323);
-        assert_eq!(AeroState::<f32>::SERIALIZED_LEN, 1179);
+        assert_eq!(AeroState::<f64>::SERIALIZED_LEN, 3859);
+        assert_eq!(AeroState::<f32>::SERIALIZED_LEN, 1947);
     }
 
     #[test]

@@ -91,7 +91,7 @@
 // Version of the binary interface this header describes. It changes whenever a function
 // signature, a struct layout, a constant's value or the snapshot format changes; compare it
 // with `hialpha_abi_version()` at start-up to catch a header/library mismatch.
-#define HIALPHA_ABI_VERSION 1
+#define HIALPHA_ABI_VERSION 2
 
 // Output flag: an input lay outside a table's range; the table was evaluated at its nearest
 // end. The outputs are valid but extrapolated.
@@ -123,10 +123,10 @@
 #define HIALPHA_AERO_STORAGE_MAX_ALIGN 16
 
 // Size in bytes of a double-precision state snapshot (`hialpha_aero_get_snapshot`).
-#define HIALPHA_AERO_SNAPSHOT_SIZE 2323
+#define HIALPHA_AERO_SNAPSHOT_SIZE 3859
 
 // Size in bytes of a single-precision state snapshot (`hialpha_aero_f32_get_snapshot`).
-#define HIALPHA_AERO_F32_SNAPSHOT_SIZE 1179
+#define HIALPHA_AERO_F32_SNAPSHOT_SIZE 1947
 
 // Storage that fits an aircraft (`hialpha_aircraft_init`) on every supported target: a
 // static buffer of this many bytes aligned to `HIALPHA_AIRCRAFT_STORAGE_MAX_ALIGN`. The exact

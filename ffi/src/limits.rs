@@ -11,9 +11,9 @@ pub const HIALPHA_AERO_STORAGE_MAX_SIZE: usize = 4096;
 /// Alignment that satisfies every model handle on every supported target (bytes).
 pub const HIALPHA_AERO_STORAGE_MAX_ALIGN: usize = 16;
 /// Size in bytes of a double-precision state snapshot (`hialpha_aero_get_snapshot`).
-pub const HIALPHA_AERO_SNAPSHOT_SIZE: usize = 2323;
+pub const HIALPHA_AERO_SNAPSHOT_SIZE: usize = 3859;
 /// Size in bytes of a single-precision state snapshot (`hialpha_aero_f32_get_snapshot`).
-pub const HIALPHA_AERO_F32_SNAPSHOT_SIZE: usize = 1179;
+pub const HIALPHA_AERO_F32_SNAPSHOT_SIZE: usize = 1947;
 
 const _: () = {
     assert!(Handle::<f64>::SIZE <= HIALPHA_AERO_STORAGE_MAX_SIZE);

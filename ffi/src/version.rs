@@ -11,7 +11,7 @@ pub const HIALPHA_VERSION_PATCH: u32 = 0;
 /// Version of the binary interface this header describes. It changes whenever a function
 /// signature, a struct layout, a constant's value or the snapshot format changes; compare it
 /// with `hialpha_abi_version()` at start-up to catch a header/library mismatch.
-pub const HIALPHA_ABI_VERSION: u32 = 1;
+pub const HIALPHA_ABI_VERSION: u32 = 2;
 
 /// NUL-terminated "MAJOR.MINOR.PATCH", taken from the crate version at build time.
 const VERSION_Z: &str = concat!(env!("CARGO_PKG_VERSION"), "\0");

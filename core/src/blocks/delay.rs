@@ -8,9 +8,15 @@
 //! kept as the newest point and replaced by the next. So the ring always spans more than
 //! `delay_s` (capacity - 1 gaps of at least `spacing`), and:
 //! - with steps of at least `spacing` every sample is kept and the delay is exact for input
-//!   linear between samples;
+//!   linear between samples: for a constant step `dt` that is every delay of up to
+//!   `DELAY_CAPACITY - 2` = 46 steps (0.046 s at 1 kHz, 0.0575 s at 800 Hz), so a jump in the
+//!   input (a static-hysteresis switch, a kink) comes out as the same jump `delay_s` later,
+//!   not smeared;
 //! - with shorter steps the history is decimated to knots at least `spacing` apart (error of
 //!   order `spacing^2 u''/8`).
+//!
+//! (At exactly 46 steps the sample is kept when `delay_s / 46` does not round above `dt`; a
+//! delay a hair longer than 46 steps is decimated to every other sample or so.)
 //!
 //! The initial (steady) state is a constant history. If a lookup nevertheless reaches past the
 //! oldest sample (only possible for a state restored from a model with a shorter delay), the
@@ -19,8 +25,10 @@
 use crate::real::Real;
 use crate::serial::Codec;
 
-/// Number of committed samples the ring holds.
-pub const DELAY_CAPACITY: usize = 16;
+/// Number of committed samples the ring holds: with a constant step, delays of up to
+/// `DELAY_CAPACITY - 2` = 46 steps keep every sample (see the module doc); a 0.05 s delay is
+/// exact up to 920 Hz, beyond that it is decimated.
+pub const DELAY_CAPACITY: usize = 48;
 
 /// Delay parameters.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -160,7 +168,7 @@ mod tests {
             }
         };
         let mut st = p.initial(u(0.0));
-        // Steps longer than the spacing (0.05/14): every sample kept; the delayed signal is the
+        // Steps longer than the spacing (0.05/46): every sample kept; the delayed signal is the
         // linear interpolant of the samples, which we rebuild independently.
         let mut times = std::vec![0.0];
         let mut t = 0.0;
@@ -183,11 +191,47 @@ mod tests {
     }
 
     #[test]
+    fn a_step_delayed_by_up_to_capacity_minus_2_steps_stays_a_step() {
+        // A unit step (a discontinuity, as from a static-hysteresis switch upstream) at sample
+        // JUMP, constant dt = 2^-10 s (~1 kHz, so the times and delays below are exact in f64).
+        // Delayed by n steps it must come out on the sample grid as the same step n samples
+        // later: no decimation for delays up to DELAY_CAPACITY - 2 steps. For a fractional
+        // delay, the one sample whose t - delay straddles the jump is the linear blend of the
+        // two samples either side (the input is linear between samples) and every other
+        // sample is exact.
+        const JUMP: usize = 100;
+        let dt = 1.0 / 1024.0;
+        let u = |k: usize| if k >= JUMP { 1.0 } else { 0.0 };
+        let max_steps = (DELAY_CAPACITY - 2) as f64;
+        for steps in [40.0, 40.25, 40.5, 45.75, max_steps] {
+            let p = DelayParams {
+                delay_s: steps * dt,
+            };
+            let whole = libm::floor(steps) as usize;
+            let frac = steps - whole as f64;
+            let mut st = p.initial(u(0));
+            for k in 1..=JUMP + 100 {
+                let (y, short) = p.step(&mut st, u(k), dt);
+                assert!(!short);
+                // t - delay = (k - steps) dt: sample k - whole itself for a whole delay, else
+                // between samples k - whole - 1 and k - whole, which differ only across the
+                // jump (before the first sample the history is the constant initial value).
+                let expect = if frac != 0.0 && k == JUMP + whole {
+                    1.0 - frac // 0 at sample JUMP - 1, 1 at sample JUMP
+                } else {
+                    u(k.saturating_sub(whole))
+                };
+                assert_eq!(y, expect, "delay {steps} steps, sample {k}");
+            }
+        }
+    }
+
+    #[test]
     fn short_steps_are_decimated_but_stay_close() {
         let p = DelayParams { delay_s: 0.1 };
         let u = |t: f64| libm::sin(20.0 * t);
         let mut st = p.initial(0.0);
-        let dt = 1e-4; // 71 samples per spacing
+        let dt = 1e-4; // 21.7 samples per spacing
         let mut worst: f64 = 0.0;
         for i in 1..=5000 {
             let t = i as f64 * dt;
@@ -197,9 +241,9 @@ mod tests {
                 worst = worst.max((y - u(t - 0.1)).abs());
             }
         }
-        // spacing 7.1 ms (knots up to 7.2 ms apart), u'' <= 400: interpolation error
-        // <= 400 * 7.2e-3^2 / 8 ~ 2.6e-3.
-        assert!(worst < 2.7e-3, "{worst}");
+        // spacing 2.17 ms (knots up to 2.28 ms apart), u'' <= 400: interpolation error
+        // <= 400 * 2.28e-3^2 / 8 ~ 2.6e-4.
+        assert!(worst < 2.6e-4, "{worst}");
     }
 
     #[test]
