@@ -4,7 +4,7 @@
 use super::baseline::{self, Baseline};
 use super::metrics::{run_error, whiteness, RunError, Whiteness};
 use super::prep::{prepare, Series};
-use super::search::{self, Data, Scored};
+use super::search::{self, Data, FreshRefit, Scored};
 use super::signatures::{measure, Signatures};
 use super::split::{categorical_keys, level_name, split, SPLIT_RULE};
 use super::structure::{predict, ConditionCoding, Effect, Grid, Structure};
@@ -582,20 +582,23 @@ pub fn diagnose(c: &Campaign, opts: &Options) -> anyhow::Result<Diagnosis> {
         }
         for (st, factor) in variants {
             let (mut pst, mut pses) = search::polish(&data, &st, &ses);
-            // The lag also from scratch, the others in place: kept when it fits the training
-            // runs better than the local polish.
-            if let Some((fresh, se)) = search::refit_lag_fresh(&data, &pst) {
-                if data.training_cost(&fresh) < data.training_cost(&pst) {
-                    if let Some(j) = fresh
-                        .effects
-                        .iter()
-                        .position(|e| e.name() == "separation_lag")
-                    {
+            // The lag and the balance filter also from scratch, the others in place: each kept
+            // when it fits the training runs better than the local polish.
+            let fresh: [(FreshRefit, &str); 2] = [
+                (search::refit_lag_fresh, "separation_lag"),
+                (search::refit_filter_fresh, "measurement_dynamics"),
+            ];
+            for (refit, name) in fresh {
+                let Some((f, se)) = refit(&data, &pst) else {
+                    continue;
+                };
+                if data.training_cost(&f) < data.training_cost(&pst) {
+                    if let Some(j) = f.effects.iter().position(|e| e.name() == name) {
                         if let Some(slot) = pses.get_mut(j) {
                             *slot = se;
                         }
                     }
-                    pst = fresh;
+                    pst = f;
                 }
             }
             if let Some(sc) = data.score(&pst) {
@@ -621,8 +624,8 @@ pub fn diagnose(c: &Campaign, opts: &Options) -> anyhow::Result<Diagnosis> {
             }
         }
     }
-    prune_linear_findings(&data, &mut findings, &mut current);
-    state_gains(&data, &mut findings, &current);
+    let without = prune_findings(&data, &mut findings, &mut current);
+    state_gains(&mut findings, &current, &without);
     let (base_pred, base_res) =
         residuals(&baseline_scored.structure, &baseline_scored.theta, &series);
     let (fin_pred, fin_res) = residuals(&current.structure, &current.theta, &series);
@@ -742,38 +745,41 @@ fn prefer_lag_over_stall(data: &Data, findings: &mut [Finding], current: &mut Sc
     *current = sc;
 }
 
-/// Backward check of the control and condition findings once every finding is in the model
-/// and refitted: each must still cut the held-out RMSE by [`MIN_STEP_GAIN`] against the model
-/// without it, the other findings' nonlinear parameters refitted in its absence. Accepted in
-/// a round where an earlier lag, delay or filter was still mis-fitted (a delay found before
-/// the lag carries part of the lag's phase, say), a per-run offset or a control increment
-/// can stand in for that error; once the dynamic findings are right it no longer earns its
-/// place. The weakest such finding is dropped first, and the check repeats.
-fn prune_linear_findings(data: &Data, findings: &mut Vec<Finding>, current: &mut Scored) {
+/// Backward check of every finding once all are in the model and refitted: each must still
+/// cut the held-out RMSE by [`MIN_STEP_GAIN`] against the model without it, the other
+/// findings' nonlinear parameters refitted in its absence. Accepted in a round where an
+/// earlier effect was still mis-fitted, a finding can stand in for that error: a per-run
+/// offset or a control increment for a delay that carries part of a lag's phase, a short
+/// delay (3.6 ms) for a balance filter that settled as a group delay before the lag was in
+/// the model. Once the other findings are right it no longer earns its place. The weakest
+/// such finding is dropped first, and the check repeats.
+///
+/// Returns the held-out RMSE of the model without each finding, as the last check measured
+/// them (for the findings that remain; empty when fewer than two remain).
+fn prune_findings(
+    data: &Data,
+    findings: &mut Vec<Finding>,
+    current: &mut Scored,
+) -> Vec<Option<f64>> {
     while findings.len() >= 2 {
         let ses: Vec<Vec<f64>> = findings.iter().map(|f| f.se.clone()).collect();
         let mut weakest: Option<(f64, usize, Scored, Vec<Vec<f64>>)> = None;
-        for k in 0..findings.len() {
-            let e = &current.structure.effects[k];
-            if !matches!(
-                e,
-                Effect::ControlEffect { .. } | Effect::ConditionEffect { .. }
-            ) {
-                continue;
-            }
+        let mut without = vec![None; findings.len()];
+        for (k, slot) in without.iter_mut().enumerate() {
             let mut st = current.structure.clone();
             st.effects.remove(k);
             let mut rest = ses.clone();
             rest.remove(k);
             let (pst, pses) = search::polish(data, &st, &rest);
             let Some(sc) = data.score(&pst) else { continue };
+            *slot = Some(sc.rmse_validation);
             let gain = 1.0 - current.rmse_validation / sc.rmse_validation;
             if gain < MIN_STEP_GAIN && weakest.as_ref().is_none_or(|w| gain < w.0) {
                 weakest = Some((gain, k, sc, pses));
             }
         }
         let Some((_, k, sc, pses)) = weakest else {
-            break;
+            return without;
         };
         let gone = findings.remove(k);
         // Keep the chain of held-out RMSEs continuous: the next finding now starts where
@@ -792,6 +798,7 @@ fn prune_linear_findings(data: &Data, findings: &mut Vec<Finding>, current: &mut
         }
         *current = sc;
     }
+    Vec::new()
 }
 
 /// States each finding's held-out gain as what it adds to the model as reported. With two or
@@ -814,26 +821,14 @@ fn prune_linear_findings(data: &Data, findings: &mut Vec<Finding>, current: &mut
 /// increment and a tripped nose whose increments cancel on some runs, by 20 % and 18 % alone.
 /// Whichever is first looks insignificant, although the final model loses 76-84 % without
 /// either. What each finding adds to the final model is the question the report answers.
-fn state_gains(data: &Data, findings: &mut [Finding], current: &Scored) {
-    let n = findings.len();
+fn state_gains(findings: &mut [Finding], current: &Scored, without: &[Option<f64>]) {
     // The findings are the structure's effects, in order (one each).
-    if n < 2 || current.structure.effects.len() != n {
+    if findings.len() < 2 || without.len() != findings.len() {
         return;
     }
-    let ses: Vec<Vec<f64>> = findings.iter().map(|f| f.se.clone()).collect();
-    let without: Vec<Option<f64>> = (0..n)
-        .map(|k| {
-            let mut st = current.structure.clone();
-            st.effects.remove(k);
-            let mut rest = ses.clone();
-            rest.remove(k);
-            let (pst, _) = search::polish(data, &st, &rest);
-            data.score(&pst).map(|sc| sc.rmse_validation)
-        })
-        .collect();
     for (f, r) in findings.iter_mut().zip(without) {
         let Some(r) = r else { continue };
-        f.rmse_before = r;
+        f.rmse_before = *r;
         f.rmse_after = current.rmse_validation;
     }
 }

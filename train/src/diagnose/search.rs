@@ -862,17 +862,37 @@ pub fn refit_lag_fresh(data: &Data, st: &Structure) -> Option<(Structure, Vec<f6
         .effects
         .iter()
         .position(|e| matches!(e, Effect::SeparationLag { .. }))?;
-    lag_in_place_of(data, st, j)
+    fresh_in_place_of(data, st, j, fit_separation_lag)
 }
 
-/// The structure with effect `j` replaced by a separation lag fitted from scratch with every
-/// other effect in place, at place `j`.
-fn lag_in_place_of(data: &Data, st: &Structure, j: usize) -> Option<(Structure, Vec<f64>)> {
+/// Refits the balance filter of `st` from scratch (frequency scan and LM, as when it was first
+/// found) with every other effect in place, keeping its place. A filter found before the lag
+/// was in the model can settle as a pure group delay (hundreds of Hz, damping above 10) and a
+/// local polish does not bring it back to the balance's resonance.
+pub fn refit_filter_fresh(data: &Data, st: &Structure) -> Option<(Structure, Vec<f64>)> {
+    let j = st
+        .effects
+        .iter()
+        .position(|e| matches!(e, Effect::MeasurementDynamics { .. }))?;
+    fresh_in_place_of(data, st, j, fit_measurement)
+}
+
+/// A fit of one effect added to (or in place of one in) a structure: the structure and the
+/// effect's standard errors.
+pub type FreshRefit = fn(&Data, &Structure) -> Option<(Structure, Vec<f64>)>;
+
+/// The structure with effect `j` replaced by the effect `fit` adds to the others, at place `j`.
+fn fresh_in_place_of(
+    data: &Data,
+    st: &Structure,
+    j: usize,
+    fit: FreshRefit,
+) -> Option<(Structure, Vec<f64>)> {
     let mut rest = st.clone();
     rest.effects.remove(j);
-    let (mut fresh, se) = fit_separation_lag(data, &rest)?;
-    let lag = fresh.effects.pop()?;
-    fresh.effects.insert(j, lag);
+    let (mut fresh, se) = fit(data, &rest)?;
+    let e = fresh.effects.pop()?;
+    fresh.effects.insert(j, e);
     Some((fresh, se))
 }
 
@@ -884,7 +904,7 @@ pub fn lag_for_stall(data: &Data, st: &Structure) -> Option<(Structure, Vec<f64>
         .effects
         .iter()
         .position(|e| matches!(e, Effect::SecondOrderStall { .. }))?;
-    lag_in_place_of(data, st, j)
+    fresh_in_place_of(data, st, j, fit_separation_lag)
 }
 
 /// Fits a timing effect (a pure delay or a second-order measurement filter) added to `base`
