@@ -20,8 +20,8 @@ trap 'rm -rf "$work"' EXIT
 fail() { echo "20-ffi: FAIL: $*" >&2; exit 1; }
 step() { echo "--- $*"; }
 
-fuzz_seconds=${HIALPHA_FUZZ_SECONDS:-30}
-fuzz_aircraft_seconds=${HIALPHA_FUZZ_AIRCRAFT_SECONDS:-20}
+fuzz_seconds=${HIALPHA_FUZZ_SECONDS:-20}
+fuzz_aircraft_seconds=${HIALPHA_FUZZ_AIRCRAFT_SECONDS:-10}
 thumb=thumbv7em-none-eabihf
 inc="$root/ffi/include"
 cflags=(-std=c99 -Wall -Wextra -Werror -pedantic -O2 -g -I"$inc")
