@@ -335,13 +335,31 @@ figure{{display:inline-block;margin:6px}} .finding{{border:1px solid #ddd;paddin
         "<table><tr><th>model</th><th>held-out RMSE</th></tr><tr><td>quasi-steady baseline</td><td>{:.4}</td></tr>",
         d.baseline_scored.rmse_validation
     );
-    for f in &d.findings {
+    if d.findings.len() >= 2 {
+        // Each finding's figures are the final model with and without it (see the gains'
+        // definition in docs/diagnosis-report.md), so the table says so.
         let _ = write!(
             h,
-            "<tr><td>+ {}</td><td>{:.4}</td></tr>",
-            esc(&effect_label(&f.effect)),
-            f.rmse_after
+            "<tr><td>final model (every finding)</td><td>{:.4}</td></tr>",
+            d.final_scored.rmse_validation
         );
+        for f in &d.findings {
+            let _ = write!(
+                h,
+                "<tr><td>final model without {}</td><td>{:.4}</td></tr>",
+                esc(&effect_label(&f.effect)),
+                f.rmse_before
+            );
+        }
+    } else {
+        for f in &d.findings {
+            let _ = write!(
+                h,
+                "<tr><td>+ {}</td><td>{:.4}</td></tr>",
+                esc(&effect_label(&f.effect)),
+                f.rmse_after
+            );
+        }
     }
     let _ = write!(
         h,
