@@ -723,7 +723,9 @@ fn prefer_lag_over_stall(data: &Data, findings: &mut [Finding], current: &mut Sc
     let ses: Vec<Vec<f64>> = findings.iter().map(|f| f.se.clone()).collect();
     let (stall_st, stall_ses) = search::polish(data, &current.structure, &ses);
     let mut lag_ses = ses.clone();
-    lag_ses[j] = lag_se;
+    if let Some(slot) = lag_ses.get_mut(j) {
+        *slot = lag_se;
+    }
     let (lag_st, lag_ses) = search::polish(data, &lag_st, &lag_ses);
     let (Some(stall), Some(lag)) = (data.score(&stall_st), data.score(&lag_st)) else {
         return;
