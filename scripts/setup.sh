@@ -25,6 +25,12 @@ for comp in rustfmt clippy; do
   rustup component list --installed | grep -q "^$comp" || rustup component add "$comp"
 done
 
+# cargo-nextest runs the workspace tests (scripts/test-all.sh); a machine of this kind has it.
+if ! cargo nextest --version >/dev/null 2>&1; then
+  echo "setup: installing cargo-nextest"
+  cargo install --locked cargo-nextest
+fi
+
 # cargo-fuzz (from crates.io) for the C ABI's bounded fuzz run (scripts/test.d/20-ffi.sh); it
 # drives the machine's nightly toolchain.
 if ! command -v cargo-fuzz >/dev/null 2>&1; then

@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Every test hialpha has, on a fresh machine of this kind: installs what is missing
-# (scripts/setup.sh), then fmt, clippy with warnings denied, the workspace tests, and each
-# cross-tool stage in scripts/test.d/ (embedded build and QEMU comparison, C ABI under
-# valgrind and ASan, FMUs through fmpy, the bounded fuzz run), in file-name order.
+# (scripts/setup.sh), then fmt, clippy with warnings denied, the workspace tests (cargo-nextest,
+# then the doctests), and each cross-tool stage in scripts/test.d/ (embedded build and QEMU
+# comparison, C ABI under valgrind and ASan, FMUs through fmpy, the bounded fuzz run), in
+# file-name order.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 start=$(date +%s)
@@ -17,8 +18,13 @@ cargo fmt --all -- --check
 stage "cargo clippy -D warnings"
 cargo clippy --workspace --all-targets --locked -- -D warnings
 
-stage "cargo test --workspace"
-cargo test --workspace --locked --release
+# nextest runs the test binaries side by side (one process a test), so one binary's slowest test
+# no longer leaves a core idle while the next binary waits; the doctests it does not run follow.
+stage "cargo nextest run --workspace"
+cargo nextest run --workspace --locked --release --no-fail-fast
+
+stage "cargo test --workspace --doc"
+cargo test --workspace --locked --release --doc
 
 for s in scripts/test.d/*.sh; do
   [ -e "$s" ] || continue

@@ -18,7 +18,8 @@ root=$(pwd)
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 fail() { echo "20-ffi: FAIL: $*" >&2; exit 1; }
-step() { echo "--- $*"; }
+t0=$(date +%s)
+step() { echo "--- $* (at $(( $(date +%s) - t0 )) s)"; }
 
 fuzz_seconds=${HIALPHA_FUZZ_SECONDS:-20}
 fuzz_aircraft_seconds=${HIALPHA_FUZZ_AIRCRAFT_SECONDS:-10}
@@ -37,8 +38,11 @@ toolchains=$(rustup toolchain list)
 grep -q '^nightly' <<<"$toolchains" || fail "no nightly Rust toolchain (cargo fuzz needs one)"
 cargo +nightly fuzz --version >/dev/null 2>&1 || fail "cargo-fuzz not installed (run scripts/setup.sh)"
 
-step "hialpha-ffi static + shared libraries (release)"
-cargo build --locked --release -p hialpha-ffi
+step "hialpha-ffi static + shared libraries and the reference programs (release)"
+# The workspace with its examples resolves the same features as `cargo test --workspace
+# --release`, so after the test stage this reuses its build instead of compiling the
+# dependencies a second time with another feature set.
+cargo build --locked --release --workspace --lib --examples
 lib_a="$root/target/release/libhialpha_ffi.a"
 lib_dir="$root/target/release"
 [ -f "$lib_a" ] && [ -f "$lib_dir/libhialpha_ffi.so" ] || fail "libraries not built"
@@ -60,8 +64,8 @@ ldd "$work/example" >"$work/example.ldd"
 grep -q "$lib_dir/libhialpha_ffi.so" "$work/example.ldd" || fail "the C++ example does not use the shared library"
 
 step "Rust core reference runs (aerodynamic models, aircraft flights)"
-cargo run --locked --release -q -p hialpha-ffi --example core_reference >"$work/reference.txt"
-cargo run --locked --release -q -p hialpha-ffi --example aircraft_reference >"$work/aircraft_reference.txt"
+"$lib_dir/examples/core_reference" >"$work/reference.txt"
+"$lib_dir/examples/aircraft_reference" >"$work/aircraft_reference.txt"
 
 step "the README's C examples (section 'Using the C ABI'), compiled as they stand"
 awk '/^## Using the C ABI/ {s = 1; next} /^## / {s = 0}
@@ -222,4 +226,4 @@ mkdir -p "$work/corpus_ac"
   || { grep -v '^#' "$work/fuzz_ac.log" | tail -n 40; fail "fuzzer found a failure in the aircraft API (see above)"; }
 grep -E '^stat::number_of_executed_units|^#[0-9]+.*DONE' "$work/fuzz_ac.log" | tail -n 2
 
-echo "20-ffi: ok"
+echo "20-ffi: ok ($(( $(date +%s) - t0 )) s)"

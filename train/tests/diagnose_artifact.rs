@@ -102,24 +102,12 @@ fn check_against_engine_within(d: &Diagnosis, out: &Path, tol: f64) -> CoreArtif
 /// `crate::...` paths resolve through `use` lines at the crate root) and runs it over `input`;
 /// returns one prediction a line.
 fn run_compiled(model_rs: &str, kind: usize, coef: &str, levels: bool, input: &str) -> Vec<f64> {
-    // One scratch crate at a time: the tests share the target directory (so hialpha-core is
-    // compiled once), and a concurrent build would replace this test's binary with another
-    // test's model between building and running it.
-    static BUILD: std::sync::Mutex<()> = std::sync::Mutex::new(());
-    let _one_at_a_time = BUILD.lock().unwrap_or_else(|e| e.into_inner());
+    // The scratch crates share one target directory (hialpha-core is compiled once; cargo's
+    // lock serializes the builds) and each is named after its sources, so a test in another
+    // thread or process (nextest) can never replace this binary between building and running.
     let t = tempfile::tempdir().unwrap();
     let d = t.path();
     std::fs::create_dir_all(d.join("src")).unwrap();
-    std::fs::write(
-        d.join("Cargo.toml"),
-        format!(
-            "[package]\nname = \"diagnose-artifact-check\"\nversion = \"0.0.0\"\nedition = \"2021\"\n\n[dependencies]\nhialpha-core = {{ path = {:?} }}\n\n[workspace]\n",
-            root().join("core").canonicalize().unwrap()
-        ),
-    )
-    .unwrap();
-    // Same dependency versions as the workspace, and no network.
-    std::fs::copy(root().join("Cargo.lock"), d.join("Cargo.lock")).unwrap();
     std::fs::write(d.join("src/model.rs"), model_rs).unwrap();
     // With condition levels each run names its level; the model set is looked up by it.
     let set_of = if levels {
@@ -174,6 +162,24 @@ fn main() {{
 }}
 "#
     );
+    // FNV-1a of both sources: the same model and program give the same crate name.
+    let hash = model_rs
+        .bytes()
+        .chain(main.bytes())
+        .fold(0xcbf2_9ce4_8422_2325_u64, |h, b| {
+            (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3)
+        });
+    let name = format!("diagnose-artifact-check-{hash:016x}");
+    std::fs::write(
+        d.join("Cargo.toml"),
+        format!(
+            "[package]\nname = \"{name}\"\nversion = \"0.0.0\"\nedition = \"2021\"\n\n[dependencies]\nhialpha-core = {{ path = {:?} }}\n\n[workspace]\n",
+            root().join("core").canonicalize().unwrap()
+        ),
+    )
+    .unwrap();
+    // Same dependency versions as the workspace, and no network.
+    std::fs::copy(root().join("Cargo.lock"), d.join("Cargo.lock")).unwrap();
     std::fs::write(d.join("src/main.rs"), main).unwrap();
     std::fs::write(d.join("input.txt"), input).unwrap();
     let o = Command::new(env!("CARGO"))
