@@ -41,12 +41,28 @@ impl Normal {
                 .filter(|(_, v)| **v != 0.0)
                 .map(|(i, _)| i),
         );
+        let (Some(&lo), Some(&hi)) = (nz.first(), nz.last()) else {
+            self.btb += w * b * b;
+            self.wsum += w;
+            return;
+        };
+        // A filtered design makes rows dense: then the contiguous span lo..=hi (which the
+        // compiler vectorizes) is cheaper than the gathered indices. The zeros it adds leave
+        // every sum unchanged, so both paths give the same equations.
+        let dense = 2 * nz.len() > hi - lo + 1;
         for &i in nz.iter() {
             let wai = w * a[i];
             self.atb[i] += wai * b;
             let row = i * self.p;
-            for &j in nz.iter() {
-                self.ata[row + j] += wai * a[j];
+            if dense {
+                let out = &mut self.ata[row + lo..=row + hi];
+                for (o, aj) in out.iter_mut().zip(&a[lo..=hi]) {
+                    *o += wai * aj;
+                }
+            } else {
+                for &j in nz.iter() {
+                    self.ata[row + j] += wai * a[j];
+                }
             }
         }
         self.btb += w * b * b;
