@@ -15,8 +15,10 @@ bash scripts/setup.sh
 stage "cargo fmt --check"
 cargo fmt --all -- --check
 
+# In the release profile, so that the build scripts and proc macros it compiles (and fmi-sys's
+# bindgen run) are the ones the release test build below reuses.
 stage "cargo clippy -D warnings"
-cargo clippy --workspace --all-targets --locked -- -D warnings
+cargo clippy --workspace --all-targets --locked --release -- -D warnings
 
 # nextest runs the test binaries side by side (one process a test), so one binary's slowest test
 # no longer leaves a core idle while the next binary waits; the doctests it does not run follow.

@@ -58,7 +58,16 @@ impl Grid {
         if a >= x[n - 1] {
             return (n - 2, 1.0);
         }
-        let i = x.partition_point(|v| *v <= a).saturating_sub(1).min(n - 2);
+        // The last node at or below `a`: guessed from the mean spacing (right away on the
+        // uniform grids the diagnosis uses), then stepped to it, so any increasing grid works.
+        let guess = ((a - x[0]) / (x[n - 1] - x[0]) * (n - 1) as f64) as usize;
+        let mut i = guess.min(n - 2);
+        while i > 0 && x[i] > a {
+            i -= 1;
+        }
+        while i < n - 2 && x[i + 1] <= a {
+            i += 1;
+        }
         (i, (a - x[i]) / (x[i + 1] - x[i]))
     }
     /// Value of the table with node values `v` at `a`.
@@ -1245,15 +1254,17 @@ fn filter_in_place(t: &[f64], v: &mut [f64], m: usize, w: f64, z: f64) {
                 step
             }
         };
-        for c in 0..m {
-            let u = v[i * m + c];
-            let du = u - prev_u[c];
-            let xn = phi[0] * x[c] + phi[1] * xd[c] + g0[0] * prev_u[c] + g1[0] * du;
-            let vn = phi[2] * x[c] + phi[3] * xd[c] + g0[1] * prev_u[c] + g1[1] * du;
-            x[c] = xn;
-            xd[c] = vn;
-            prev_u[c] = u;
-            v[i * m + c] = xn;
+        // Zipped slices (no index checks) so that the columns vectorize.
+        let row = &mut v[i * m..(i + 1) * m];
+        for (((out, xc), vc), pc) in row.iter_mut().zip(&mut x).zip(&mut xd).zip(&mut prev_u) {
+            let u = *out;
+            let du = u - *pc;
+            let xn = phi[0] * *xc + phi[1] * *vc + g0[0] * *pc + g1[0] * du;
+            let vn = phi[2] * *xc + phi[3] * *vc + g0[1] * *pc + g1[1] * du;
+            *xc = xn;
+            *vc = vn;
+            *pc = u;
+            *out = xn;
         }
     }
 }
