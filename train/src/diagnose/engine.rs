@@ -175,6 +175,79 @@ fn beats_refit(cand: &Scored, refit: &Scored) -> bool {
     1.0 - cand.rmse_validation / refit.rmse_validation >= MIN_GAIN_OVER_REFIT
 }
 
+/// The joint first step is tried only when the quasi-steady model with its damping refitted
+/// is still this many times the noise floor away.
+pub const JOINT_MIN_NOISE_RATIO: f64 = 3.0;
+
+/// Single candidates paired in the joint first step (the best ones by held-out RMSE).
+const JOINT_TOP: usize = 3;
+
+/// The joint first step. No single effect is significant, yet the residual is far above the
+/// noise: two effects whose phases a least-squares damping table each absorbs when alone (a
+/// separation lag with a balance filter, say) can together explain it. The best single
+/// candidates are paired, the second fitted as a round fits it with the first in place. The
+/// best pair is kept when it is significant against the baseline, beats the refitted
+/// quasi-steady model by twice the first finding's margin and its first member alone by a
+/// step's gain; each member must then still earn its place in the backward check
+/// ([`prune_findings`]). Returns the first member alone, the pair and the pair's row.
+fn first_pair(
+    data: &Data,
+    scored: &[ScoredCandidate],
+    ref_mse: &[f64],
+    ref_rmse: f64,
+    qs_refit: &Scored,
+) -> Option<(Scored, Scored, Candidate)> {
+    let top = &scored[..scored.len().min(JOINT_TOP)];
+    let mut best: Option<(usize, Scored)> = None;
+    for (i, (one, ..)) in top.iter().enumerate() {
+        let first_effect = one.structure.effects.last()?;
+        for (j, (other, ..)) in top.iter().enumerate() {
+            let second = other.structure.effects.last()?;
+            let same_family = |n: &str| matches!(n, "separation_lag" | "second_order_stall");
+            if i == j
+                || first_effect.name() == second.name()
+                || (same_family(first_effect.name()) && same_family(second.name()))
+            {
+                continue;
+            }
+            let Some((st, se)) = search::fit_like(data, &one.structure, second) else {
+                continue;
+            };
+            let Some(mut sc) = data.score(&st) else {
+                continue;
+            };
+            sc.se = se;
+            if best
+                .as_ref()
+                .is_none_or(|(_, b)| sc.rmse_validation < b.rmse_validation)
+            {
+                best = Some((i, sc));
+            }
+        }
+    }
+    let (i, pair) = best?;
+    let one = &top[i].0;
+    let (g, imp, wor, ok) = significance(data, ref_mse, &pair, ref_rmse);
+    let over_refit = 1.0 - pair.rmse_validation / qs_refit.rmse_validation;
+    let over_one = 1.0 - pair.rmse_validation / one.rmse_validation;
+    if !ok || over_refit < 2.0 * MIN_GAIN_OVER_REFIT || over_one < MIN_STEP_GAIN {
+        return None;
+    }
+    let row = Candidate {
+        effect: format!(
+            "{} + {} (jointly)",
+            effect_label(one.structure.effects.last()?),
+            effect_label(pair.structure.effects.last()?)
+        ),
+        rmse_validation: pair.rmse_validation,
+        step_gain: g,
+        runs_improved: imp,
+        runs_worsened: wor,
+        significant: true,
+    };
+    Some((one.clone(), pair, row))
+}
+
 /// Candidate condition effects: categorical keys seen at two or more levels in training and
 /// at no held-out level unseen in training; numeric keys with more than four distinct values
 /// (not one per run) and a spread of at least 5 % of their mean, as a linear trend.
@@ -513,7 +586,40 @@ pub fn diagnose(c: &Campaign, opts: &Options) -> anyhow::Result<Diagnosis> {
         }
         let pick = scored.iter().position(|x| x.1.significant);
         rounds.push(scored.iter().map(|x| x.1.clone()).collect::<Vec<_>>());
-        let Some(pick) = pick else { break };
+        let Some(pick) = pick else {
+            let far_from_noise =
+                qs_refit.rmse_validation > JOINT_MIN_NOISE_RATIO * noise_rms_validation;
+            if !first || !far_from_noise {
+                break;
+            }
+            let Some((one, two, row)) = first_pair(&data, &scored, &ref_mse, ref_rmse, &qs_refit)
+            else {
+                break;
+            };
+            rounds.push(vec![row]);
+            let (_, res) = residuals(&current.structure, &current.theta, &series);
+            let before = measure(&series, &res);
+            findings.push(Finding {
+                effect: one.structure.effects[0].clone(),
+                se: one.se.clone(),
+                rmse_before: current.rmse_validation,
+                rmse_after: one.rmse_validation,
+                evidence: String::new(),
+                before,
+            });
+            let (_, res) = residuals(&one.structure, &one.theta, &series);
+            let before = measure(&series, &res);
+            findings.push(Finding {
+                effect: two.structure.effects.last().cloned().expect("effect"),
+                se: two.se.clone(),
+                rmse_before: one.rmse_validation,
+                rmse_after: two.rmse_validation,
+                evidence: String::new(),
+                before,
+            });
+            current = two;
+            continue;
+        };
         let (sc, _, pses) = scored.swap_remove(pick);
         if let Some(pses) = pses {
             for (k, f) in findings.iter_mut().enumerate() {

@@ -853,6 +853,20 @@ pub fn fit_linear_effect(base: &Structure, e: Effect) -> (Structure, Vec<f64>) {
     (with_last(base, e), Vec::new())
 }
 
+/// Fits an effect of `like`'s kind added to `base` as a round of the search fits it (scan and
+/// LM for the nonlinear effects; least squares for a control or condition increment, which
+/// `like` names); `None` when the fit fails.
+pub fn fit_like(data: &Data, base: &Structure, like: &Effect) -> Option<(Structure, Vec<f64>)> {
+    match like {
+        Effect::SeparationLag { .. } => fit_separation_lag(data, base),
+        Effect::SecondOrderStall { .. } => fit_second_order(data, base, None),
+        Effect::TimeDelay { .. } => fit_time_delay(data, base),
+        Effect::MeasurementDynamics { .. } => fit_measurement(data, base),
+        Effect::StaticHysteresis { .. } => fit_hysteresis(data, base),
+        other => Some(fit_linear_effect(base, other.clone())),
+    }
+}
+
 /// Refits the separation lag of `st` from scratch (coarse scan and multi-start LM, as when it
 /// was first found) with every other effect in place, keeping its place in the structure. A
 /// lag found before a later effect was in the model may sit in a local minimum that the later
