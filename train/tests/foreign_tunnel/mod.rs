@@ -274,6 +274,8 @@ struct Coef {
     name: &'static str,
     /// Scale of effects and noise relative to cm.
     scale: f64,
+    /// Pitch damping independent of the separation state (see [`Layout`]).
+    constant_damping: bool,
 }
 
 impl Coef {
@@ -290,6 +292,7 @@ impl Coef {
         }
     }
     fn c_q(&self, x0: f64) -> f64 {
+        let x0 = if self.constant_damping { 1.0 } else { x0 };
         match self.name {
             "cm" => -6.0 + 3.0 * (1.0 - x0),
             _ => 2.5 - 1.0 * (1.0 - x0),
@@ -308,12 +311,22 @@ const COEFS: [Coef; 2] = [
     Coef {
         name: "cn",
         scale: -3.0,
+        constant_damping: false,
     },
     Coef {
         name: "cm",
         scale: 1.0,
+        constant_damping: false,
     },
 ];
+
+/// The coefficients' tables as `layout`'s lab models them.
+fn coefs(layout: Layout) -> [Coef; 2] {
+    COEFS.map(|c| Coef {
+        constant_damping: layout.constant_damping,
+        ..c
+    })
+}
 
 fn x0_truth(a: f64) -> f64 {
     let a1 = 11.0 * DEG;
@@ -467,6 +480,9 @@ pub struct Layout {
     pub static_polars: bool,
     /// The eight small-amplitude (derivative) oscillations.
     pub small_amplitude: bool,
+    /// The truth's pitch damping does not follow the separation state (C_q(alpha) constant at
+    /// its attached-flow value): a lab whose aircraft has no separation-dependent damping.
+    pub constant_damping: bool,
 }
 
 impl Default for Layout {
@@ -474,6 +490,7 @@ impl Default for Layout {
         Layout {
             static_polars: true,
             small_amplitude: true,
+            constant_damping: false,
         }
     }
 }
@@ -945,7 +962,7 @@ pub fn write_campaign(
         let n = times.len();
         let noise = noise_of(p.kind);
         let mut cols: Vec<Vec<f64>> = Vec::new();
-        for cf in &COEFS {
+        for cf in &coefs(layout) {
             let y = truth_series(p, hidden, cf, p.nose, &times);
             let bias = BIAS_SD * cf.scale.abs() * rng.normal();
             cols.push(

@@ -28,7 +28,8 @@ pub fn validity(
     coefficient: &str,
     layout: Layout,
 ) -> Validity {
-    let cf = COEFS
+    let all_coefs = coefs(layout);
+    let cf = all_coefs
         .iter()
         .find(|c| c.name == coefficient)
         .unwrap_or_else(|| panic!("foreign tunnel: no coefficient {coefficient}"));
