@@ -199,11 +199,11 @@ fn first_pair(
 ) -> Option<(Scored, Scored, Candidate)> {
     let top = &scored[..scored.len().min(JOINT_TOP)];
     let mut best: Option<(usize, Scored)> = None;
+    let same_family = |n: &str| matches!(n, "separation_lag" | "second_order_stall");
     for (i, (one, ..)) in top.iter().enumerate() {
         let first_effect = one.structure.effects.last()?;
         for (j, (other, ..)) in top.iter().enumerate() {
             let second = other.structure.effects.last()?;
-            let same_family = |n: &str| matches!(n, "separation_lag" | "second_order_stall");
             if i == j
                 || first_effect.name() == second.name()
                 || (same_family(first_effect.name()) && same_family(second.name()))
@@ -246,6 +246,20 @@ fn first_pair(
         significant: true,
     };
     Some((one.clone(), pair, row))
+}
+
+/// The finding that `next` adds to `current` (its last effect): standard errors, held-out RMSE
+/// before and after, and where `current`'s residual sat.
+fn finding_added(current: &Scored, next: &Scored, series: &[Series]) -> Finding {
+    let (_, res) = residuals(&current.structure, &current.theta, series);
+    Finding {
+        effect: next.structure.effects.last().cloned().expect("effect"),
+        se: next.se.clone(),
+        rmse_before: current.rmse_validation,
+        rmse_after: next.rmse_validation,
+        evidence: String::new(),
+        before: measure(series, &res),
+    }
 }
 
 /// Candidate condition effects: categorical keys seen at two or more levels in training and
@@ -597,26 +611,8 @@ pub fn diagnose(c: &Campaign, opts: &Options) -> anyhow::Result<Diagnosis> {
                 break;
             };
             rounds.push(vec![row]);
-            let (_, res) = residuals(&current.structure, &current.theta, &series);
-            let before = measure(&series, &res);
-            findings.push(Finding {
-                effect: one.structure.effects[0].clone(),
-                se: one.se.clone(),
-                rmse_before: current.rmse_validation,
-                rmse_after: one.rmse_validation,
-                evidence: String::new(),
-                before,
-            });
-            let (_, res) = residuals(&one.structure, &one.theta, &series);
-            let before = measure(&series, &res);
-            findings.push(Finding {
-                effect: two.structure.effects.last().cloned().expect("effect"),
-                se: two.se.clone(),
-                rmse_before: one.rmse_validation,
-                rmse_after: two.rmse_validation,
-                evidence: String::new(),
-                before,
-            });
+            findings.push(finding_added(&current, &one, &series));
+            findings.push(finding_added(&one, &two, &series));
             current = two;
             continue;
         };
@@ -629,17 +625,7 @@ pub fn diagnose(c: &Campaign, opts: &Options) -> anyhow::Result<Diagnosis> {
                 }
             }
         }
-        let effect = sc.structure.effects.last().cloned().expect("effect");
-        let (_, res) = residuals(&current.structure, &current.theta, &series);
-        let before = measure(&series, &res);
-        findings.push(Finding {
-            effect,
-            se: sc.se.clone(),
-            rmse_before: current.rmse_validation,
-            rmse_after: sc.rmse_validation,
-            evidence: String::new(),
-            before,
-        });
+        findings.push(finding_added(&current, &sc, &series));
         current = sc;
         // An earlier static hysteresis's switching angles were fitted without the effect just
         // added (a balance filter or delay shifts where the jumps appear): refit them with it
