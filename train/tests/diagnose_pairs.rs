@@ -26,7 +26,6 @@ macro_rules! cases {
 }
 
 cases! {
-    #[ignore = "tau2 biased, not a local minimum: fitted -0.28 vs truth 1.32 c/V (tau1 5.05 vs 5.08, delay 0.0359 vs 0.0359 s right). Training cost at the truth (x0 refitted) 2.494e-5 vs 2.461e-5 fitted, held-out RMSE 5.090e-3 vs 5.114e-3; the tau2 profile falls monotonically to negative tau2 (2.458e-5 at -0.6, 2.598e-5 at 3.0) with the delay at 0.0359-0.0360 s throughout, also on noise-free data and with the true x0 shape and static table. Cause: the tables' smoothness penalty, scaled by the mean diagonal over all unknowns, weighs about 150 x harder on C_q (own 7.5e-5, mean 1.2e-2); scaled per table tau2 is 0.99 (25.3 % off) but two testbed lag cases then overshoot (1.82 vs 1.33, 2.23 vs 1.78)"]
     p_lag_delay_5: ["separation_lag", "time_delay"], 5, "cm";
     p_lag_filter_6: ["separation_lag", "measurement_dynamics"], 6, "cm";
     p_lag_control_7: ["separation_lag", "control_effect"], 7, "cm";

@@ -15,8 +15,9 @@
 //! - separation_lag: the core's Goman-Khrabrov model (kind 1),
 //!   `tau1 dx/dt + x = x0(a - tau2 c/V da/dt)`, `C = C_st + c_delta (x - x0(a)) + C_q q_hat`,
 //!   tau1, tau2 in c/V as found, the engine's table T_lag as c_delta. The engine's x0 is a
-//!   logistic, the core's a table: the logistic is sampled on the grid refined to
-//!   [`X0_STEP_DEG`] across its transition (an approximation; the tests bound its effect);
+//!   logistic in `u + k u^3` ([`x0_shape`]), the core's a table: it is sampled on the grid
+//!   refined to [`X0_STEP_DEG`] across its transition (an approximation; the tests bound its
+//!   effect);
 //! - time_delay / measurement_dynamics: the core's delay / second-order filter blocks, after
 //!   the dynamics as in the engine's `C_meas = H[C_aero(t - d)]`;
 //! - static_hysteresis: the engine's `C = T(a) + b J_s(a) + 1[alpha_down < a < alpha_up] b dJ(a)`
@@ -78,7 +79,9 @@ use super::engine::Diagnosis;
 use super::prep::Series;
 use super::report::final_model_name;
 use super::search::{Data, Scored};
-use super::structure::{x0_logistic, ConditionCoding, Effect, Structure, STALL_POLY_SCALE_RAD};
+use super::structure::{
+    x0_logistic, x0_shape, ConditionCoding, Effect, Structure, STALL_POLY_SCALE_RAD,
+};
 use crate::campaign::ConditionValue;
 use crate::emit::model_rs::{
     render, Blocks, ControlBlock, EmitSet, HysteresisBlock, Levels, BLOCKS_DOC, FORM_DOC,
@@ -368,11 +371,12 @@ fn express(d: &Diagnosis, st: &Structure, theta: &[f64]) -> anyhow::Result<Expre
                 tau2,
                 alpha_star_rad,
                 width_rad,
+                x0_cubic,
             } => {
                 lag = Some(LagTables {
                     x0: nodes
                         .iter()
-                        .map(|a| x0_logistic(*a, *alpha_star_rad, *width_rad))
+                        .map(|a| x0_shape(*a, *alpha_star_rad, *width_rad, *x0_cubic))
                         .collect(),
                     tau1: *tau1,
                     tau2: *tau2,
@@ -942,6 +946,7 @@ fn core_artifact_with(d: &Diagnosis, omit_stall: Option<String>) -> anyhow::Resu
             series: &d.series,
             train: d.train.clone(),
             val: d.val.clone(),
+            fit: Default::default(),
         };
         data.score(&st).ok_or_else(|| {
             anyhow::anyhow!(

@@ -464,6 +464,7 @@ pub fn diagnose(c: &Campaign, opts: &Options) -> anyhow::Result<Diagnosis> {
         series: &series,
         train: train.clone(),
         val: val.clone(),
+        fit: Default::default(),
     };
     let baseline_scored = data.score_with(base_st.clone(), base.c_q.clone(), f64::NAN);
     let qs_refit = data.score(&base_st).ok_or_else(|| {

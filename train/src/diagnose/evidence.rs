@@ -24,6 +24,7 @@ pub fn parameters(e: &Effect, se: &[f64]) -> (Map<String, Value>, Map<String, Va
             tau2,
             alpha_star_rad,
             width_rad,
+            x0_cubic,
         } => {
             put("tau1", *tau1, se_at(0));
             put("tau2", *tau2, se_at(1));
@@ -33,6 +34,7 @@ pub fn parameters(e: &Effect, se: &[f64]) -> (Map<String, Value>, Map<String, Va
                 se_at(2).map(|v| v / DEG),
             );
             put("x0_width_deg", width_rad / DEG, se_at(3).map(|v| v / DEG));
+            put("x0_cubic", *x0_cubic, se_at(4));
         }
         Effect::SecondOrderStall {
             tau,

@@ -8,8 +8,8 @@ use super::linalg::{scan_golden, spd_inverse, Normal};
 use super::metrics::autocorrelation;
 use super::prep::Series;
 use super::structure::{
-    default_initial_branch, fit_linear, hysteresis_static, predict, residual_vector, Effect,
-    LinearFit, Structure,
+    default_initial_branch, fit_linear_with, hysteresis_static, predict, residual_vector_with,
+    Effect, FitOptions, LinearFit, Structure,
 };
 use rayon::prelude::*;
 
@@ -19,7 +19,7 @@ const DEG: f64 = std::f64::consts::PI / 180.0;
 const MIN_WIDTH: f64 = 0.5 * DEG;
 
 /// Runs of the campaign, split.
-#[derive(Debug)]
+#[derive(Debug, Clone)]
 pub struct Data<'a> {
     /// Every run.
     pub series: &'a [Series],
@@ -27,6 +27,8 @@ pub struct Data<'a> {
     pub train: Vec<usize>,
     /// Indices of the validation runs.
     pub val: Vec<usize>,
+    /// How fits solve the linear unknowns (see [`Data::for_lag_search`]).
+    pub fit: FitOptions,
 }
 
 /// A structure with its linear unknowns solved and its held-out score.
@@ -48,6 +50,26 @@ pub struct Scored {
 }
 
 impl Data<'_> {
+    /// The same runs, fitted as the search of a separation lag's nonlinear parameters fits
+    /// them: a free constant offset per training run (a balance's zero drifts from run to
+    /// run) and every table smoothed relative to its own data weight ([`FitOptions`]).
+    /// Measured on the foreign tunnel: a per-run zero bias of sd 0.0012 (cm units, a quarter
+    /// of the white noise) moved tau2 by up to 2 c/V (-0.82 against 1.12 on lag + control,
+    /// seed 45; the lag's mean shift over a cycle at high alpha, which tau2 sets, is what a
+    /// run's offset moves too), and the stiff damping table, unable to follow a damping that
+    /// changes across stall, left the difference to tau2 (-0.28 against 1.32 on lag + delay,
+    /// seed 5). Everything else (scores, the final tables, the other effects' searches) keeps
+    /// the default fit: a softer damping table there confused a delay with a filter.
+    pub fn for_lag_search(&self) -> Self {
+        Data {
+            fit: FitOptions {
+                run_offsets: true,
+                own_weight_smoothing: true,
+            },
+            ..self.clone()
+        }
+    }
+
     /// MSE of every run in `runs` under (structure, theta).
     pub fn run_mse(&self, st: &Structure, theta: &[f64], runs: &[usize]) -> Vec<f64> {
         runs.par_iter()
@@ -108,7 +130,7 @@ impl Data<'_> {
     /// for the other fixed, up to the default preference of [`Data::estimate_initial`]).
     pub fn fit(&self, st: &Structure) -> Option<(Structure, LinearFit)> {
         let mut st = self.refresh(st);
-        let mut lf = fit_linear(&st, self.series, &self.train)?;
+        let mut lf = fit_linear_with(&st, self.series, &self.train, self.fit)?;
         if !st
             .effects
             .iter()
@@ -122,7 +144,7 @@ impl Data<'_> {
                 break;
             }
             let next = self.refresh(&next);
-            let Some(l2) = fit_linear(&next, self.series, &self.train) else {
+            let Some(l2) = fit_linear_with(&next, self.series, &self.train, self.fit) else {
                 break;
             };
             st = next;
@@ -371,8 +393,14 @@ fn lm_effects(
     };
     let resid = |u: &[f64]| -> Option<Vec<f64>> {
         let st = build(u);
-        let lf = fit_linear(&st, data.series, &data.train)?;
-        Some(residual_vector(&st, &lf.theta, data.series, &data.train))
+        let lf = fit_linear_with(&st, data.series, &data.train, data.fit)?;
+        Some(residual_vector_with(
+            &st,
+            &lf.theta,
+            data.series,
+            &data.train,
+            data.fit.run_offsets,
+        ))
     };
     let mut u: Vec<f64> = olds
         .iter()
@@ -592,6 +620,7 @@ fn dynamic_range(data: &Data) -> ((f64, f64), f64) {
 
 /// Fits a separation lag (first order) added to `base`.
 pub fn fit_separation_lag(data: &Data, base: &Structure) -> Option<(Structure, Vec<f64>)> {
+    let data = &data.for_lag_search();
     let ((lo, hi), _) = dynamic_range(data);
     let mut trials = Vec::new();
     for frac in [0.15, 0.25, 0.35, 0.45, 0.55, 0.65, 0.75, 0.85] {
@@ -603,14 +632,27 @@ pub fn fit_separation_lag(data: &Data, base: &Structure) -> Option<(Structure, V
                         tau2,
                         alpha_star_rad: lo + frac * (hi - lo),
                         width_rad: w_deg * DEG,
+                        x0_cubic: 0.0,
                     });
                 }
             }
         }
     }
     let starts = best_n(data, base, trials, 3);
-    let coords = [Coord::Log, Coord::Lin, Coord::Lin, Coord::LogMin(MIN_WIDTH)];
-    multi_lm(data, starts, &coords, &[0.02, 0.05, 0.2 * DEG, 0.03], 30)
+    let coords = [
+        Coord::Log,
+        Coord::Lin,
+        Coord::Lin,
+        Coord::LogMin(MIN_WIDTH),
+        Coord::Lin,
+    ];
+    multi_lm(
+        data,
+        starts,
+        &coords,
+        &[0.02, 0.05, 0.2 * DEG, 0.03, 0.02],
+        30,
+    )
 }
 
 /// Fits second-order separation dynamics added to `base`, starting from a fitted lag.
@@ -626,6 +668,7 @@ pub fn fit_second_order(
             tau2,
             alpha_star_rad,
             width_rad,
+            ..
         }) => (*tau1, *tau2, *alpha_star_rad, *width_rad),
         _ => (3.0, 1.0, 0.5 * (lo + hi), 3.0 * DEG),
     };
@@ -807,8 +850,14 @@ pub fn polish(data: &Data, st: &Structure, se: &[Vec<f64>]) -> (Structure, Vec<V
     for j in 0..cur.effects.len() {
         let spec: Option<(Vec<Coord>, Vec<f64>)> = match &cur.effects[j] {
             Effect::SeparationLag { .. } => Some((
-                vec![Coord::Log, Coord::Lin, Coord::Lin, Coord::LogMin(MIN_WIDTH)],
-                vec![0.02, 0.05, 0.2 * DEG, 0.03],
+                vec![
+                    Coord::Log,
+                    Coord::Lin,
+                    Coord::Lin,
+                    Coord::LogMin(MIN_WIDTH),
+                    Coord::Lin,
+                ],
+                vec![0.02, 0.05, 0.2 * DEG, 0.03, 0.02],
             )),
             Effect::SecondOrderStall { .. } => Some((
                 vec![
@@ -836,6 +885,13 @@ pub fn polish(data: &Data, st: &Structure, se: &[Vec<f64>]) -> (Structure, Vec<V
             }
         }
         if let Some((coords, steps)) = spec {
+            let offsets;
+            let data = if matches!(cur.effects[j], Effect::SeparationLag { .. }) {
+                offsets = data.for_lag_search();
+                &offsets
+            } else {
+                data
+            };
             let (next, e) = lm_effect(data, &cur, j, &coords, &steps, 15);
             if data.cost(&next) <= data.cost(&cur) {
                 cur = next;

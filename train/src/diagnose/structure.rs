@@ -120,7 +120,11 @@ pub enum ConditionCoding {
 #[derive(Debug, Clone, PartialEq)]
 pub enum Effect {
     /// Goman-Khrabrov lag: tau1 dx/dt + x = x0(alpha - tau2 c/V dalpha/dt), tau in c/V;
-    /// x0(a) = 1 / (1 + exp((a - alpha_star) / width)).
+    /// x0(a) = 1 / (1 + exp(z)), z = u + k u^3, u = (a - alpha_star) / width ([`x0_shape`]).
+    /// k = 0 is a logistic; k > 0 flattens the shoulders towards x0 = 1 and 0 (a transition of
+    /// compact support, a cos^2 ramp, say). With the logistic alone, a tunnel whose x0 is a
+    /// cos^2 ramp from 12 to 24 deg gave tau2 +0.2 to +0.5 c/V too large (the testbed, seeds
+    /// 1, 3 and 7), the lag's convective delay standing in for the misfitted shoulders.
     SeparationLag {
         /// Relaxation time (c/V).
         tau1: f64,
@@ -130,6 +134,8 @@ pub enum Effect {
         alpha_star_rad: f64,
         /// Width of the x0 transition (rad).
         width_rad: f64,
+        /// k, the cubic term of the transition's argument (>= 0).
+        x0_cubic: f64,
     },
     /// Second-order (ONERA-type) stall dynamics, in c/V time units: the stall increment
     /// dC(alpha) = (1 - x0(alpha - tau2 c/V dalpha/dt)) (c0 + c1 u + c2 u^2), u = (alpha -
@@ -269,8 +275,9 @@ impl Effect {
                 tau2,
                 alpha_star_rad,
                 width_rad,
+                x0_cubic,
             } => {
-                vec![*tau1, *tau2, *alpha_star_rad, *width_rad]
+                vec![*tau1, *tau2, *alpha_star_rad, *width_rad, *x0_cubic]
             }
             Effect::SecondOrderStall {
                 tau,
@@ -305,6 +312,7 @@ impl Effect {
                 tau2: p[1],
                 alpha_star_rad: p[2],
                 width_rad: p[3],
+                x0_cubic: p[4].max(0.0),
             },
             Effect::SecondOrderStall { .. } => Effect::SecondOrderStall {
                 tau: p[0],
@@ -342,6 +350,14 @@ impl Effect {
 /// x0(a) = 1 / (1 + exp((a - a*) / w)): attached (1) below a*, separated (0) above.
 pub fn x0_logistic(a: f64, alpha_star: f64, width: f64) -> f64 {
     let z = ((a - alpha_star) / width).clamp(-60.0, 60.0);
+    1.0 / (1.0 + z.exp())
+}
+
+/// x0 of a separation lag: a logistic in `u + k u^3`, `u = (a - alpha_star) / width`, k
+/// taken as 0 when negative (the argument then stays monotone in a).
+pub fn x0_shape(a: f64, alpha_star: f64, width: f64, k: f64) -> f64 {
+    let u = (a - alpha_star) / width;
+    let z = (u + k.max(0.0) * u * u * u).clamp(-60.0, 60.0);
     1.0 / (1.0 + z.exp())
 }
 
@@ -689,12 +705,15 @@ impl Structure {
                 tau2,
                 alpha_star_rad,
                 width_rad,
+                x0_cubic,
             } => {
-                let x = lag_state(s, *tau1, *tau2, *alpha_star_rad, *width_rad);
+                let x = lag_state(s, *tau1, *tau2, *alpha_star_rad, *width_rad, *x0_cubic);
                 Some((
                     *alpha_star_rad,
                     (0..n)
-                        .map(|i| x[i] - x0_logistic(s.alpha_rad[i], *alpha_star_rad, *width_rad))
+                        .map(|i| {
+                            x[i] - x0_shape(s.alpha_rad[i], *alpha_star_rad, *width_rad, *x0_cubic)
+                        })
                         .collect(),
                 ))
             }
@@ -707,10 +726,13 @@ impl Structure {
                     tau2,
                     alpha_star_rad,
                     width_rad,
+                    x0_cubic,
                 } => {
-                    let x = lag_state(s, *tau1, *tau2, *alpha_star_rad, *width_rad);
+                    let x = lag_state(s, *tau1, *tau2, *alpha_star_rad, *width_rad, *x0_cubic);
                     let z = (0..n)
-                        .map(|i| x[i] - x0_logistic(s.alpha_rad[i], *alpha_star_rad, *width_rad))
+                        .map(|i| {
+                            x[i] - x0_shape(s.alpha_rad[i], *alpha_star_rad, *width_rad, *x0_cubic)
+                        })
                         .collect();
                     slots.push(Slot {
                         start,
@@ -992,20 +1014,21 @@ fn delay_sparse(t: &[f64], fixed: &mut [f64], d: &mut Design, dl: f64) {
 }
 
 /// Separation state x(t) of a first-order lag over a run (steady at the first sample).
-pub fn lag_state(s: &Series, tau1: f64, tau2: f64, a_star: f64, w: f64) -> Vec<f64> {
+pub fn lag_state(s: &Series, tau1: f64, tau2: f64, a_star: f64, w: f64, k: f64) -> Vec<f64> {
     let n = s.len();
     let u: Vec<f64> = (0..n)
         .map(|i| {
-            x0_logistic(
+            x0_shape(
                 s.alpha_rad[i] - tau2 * s.c_over_v_s[i] * s.alpha_dot_rad_s[i],
                 a_star,
                 w,
+                k,
             )
         })
         .collect();
     if s.is_static() {
         return (0..n)
-            .map(|i| x0_logistic(s.alpha_rad[i], a_star, w))
+            .map(|i| x0_shape(s.alpha_rad[i], a_star, w, k))
             .collect();
     }
     let mut x = vec![0.0; n];
@@ -1281,8 +1304,32 @@ pub struct LinearFit {
 /// Relative weight of the smoothness penalty on every table (per unit of data weight).
 const SMOOTH: f64 = 1e-3;
 
+/// How [`fit_linear_with`] solves the linear unknowns; the default is [`fit_linear`]'s.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct FitOptions {
+    /// Every run also has a free constant offset (a balance zero), eliminated per run: the
+    /// run's weighted means are taken off its normal equations (`A'A - s s'/W`,
+    /// `A'b - s m/W`, `s = sum w a_i`, `m = sum w b_i`, `W = sum w`).
+    pub run_offsets: bool,
+    /// Each table's smoothness penalty relative to its own data weight (its mean diagonal)
+    /// instead of the mean diagonal over all unknowns, under which the damping table (q_hat
+    /// is small) is smoothed about 150 x harder than the others.
+    pub own_weight_smoothing: bool,
+}
+
 /// Solves the linear unknowns on the runs `train` (each run weighs the same in total).
 pub fn fit_linear(st: &Structure, series: &[Series], train: &[usize]) -> Option<LinearFit> {
+    fit_linear_with(st, series, train, FitOptions::default())
+}
+
+/// [`fit_linear`] with `opts`.
+pub fn fit_linear_with(
+    st: &Structure,
+    series: &[Series],
+    train: &[usize],
+    opts: FitOptions,
+) -> Option<LinearFit> {
+    let run_offsets = opts.run_offsets;
     let p = st.n_linear();
     let ne = train
         .par_iter()
@@ -1292,12 +1339,42 @@ pub fn fit_linear(st: &Structure, series: &[Series], train: &[usize]) -> Option<
             let w = 1.0 / d.n as f64;
             let mut ne = Normal::new(p);
             let mut nz = Vec::new();
+            let mut sa = vec![0.0; p];
+            let mut sb = 0.0;
             for i in 0..d.n {
                 let b = s.y[i] - d.fixed[i];
                 match d.row(i) {
-                    (Some(ix), v) => ne.add_sparse(ix, v, b, w),
-                    (None, v) => ne.add_row(v, b, w, &mut nz),
+                    (Some(ix), v) => {
+                        ne.add_sparse(ix, v, b, w);
+                        if run_offsets {
+                            for (j, x) in ix.iter().zip(v) {
+                                sa[*j as usize] += w * x;
+                            }
+                        }
+                    }
+                    (None, v) => {
+                        ne.add_row(v, b, w, &mut nz);
+                        if run_offsets {
+                            for (o, x) in sa.iter_mut().zip(v) {
+                                *o += w * x;
+                            }
+                        }
+                    }
                 }
+                sb += w * b;
+            }
+            if run_offsets && ne.wsum > 0.0 {
+                let ww = ne.wsum;
+                for a in 0..p {
+                    if sa[a] == 0.0 {
+                        continue;
+                    }
+                    for c in 0..p {
+                        ne.ata[a * p + c] -= sa[a] * sa[c] / ww;
+                    }
+                    ne.atb[a] -= sa[a] * sb / ww;
+                }
+                ne.btb -= sb * sb / ww;
             }
             ne
         })
@@ -1307,7 +1384,13 @@ pub fn fit_linear(st: &Structure, series: &[Series], train: &[usize]) -> Option<
     let mean_diag = (0..p).map(|i| ne.ata[i * p + i]).sum::<f64>() / p.max(1) as f64;
     for (_, start, len) in st.table_layout() {
         if len == g {
-            ne.add_smoothness(start, g, SMOOTH * mean_diag.max(1e-30));
+            let scale = if opts.own_weight_smoothing {
+                let own = (start..start + g).map(|i| ne.ata[i * p + i]).sum::<f64>() / g as f64;
+                own.max(1e-12 * mean_diag)
+            } else {
+                mean_diag
+            };
+            ne.add_smoothness(start, g, SMOOTH * scale.max(1e-30));
         }
     }
     let theta = ne.solve(1e-9)?;
@@ -1329,13 +1412,33 @@ pub fn residual_vector(
     series: &[Series],
     runs: &[usize],
 ) -> Vec<f64> {
+    residual_vector_with(st, theta, series, runs, false)
+}
+
+/// [`residual_vector`]; with `run_offsets` each run's mean residual is taken off (its optimal
+/// constant offset, as in [`fit_linear_with`]).
+pub fn residual_vector_with(
+    st: &Structure,
+    theta: &[f64],
+    series: &[Series],
+    runs: &[usize],
+    run_offsets: bool,
+) -> Vec<f64> {
     let parts: Vec<Vec<f64>> = runs
         .par_iter()
         .map(|&ri| {
             let s = &series[ri];
             let pr = predict(st, theta, s);
             let w = (1.0 / s.len() as f64).sqrt();
-            s.y.iter().zip(&pr).map(|(y, p)| w * (y - p)).collect()
+            let mean = if run_offsets {
+                s.y.iter().zip(&pr).map(|(y, p)| y - p).sum::<f64>() / s.len().max(1) as f64
+            } else {
+                0.0
+            };
+            s.y.iter()
+                .zip(&pr)
+                .map(|(y, p)| w * (y - p - mean))
+                .collect()
         })
         .collect();
     parts.concat()
@@ -1363,6 +1466,90 @@ mod tests {
             let exact = mag * (ws * t[i] + ph).sin();
             assert!((v[i] - exact).abs() < 5e-4, "{} {} {}", t[i], v[i], exact);
         }
+    }
+
+    /// k = 0 is the logistic; k > 0 keeps x0 = 0.5 at alpha_star, stays monotone and pulls
+    /// the shoulders in (x0 closer to 1 below, to 0 above, than the logistic of that width).
+    #[test]
+    fn x0_shape_is_a_logistic_with_flattened_shoulders() {
+        let (a_star, w) = (0.3, 0.04);
+        for i in 0..200 {
+            let a = 0.1 + 0.002 * i as f64;
+            assert_eq!(x0_shape(a, a_star, w, 0.0), x0_logistic(a, a_star, w));
+            assert_eq!(x0_shape(a, a_star, w, -0.5), x0_logistic(a, a_star, w));
+            let (x, xn) = (
+                x0_shape(a, a_star, w, 0.3),
+                x0_shape(a + 0.002, a_star, w, 0.3),
+            );
+            assert!(xn <= x, "not monotone at {a}");
+            let l = x0_logistic(a, a_star, w);
+            if a < a_star - 1e-9 {
+                assert!(x >= l, "{a}: {x} < {l}");
+            } else if a > a_star + 1e-9 {
+                assert!(x <= l, "{a}: {x} > {l}");
+            }
+        }
+        assert!((x0_shape(a_star, a_star, w, 0.7) - 0.5).abs() < 1e-15);
+        // two widths out: z = 2 + 0.3 * 8 = 4.4
+        let x = x0_shape(a_star + 2.0 * w, a_star, w, 0.3);
+        assert!((x - 1.0 / (1.0 + 4.4f64.exp())).abs() < 1e-15);
+    }
+
+    /// With run offsets, adding a constant to every sample of a run changes neither the
+    /// tables nor the residuals (the offset is eliminated exactly); without them it does.
+    #[test]
+    fn run_offsets_absorb_a_constant_per_run() {
+        use crate::diagnose::testbed::{campaign, Hidden};
+        let h = Hidden::draw(&["separation_lag"], 4);
+        let c = campaign(&h, 4);
+        let mut series = crate::diagnose::prep::prepare(&c, &c.coefficients[0]).unwrap();
+        let grid = Grid::uniform(-0.1, 0.6, 12);
+        let st = Structure {
+            grid: grid.clone(),
+            c_static: Table {
+                grid: grid.clone(),
+                values: grid.nodes.iter().map(|a| 2.0 * a).collect(),
+            },
+            effects: vec![Effect::SeparationLag {
+                tau1: 5.0,
+                tau2: 2.0,
+                alpha_star_rad: 0.3,
+                width_rad: 0.04,
+                x0_cubic: 0.2,
+            }],
+        };
+        let runs: Vec<usize> = (0..series.len()).collect();
+        let opts = FitOptions {
+            run_offsets: true,
+            own_weight_smoothing: false,
+        };
+        let before = fit_linear_with(&st, &series, &runs, opts).unwrap();
+        let plain = fit_linear(&st, &series, &runs).unwrap();
+        let r0 = residual_vector_with(&st, &before.theta, &series, &runs, true);
+        for (i, s) in series.iter_mut().enumerate() {
+            let d = 0.01 * ((i * 7) % 5) as f64 - 0.02;
+            s.y.iter_mut().for_each(|y| *y += d);
+        }
+        let after = fit_linear_with(&st, &series, &runs, opts).unwrap();
+        let moved = fit_linear(&st, &series, &runs).unwrap();
+        let r1 = residual_vector_with(&st, &after.theta, &series, &runs, true);
+        let scale = before.theta.iter().map(|v| v.abs()).fold(0.0, f64::max);
+        for (a, b) in before.theta.iter().zip(&after.theta) {
+            assert!((a - b).abs() <= 1e-8 * scale, "{a} vs {b}");
+        }
+        assert!((before.mse - after.mse).abs() <= 1e-9 * before.mse.max(1e-12));
+        for (a, b) in r0.iter().zip(&r1) {
+            assert!((a - b).abs() < 1e-9);
+        }
+        // without offsets the tables move to carry the runs' constants
+        let shift = plain
+            .theta
+            .iter()
+            .zip(&moved.theta)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
+        assert!(shift > 1e-3 * scale, "tables moved by {shift} only");
+        assert!(after.mse <= plain.mse);
     }
 
     #[test]
