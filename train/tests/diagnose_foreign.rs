@@ -8,7 +8,7 @@
 
 mod foreign_tunnel;
 
-use foreign_tunnel::contract::{check, check_except_tau2, check_layout};
+use foreign_tunnel::contract::{check, check_layout};
 use foreign_tunnel::Layout;
 
 macro_rules! cases {
@@ -67,8 +67,8 @@ const CONSTANT_DAMPING: Layout = Layout {
 
 // A lag and a balance filter that a least-squares damping table each absorbs when alone (each
 // alone about 4 % better than the refitted quasi-steady model): only the joint first step
-// names them (docs/diagnosis-report.md). tau2 is not required: fitted -0.09 against 1.04 c/V
-// (README: limits of the diagnosis); tau1, the filter and both gains are.
+// names them (docs/diagnosis-report.md). The full contract: tau2 0.90 against 1.04 c/V since
+// the lag search's run offsets (it was -0.09, not required, before them).
 #[test]
 fn clean_constant_damping_seed_3() {
     check_layout(&[], 3, "cm", CONSTANT_DAMPING);
@@ -76,7 +76,7 @@ fn clean_constant_damping_seed_3() {
 
 #[test]
 fn pair_lag_filter_constant_damping_seed_44() {
-    check_except_tau2(
+    check_layout(
         &["separation_lag", "measurement_dynamics"],
         44,
         "cm",

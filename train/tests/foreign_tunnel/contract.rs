@@ -52,17 +52,10 @@ pub fn check(names: &[&str], seed: u64, coefficient: &str) {
 }
 
 pub fn check_layout(names: &[&str], seed: u64, coefficient: &str, layout: Layout) {
-    check_inner(names, seed, coefficient, layout, true);
+    check_inner(names, seed, coefficient, layout);
 }
 
-/// The contract without its tau2 bound (tau2 printed only), for the cases whose point is
-/// another part of the search and whose tau2 the diagnosis does not identify (README: limits).
-#[allow(dead_code)] // used by some of the test binaries that include this module
-pub fn check_except_tau2(names: &[&str], seed: u64, coefficient: &str, layout: Layout) {
-    check_inner(names, seed, coefficient, layout, false);
-}
-
-fn check_inner(names: &[&str], seed: u64, coefficient: &str, layout: Layout, tau2_required: bool) {
+fn check_inner(names: &[&str], seed: u64, coefficient: &str, layout: Layout) {
     let (h, v) = Hidden::draw_valid(names, seed, coefficient, layout);
     if Hidden::draw(names, seed) != h {
         eprintln!("{names:?} seed {seed}: redrawn under the draw-validity rule");
@@ -137,11 +130,7 @@ fn check_inner(names: &[&str], seed: u64, coefficient: &str, layout: Layout, tau
                 let (t1, t2) = h.lag.expect("lag hidden");
                 let (tau1, tau2) = (num(f, "tau1"), num(f, "tau2"));
                 assert!(rel(tau1, t1) <= 0.15, "tau1 {tau1} vs {t1}\n{why}");
-                if tau2_required {
-                    assert!(rel(tau2, t2) <= 0.25, "tau2 {tau2} vs {t2}\n{why}");
-                } else {
-                    eprintln!("tau2 {tau2} vs {t2} (not required in this case)");
-                }
+                assert!(rel(tau2, t2) <= 0.25, "tau2 {tau2} vs {t2}\n{why}");
             }
             "time_delay" => {
                 let d0 = h.delay_s.expect("delay hidden");
