@@ -719,6 +719,14 @@ pub fn diagnose(c: &Campaign, opts: &Options) -> anyhow::Result<Diagnosis> {
     }
     let without = prune_findings(&data, &mut findings, &mut current);
     state_gains(&mut findings, &current, &without);
+    if findings.is_empty() && base.damping_points.is_empty() {
+        // Without small-amplitude runs the baseline has no damping (C_q = 0), and every model
+        // with a finding refits C_q(alpha) on the training runs. With no finding the final
+        // model is then the quasi-steady one with its damping so refitted: what remains is
+        // judged against what the quasi-steady form explains, and a clean campaign without
+        // small-amplitude runs is not called unexplained for the damping it lacks.
+        current = qs_refit.clone();
+    }
     let (base_pred, base_res) =
         residuals(&baseline_scored.structure, &baseline_scored.theta, &series);
     let (fin_pred, fin_res) = residuals(&current.structure, &current.theta, &series);

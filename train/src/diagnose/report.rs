@@ -229,7 +229,13 @@ pub fn markdown_report(d: &Diagnosis) -> String {
 pub fn headline(d: &Diagnosis) -> String {
     let b = d.baseline_scored.rmse_validation;
     let f = d.final_scored.rmse_validation;
-    if d.findings.is_empty() {
+    if d.findings.is_empty() && d.baseline.damping_points.is_empty() {
+        format!(
+            "The quasi-steady model explains the data once its damping is fitted: held-out RMSE {f:.4} against a noise floor of {:.4} (the baseline, with no small-amplitude runs to take its damping from, has none: {b:.4}); no effect of the catalogue improves it significantly.{}",
+            d.noise_rms_validation,
+            if d.unexplained { " Some structure remains in the residuals (see below)." } else { "" }
+        )
+    } else if d.findings.is_empty() {
         format!(
             "The quasi-steady model already explains the data: held-out RMSE {b:.4} against a noise floor of {:.4}; no effect of the catalogue improves it significantly.{}",
             d.noise_rms_validation,

@@ -118,6 +118,13 @@ fn check_inner(names: &[&str], seed: u64, coefficient: &str, layout: Layout) {
     let mut want = names.to_vec();
     want.sort();
     assert_eq!(found, want, "named effects differ\n{why}");
+    if names.is_empty() {
+        // no false alarm of another kind either: the quasi-steady model explains clean data
+        assert_eq!(
+            r["unexplained"], false,
+            "clean data called unexplained\n{why}"
+        );
+    }
     for f in findings {
         let gain = f["gain"].as_f64().expect("gain");
         assert!(
