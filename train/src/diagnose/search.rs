@@ -618,6 +618,17 @@ fn dynamic_range(data: &Data) -> ((f64, f64), f64) {
     ((lo, hi), fmax)
 }
 
+/// Search coordinates of a separation lag's nonlinear parameters (tau1, tau2, alpha_star,
+/// width, x0_cubic), and their finite-difference steps in those coordinates.
+const LAG_COORDS: [Coord; 5] = [
+    Coord::Log,
+    Coord::Lin,
+    Coord::Lin,
+    Coord::LogMin(MIN_WIDTH),
+    Coord::Lin,
+];
+const LAG_STEPS: [f64; 5] = [0.02, 0.05, 0.2 * DEG, 0.03, 0.02];
+
 /// Fits a separation lag (first order) added to `base`.
 pub fn fit_separation_lag(data: &Data, base: &Structure) -> Option<(Structure, Vec<f64>)> {
     let data = &data.for_lag_search();
@@ -639,20 +650,7 @@ pub fn fit_separation_lag(data: &Data, base: &Structure) -> Option<(Structure, V
         }
     }
     let starts = best_n(data, base, trials, 3);
-    let coords = [
-        Coord::Log,
-        Coord::Lin,
-        Coord::Lin,
-        Coord::LogMin(MIN_WIDTH),
-        Coord::Lin,
-    ];
-    multi_lm(
-        data,
-        starts,
-        &coords,
-        &[0.02, 0.05, 0.2 * DEG, 0.03, 0.02],
-        30,
-    )
+    multi_lm(data, starts, &LAG_COORDS, &LAG_STEPS, 30)
 }
 
 /// Fits second-order separation dynamics added to `base`, starting from a fitted lag.
@@ -849,16 +847,7 @@ pub fn polish(data: &Data, st: &Structure, se: &[Vec<f64>]) -> (Structure, Vec<V
     let mut ses = se.to_vec();
     for j in 0..cur.effects.len() {
         let spec: Option<(Vec<Coord>, Vec<f64>)> = match &cur.effects[j] {
-            Effect::SeparationLag { .. } => Some((
-                vec![
-                    Coord::Log,
-                    Coord::Lin,
-                    Coord::Lin,
-                    Coord::LogMin(MIN_WIDTH),
-                    Coord::Lin,
-                ],
-                vec![0.02, 0.05, 0.2 * DEG, 0.03, 0.02],
-            )),
+            Effect::SeparationLag { .. } => Some((LAG_COORDS.to_vec(), LAG_STEPS.to_vec())),
             Effect::SecondOrderStall { .. } => Some((
                 vec![
                     Coord::Log,

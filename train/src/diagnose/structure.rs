@@ -699,41 +699,40 @@ impl Structure {
             z: s.q_hat.clone(),
         }];
         let mut start = g;
-        let lag_dx: Option<(f64, Vec<f64>)> = self.effects.iter().find_map(|e| match e {
-            Effect::SeparationLag {
+        // x - x0 of a separation lag: its own table's signal, and a control's lag interaction's
+        let lag_signal = |e: &Effect| -> Option<(f64, Vec<f64>)> {
+            let Effect::SeparationLag {
                 tau1,
                 tau2,
                 alpha_star_rad,
                 width_rad,
                 x0_cubic,
-            } => {
-                let x = lag_state(s, *tau1, *tau2, *alpha_star_rad, *width_rad, *x0_cubic);
-                Some((
-                    *alpha_star_rad,
-                    (0..n)
-                        .map(|i| {
-                            x[i] - x0_shape(s.alpha_rad[i], *alpha_star_rad, *width_rad, *x0_cubic)
-                        })
-                        .collect(),
-                ))
-            }
-            _ => None,
-        });
-        for e in &self.effects {
+            } = e
+            else {
+                return None;
+            };
+            let x = lag_state(s, *tau1, *tau2, *alpha_star_rad, *width_rad, *x0_cubic);
+            Some((
+                *alpha_star_rad,
+                (0..n)
+                    .map(|i| {
+                        x[i] - x0_shape(s.alpha_rad[i], *alpha_star_rad, *width_rad, *x0_cubic)
+                    })
+                    .collect(),
+            ))
+        };
+        let first_lag = self
+            .effects
+            .iter()
+            .position(|e| matches!(e, Effect::SeparationLag { .. }));
+        let lag_dx: Option<(f64, Vec<f64>)> = first_lag.and_then(|j| lag_signal(&self.effects[j]));
+        for (ei, e) in self.effects.iter().enumerate() {
             match e {
-                Effect::SeparationLag {
-                    tau1,
-                    tau2,
-                    alpha_star_rad,
-                    width_rad,
-                    x0_cubic,
-                } => {
-                    let x = lag_state(s, *tau1, *tau2, *alpha_star_rad, *width_rad, *x0_cubic);
-                    let z = (0..n)
-                        .map(|i| {
-                            x[i] - x0_shape(s.alpha_rad[i], *alpha_star_rad, *width_rad, *x0_cubic)
-                        })
-                        .collect();
+                Effect::SeparationLag { .. } => {
+                    let z = match (&lag_dx, first_lag == Some(ei)) {
+                        (Some((_, dx)), true) => dx.clone(),
+                        _ => lag_signal(e).map(|v| v.1).unwrap_or_default(),
+                    };
                     slots.push(Slot {
                         start,
                         basis: Basis::Hat,
