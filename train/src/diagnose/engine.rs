@@ -505,16 +505,39 @@ pub fn diagnose(c: &Campaign, opts: &Options) -> anyhow::Result<Diagnosis> {
                 fits.push(f);
             }
         }
-        if !has("static_hysteresis") {
-            fits.extend(search::fit_hysteresis(&data, st));
-        }
         // Earlier findings' nonlinear parameters, refitted around each candidate, with their
         // standard errors (None: kept as they were).
         let mut repolished: Vec<Option<Vec<Vec<f64>>>> = vec![None; fits.len()];
+        let ses: Vec<Vec<f64>> = findings.iter().map(|f| f.se.clone()).collect();
+        let earlier_nonlinear = st.effects.iter().any(|e| !e.nonlinear().is_empty());
+        if !has("static_hysteresis") {
+            if let Some((hst, hse)) = search::fit_hysteresis(&data, st) {
+                // An earlier filter or delay has absorbed part of the jumps' phase: the
+                // hysteresis is also judged with them refitted around it, kept when that fits
+                // the training runs better.
+                let polished = earlier_nonlinear.then(|| {
+                    let mut all = ses.clone();
+                    all.push(hse.clone());
+                    search::polish(&data, &hst, &all)
+                });
+                match polished {
+                    Some((pst, mut pses))
+                        if data.training_cost(&pst) < data.training_cost(&hst) =>
+                    {
+                        let own = pses.pop().unwrap_or(hse);
+                        fits.push((pst, own));
+                        repolished.push(Some(pses));
+                    }
+                    _ => {
+                        fits.push((hst, hse));
+                        repolished.push(None);
+                    }
+                }
+            }
+        }
         // A delay and a balance filter trade phase: the one found first has absorbed part of
         // the other's, so the later one is fitted with the earlier one refitted jointly, kept
         // when that fits the training runs better than with it frozen.
-        let ses: Vec<Vec<f64>> = findings.iter().map(|f| f.se.clone()).collect();
         for (name, delay) in [("time_delay", true), ("measurement_dynamics", false)] {
             if has(name) {
                 continue;
@@ -543,7 +566,6 @@ pub fn diagnose(c: &Campaign, opts: &Options) -> anyhow::Result<Diagnosis> {
                 (None, None) => {}
             }
         }
-        let earlier_nonlinear = st.effects.iter().any(|e| !e.nonlinear().is_empty());
         for e in controls.iter().chain(&conditions) {
             if !st.effects.contains(e) {
                 let (cand, se) = search::fit_linear_effect(st, e.clone());
