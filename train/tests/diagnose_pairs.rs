@@ -1,7 +1,7 @@
 //! The diagnosis against a third virtual tunnel (`foreign_tunnel`), laid out as a different
 //! lab would lay out its campaign (see that module), run exactly as an outside grader runs it:
 //! the campaign folder written to disk, the `hialpha diagnose` binary run on it, report.json
-//! read back. Each hidden effect alone at two seeds, two pairs, two clean campaigns; the
+//! read back. Pairs of catalogue effects, one seed each, and two fresh seeds once missed; the
 //! contract of issue 4: exactly the hidden effects named, tau1 within 15 %, tau2 within 25 %,
 //! delay within 15 %, hysteresis angles within 1.5 deg, balance frequency within 10 %, the
 //! right column or condition, each finding's held-out gain >= 0.25, no finding on clean data.
@@ -37,6 +37,13 @@ cases! {
     p_stall_condition_14: ["second_order_stall", "condition_effect"], 14, "cm";
     p_lag_hyst_15: ["separation_lag", "static_hysteresis"], 15, "cm";
     p_stall_control_16: ["second_order_stall", "control_effect"], 16, "cm";
+    // Missed before session 8: each alone below the rule and the filter fifth of the single
+    // candidates (the joint first step now pairs the best five); the lag's gain was stated
+    // from its round because the final model without it could not be scored.
+    p_lag_filter_56: ["separation_lag", "measurement_dynamics"], 56, "cm";
+    // Missed before session 8: the hysteresis judged with the filter frozen at what it had
+    // absorbed of the jumps.
+    p_hyst_filter_60: ["static_hysteresis", "measurement_dynamics"], 60, "cm";
 }
 
 #[test]

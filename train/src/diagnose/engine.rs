@@ -180,7 +180,7 @@ fn beats_refit(cand: &Scored, refit: &Scored) -> bool {
 pub const JOINT_MIN_NOISE_RATIO: f64 = 3.0;
 
 /// Single candidates paired in the joint first step (the best ones by held-out RMSE).
-const JOINT_TOP: usize = 3;
+const JOINT_TOP: usize = 5;
 
 /// The joint first step. No single effect is significant, yet the residual is far above the
 /// noise: two effects whose phases a least-squares damping table each absorbs when alone (a
@@ -896,7 +896,15 @@ fn prune_findings(
             let mut rest = ses.clone();
             rest.remove(k);
             let (pst, pses) = search::polish(data, &st, &rest);
-            let Some(sc) = data.score(&pst) else { continue };
+            // The model without it as polished, else as it stands (a polish can wander where
+            // the held-out runs cannot be scored; the gain is then still stated).
+            let Some((sc, pses)) = data
+                .score(&pst)
+                .map(|sc| (sc, pses))
+                .or_else(|| data.score(&st).map(|sc| (sc, rest)))
+            else {
+                continue;
+            };
             *slot = Some(sc.rmse_validation);
             let gain = 1.0 - current.rmse_validation / sc.rmse_validation;
             if gain < MIN_STEP_GAIN && weakest.as_ref().is_none_or(|w| gain < w.0) {

@@ -387,22 +387,27 @@ pub fn second_order_zoh(w: f64, z: f64, h: f64) -> ([f64; 4], [f64; 2]) {
     // A = [[0, 1], [-w^2, -2 z w]]; e^{Ah} = e^{m h} (c I + s (A - m I)), m = trace/2.
     let m = -z * w;
     let disc = m * m - w * w; // ((a - d)/2)^2 + b c with a = 0, d = -2zw, b = 1, c = -w^2
-    let (c, s) = if disc > 1e-14 * w * w {
+                              // (e^{mh} c, e^{mh} s). Overdamped with r h >= 1, from the two real roots m +- r (both
+                              // <= 0): e^{mh} and cosh(rh) apart underflow and overflow together on a long step of a
+                              // fast, heavily damped filter (1345 Hz at damping 7.4 over 20 ms gave 0 x inf).
+    let (ec, es) = if disc > 1e-14 * w * w {
         let r = disc.sqrt();
-        ((r * h).cosh(), (r * h).sinh() / r)
+        if r * h >= 1.0 {
+            let (slow, fast) = (((m + r) * h).exp(), ((m - r) * h).exp());
+            (0.5 * (slow + fast), 0.5 * (slow - fast) / r)
+        } else {
+            let e = (m * h).exp();
+            (e * (r * h).cosh(), e * (r * h).sinh() / r)
+        }
     } else if disc < -1e-14 * w * w {
         let r = (-disc).sqrt();
-        ((r * h).cos(), (r * h).sin() / r)
+        let e = (m * h).exp();
+        (e * (r * h).cos(), e * (r * h).sin() / r)
     } else {
-        (1.0, h)
+        let e = (m * h).exp();
+        (e, e * h)
     };
-    let e = (m * h).exp();
-    let phi = [
-        e * (c + s * (0.0 - m)),
-        e * s,
-        e * s * (-w * w),
-        e * (c + s * (-2.0 * z * w - m)),
-    ];
+    let phi = [ec - m * es, es, es * (-w * w), ec + (-2.0 * z * w - m) * es];
     // Gamma = A^{-1} (Phi - I) B with B = [0, w^2]; A^{-1} = [[-2z/w, -1/w^2], [1, 0]].
     let b1 = phi[1] * w * w;
     let b2 = (phi[3] - 1.0) * w * w;
@@ -1446,6 +1451,49 @@ pub fn residual_vector_with(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Phi of an overdamped filter against the spectral form e^{Ah} = sum over the roots l_i
+    /// of (A - l_j I) e^{l_i h} / (l_i - l_j), from slow steps to long steps of a fast,
+    /// heavily damped filter (where e^{mh} underflows and cosh(rh) overflows), and the DC
+    /// gain of the zero-order-hold step (x = u stays put).
+    #[test]
+    fn overdamped_step_matches_the_spectral_form_on_long_steps() {
+        for (f_hz, z, h) in [
+            (9.0, 1.3, 1e-3),
+            (9.0, 1.3, 0.3),
+            (1345.5, 7.37, 0.02),
+            (4e4, 30.0, 0.05),
+        ] {
+            let w = 2.0 * std::f64::consts::PI * f_hz;
+            let r = w * (z * z - 1.0f64).sqrt();
+            let (l1, l2) = (-z * w + r, -z * w - r);
+            let (e1, e2) = ((l1 * h).exp(), (l2 * h).exp());
+            let d = l1 - l2;
+            let exact = [
+                (-l2 * e1 + l1 * e2) / d,
+                (e1 - e2) / d,
+                -w * w * (e1 - e2) / d,
+                ((-2.0 * z * w - l2) * e1 - (-2.0 * z * w - l1) * e2) / d,
+            ];
+            let (phi, g) = second_order_zoh(w, z, h);
+            for k in 0..4 {
+                assert!(
+                    (phi[k] - exact[k]).abs() <= 1e-9 * exact[k].abs() + 1e-300,
+                    "phi[{k}] {} against {} at {f_hz} Hz, z {z}, h {h}",
+                    phi[k],
+                    exact[k]
+                );
+            }
+            let x = phi[0] + g[0];
+            let xd = phi[2] + g[1];
+            assert!(
+                (x - 1.0).abs() < 1e-9 && xd.abs() < 1e-6 * w,
+                "DC: {x}, {xd}"
+            );
+            let (_, g0, g1) = second_order_foh(w, z, h);
+            assert!(g0.iter().chain(&g1).all(|v| v.is_finite()));
+        }
+    }
 
     /// The discrete filter against the analytic steady-state response to a sine.
     #[test]
