@@ -670,6 +670,9 @@ pub fn diagnose(c: &Campaign, opts: &Options) -> anyhow::Result<Diagnosis> {
     if findings.len() >= 2 {
         prefer_lag_over_stall(&data, &mut findings, &mut current);
     }
+    if !findings.is_empty() {
+        prefer_delay_over_filter(&data, &mut findings, &mut current);
+    }
     // With two or more findings, refit the earlier ones' nonlinear parameters jointly; with a
     // separation lag and a control effect, also with the control acting through the lag's
     // state, kept only when it cuts the held-out RMSE by MIN_INTERACTION_GAIN more.
@@ -832,35 +835,57 @@ pub fn diagnose(c: &Campaign, opts: &Options) -> anyhow::Result<Diagnosis> {
 /// constant, a damping ratio) can stand in for a first-order lag plus that other phase, so it
 /// wins the round clearly; once the other effect is in the model that advantage is gone.
 fn prefer_lag_over_stall(data: &Data, findings: &mut [Finding], current: &mut Scored) {
-    let Some(j) = current
-        .structure
-        .effects
-        .iter()
-        .position(|e| matches!(e, Effect::SecondOrderStall { .. }))
+    let Some(((stall, stall_ses), (lag, lag_ses))) =
+        polish_with_alternative(data, findings, current, search::lag_for_stall)
     else {
         return;
     };
-    let Some((lag_st, lag_se)) = search::lag_for_stall(data, &current.structure) else {
-        return;
-    };
-    let ses: Vec<Vec<f64>> = findings.iter().map(|f| f.se.clone()).collect();
-    let (stall_st, stall_ses) = search::polish(data, &current.structure, &ses);
-    let mut lag_ses = ses.clone();
-    if let Some(slot) = lag_ses.get_mut(j) {
-        *slot = lag_se;
-    }
-    let (lag_st, lag_ses) = search::polish(data, &lag_st, &lag_ses);
-    let (Some(stall), Some(lag)) = (data.score(&stall_st), data.score(&lag_st)) else {
-        return;
-    };
-    let (sc, pses) = if stall.rmse_validation < (1.0 - MIN_STEP_GAIN) * lag.rmse_validation {
-        (stall, stall_ses)
+    if stall.rmse_validation < (1.0 - MIN_STEP_GAIN) * lag.rmse_validation {
+        adopt(findings, current, stall, &stall_ses);
     } else {
-        (lag, lag_ses)
-    };
+        adopt(findings, current, lag, &lag_ses);
+    }
+}
+
+/// Two models, each with the findings' standard errors.
+type PolishedPair = ((Scored, Vec<Vec<f64>>), (Scored, Vec<Vec<f64>>));
+
+/// A model with one finding's effect in its place (`alternative` fits it there, with its
+/// standard errors; `None` when it does not apply): the current model and the alternative,
+/// each polished and scored.
+fn polish_with_alternative(
+    data: &Data,
+    findings: &[Finding],
+    current: &Scored,
+    alternative: FreshRefit,
+) -> Option<PolishedPair> {
+    let (alt_st, alt_se) = alternative(data, &current.structure)?;
+    // The alternative sits at the replaced effect's place: the one effect that differs.
+    let j = current
+        .structure
+        .effects
+        .iter()
+        .zip(&alt_st.effects)
+        .position(|(a, b)| a.name() != b.name())?;
+    let ses: Vec<Vec<f64>> = findings.iter().map(|f| f.se.clone()).collect();
+    let (cur_st, cur_ses) = search::polish(data, &current.structure, &ses);
+    let mut alt_ses = ses;
+    if let Some(slot) = alt_ses.get_mut(j) {
+        *slot = alt_se;
+    }
+    let (alt_st, alt_ses) = search::polish(data, &alt_st, &alt_ses);
+    Some((
+        (data.score(&cur_st)?, cur_ses),
+        (data.score(&alt_st)?, alt_ses),
+    ))
+}
+
+/// Makes `sc` the current model: the findings take its effects and the standard errors
+/// `ses`, the last one its held-out RMSE.
+fn adopt(findings: &mut [Finding], current: &mut Scored, sc: Scored, ses: &[Vec<f64>]) {
     for (k, f) in findings.iter_mut().enumerate() {
         f.effect = sc.structure.effects[k].clone();
-        if let Some(e) = pses.get(k) {
+        if let Some(e) = ses.get(k) {
             f.se = e.clone();
         }
     }
@@ -868,6 +893,32 @@ fn prefer_lag_over_stall(data: &Data, findings: &mut [Finding], current: &mut Sc
         last.rmse_after = sc.rmse_validation;
     }
     *current = sc;
+}
+
+/// Parsimony between the two timing effects: a balance filter found without a delay is
+/// replaced by a pure delay fitted in its place (the other findings in the model, both
+/// models polished) unless the filter's held-out RMSE is [`MIN_STEP_GAIN`] below the
+/// delay's. Why: below its natural frequency a well-damped filter is a delay of
+/// 2 zeta / omega_n with a slight roll-off, so it can stand in for a delay (a 20 ms delay
+/// beside a lag was named an 11.9 Hz, damping 0.69 filter, 2 % better on held-out runs, on a
+/// foreign lag + delay campaign, seed 67); a real balance resonance rings at steps and
+/// chirps, which no delay follows.
+fn prefer_delay_over_filter(data: &Data, findings: &mut [Finding], current: &mut Scored) {
+    let Some(((filter, _), (delay, delay_ses))) =
+        polish_with_alternative(data, findings, current, search::delay_for_filter)
+    else {
+        return;
+    };
+    if filter.rmse_validation < (1.0 - MIN_STEP_GAIN) * delay.rmse_validation {
+        return;
+    }
+    // Alone, the delay must still be a finding (with others, the backward check judges it).
+    if findings.len() == 1
+        && delay.rmse_validation > (1.0 - MIN_STEP_GAIN) * findings[0].rmse_before
+    {
+        return;
+    }
+    adopt(findings, current, delay, &delay_ses);
 }
 
 /// Backward check of every finding once all are in the model and refitted: each must still

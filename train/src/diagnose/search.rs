@@ -297,6 +297,9 @@ enum Coord {
     /// p = min + exp(u), for parameters with a lower bound (an x0 width of zero is a step,
     /// a degenerate corner of the search).
     LogMin(f64),
+    /// p = |u|, for parameters >= 0 that may sit at zero (a mirror, so the search keeps a
+    /// gradient on both sides of the bound).
+    Abs,
 }
 
 impl Coord {
@@ -305,6 +308,7 @@ impl Coord {
             Coord::Lin => u,
             Coord::Log => u.clamp(-30.0, 30.0).exp(),
             Coord::LogMin(m) => m + u.clamp(-30.0, 30.0).exp(),
+            Coord::Abs => u.abs(),
         }
     }
     fn to_u(self, p: f64) -> f64 {
@@ -312,6 +316,7 @@ impl Coord {
             Coord::Lin => p,
             Coord::Log => p.max(1e-12).ln(),
             Coord::LogMin(m) => (p - m).max(1e-12).ln(),
+            Coord::Abs => p.abs(),
         }
     }
     /// dp/du.
@@ -319,6 +324,13 @@ impl Coord {
         match self {
             Coord::Lin => 1.0,
             Coord::Log | Coord::LogMin(_) => u.clamp(-30.0, 30.0).exp(),
+            Coord::Abs => {
+                if u < 0.0 {
+                    -1.0
+                } else {
+                    1.0
+                }
+            }
         }
     }
 }
@@ -619,10 +631,13 @@ fn dynamic_range(data: &Data) -> ((f64, f64), f64) {
 }
 
 /// Search coordinates of a separation lag's nonlinear parameters (tau1, tau2, alpha_star,
-/// width, x0_cubic), and their finite-difference steps in those coordinates.
+/// width, x0_cubic), and their finite-difference steps in those coordinates. tau2 >= 0: the
+/// separation's quasi-static target x0(alpha - tau2 dalpha/dt) lags the motion (a negative
+/// tau2 would lead it, which no separating flow does); unbounded, a lag beside a balance
+/// filter settled at tau2 -0.73 against a truth of 1.04 c/V (foreign lag + filter, seed 44).
 const LAG_COORDS: [Coord; 5] = [
     Coord::Log,
-    Coord::Lin,
+    Coord::Abs,
     Coord::Lin,
     Coord::LogMin(MIN_WIDTH),
     Coord::Lin,
@@ -964,6 +979,24 @@ pub fn lag_for_stall(data: &Data, st: &Structure) -> Option<(Structure, Vec<f64>
         .iter()
         .position(|e| matches!(e, Effect::SecondOrderStall { .. }))?;
     fresh_in_place_of(data, st, j, fit_separation_lag)
+}
+
+/// The structure with its balance filter replaced by a pure delay fitted from scratch with
+/// every other effect in place, at the filter's place; `None` when it holds no filter or
+/// already a delay.
+pub fn delay_for_filter(data: &Data, st: &Structure) -> Option<(Structure, Vec<f64>)> {
+    if st
+        .effects
+        .iter()
+        .any(|e| matches!(e, Effect::TimeDelay { .. }))
+    {
+        return None;
+    }
+    let j = st
+        .effects
+        .iter()
+        .position(|e| matches!(e, Effect::MeasurementDynamics { .. }))?;
+    fresh_in_place_of(data, st, j, fit_time_delay)
 }
 
 /// Fits a timing effect (a pure delay or a second-order measurement filter) added to `base`
