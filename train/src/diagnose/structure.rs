@@ -386,10 +386,11 @@ pub fn lag_update(x: f64, u0: f64, u1: f64, tau_s: f64, dt_s: f64) -> f64 {
 pub fn second_order_zoh(w: f64, z: f64, h: f64) -> ([f64; 4], [f64; 2]) {
     // A = [[0, 1], [-w^2, -2 z w]]; e^{Ah} = e^{m h} (c I + s (A - m I)), m = trace/2.
     let m = -z * w;
-    let disc = m * m - w * w; // ((a - d)/2)^2 + b c with a = 0, d = -2zw, b = 1, c = -w^2
-                              // (e^{mh} c, e^{mh} s). Overdamped with r h >= 1, from the two real roots m +- r (both
-                              // <= 0): e^{mh} and cosh(rh) apart underflow and overflow together on a long step of a
-                              // fast, heavily damped filter (1345 Hz at damping 7.4 over 20 ms gave 0 x inf).
+    // ((a - d)/2)^2 + b c with a = 0, d = -2zw, b = 1, c = -w^2
+    let disc = m * m - w * w;
+    // (e^{mh} c, e^{mh} s). Overdamped with r h >= 1, from the two real roots m +- r (both
+    // <= 0): e^{mh} and cosh(rh) apart underflow and overflow together on a long step of a
+    // fast, heavily damped filter (1345 Hz at damping 7.4 over 20 ms gave 0 x inf).
     let (ec, es) = if disc > 1e-14 * w * w {
         let r = disc.sqrt();
         if r * h >= 1.0 {
