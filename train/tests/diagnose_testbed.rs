@@ -1,9 +1,10 @@
 //! The diagnosis against the independent testbed tunnel (`diagnose::testbed`, a different
 //! truth, test matrix, naming and sampling from `hialpha generate`): each hidden effect alone
-//! at two seeds, two pairs, and clean campaigns. The diagnosis must name exactly the hidden
-//! effects, recover their parameters (tau1 15 %, tau2 25 %, delay 15 %, hysteresis angles
-//! 1.5 deg, balance frequency 10 %, the right column or condition), and gain >= 0.25 on
-//! held-out runs with each finding; on clean campaigns it must find nothing.
+//! at two seeds (the lag also at a third, once missed), two pairs, and clean campaigns. The
+//! diagnosis must name exactly the hidden effects, recover their parameters (tau1 15 %, tau2
+//! 25 %, delay 15 %, hysteresis angles 1.5 deg, balance frequency 10 %, the right column or
+//! condition), and gain >= 0.25 on held-out runs with each finding; on clean campaigns it must
+//! find nothing.
 
 use hialpha_train::diagnose::structure::{ConditionCoding, Effect};
 use hialpha_train::diagnose::testbed::{campaign, Hidden};
@@ -115,6 +116,13 @@ fn separation_lag_seed_1() {
 #[test]
 fn separation_lag_seed_2() {
     check(&["separation_lag"], 2);
+}
+/// tau1 9.35 and tau2 1.01 c/V: the slow lag's state at the start of the 2.4 Hz records (104.17
+/// samples a period) came out 0.01 off when the warm-up copied whole samples, and tau2 read
+/// 1.34 (33 %); the warm-up now keeps the motion's phase.
+#[test]
+fn separation_lag_seed_7() {
+    check(&["separation_lag"], 7);
 }
 #[test]
 fn time_delay_seed_1() {

@@ -39,9 +39,10 @@ pub struct Series {
     /// Robust estimate of the measurement noise (standard deviation) of `y`.
     pub noise_sd: f64,
     /// For oscillations whose motion is periodic from the first sample: the run with whole
-    /// periods of its own samples prepended (times shifted back), and how many samples were
-    /// prepended. Dynamic states are simulated through that warm-up so that they enter the
-    /// record in periodic steady state, as the rig's were, instead of starting from rest. An
+    /// periods of its own motion prepended (the record's sample grid continued backwards, each
+    /// sample taken from the same phase of the record), and how many samples were prepended.
+    /// Dynamic states are simulated through that warm-up so that they enter the record in
+    /// periodic steady state, as the rig's were, instead of starting from rest. An
     /// oscillation that starts from rest inside the record gets none.
     pub warm: Option<(Box<Series>, usize)>,
 }
@@ -191,6 +192,9 @@ const WARM_UP_S: f64 = 0.5;
 fn warm_up(s: &Series) -> Option<(Box<Series>, usize)> {
     let f = s.motion.frequency_hz?;
     let n = s.len();
+    if n < 2 {
+        return None;
+    }
     let t0 = s.t_s[0];
     let period = 1.0 / f;
     let span = s.t_s[n - 1] - t0;
@@ -202,46 +206,85 @@ fn warm_up(s: &Series) -> Option<(Box<Series>, usize)> {
         return None;
     }
     let w = (WARM_UP_S / period).ceil().clamp(1.0, whole);
-    // Shift by whole periods, rounded to a sample time so the seam step is a normal one.
-    let target = t0 + whole * period;
-    let j = s.t_s.partition_point(|v| *v < target).min(n - 1);
-    let j = if j > 0 && (s.t_s[j - 1] - target).abs() < (s.t_s[j] - target).abs() {
-        j - 1
-    } else {
-        j
-    };
-    let shift = s.t_s[j] - t0;
-    let from = s.t_s[j] - w * period;
-    let pre: Vec<usize> = (0..j).filter(|&i| s.t_s[i] >= from).collect();
-    if pre.is_empty() {
+    // The warm-up continues the record's own sample grid backwards (t0 - k dt) and takes each
+    // sample from the same phase `whole` periods later, interpolated. Copying the samples of a
+    // whole-period shift instead put the seam up to half a sample out of phase whenever a
+    // period is not a whole number of samples: on the testbed's 2.4 Hz runs at 250 Hz (104.17
+    // samples a period) the lag state entered the record 0.01 off, and fitting that first
+    // cycle moved tau2 from 1.01 to 1.34 c/V (lag seed 7; 1.14 with the phase kept).
+    let dt = span / (n - 1) as f64;
+    if !dt.is_finite() || dt <= 0.0 {
         return None;
     }
-    let m = pre.len();
-    let cat =
-        |v: &Vec<f64>| -> Vec<f64> { pre.iter().map(|&i| v[i]).chain(v.iter().copied()).collect() };
+    let m = ((w * period / dt).round() as usize).max(1);
+    let shift = whole * period;
+    let src: Vec<f64> = (0..m)
+        .map(|j| (t0 - (m - j) as f64 * dt + shift).clamp(t0, s.t_s[n - 1]))
+        .collect();
+    let smooth = |v: &Vec<f64>| -> Vec<f64> {
+        src.iter()
+            .map(|&tq| interp_cubic(&s.t_s, v, tq))
+            .chain(v.iter().copied())
+            .collect()
+    };
+    let linear = |v: &Vec<f64>| -> Vec<f64> {
+        src.iter()
+            .map(|&tq| interp_linear(&s.t_s, v, tq))
+            .chain(v.iter().copied())
+            .collect()
+    };
     let mut e = s.clone();
-    e.t_s = pre
-        .iter()
-        .map(|&i| s.t_s[i] - shift)
+    e.t_s = (0..m)
+        .map(|j| t0 - (m - j) as f64 * dt)
         .chain(s.t_s.iter().copied())
         .collect();
-    e.alpha_rad = cat(&s.alpha_rad);
-    e.alpha_dot_rad_s = cat(&s.alpha_dot_rad_s);
-    e.q_hat = cat(&s.q_hat);
-    e.airspeed_m_s = cat(&s.airspeed_m_s);
-    e.c_over_v_s = cat(&s.c_over_v_s);
-    e.y = cat(&s.y);
+    e.alpha_rad = smooth(&s.alpha_rad);
+    e.alpha_dot_rad_s = smooth(&s.alpha_dot_rad_s);
+    e.q_hat = smooth(&s.q_hat);
+    e.y = smooth(&s.y);
+    e.airspeed_m_s = linear(&s.airspeed_m_s);
+    e.c_over_v_s = linear(&s.c_over_v_s);
     e.controls_rad = s
         .controls_rad
         .iter()
-        .map(|(k, v)| (k.clone(), cat(v)))
+        .map(|(k, v)| (k.clone(), linear(v)))
         .collect();
     e.warm = None;
-    // The seam must still go forward in time.
-    if e.t_s.windows(2).any(|w| w[1] <= w[0]) {
-        return None;
-    }
     Some((Box::new(e), m))
+}
+
+/// Index i with t[i] <= tq < t[i + 1] (clamped to the first and last intervals).
+fn interval(t: &[f64], tq: f64) -> usize {
+    t.partition_point(|v| *v <= tq).clamp(1, t.len() - 1) - 1
+}
+
+/// `v` at `tq`, linear between the samples around it (`t` increasing, two samples or more).
+pub fn interp_linear(t: &[f64], v: &[f64], tq: f64) -> f64 {
+    let i = interval(t, tq);
+    let f = (tq - t[i]) / (t[i + 1] - t[i]);
+    v[i] + (v[i + 1] - v[i]) * f
+}
+
+/// `v` at `tq`, the cubic through the four samples around it (Lagrange form, any spacing);
+/// linear in the first and last intervals. Exact at the samples and for cubics.
+pub fn interp_cubic(t: &[f64], v: &[f64], tq: f64) -> f64 {
+    let n = t.len();
+    let i = interval(t, tq);
+    if i == 0 || i + 2 >= n {
+        return interp_linear(t, v, tq);
+    }
+    let idx = [i - 1, i, i + 1, i + 2];
+    let mut sum = 0.0;
+    for &a in &idx {
+        let mut l = 1.0;
+        for &b in &idx {
+            if a != b {
+                l *= (tq - t[b]) / (t[a] - t[b]);
+            }
+        }
+        sum += l * v[a];
+    }
+    sum
 }
 
 /// Whether the motion over the record's first period repeats one period later (to 10 % of
@@ -413,5 +456,90 @@ pub fn harmonic_fit(t: &[f64], x: &[f64], f_hz: f64) -> (f64, f64, f64) {
     match ne.solve(1e-12) {
         Some(v) => (v[0], v[1], v[2]),
         None => (0.0, 0.0, 0.0),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::campaign::{Campaign, Run, RunData};
+    use std::path::PathBuf;
+
+    /// A 2.4 Hz, 15 deg pitch oscillation about 20 deg sampled at 250 Hz: 104.17 samples a
+    /// period, so no whole-period shift lands on a sample.
+    fn oscillation() -> Campaign {
+        let (f, rate, n) = (2.4, 250.0, 416);
+        let t: Vec<f64> = (0..n).map(|i| i as f64 / rate).collect();
+        let a: Vec<f64> = t
+            .iter()
+            .map(|t| 20.0 + 15.0 * (2.0 * std::f64::consts::PI * f * t).sin())
+            .collect();
+        let mut coefficients = BTreeMap::new();
+        coefficients.insert("cl".to_string(), a.iter().map(|a| 0.1 * a).collect());
+        let run = Run {
+            id: "osc".into(),
+            file: PathBuf::from("osc.csv"),
+            kind: RunKind::Oscillation,
+            airspeed_m_s: Some(40.0),
+            mean_deg: Some(20.0),
+            amplitude_deg: Some(15.0),
+            frequency_hz: Some(f),
+            conditions: BTreeMap::new(),
+            data: RunData {
+                t_s: Some(t),
+                q_deg_s: vec![0.0; n],
+                airspeed_m_s: vec![40.0; n],
+                alpha_deg: a,
+                coefficients,
+                ..RunData::default()
+            },
+        };
+        Campaign {
+            name: "warm-up".into(),
+            description: None,
+            reference_length_m: 0.3,
+            coefficients: vec!["cl".into()],
+            runs: vec![run],
+            root: PathBuf::from("."),
+            data_hash: String::new(),
+        }
+    }
+
+    #[test]
+    fn the_warm_up_continues_the_motion_without_a_phase_jump() {
+        let s = &prepare(&oscillation(), "cl").unwrap()[0];
+        let (ext, m) = s.warm.as_ref().unwrap();
+        let m = *m;
+        // two periods (0.5 s wanted), on the record's own grid continued backwards
+        assert_eq!(m, 208);
+        assert_eq!(&ext.t_s[m..], &s.t_s[..]);
+        assert_eq!(&ext.alpha_rad[m..], &s.alpha_rad[..]);
+        let w = 2.0 * std::f64::consts::PI * 2.4;
+        for j in 0..m {
+            let t = ext.t_s[j];
+            assert!((t - (j as f64 - m as f64) / 250.0).abs() < 1e-12);
+            let truth = (20.0 + 15.0 * (w * t).sin()) * DEG;
+            // a cubic through 250 Hz samples of this motion is good to about 1e-5 deg
+            assert!(
+                (ext.alpha_rad[j] - truth).abs() < 1e-4 * DEG,
+                "sample {j}: {} against {}",
+                ext.alpha_rad[j] / DEG,
+                truth / DEG
+            );
+        }
+    }
+
+    #[test]
+    fn interpolation_is_exact_at_samples_and_for_cubics() {
+        let t = [0.0, 0.1, 0.25, 0.3, 0.5, 0.7];
+        let v: Vec<f64> = t.iter().map(|x| 1.0 - 2.0 * x + 3.0 * x * x * x).collect();
+        for (x, y) in t.iter().zip(&v) {
+            assert_eq!(interp_cubic(&t, &v, *x), *y);
+            assert_eq!(interp_linear(&t, &v, *x), *y);
+        }
+        for x in [0.12, 0.27, 0.42] {
+            let exact = 1.0 - 2.0 * x + 3.0 * x * x * x;
+            assert!((interp_cubic(&t, &v, x) - exact).abs() < 1e-12);
+        }
     }
 }
