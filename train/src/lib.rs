@@ -6,6 +6,7 @@ pub mod campaign;
 pub mod compare;
 pub mod diagnose;
 pub mod emit;
+pub mod faults;
 pub mod generate;
 pub mod identify;
 pub mod nn;

@@ -133,13 +133,15 @@ pub(crate) fn parse_run_csv(
         for (j, f) in fields.iter().enumerate() {
             let strict = !matches!(roles[j], Role::Extra(_));
             if strict {
-                let v = parse_number(f).map_err(|m| CampaignError::Field {
-                    file: file.to_path_buf(),
-                    line: line_no,
-                    column: names[j].clone(),
-                    column_index: j + 1,
-                    message: m,
-                })?;
+                let v = parse_number(f)
+                    .and_then(|v| physical(&roles[j], v))
+                    .map_err(|m| CampaignError::Field {
+                        file: file.to_path_buf(),
+                        line: line_no,
+                        column: names[j].clone(),
+                        column_index: j + 1,
+                        message: m,
+                    })?;
                 cols[j].push(v);
             } else {
                 cols[j].push(f.parse::<f64>().unwrap_or(f64::NAN));
@@ -223,6 +225,27 @@ fn parse_number(f: &str) -> Result<f64, String> {
         Ok(v) if v.is_finite() => Ok(v),
         Ok(_) => Err(format!("non-finite number {f:?}")),
         Err(_) => Err(format!("not a number: {f:?}")),
+    }
+}
+
+/// Largest |angle| a campaign can carry (deg): one turn either way.
+pub const MAX_ANGLE_DEG: f64 = 360.0;
+/// Largest |coefficient|: no aerodynamic coefficient of a rigid model comes near it, while a
+/// unit or scaling mistake (a force in newtons, a pressure in pascals) lands beyond it.
+pub const MAX_COEFFICIENT: f64 = 1000.0;
+
+/// `v` when it is physically possible in a column of this role (campaign-format.md, "Bad
+/// input"): angles within one turn, a positive airspeed, a coefficient within +-1000.
+fn physical(role: &Role, v: f64) -> Result<f64, String> {
+    match role {
+        Role::Alpha | Role::Beta | Role::Control(_) if v.abs() > MAX_ANGLE_DEG => Err(format!(
+            "{v} deg is not a physical angle (|angle| <= {MAX_ANGLE_DEG} deg)"
+        )),
+        Role::Airspeed if v <= 0.0 => Err(format!("airspeed {v} m/s is not positive")),
+        Role::Coefficient(_) if v.abs() > MAX_COEFFICIENT => Err(format!(
+            "{v} is beyond any physical coefficient (|c| <= {MAX_COEFFICIENT})"
+        )),
+        _ => Ok(v),
     }
 }
 

@@ -103,6 +103,19 @@ pub struct RunData {
     pub extra: BTreeMap<String, Vec<f64>>,
     /// Columns the format does not name and that hold no number at all: kept as text.
     pub extra_text: BTreeMap<String, Vec<String>>,
+    /// Weights of a coefficient column's samples, set by the data screening
+    /// (`crate::faults`), never by the reader: a column without an entry weighs 1 everywhere.
+    pub weights: BTreeMap<String, SampleWeights>,
+}
+
+/// How much each sample of one coefficient column counts in fits and scores.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SampleWeights {
+    /// The run's weight in fits (1, or less for a run whose noise is far above its kind's).
+    pub run: f64,
+    /// Each sample's weight in [0, 1]: 0 left out of every fit and score, below 1 a robust
+    /// (Huber) down-weighting of an isolated deviation.
+    pub sample: Vec<f64>,
 }
 
 impl RunData {

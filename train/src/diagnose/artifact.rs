@@ -1086,16 +1086,10 @@ fn core_artifact_with(d: &Diagnosis, omit_stall: Option<String>) -> anyhow::Resu
         .val
         .iter()
         .map(|&i| {
-            let s = &d.series[i];
-            s.y.iter()
-                .zip(&predictions[i])
-                .map(|(a, b)| (a - b) * (a - b))
-                .sum::<f64>()
-                / s.len().max(1) as f64
+            d.series[i].mse(&predictions[i])
         })
         .collect();
-    let rmse_validation_core =
-        (val_mse_core.iter().sum::<f64>() / val_mse_core.len().max(1) as f64).sqrt();
+    let rmse_validation_core = super::search::held_out_rmse(&d.series, &d.val, &val_mse_core);
     Ok(CoreArtifact {
         delay_s: ex.blocks.delay_s,
         filter: ex.blocks.filter,

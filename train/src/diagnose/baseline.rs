@@ -108,8 +108,11 @@ pub fn static_fit_extra(
     let mut nz = Vec::new();
     for &ri in &sources {
         let s = &series[ri];
-        let w = 1.0 / s.len() as f64;
         for (j, a) in s.alpha_rad.iter().enumerate() {
+            let w = s.fit_weight(j);
+            if w == 0.0 {
+                continue;
+            }
             let y = &value(s, j);
             let (k, f) = grid.locate(*a);
             row.iter_mut().for_each(|v| *v = 0.0);

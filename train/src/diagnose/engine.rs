@@ -125,6 +125,8 @@ pub struct Diagnosis {
     pub predictions: Vec<(Vec<f64>, Vec<f64>)>,
     /// Wall-clock time of the analysis (s).
     pub run_time_s: f64,
+    /// Faults the data screening found, each handled before any fit.
+    pub data_faults: Vec<crate::faults::Fault>,
 }
 
 /// Node spacing (deg) of the damping and increment tables.
@@ -269,16 +271,12 @@ fn condition_candidates(series: &[Series], train: &[usize], val: &[usize]) -> Ve
     let mut out = Vec::new();
     let cats = categorical_keys(series);
     for key in &cats {
-        let level_of = |i: usize| {
-            series[i]
-                .conditions
-                .get(key)
-                .map(level_name)
-                .unwrap_or_default()
-        };
+        // Runs without the key do not carry the condition: they are no level of it.
+        let level_of = |i: usize| series[i].conditions.get(key).map(level_name);
         let mut counts: BTreeMap<String, (usize, usize)> = BTreeMap::new();
         for &i in train {
-            let e = counts.entry(level_of(i)).or_default();
+            let Some(level) = level_of(i) else { continue };
+            let e = counts.entry(level).or_default();
             e.1 += 1;
             if is_static_source(&series[i]) {
                 e.0 += 1;
@@ -287,7 +285,10 @@ fn condition_candidates(series: &[Series], train: &[usize], val: &[usize]) -> Ve
         if counts.len() < 2 {
             continue;
         }
-        if val.iter().any(|&i| !counts.contains_key(&level_of(i))) {
+        if val
+            .iter()
+            .any(|&i| level_of(i).is_some_and(|l| !counts.contains_key(&l)))
+        {
             continue;
         }
         // Reference: the level the static table rests on most (then the most common).
@@ -331,20 +332,34 @@ fn condition_candidates(series: &[Series], train: &[usize], val: &[usize]) -> Ve
         if cats.contains(key) {
             continue;
         }
-        let vals: Option<Vec<f64>> = series
+        // Numeric on every run that carries it; runs without it sit at the centre (no
+        // increment) and take no part in the centre or the spread.
+        if series
+            .iter()
+            .any(|s| matches!(s.conditions.get(key), Some(ConditionValue::Text(_))))
+        {
+            continue;
+        }
+        let vals: Vec<Option<f64>> = series
             .iter()
             .map(|s| match s.conditions.get(key) {
                 Some(ConditionValue::Number(v)) => Some(*v),
                 _ => None,
             })
             .collect();
-        let Some(vals) = vals else { continue };
-        let mut u = vals.clone();
+        let mut u: Vec<f64> = vals.iter().flatten().copied().collect();
+        let carriers = u.len();
         u.sort_by(f64::total_cmp);
         u.dedup();
-        if u.len() <= 4 || u.len() == vals.len() {
+        if u.len() <= 4 || u.len() == carriers {
             continue;
         }
+        let train: Vec<usize> = train
+            .iter()
+            .copied()
+            .filter(|&i| vals[i].is_some())
+            .collect();
+        let vals: Vec<f64> = vals.iter().map(|v| v.unwrap_or(f64::NAN)).collect();
         // Centred on the runs the static table rests on, so that the increment is zero there.
         let src: Vec<usize> = train
             .iter()
@@ -439,7 +454,12 @@ pub fn diagnose(c: &Campaign, opts: &Options) -> anyhow::Result<Diagnosis> {
         c.name,
         c.coefficients.join(", ")
     );
-    let series = prepare(c, &coefficient)?;
+    let screened = crate::faults::screen(
+        c,
+        std::slice::from_ref(&coefficient),
+        crate::faults::Handling::Weights,
+    );
+    let series = prepare(&screened.campaign, &coefficient)?;
     let held = split(&series);
     let train: Vec<usize> = (0..series.len()).filter(|i| !held[*i]).collect();
     let val: Vec<usize> = (0..series.len()).filter(|i| held[*i]).collect();
@@ -816,6 +836,7 @@ pub fn diagnose(c: &Campaign, opts: &Options) -> anyhow::Result<Diagnosis> {
         residual_description,
         predictions,
         run_time_s: 0.0,
+        data_faults: screened.faults,
     };
     for i in 0..d.findings.len() {
         let ev = super::evidence::evidence(&d, i);

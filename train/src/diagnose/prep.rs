@@ -45,6 +45,13 @@ pub struct Series {
     /// periodic steady state, as the rig's were, instead of starting from rest. An
     /// oscillation that starts from rest inside the record gets none.
     pub warm: Option<(Box<Series>, usize)>,
+    /// Weight of each sample of `y` in fits, in [0, 1] (the data screening's: 0 for a sample
+    /// left out of every fit and score, below 1 for a robustly down-weighted one).
+    pub w: Vec<f64>,
+    /// The run's weight in fits and in the held-out mean (below 1 for a noisy record).
+    pub run_w: f64,
+    /// Samples that count (weight above 0).
+    pub n_kept: usize,
 }
 
 /// A run's motion, measured from its samples.
@@ -76,6 +83,22 @@ impl Series {
     /// True for runs whose samples are steady points.
     pub fn is_static(&self) -> bool {
         self.kind == RunKind::Static
+    }
+    /// Weight of sample `i` in a fit: the run weighs `run_w` in total, shared by its samples
+    /// in proportion to their weights.
+    pub fn fit_weight(&self, i: usize) -> f64 {
+        self.run_w * self.w[i] / self.n_kept.max(1) as f64
+    }
+    /// Mean squared difference between `y` and `pred` over the samples that count.
+    pub fn mse(&self, pred: &[f64]) -> f64 {
+        self.y
+            .iter()
+            .zip(pred)
+            .zip(&self.w)
+            .filter(|(_, w)| **w > 0.0)
+            .map(|((a, b), _)| (a - b) * (a - b))
+            .sum::<f64>()
+            / self.n_kept.max(1) as f64
     }
 }
 
@@ -109,6 +132,26 @@ fn prepare_run(r: &Run, index: usize, coef: &str, chord: f64) -> anyhow::Result<
         r.id,
         y.len()
     );
+    let (w, run_w) = match d.weights.get(coef) {
+        Some(sw) => {
+            anyhow::ensure!(
+                sw.sample.len() == n,
+                "run {}: {} sample weights for {n} samples",
+                r.id,
+                sw.sample.len()
+            );
+            (sw.sample.clone(), sw.run)
+        }
+        None => (vec![1.0; n], 1.0),
+    };
+    anyhow::ensure!(
+        w.iter().any(|v| *v > 0.0),
+        "run {}: no sample of {coef} is left after the data screening",
+        r.id
+    );
+    // A sample left out keeps a harmless value (the straight line between the nearest kept
+    // samples), so that analyses that take every sample (harmonics, signatures) never see it.
+    let y = bridge_left_out(&y, &w);
     let is_static = r.kind == RunKind::Static;
     let t_s: Vec<f64> = match (&d.t_s, is_static) {
         (Some(t), false) => t.clone(),
@@ -179,11 +222,34 @@ fn prepare_run(r: &Run, index: usize, coef: &str, chord: f64) -> anyhow::Result<
         conditions: r.conditions.clone(),
         noise_sd,
         warm: None,
+        n_kept: w.iter().filter(|v| **v > 0.0).count(),
+        w,
+        run_w,
     })
     .map(|mut s| {
         s.warm = warm_up(&s);
         s
     })
+}
+
+/// `y` with every sample of weight 0 replaced by the straight line between the nearest
+/// samples of weight above 0 on each side (the nearest one at an end).
+fn bridge_left_out(y: &[f64], w: &[f64]) -> Vec<f64> {
+    let kept: Vec<usize> = (0..y.len()).filter(|&i| w[i] > 0.0).collect();
+    let mut out = y.to_vec();
+    for i in 0..y.len() {
+        if w[i] > 0.0 {
+            continue;
+        }
+        let k = kept.partition_point(|&j| j < i);
+        out[i] = match (k.checked_sub(1).map(|a| kept[a]), kept.get(k)) {
+            (Some(a), Some(&b)) => y[a] + (y[b] - y[a]) * (i - a) as f64 / (b - a) as f64,
+            (Some(a), None) => y[a],
+            (None, Some(&b)) => y[b],
+            (None, None) => y[i],
+        };
+    }
+    out
 }
 
 /// Seconds of warm-up wanted before an oscillation record (whole periods, at least one).
@@ -242,6 +308,8 @@ fn warm_up(s: &Series) -> Option<(Box<Series>, usize)> {
     e.alpha_dot_rad_s = smooth(&s.alpha_dot_rad_s);
     e.q_hat = smooth(&s.q_hat);
     e.y = smooth(&s.y);
+    // the warm-up is simulated through, never fitted or scored
+    e.w = std::iter::repeat_n(0.0, m).chain(s.w.iter().copied()).collect();
     e.airspeed_m_s = linear(&s.airspeed_m_s);
     e.c_over_v_s = linear(&s.c_over_v_s);
     e.controls_rad = s
@@ -343,16 +411,7 @@ pub fn central_diff(t: &[f64], x: &[f64]) -> Vec<f64> {
 /// variance s^2, y[i+1] - 2 y[i] + y[i-1] has variance 6 s^2. The median absolute value is
 /// used (MAD / 0.6745) so that the steep parts of a loop do not inflate the estimate much.
 pub fn noise_estimate(y: &[f64]) -> f64 {
-    if y.len() < 5 {
-        return f64::NAN;
-    }
-    let mut d: Vec<f64> = y
-        .windows(3)
-        .map(|w| (w[2] - 2.0 * w[1] + w[0]).abs())
-        .collect();
-    d.sort_by(f64::total_cmp);
-    let med = d[d.len() / 2];
-    med / 0.6745 / 6f64.sqrt()
+    crate::faults::noise_sd(y)
 }
 
 fn measure_motion(

@@ -75,12 +75,7 @@ impl Data<'_> {
         runs.par_iter()
             .map(|&i| {
                 let s = &self.series[i];
-                let p = predict(st, theta, s);
-                s.y.iter()
-                    .zip(&p)
-                    .map(|(a, b)| (a - b) * (a - b))
-                    .sum::<f64>()
-                    / s.len() as f64
+                s.mse(&predict(st, theta, s))
             })
             .collect()
     }
@@ -196,7 +191,7 @@ impl Data<'_> {
                 let def = default_initial_branch(a0, up, down);
                 let pred = predict(st, theta, s);
                 let (mut sse_cur, mut sse_flip) = (0.0, 0.0);
-                for i in 0..s.len() {
+                for i in (0..s.len()).filter(|&i| s.w[i] > 0.0) {
                     let r = s.y[i] - pred[i];
                     sse_cur += r * r;
                     sse_flip += (r - d[i]) * (r - d[i]);
@@ -254,7 +249,7 @@ impl Data<'_> {
     /// Scores given linear unknowns.
     pub fn score_with(&self, st: Structure, theta: Vec<f64>, train_mse: f64) -> Scored {
         let val_mse = self.run_mse(&st, &theta, &self.val);
-        let rmse_validation = (val_mse.iter().sum::<f64>() / val_mse.len().max(1) as f64).sqrt();
+        let rmse_validation = held_out_rmse(self.series, &self.val, &val_mse);
         Scored {
             structure: st,
             theta,
@@ -277,6 +272,17 @@ impl Data<'_> {
             .filter(|v| v.is_finite())
             .unwrap_or(f64::INFINITY)
     }
+}
+
+/// The held-out RMSE: the root of the mean over runs of each run's MSE, each run weighing its
+/// `run_w` (1 but for a record flagged as noisy by the data screening).
+pub fn held_out_rmse(series: &[Series], runs: &[usize], mse: &[f64]) -> f64 {
+    let (mut num, mut den) = (0.0, 0.0);
+    for (&i, m) in runs.iter().zip(mse) {
+        num += series[i].run_w * m;
+        den += series[i].run_w;
+    }
+    (num / den.max(f64::MIN_POSITIVE)).sqrt()
 }
 
 /// Alternations of linear solve and initial-branch estimation in [`Data::fit`].

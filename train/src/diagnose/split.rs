@@ -25,18 +25,21 @@ pub fn categorical_keys(series: &[Series]) -> Vec<String> {
     let mut keys: Vec<&String> = series.iter().flat_map(|s| s.conditions.keys()).collect();
     keys.sort();
     keys.dedup();
+    // A missing value is not a level: levels are counted among the runs that carry the key,
+    // and a key whose value differs on every such run identifies runs.
     keys.into_iter()
         .filter(|k| {
             let mut levels: Vec<String> = series
                 .iter()
-                .map(|s| s.conditions.get(*k).map(level_name).unwrap_or_default())
+                .filter_map(|s| s.conditions.get(*k).map(level_name))
                 .collect();
+            let carriers = levels.len();
             levels.sort();
             levels.dedup();
             let is_text = series
                 .iter()
                 .any(|s| matches!(s.conditions.get(*k), Some(ConditionValue::Text(_))));
-            levels.len() >= 2 && levels.len() < series.len() && (is_text || levels.len() <= 4)
+            levels.len() >= 2 && levels.len() < carriers && (is_text || levels.len() <= 4)
         })
         .cloned()
         .collect()

@@ -1341,12 +1341,15 @@ pub fn fit_linear_with(
         .map(|&ri| {
             let s = &series[ri];
             let d = st.design(s);
-            let w = 1.0 / d.n as f64;
             let mut ne = Normal::new(p);
             let mut nz = Vec::new();
             let mut sa = vec![0.0; p];
             let mut sb = 0.0;
             for i in 0..d.n {
+                let w = s.fit_weight(i);
+                if w == 0.0 {
+                    continue;
+                }
                 let b = s.y[i] - d.fixed[i];
                 match d.row(i) {
                     (Some(ix), v) => {
@@ -1434,15 +1437,15 @@ pub fn residual_vector_with(
         .map(|&ri| {
             let s = &series[ri];
             let pr = predict(st, theta, s);
-            let w = (1.0 / s.len() as f64).sqrt();
-            let mean = if run_offsets {
-                s.y.iter().zip(&pr).map(|(y, p)| y - p).sum::<f64>() / s.len().max(1) as f64
+            // the run's weighted mean residual (its optimal offset)
+            let wsum: f64 = s.w.iter().sum();
+            let mean = if run_offsets && wsum > 0.0 {
+                (0..s.len()).map(|i| s.w[i] * (s.y[i] - pr[i])).sum::<f64>() / wsum
             } else {
                 0.0
             };
-            s.y.iter()
-                .zip(&pr)
-                .map(|(y, p)| w * (y - p - mean))
+            (0..s.len())
+                .map(|i| s.fit_weight(i).sqrt() * (s.y[i] - pr[i] - mean))
                 .collect()
         })
         .collect();

@@ -1,0 +1,382 @@
+//! Faults that show against a run's own level or against other runs: a noisy record, a
+//! drifting zero, a zero offset.
+//!
+//! **Noise.** Each dynamic run's white-noise sd (from second differences, [`super::noise_sd`])
+//! is compared with the other runs of its kind of experiment (kind x amplitude class, as the
+//! tunnel's noise is set per experiment): a run whose log noise sd is an outlier by the
+//! modified z-score (Iglewicz and Hoaglin: 0.6745 (x - median) / MAD > [`NOISE_Z`]) among
+//! [`MIN_GROUP`] or more runs is flagged and weighs (median sd / its sd)^2 in fits.
+//!
+//! **Drift.** An oscillation with [`MIN_DRIFT_CYCLES`] whole cycles or more after its first:
+//! the mean of each cycle, fitted by a straight line in time; a slope beyond [`DRIFT_T`]
+//! standard errors (from the cycle means' own scatter about the line) whose change over the
+//! run exceeds the noise sd is a drift, removed as a zero that grows from the run's start.
+//!
+//! **Offset.** Oscillations of one motion (mean within [`SAME_MEAN_DEG`], amplitude within
+//! [`SAME_AMPLITUDE`]) and one set of conditions form a group; the cycle mean of a run whose
+//! dynamics are the same differs from the others' by noise, and through frequency smoothly.
+//! Each run's cycle mean is predicted from the others' by a straight line in reduced frequency
+//! (leave one out; a group of [`MIN_GROUP`] or more); a run whose cycle mean departs from its
+//! prediction by more than [`OFFSET_Z`] robust sd of the group's departures has a zero offset,
+//! which is removed.
+
+use super::{median, weights_mut, Fault, FaultKind};
+use crate::campaign::{Campaign, ConditionValue, Run, RunKind};
+use nalgebra::{DMatrix, DVector};
+
+/// Modified z-score beyond which a run's noise is an outlier of its kind.
+pub const NOISE_Z: f64 = 3.5;
+/// Fewest runs of one kind (noise) or one motion (offset) to compare against.
+pub const MIN_GROUP: usize = 5;
+/// Whole cycles after the first that a drift test needs.
+pub const MIN_DRIFT_CYCLES: usize = 4;
+/// Standard errors of the slope that make a drift.
+pub const DRIFT_T: f64 = 6.0;
+/// Robust sd of the leave-one-out departures that make an offset.
+pub const OFFSET_Z: f64 = 6.0;
+/// Mean angles within this are one motion (deg).
+pub const SAME_MEAN_DEG: f64 = 1.0;
+/// Amplitudes within this fraction are one motion.
+pub const SAME_AMPLITUDE: f64 = 0.1;
+/// Harmonics of the motion fitted beside a cycle mean.
+const HARMONICS: usize = 3;
+
+/// Screens column `col` of every run of `c` for noise, drift and offset.
+pub fn screen_levels(c: &mut Campaign, col: &str, faults: &mut Vec<Fault>) {
+    noise(c, col, faults);
+    for r in c.runs.iter_mut() {
+        drift(r, col, faults);
+    }
+    offset(c, col, faults);
+}
+
+fn is_small(r: &Run) -> bool {
+    let (lo, hi) = r
+        .data
+        .alpha_deg
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+            (a.min(*v), b.max(*v))
+        });
+    0.5 * (hi - lo) <= 3.5
+}
+
+fn kept(r: &Run, col: &str) -> Vec<f64> {
+    let y = &r.data.coefficients[col];
+    match r.data.weights.get(col) {
+        Some(w) => y
+            .iter()
+            .zip(&w.sample)
+            .filter(|(_, w)| **w > 0.0)
+            .map(|(y, _)| *y)
+            .collect(),
+        None => y.clone(),
+    }
+}
+
+fn noise(c: &mut Campaign, col: &str, faults: &mut Vec<Fault>) {
+    let mut groups: std::collections::BTreeMap<(RunKind, bool), Vec<(usize, f64)>> =
+        Default::default();
+    for (i, r) in c.runs.iter().enumerate() {
+        if r.kind == RunKind::Static || !r.data.coefficients.contains_key(col) {
+            continue;
+        }
+        let sd = super::noise_sd(&kept(r, col));
+        if sd.is_finite() && sd > 0.0 {
+            groups.entry((r.kind, is_small(r))).or_default().push((i, sd));
+        }
+    }
+    for members in groups.values() {
+        if members.len() < MIN_GROUP {
+            continue;
+        }
+        let logs: Vec<f64> = members.iter().map(|m| m.1.ln()).collect();
+        let med = median(&mut logs.clone());
+        let mut dev: Vec<f64> = logs.iter().map(|l| (l - med).abs()).collect();
+        let mad = median(&mut dev);
+        if !(mad > 0.0) {
+            continue;
+        }
+        for (&(i, sd), l) in members.iter().zip(&logs) {
+            let z = 0.6745 * (l - med) / mad;
+            if z > NOISE_Z {
+                let typical = med.exp();
+                let w = (typical / sd).powi(2);
+                let r = &mut c.runs[i];
+                weights_mut(&mut r.data, col).run *= w;
+                faults.push(Fault {
+                    run: r.id.clone(),
+                    kind: FaultKind::Noise,
+                    column: Some(col.to_string()),
+                    where_: format!(
+                        "the whole run: {col} noise sd {sd:.4}, {:.1} x the {:.4} of its kind of experiment",
+                        sd / typical,
+                        typical
+                    ),
+                    action: format!("kept, weighed {w:.3} in fits (inverse noise variance)"),
+                    span: (0.0, r.data.len().saturating_sub(1) as f64),
+                    size: sd,
+                    trace: super::trace(&super::abscissa(r), &r.data.coefficients[col], 0, 0, 120),
+                });
+            }
+        }
+    }
+}
+
+/// Least squares of y on the columns of `a` (None when singular).
+fn lsq(a: &DMatrix<f64>, y: &DVector<f64>) -> Option<DVector<f64>> {
+    let ata = a.transpose() * a;
+    let aty = a.transpose() * y;
+    ata.cholesky().map(|ch| ch.solve(&aty))
+}
+
+/// The cycle mean of an oscillation: the constant of y = c0 + harmonics of the nominal or
+/// measured frequency, fitted over the kept samples of whole cycles.
+fn cycle_mean(r: &Run, col: &str, f: f64) -> Option<f64> {
+    let t = r.data.t_s.as_ref()?;
+    let y = &r.data.coefficients[col];
+    let w = r.data.weights.get(col);
+    let period = 1.0 / f;
+    let whole = ((t[t.len() - 1] - t[0]) / period + 0.02).floor();
+    if whole < 1.0 {
+        return None;
+    }
+    let end = t[0] + whole * period;
+    let idx: Vec<usize> = (0..t.len())
+        .filter(|&i| t[i] < end - 0.25 * (t[1] - t[0]))
+        .filter(|&i| w.is_none_or(|w| w.sample[i] > 0.0))
+        .collect();
+    let p = 1 + 2 * HARMONICS;
+    if idx.len() < 2 * p {
+        return None;
+    }
+    let om = 2.0 * std::f64::consts::PI * f;
+    let a = DMatrix::from_fn(idx.len(), p, |row, col| {
+        let tt = t[idx[row]];
+        match col {
+            0 => 1.0,
+            k => {
+                let h = k.div_ceil(2) as f64;
+                if k % 2 == 1 {
+                    (h * om * tt).sin()
+                } else {
+                    (h * om * tt).cos()
+                }
+            }
+        }
+    });
+    let yv = DVector::from_iterator(idx.len(), idx.iter().map(|&i| y[i]));
+    lsq(&a, &yv).map(|b| b[0])
+}
+
+fn frequency(r: &Run) -> Option<f64> {
+    r.frequency_hz.filter(|f| *f > 0.0)
+}
+
+fn drift(r: &mut Run, col: &str, faults: &mut Vec<Fault>) {
+    if r.kind != RunKind::Oscillation || !r.data.coefficients.contains_key(col) {
+        return;
+    }
+    let (Some(f), Some(t)) = (frequency(r), r.data.t_s.clone()) else {
+        return;
+    };
+    let period = 1.0 / f;
+    let cycles = ((t[t.len() - 1] - t[0]) / period + 0.02).floor() as usize;
+    if cycles < MIN_DRIFT_CYCLES + 1 {
+        return;
+    }
+    let y = r.data.coefficients[col].clone();
+    let w = r.data.weights.get(col).map(|w| w.sample.clone());
+    // cycle means after the first (a run started from rest settles in its first cycle)
+    let mut pts: Vec<(f64, f64)> = Vec::new();
+    for k in 1..cycles {
+        let (a, b) = (t[0] + k as f64 * period, t[0] + (k + 1) as f64 * period);
+        let v: Vec<f64> = (0..t.len())
+            .filter(|&i| t[i] >= a && t[i] < b && w.as_ref().is_none_or(|w| w[i] > 0.0))
+            .map(|i| y[i])
+            .collect();
+        if v.len() >= 4 {
+            pts.push((0.5 * (a + b), v.iter().sum::<f64>() / v.len() as f64));
+        }
+    }
+    let m = pts.len();
+    if m < MIN_DRIFT_CYCLES {
+        return;
+    }
+    let tm = pts.iter().map(|p| p.0).sum::<f64>() / m as f64;
+    let ym = pts.iter().map(|p| p.1).sum::<f64>() / m as f64;
+    let sxx: f64 = pts.iter().map(|p| (p.0 - tm).powi(2)).sum();
+    let slope = pts.iter().map(|p| (p.0 - tm) * (p.1 - ym)).sum::<f64>() / sxx;
+    let rss: f64 = pts
+        .iter()
+        .map(|p| (p.1 - ym - slope * (p.0 - tm)).powi(2))
+        .sum();
+    // the cycle means' scatter about the line, floored by what the noise alone gives them
+    let sd = super::noise_sd(&y);
+    let per_cycle = (t.len() as f64 / cycles as f64).max(1.0);
+    let s2 = (rss / (m - 2) as f64).max(sd * sd / per_cycle);
+    let se = (s2 / sxx).sqrt();
+    let span = t[t.len() - 1] - t[0];
+    let change = slope * span;
+    if (slope / se).abs() > DRIFT_T && change.abs() > sd {
+        let n = t.len();
+        let tr = super::trace(&t, &y, 0, n - 1, 0);
+        let t0 = t[0];
+        let yv = r.data.coefficients.get_mut(col).expect("column");
+        for (v, tt) in yv.iter_mut().zip(&t) {
+            *v -= slope * (tt - t0);
+        }
+        faults.push(Fault {
+            run: r.id.clone(),
+            kind: FaultKind::Drift,
+            column: Some(col.to_string()),
+            where_: format!(
+                "t {:.3}-{:.3} s: the zero of {col} drifts by {change:+.4} ({:.0} standard errors)",
+                t[0],
+                t[t.len() - 1],
+                (slope / se).abs()
+            ),
+            action: format!("the trend ({:+.5} per s from the run's start) removed", slope),
+            span: (t[0], t[t.len() - 1]),
+            size: change,
+            trace: tr,
+        });
+    }
+}
+
+/// Conditions that identify runs rather than describe them: a key whose value differs on
+/// every run that carries it.
+pub fn identifier_keys(c: &Campaign) -> Vec<String> {
+    let mut keys: Vec<&String> = c.runs.iter().flat_map(|r| r.conditions.keys()).collect();
+    keys.sort();
+    keys.dedup();
+    keys.into_iter()
+        .filter(|k| {
+            let mut vals: Vec<String> = c
+                .runs
+                .iter()
+                .filter_map(|r| r.conditions.get(*k))
+                .map(|v| match v {
+                    ConditionValue::Text(s) => s.clone(),
+                    ConditionValue::Number(x) => format!("{x}"),
+                })
+                .collect();
+            let n = vals.len();
+            vals.sort();
+            vals.dedup();
+            n >= 2 && vals.len() == n
+        })
+        .cloned()
+        .collect()
+}
+
+fn offset(c: &mut Campaign, col: &str, faults: &mut Vec<Fault>) {
+    let ids = identifier_keys(c);
+    // Conditions that describe the flow (not identifiers, not a value per run of a
+    // continuous measurement such as a Reynolds number that scatters with the tunnel speed):
+    // runs agree on a key when both carry it with the same value, or neither does.
+    let same_conditions = |a: &Run, b: &Run| {
+        let keys = a.conditions.keys().chain(b.conditions.keys());
+        keys.filter(|k| !ids.contains(k)).all(|k| {
+            match (a.conditions.get(k), b.conditions.get(k)) {
+                (Some(ConditionValue::Number(x)), Some(ConditionValue::Number(y))) => {
+                    (x - y).abs() <= 0.05 * x.abs().max(y.abs())
+                }
+                (x, y) => x == y,
+            }
+        })
+    };
+    let motion = |r: &Run| -> Option<(f64, f64, f64, f64)> {
+        if r.kind != RunKind::Oscillation || !r.data.coefficients.contains_key(col) {
+            return None;
+        }
+        let f = frequency(r)?;
+        let a = &r.data.alpha_deg;
+        let mean = a.iter().sum::<f64>() / a.len() as f64;
+        let (lo, hi) = a
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(x, y), v| {
+                (x.min(*v), y.max(*v))
+            });
+        let v = r.data.airspeed_m_s.iter().sum::<f64>() / a.len() as f64;
+        let k = std::f64::consts::PI * f * c.reference_length_m / v;
+        let c0 = cycle_mean(r, col, f)?;
+        Some((mean, 0.5 * (hi - lo), k, c0))
+    };
+    let m: Vec<Option<(f64, f64, f64, f64)>> = c.runs.iter().map(motion).collect();
+    let mut found: Vec<(usize, f64, f64)> = Vec::new();
+    for i in 0..c.runs.len() {
+        let Some((mi, ai, _, _)) = m[i] else { continue };
+        let group: Vec<usize> = (0..c.runs.len())
+            .filter(|&j| {
+                m[j].is_some_and(|(mj, aj, _, _)| {
+                    (mj - mi).abs() <= SAME_MEAN_DEG
+                        && (aj - ai).abs() <= SAME_AMPLITUDE * ai.max(aj)
+                        && same_conditions(&c.runs[i], &c.runs[j])
+                })
+            })
+            .collect();
+        if group.len() < MIN_GROUP {
+            continue;
+        }
+        let departures: Vec<(usize, f64)> = group
+            .iter()
+            .filter_map(|&j| loo_departure(&m, &group, j).map(|d| (j, d)))
+            .collect();
+        let Some(&(_, di)) = departures.iter().find(|x| x.0 == i) else {
+            continue;
+        };
+        let others: Vec<f64> = departures
+            .iter()
+            .filter(|x| x.0 != i)
+            .map(|x| x.1)
+            .collect();
+        let s = super::robust_sd(&others);
+        let sd = super::noise_sd(&kept(&c.runs[i], col));
+        let s = s.max(sd / (c.runs[i].data.len() as f64).sqrt());
+        if s > 0.0 && di.abs() > OFFSET_Z * s {
+            found.push((i, di, di.abs() / s));
+        }
+    }
+    for (i, d, z) in found {
+        let r = &mut c.runs[i];
+        let n = r.data.len();
+        let tr = super::trace(&super::abscissa(r), &r.data.coefficients[col], 0, n - 1, 0);
+        for v in r.data.coefficients.get_mut(col).expect("column").iter_mut() {
+            *v -= d;
+        }
+        faults.push(Fault {
+            run: r.id.clone(),
+            kind: FaultKind::Offset,
+            column: Some(col.to_string()),
+            where_: format!(
+                "the whole run: its {col} cycle mean {d:+.4} off the runs of the same motion and condition ({z:.0} robust sd)"
+            ),
+            action: format!("the offset ({d:+.4}) removed"),
+            span: (0.0, r.data.len().saturating_sub(1) as f64),
+            size: d,
+            trace: tr,
+        });
+    }
+}
+
+/// Cycle mean of run `j` minus its prediction from the other runs of `group` (a straight
+/// line in reduced frequency; their mean when the frequencies do not spread).
+fn loo_departure(m: &[Option<(f64, f64, f64, f64)>], group: &[usize], j: usize) -> Option<f64> {
+    let (_, _, kj, cj) = m[j]?;
+    let pts: Vec<(f64, f64)> = group
+        .iter()
+        .filter(|&&g| g != j)
+        .filter_map(|&g| m[g].map(|x| (x.2, x.3)))
+        .collect();
+    let n = pts.len() as f64;
+    let km = pts.iter().map(|p| p.0).sum::<f64>() / n;
+    let cm = pts.iter().map(|p| p.1).sum::<f64>() / n;
+    let sxx: f64 = pts.iter().map(|p| (p.0 - km).powi(2)).sum();
+    let slope = if sxx > 1e-12 * km * km {
+        pts.iter().map(|p| (p.0 - km) * (p.1 - cm)).sum::<f64>() / sxx
+    } else {
+        0.0
+    };
+    Some(cj - cm - slope * (kj - km))
+}
