@@ -315,7 +315,6 @@ pub fn compare_md(c: &Campaign, r: &Comparison) -> String {
 /// Runs `hialpha compare`.
 pub fn run(args: Args) -> anyhow::Result<()> {
     let c = read_campaign(&args.campaign)?;
-    let runs = select::select(&c, &args.select)?;
     let coefficient = match args.coefficient {
         Some(k) => k,
         None => c
@@ -325,6 +324,10 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             .unwrap_or(&c.coefficients[0])
             .clone(),
     };
+    let screened =
+        crate::faults::screen_for_tool(&c, std::slice::from_ref(&coefficient), "compare");
+    let c = screened.campaign;
+    let runs = select::select(&c, &args.select)?;
     let val: Vec<usize> = if args.validation.is_empty() {
         default_split(&c, &runs, args.seed)
     } else {
@@ -349,6 +352,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         serde_json::to_string_pretty(&compare_json(&r))?.as_bytes(),
     )?;
     crate::emit::write_atomic(&args.out.join("compare.md"), compare_md(&c, &r).as_bytes())?;
+    crate::faults::write_faults_json(&args.out, &screened.faults)?;
     for (id, curves) in r.curves.iter().take(6) {
         let svg = plot::loops_svg(id, &r.coefficient, curves)?;
         crate::emit::write_atomic(&args.out.join(format!("loop_{id}.svg")), svg.as_bytes())?;

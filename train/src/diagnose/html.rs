@@ -308,6 +308,81 @@ fn push_plot(h: &mut String, r: Result<String, Box<dyn std::error::Error>>) {
     }
 }
 
+/// Most fault plots drawn; the table lists every fault.
+const MAX_FAULT_PLOTS: usize = 24;
+
+/// The data faults first: what is wrong with the data, where, what was done, and a plot of
+/// each flagged stretch as measured.
+fn faults_section(h: &mut String, d: &Diagnosis) {
+    h.push_str("<h2>Data faults</h2>");
+    if d.data_faults.is_empty() {
+        h.push_str("<p>None: no spike, offset, drift, clipping, gap, repeated run or excess noise was found.</p>");
+        return;
+    }
+    h.push_str("<table><tr><th>run</th><th>kind</th><th>where</th><th>action</th></tr>");
+    for f in &d.data_faults {
+        let _ = write!(
+            h,
+            "<tr><td>{}</td><td>{}</td><td style=\"text-align:left\">{}</td><td style=\"text-align:left\">{}</td></tr>",
+            esc(&f.run),
+            f.kind.as_str(),
+            esc(&f.where_),
+            esc(&f.action)
+        );
+    }
+    h.push_str("</table><p class=\"small\">Each flagged stretch as measured: red marks the samples flagged (for a gap: alpha on each side of it).</p>");
+    for f in d
+        .data_faults
+        .iter()
+        .filter(|f| !f.trace.is_empty())
+        .take(MAX_FAULT_PLOTS)
+    {
+        push_plot(h, fault_svg(f, &d.coefficient));
+    }
+}
+
+fn fault_svg(
+    f: &crate::faults::Fault,
+    coefficient: &str,
+) -> Result<String, Box<dyn std::error::Error>> {
+    let mut out = String::new();
+    {
+        let root = SVGBackend::with_string(&mut out, (360, 240)).into_drawing_area();
+        root.fill(&WHITE)?;
+        let (x0, x1) = bounds(f.trace.iter().map(|p| p.0));
+        let (y0, y1) = bounds(f.trace.iter().map(|p| p.1));
+        let pad = 0.05 * (y1 - y0).max(1e-9);
+        let ylabel = if f.kind == crate::faults::FaultKind::Gap {
+            "alpha (deg)".to_string()
+        } else {
+            f.column.clone().unwrap_or_else(|| coefficient.to_string())
+        };
+        let mut ch = ChartBuilder::on(&root)
+            .caption(format!("{}: {}", f.run, f.kind.as_str()), ("sans-serif", 13))
+            .margin(6)
+            .x_label_area_size(30)
+            .y_label_area_size(50)
+            .build_cartesian_2d(x0..x1.max(x0 + 1e-9), (y0 - pad)..(y1 + pad))?;
+        ch.configure_mesh()
+            .x_desc("t (s) or row")
+            .y_desc(ylabel)
+            .light_line_style(WHITE.mix(0.0))
+            .draw()?;
+        ch.draw_series(LineSeries::new(
+            f.trace.iter().map(|p| (p.0, p.1)),
+            MEASURED.mix(0.6).stroke_width(1),
+        ))?;
+        ch.draw_series(
+            f.trace
+                .iter()
+                .filter(|p| p.2)
+                .map(|p| Circle::new((p.0, p.1), 3, BASE.filled())),
+        )?;
+        root.present()?;
+    }
+    Ok(out)
+}
+
 /// The HTML page.
 pub fn html_report(d: &Diagnosis) -> String {
     let mut h = String::new();
@@ -330,6 +405,7 @@ figure{{display:inline-block;margin:6px}} .finding{{border:1px solid #ddd;paddin
         esc(&d.coefficient)
     );
     let _ = write!(h, "<p class=\"headline\">{}</p>", esc(&headline(d)));
+    faults_section(&mut h, d);
     let _ = write!(
         h,
         "<table><tr><th>model</th><th>held-out RMSE</th></tr><tr><td>quasi-steady baseline</td><td>{:.4}</td></tr>",

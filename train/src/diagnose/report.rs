@@ -78,6 +78,7 @@ pub fn json_report(d: &Diagnosis) -> Value {
             "rmse_validation": round(d.final_scored.rmse_validation),
         },
         "unexplained": d.unexplained,
+        "data_faults": crate::faults::to_json(&d.data_faults),
         "residual": {
             "description": d.residual_description,
             "noise_rms_validation": round(d.noise_rms_validation),
@@ -105,6 +106,11 @@ pub fn markdown_report(d: &Diagnosis) -> String {
     let b = d.baseline_scored.rmse_validation;
     let _ = writeln!(m, "# Diagnosis of {} ({})\n", d.campaign, d.coefficient);
     let _ = writeln!(m, "{}\n", headline(d));
+    let _ = writeln!(
+        m,
+        "## Data faults\n\n{}",
+        crate::faults::markdown_table(&d.data_faults)
+    );
     let _ = writeln!(m, "## Baseline\n");
     let _ = writeln!(
         m,
@@ -225,8 +231,18 @@ pub fn markdown_report(d: &Diagnosis) -> String {
     m
 }
 
-/// One sentence: what the diagnosis concluded.
+/// What the diagnosis concluded, in a sentence or two (the data faults first, when any).
 pub fn headline(d: &Diagnosis) -> String {
+    let faults = crate::faults::summary(&d.data_faults);
+    let conclusion = conclusion(d);
+    if faults.is_empty() {
+        conclusion
+    } else {
+        format!("{faults} {conclusion}")
+    }
+}
+
+fn conclusion(d: &Diagnosis) -> String {
     let b = d.baseline_scored.rmse_validation;
     let f = d.final_scored.rmse_validation;
     if d.findings.is_empty() && d.baseline.damping_points.is_empty() {

@@ -2,10 +2,10 @@
 //! drifting zero, a zero offset.
 //!
 //! **Noise.** Each dynamic run's white-noise sd (from second differences, [`super::noise_sd`])
-//! is compared with the other runs of its kind of experiment (kind x amplitude class, as the
-//! tunnel's noise is set per experiment): a run whose log noise sd is an outlier by the
+//! is compared with the other runs of its kind (oscillation, sweep, free): a run whose log
+//! noise sd is an outlier by the
 //! modified z-score (Iglewicz and Hoaglin: 0.6745 (x - median) / MAD > [`NOISE_Z`]) among
-//! [`MIN_GROUP`] or more runs is flagged and weighs (median sd / its sd)^2 in fits.
+//! [`MIN_GROUP`] or more runs, and at least [`NOISE_RATIO`] times their median, is flagged and weighs (median sd / its sd)^2 in fits.
 //!
 //! **Drift.** An oscillation with [`MIN_DRIFT_CYCLES`] whole cycles or more after its first:
 //! the mean of each cycle, fitted by a straight line in time; a slope beyond [`DRIFT_T`]
@@ -26,6 +26,11 @@ use nalgebra::{DMatrix, DVector};
 
 /// Modified z-score beyond which a run's noise is an outlier of its kind.
 pub const NOISE_Z: f64 = 3.5;
+/// And at least this many times its kind's median noise sd: a record with less than a ninth
+/// of the information per sample of its kind. Rigs set noise per experiment (a large-amplitude
+/// oscillation shakes the balance more than a small one: about 2.3 x in the project's tunnel),
+/// and such a spread within one kind of run is design, not fault.
+pub const NOISE_RATIO: f64 = 3.0;
 /// Fewest runs of one kind (noise) or one motion (offset) to compare against.
 pub const MIN_GROUP: usize = 5;
 /// Whole cycles after the first that a drift test needs.
@@ -50,17 +55,6 @@ pub fn screen_levels(c: &mut Campaign, col: &str, faults: &mut Vec<Fault>) {
     offset(c, col, faults);
 }
 
-fn is_small(r: &Run) -> bool {
-    let (lo, hi) = r
-        .data
-        .alpha_deg
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
-            (a.min(*v), b.max(*v))
-        });
-    0.5 * (hi - lo) <= 3.5
-}
-
 fn kept(r: &Run, col: &str) -> Vec<f64> {
     let y = &r.data.coefficients[col];
     match r.data.weights.get(col) {
@@ -75,15 +69,14 @@ fn kept(r: &Run, col: &str) -> Vec<f64> {
 }
 
 fn noise(c: &mut Campaign, col: &str, faults: &mut Vec<Fault>) {
-    let mut groups: std::collections::BTreeMap<(RunKind, bool), Vec<(usize, f64)>> =
-        Default::default();
+    let mut groups: std::collections::BTreeMap<RunKind, Vec<(usize, f64)>> = Default::default();
     for (i, r) in c.runs.iter().enumerate() {
         if r.kind == RunKind::Static || !r.data.coefficients.contains_key(col) {
             continue;
         }
         let sd = super::noise_sd(&kept(r, col));
         if sd.is_finite() && sd > 0.0 {
-            groups.entry((r.kind, is_small(r))).or_default().push((i, sd));
+            groups.entry(r.kind).or_default().push((i, sd));
         }
     }
     for members in groups.values() {
@@ -99,7 +92,7 @@ fn noise(c: &mut Campaign, col: &str, faults: &mut Vec<Fault>) {
         }
         for (&(i, sd), l) in members.iter().zip(&logs) {
             let z = 0.6745 * (l - med) / mad;
-            if z > NOISE_Z {
+            if z > NOISE_Z && l - med >= NOISE_RATIO.ln() {
                 let typical = med.exp();
                 let w = (typical / sd).powi(2);
                 let r = &mut c.runs[i];
@@ -109,7 +102,7 @@ fn noise(c: &mut Campaign, col: &str, faults: &mut Vec<Fault>) {
                     kind: FaultKind::Noise,
                     column: Some(col.to_string()),
                     where_: format!(
-                        "the whole run: {col} noise sd {sd:.4}, {:.1} x the {:.4} of its kind of experiment",
+                        "the whole run: {col} noise sd {sd:.4}, {:.1} x the {:.4} of its kind of run",
                         sd / typical,
                         typical
                     ),
@@ -301,7 +294,14 @@ fn offset(c: &mut Campaign, col: &str, faults: &mut Vec<Fault>) {
         let v = r.data.airspeed_m_s.iter().sum::<f64>() / a.len() as f64;
         let k = std::f64::consts::PI * f * c.reference_length_m / v;
         let c0 = cycle_mean(r, col, f)?;
-        Some((mean, 0.5 * (hi - lo), k, c0))
+        // the test plan's motion where it is given (a record of partial cycles biases the
+        // sample mean), else the record's
+        Some((
+            r.mean_deg.unwrap_or(mean),
+            r.amplitude_deg.unwrap_or(0.5 * (hi - lo)),
+            k,
+            c0,
+        ))
     };
     let m: Vec<Option<(f64, f64, f64, f64)>> = c.runs.iter().map(motion).collect();
     let mut found: Vec<(usize, f64, f64)> = Vec::new();

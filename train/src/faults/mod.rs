@@ -182,6 +182,76 @@ fn static_step_deg(c: &Campaign) -> f64 {
     }
 }
 
+/// One sentence on the faults for a headline ("" when there are none).
+pub fn summary(faults: &[Fault]) -> String {
+    if faults.is_empty() {
+        return String::new();
+    }
+    let mut counts: std::collections::BTreeMap<FaultKind, usize> = Default::default();
+    for f in faults {
+        *counts.entry(f.kind).or_default() += 1;
+    }
+    let parts: Vec<String> = counts
+        .iter()
+        .map(|(k, n)| format!("{n} {}", k.as_str().replace('_', " ")))
+        .collect();
+    let runs: std::collections::BTreeSet<&str> = faults.iter().map(|f| f.run.as_str()).collect();
+    format!(
+        "The data screening found {} fault{} in {} run{} ({}), each handled before any fit.",
+        faults.len(),
+        if faults.len() == 1 { "" } else { "s" },
+        runs.len(),
+        if runs.len() == 1 { "" } else { "s" },
+        parts.join(", ")
+    )
+}
+
+/// The faults as a Markdown table (a line saying there are none when empty).
+pub fn markdown_table(faults: &[Fault]) -> String {
+    if faults.is_empty() {
+        return "None: no spike, offset, drift, clipping, gap, repeated run or excess noise was found.\n".into();
+    }
+    let mut m = String::from("| run | kind | where | action |\n|---|---|---|---|\n");
+    for f in faults {
+        m.push_str(&format!(
+            "| {} | {} | {} | {} |\n",
+            f.run,
+            f.kind.as_str(),
+            f.where_,
+            f.action
+        ));
+    }
+    m
+}
+
+/// Screens a campaign for a tool that fits every sample ([`Handling::Replace`]), prints each
+/// fault to stderr under the tool's name, and returns the campaign as the tool should see it
+/// with the faults (for `faults.json` beside the tool's outputs).
+pub fn screen_for_tool(c: &Campaign, columns: &[String], tool: &str) -> Screened {
+    let s = screen(c, columns, Handling::Replace);
+    for f in &s.faults {
+        eprintln!(
+            "hialpha {tool}: data fault: run {} {}: {}: {}",
+            f.run,
+            f.kind.as_str(),
+            f.where_,
+            f.action
+        );
+    }
+    s
+}
+
+/// Writes `faults.json` (`{"format": "faults/1", "data_faults": [...]}`) into `dir`.
+pub fn write_faults_json(dir: &std::path::Path, faults: &[Fault]) -> anyhow::Result<()> {
+    let j = serde_json::json!({ "format": "faults/1", "data_faults": to_json(faults) });
+    crate::emit::write_atomic(&dir.join("faults.json"), serde_json::to_string_pretty(&j)?.as_bytes())
+}
+
+/// The faults as JSON entries (`data_faults` of diagnosis/1, and `faults.json`).
+pub fn to_json(faults: &[Fault]) -> serde_json::Value {
+    serde_json::Value::Array(faults.iter().map(Fault::to_json).collect())
+}
+
 /// The weights of `col` in run data `d`, created (all 1) when absent.
 pub(crate) fn weights_mut<'a>(
     d: &'a mut crate::campaign::RunData,

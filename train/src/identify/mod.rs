@@ -579,8 +579,10 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         bail!("--out DIR is required");
     }
     let c = read_campaign(&args.campaign)?;
-    let runs = select::select(&c, &args.select)?;
     let coefficients = coefficients_for(&c, &args.coefficients)?;
+    let screened = crate::faults::screen_for_tool(&c, &coefficients, "identify");
+    let c = screened.campaign;
+    let runs = select::select(&c, &args.select)?;
     let mcoef: Vec<&String> = coefficients
         .iter()
         .filter(|k| !["cl", "cd", "cm"].contains(&k.as_str()))
@@ -607,6 +609,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 "hialpha identify: model.rs not written: the core's model set has cl, cd, cm only"
             ),
         }
+        crate::faults::write_faults_json(out, &screened.faults)?;
         eprintln!("hialpha identify: {} -> {}", args.model, out.display());
     }
     if let Some(p) = &args.emit_default {
