@@ -15,10 +15,9 @@
 //! **Offset.** Oscillations of one motion (mean within [`SAME_MEAN_DEG`], amplitude within
 //! [`SAME_AMPLITUDE`]) and one set of conditions form a group; the cycle mean of a run whose
 //! dynamics are the same differs from the others' by noise, and through frequency smoothly.
-//! Each run's cycle mean is predicted from the others' by a straight line in reduced frequency
-//! (leave one out; a group of [`MIN_GROUP`] or more); a run whose cycle mean departs from its
-//! prediction by more than [`OFFSET_Z`] robust sd of the group's departures has a zero offset,
-//! which is removed.
+//! The cycle means of a group of [`MIN_GROUP`] or more runs are fitted by a straight line in
+//! reduced frequency, robustly (Theil-Sen); a run whose cycle mean departs from it by more than
+//! [`OFFSET_Z`] robust sd of the group's departures has a zero offset, which is removed.
 
 use super::{median, weights_mut, Fault, FaultKind};
 use crate::campaign::{Campaign, ConditionValue, Run, RunKind};
@@ -319,19 +318,14 @@ fn offset(c: &mut Campaign, col: &str, faults: &mut Vec<Fault>) {
         if group.len() < MIN_GROUP {
             continue;
         }
-        let departures: Vec<(usize, f64)> = group
-            .iter()
-            .filter_map(|&j| loo_departure(&m, &group, j).map(|d| (j, d)))
-            .collect();
+        let Some(departures) = robust_departures(&m, &group) else {
+            continue;
+        };
         let Some(&(_, di)) = departures.iter().find(|x| x.0 == i) else {
             continue;
         };
-        let others: Vec<f64> = departures
-            .iter()
-            .filter(|x| x.0 != i)
-            .map(|x| x.1)
-            .collect();
-        let s = super::robust_sd(&others);
+        let all: Vec<f64> = departures.iter().map(|x| x.1).collect();
+        let s = super::robust_sd(&all);
         let sd = super::noise_sd(&kept(&c.runs[i], col));
         let s = s.max(sd / (c.runs[i].data.len() as f64).sqrt());
         if s > 0.0 && di.abs() > OFFSET_Z * s {
@@ -360,23 +354,33 @@ fn offset(c: &mut Campaign, col: &str, faults: &mut Vec<Fault>) {
     }
 }
 
-/// Cycle mean of run `j` minus its prediction from the other runs of `group` (a straight
-/// line in reduced frequency; their mean when the frequencies do not spread).
-fn loo_departure(m: &[Option<(f64, f64, f64, f64)>], group: &[usize], j: usize) -> Option<f64> {
-    let (_, _, kj, cj) = m[j]?;
-    let pts: Vec<(f64, f64)> = group
+/// The cycle means of the runs of `group` less a straight line in reduced frequency fitted
+/// robustly (Theil-Sen: the median of the pairwise slopes, the median intercept), so that one
+/// offset run, or its repeat beside it, does not move the line.
+fn robust_departures(
+    m: &[Option<(f64, f64, f64, f64)>],
+    group: &[usize],
+) -> Option<Vec<(usize, f64)>> {
+    let pts: Vec<(usize, f64, f64)> = group
         .iter()
-        .filter(|&&g| g != j)
-        .filter_map(|&g| m[g].map(|x| (x.2, x.3)))
+        .filter_map(|&g| m[g].map(|x| (g, x.2, x.3)))
         .collect();
-    let n = pts.len() as f64;
-    let km = pts.iter().map(|p| p.0).sum::<f64>() / n;
-    let cm = pts.iter().map(|p| p.1).sum::<f64>() / n;
-    let sxx: f64 = pts.iter().map(|p| (p.0 - km).powi(2)).sum();
-    let slope = if sxx > 1e-12 * km * km {
-        pts.iter().map(|p| (p.0 - km) * (p.1 - cm)).sum::<f64>() / sxx
-    } else {
+    let mut slopes = Vec::new();
+    for a in 0..pts.len() {
+        for b in a + 1..pts.len() {
+            let dk = pts[b].1 - pts[a].1;
+            if dk.abs() > 1e-9 * pts[a].1.abs().max(pts[b].1.abs()) {
+                slopes.push((pts[b].2 - pts[a].2) / dk);
+            }
+        }
+    }
+    let slope = if slopes.is_empty() {
         0.0
+    } else {
+        median(&mut slopes)
     };
-    Some(cj - cm - slope * (kj - km))
+    let mut icpt: Vec<f64> = pts.iter().map(|p| p.2 - slope * p.1).collect();
+    let b = median(&mut icpt);
+    b.is_finite()
+        .then(|| pts.iter().map(|p| (p.0, p.2 - b - slope * p.1)).collect())
 }

@@ -148,10 +148,11 @@ pub fn screen_run(
 }
 
 /// A one-sample excursion can only be the instrument's where it is shorter than any response
-/// of the flow: the sample interval below half the convective time c / V (attached-flow lift
-/// builds up over several c / V, Wagner; vortex shedding in separated flow has periods of a
-/// few c / V). Where the sampling is coarser, a flow event can fill one sample, and a lone
-/// sample tells nothing. Static points are steady averages: always open to the test (their
+/// of the flow: the sample interval below the convective time c / V. Attached-flow lift builds
+/// up over several c / V (Wagner); behind a stalled section vortices shed at a Strouhal number
+/// of about 0.2 on its projected height c sin(alpha) <= c, so their half-period is at least
+/// about 1.25 c / V. Where the sampling is coarser, a flow event can fill one sample (the
+/// unaveraged OSU S809 records in deep stall, at 1.2 c / V), and a lone sample tells nothing. Static points are steady averages: always open to the test (their
 /// stall points are told apart by [`recurs_at_angle`]).
 fn resolves_flow(r: &Run, chord_m: f64, i: usize) -> bool {
     let Some(t) = r.data.t_s.as_ref().filter(|_| r.kind != RunKind::Static) else {
@@ -159,7 +160,7 @@ fn resolves_flow(r: &Run, chord_m: f64, i: usize) -> bool {
     };
     let n = t.len();
     let dt = 0.5 * (t[(i + 1).min(n - 1)] - t[i.saturating_sub(1)]);
-    dt < 0.5 * chord_m / r.data.airspeed_m_s[i]
+    dt < chord_m / r.data.airspeed_m_s[i]
 }
 
 /// A deviation recurs where it is found again with its sign and at least this share of its
