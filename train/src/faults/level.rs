@@ -13,15 +13,15 @@
 //! run exceeds the noise sd is a drift, removed as a zero that grows from the run's start.
 //!
 //! **Offset.** Oscillations of one motion (mean within [`SAME_MEAN_DEG`], amplitude within
-//! [`SAME_AMPLITUDE`]) and one set of conditions form a group; the cycle mean of a run whose
-//! dynamics are the same differs from the others' by noise, and through frequency smoothly.
+//! [`SAME_AMPLITUDE`]) and one set of conditions ([`condition_keys`]) form a group; the cycle mean of a run whose
+//! dynamics are the same differs from the others' by noise, and through frequency smoothly;
+//! the level compared is the mean over the lower half of the swing ([`low_alpha_mean`]).
 //! The cycle means of a group of [`MIN_GROUP`] or more runs are fitted by a straight line in
 //! reduced frequency, robustly (Theil-Sen); a run whose cycle mean departs from it by more than
 //! [`OFFSET_Z`] robust sd of the group's departures has a zero offset, which is removed.
 
 use super::{median, weights_mut, Fault, FaultKind};
 use crate::campaign::{Campaign, ConditionValue, Run, RunKind};
-use nalgebra::{DMatrix, DVector};
 
 /// Modified z-score beyond which a run's noise is an outlier of its kind.
 pub const NOISE_Z: f64 = 3.5;
@@ -42,8 +42,6 @@ pub const OFFSET_Z: f64 = 6.0;
 pub const SAME_MEAN_DEG: f64 = 1.0;
 /// Amplitudes within this fraction are one motion.
 pub const SAME_AMPLITUDE: f64 = 0.1;
-/// Harmonics of the motion fitted beside a cycle mean.
-const HARMONICS: usize = 3;
 
 /// Screens column `col` of every run of `c` for noise, drift and offset.
 pub fn screen_levels(c: &mut Campaign, col: &str, faults: &mut Vec<Fault>) {
@@ -115,50 +113,28 @@ fn noise(c: &mut Campaign, col: &str, faults: &mut Vec<Fault>) {
     }
 }
 
-/// Least squares of y on the columns of `a` (None when singular).
-fn lsq(a: &DMatrix<f64>, y: &DVector<f64>) -> Option<DVector<f64>> {
-    let ata = a.transpose() * a;
-    let aty = a.transpose() * y;
-    ata.cholesky().map(|ch| ch.solve(&aty))
-}
-
-/// The cycle mean of an oscillation: the constant of y = c0 + harmonics of the nominal or
-/// measured frequency, fitted over the kept samples of whole cycles.
-fn cycle_mean(r: &Run, col: &str, f: f64) -> Option<f64> {
+/// The mean of the coefficient over the lower half of an oscillation's swing (alpha below
+/// mean - amplitude / 2), over the kept samples of its whole cycles: the part of the cycle
+/// where the flow is attached longest. A zero offset moves it as much as any other part;
+/// separation, whose timing changes with the reduced frequency, moves it least; and taking the
+/// rising and the falling stroke alike cancels the attached flow's own lag to first order.
+fn low_alpha_mean(r: &Run, col: &str, f: f64, mean_deg: f64, amp_deg: f64) -> Option<f64> {
     let t = r.data.t_s.as_ref()?;
     let y = &r.data.coefficients[col];
+    let a = &r.data.alpha_deg;
     let w = r.data.weights.get(col);
     let period = 1.0 / f;
     let whole = ((t[t.len() - 1] - t[0]) / period + 0.02).floor();
-    if whole < 1.0 {
+    if whole < 1.0 || t.len() < 2 {
         return None;
     }
-    let end = t[0] + whole * period;
-    let idx: Vec<usize> = (0..t.len())
-        .filter(|&i| t[i] < end - 0.25 * (t[1] - t[0]))
+    let end = t[0] + whole * period - 0.25 * (t[1] - t[0]);
+    let v: Vec<f64> = (0..t.len())
+        .filter(|&i| t[i] < end && a[i] <= mean_deg - 0.5 * amp_deg)
         .filter(|&i| w.is_none_or(|w| w.sample[i] > 0.0))
+        .map(|i| y[i])
         .collect();
-    let p = 1 + 2 * HARMONICS;
-    if idx.len() < 2 * p {
-        return None;
-    }
-    let om = 2.0 * std::f64::consts::PI * f;
-    let a = DMatrix::from_fn(idx.len(), p, |row, col| {
-        let tt = t[idx[row]];
-        match col {
-            0 => 1.0,
-            k => {
-                let h = k.div_ceil(2) as f64;
-                if k % 2 == 1 {
-                    (h * om * tt).sin()
-                } else {
-                    (h * om * tt).cos()
-                }
-            }
-        }
-    });
-    let yv = DVector::from_iterator(idx.len(), idx.iter().map(|&i| y[i]));
-    lsq(&a, &yv).map(|b| b[0])
+    (v.len() >= 8).then(|| v.iter().sum::<f64>() / v.len() as f64)
 }
 
 fn frequency(r: &Run) -> Option<f64> {
@@ -262,21 +238,76 @@ pub fn identifier_keys(c: &Campaign) -> Vec<String> {
         .collect()
 }
 
-fn offset(c: &mut Campaign, col: &str, faults: &mut Vec<Fault>) {
+/// Correlation with the reduced frequency beyond which a numeric key restates the motion.
+const MOTION_CORRELATION: f64 = 0.99;
+
+/// The condition keys that describe the configuration or the flow: not identifiers
+/// ([`identifier_keys`]), and not a number that merely restates the motion (a reported
+/// reduced frequency: correlated with the oscillations' own k beyond [`MOTION_CORRELATION`]),
+/// which the comparison of motions already covers.
+fn condition_keys(c: &Campaign) -> Vec<String> {
     let ids = identifier_keys(c);
-    // Conditions that describe the flow (not identifiers, not a value per run of a
-    // continuous measurement such as a Reynolds number that scatters with the tunnel speed):
-    // runs agree on a key when both carry it with the same value, or neither does.
+    let mut keys: Vec<&String> = c.runs.iter().flat_map(|r| r.conditions.keys()).collect();
+    keys.sort();
+    keys.dedup();
+    keys.into_iter()
+        .filter(|k| !ids.contains(k))
+        .filter(|k| {
+            let pairs: Vec<(f64, f64)> = c
+                .runs
+                .iter()
+                .filter(|r| r.kind == RunKind::Oscillation)
+                .filter_map(|r| {
+                    let Some(ConditionValue::Number(x)) = r.conditions.get(*k) else {
+                        return None;
+                    };
+                    let f = frequency(r)?;
+                    let a = &r.data.airspeed_m_s;
+                    let v = a.iter().sum::<f64>() / a.len().max(1) as f64;
+                    Some((*x, f / v))
+                })
+                .collect();
+            correlation(&pairs).abs() <= MOTION_CORRELATION
+        })
+        .cloned()
+        .collect()
+}
+
+/// Pearson's correlation of the pairs (0 for fewer than three or no spread).
+fn correlation(p: &[(f64, f64)]) -> f64 {
+    if p.len() < 3 {
+        return 0.0;
+    }
+    let n = p.len() as f64;
+    let (mx, my) = (
+        p.iter().map(|x| x.0).sum::<f64>() / n,
+        p.iter().map(|x| x.1).sum::<f64>() / n,
+    );
+    let (mut sxy, mut sxx, mut syy) = (0.0, 0.0, 0.0);
+    for (x, y) in p {
+        sxy += (x - mx) * (y - my);
+        sxx += (x - mx) * (x - mx);
+        syy += (y - my) * (y - my);
+    }
+    if sxx > 0.0 && syy > 0.0 {
+        sxy / (sxx * syy).sqrt()
+    } else {
+        0.0
+    }
+}
+
+fn offset(c: &mut Campaign, col: &str, faults: &mut Vec<Fault>) {
+    let keys = condition_keys(c);
+    // Runs of one configuration agree on every condition: both carry it with the same value
+    // (a number within 5 %, the scatter of one nominal Reynolds number), or neither does.
     let same_conditions = |a: &Run, b: &Run| {
-        let keys = a.conditions.keys().chain(b.conditions.keys());
-        keys.filter(|k| !ids.contains(k)).all(|k| {
-            match (a.conditions.get(k), b.conditions.get(k)) {
+        keys.iter()
+            .all(|k| match (a.conditions.get(k), b.conditions.get(k)) {
                 (Some(ConditionValue::Number(x)), Some(ConditionValue::Number(y))) => {
                     (x - y).abs() <= 0.05 * x.abs().max(y.abs())
                 }
                 (x, y) => x == y,
-            }
-        })
+            })
     };
     let motion = |r: &Run| -> Option<(f64, f64, f64, f64)> {
         if r.kind != RunKind::Oscillation || !r.data.coefficients.contains_key(col) {
@@ -292,15 +323,14 @@ fn offset(c: &mut Campaign, col: &str, faults: &mut Vec<Fault>) {
             });
         let v = r.data.airspeed_m_s.iter().sum::<f64>() / a.len() as f64;
         let k = std::f64::consts::PI * f * c.reference_length_m / v;
-        let c0 = cycle_mean(r, col, f)?;
         // the test plan's motion where it is given (a record of partial cycles biases the
         // sample mean), else the record's
-        Some((
+        let (mean, amp) = (
             r.mean_deg.unwrap_or(mean),
             r.amplitude_deg.unwrap_or(0.5 * (hi - lo)),
-            k,
-            c0,
-        ))
+        );
+        let c0 = low_alpha_mean(r, col, f, mean, amp)?;
+        Some((mean, amp, k, c0))
     };
     let m: Vec<Option<(f64, f64, f64, f64)>> = c.runs.iter().map(motion).collect();
     let mut found: Vec<(usize, f64, f64)> = Vec::new();

@@ -147,12 +147,16 @@ pub fn screen_run(
     }
 }
 
-/// A one-sample excursion can only be the instrument's where it is shorter than any response
-/// of the flow: the sample interval below the convective time c / V. Attached-flow lift builds
-/// up over several c / V (Wagner); behind a stalled section vortices shed at a Strouhal number
-/// of about 0.2 on its projected height c sin(alpha) <= c, so their half-period is at least
-/// about 1.25 c / V. Where the sampling is coarser, a flow event can fill one sample (the
-/// unaveraged OSU S809 records in deep stall, at 1.2 c / V), and a lone sample tells nothing. Static points are steady averages: always open to the test (their
+/// The shortest half-period of the flow's own unsteadiness, in c / V: behind a stalled
+/// section vortices shed at a Strouhal number of about 0.2 on its projected height
+/// c sin(alpha) <= c, a period of 5 c / (V sin(alpha)) >= 2.5 c / V; attached-flow lift builds
+/// up more slowly still (Wagner).
+pub const SHEDDING_HALF_PERIOD: f64 = 1.25;
+
+/// A one-sample excursion can only be the instrument's where every flow event spans two
+/// samples or more: the sample interval at most half of [`SHEDDING_HALF_PERIOD`] c / V. Where
+/// the sampling is coarser, a flow event can fill one sample (the unaveraged OSU S809 records
+/// in deep stall, at 0.9-1.2 c / V), and a lone sample tells nothing. Static points are steady averages: always open to the test (their
 /// stall points are told apart by [`recurs_at_angle`]).
 fn resolves_flow(r: &Run, chord_m: f64, i: usize) -> bool {
     let Some(t) = r.data.t_s.as_ref().filter(|_| r.kind != RunKind::Static) else {
@@ -160,7 +164,7 @@ fn resolves_flow(r: &Run, chord_m: f64, i: usize) -> bool {
     };
     let n = t.len();
     let dt = 0.5 * (t[(i + 1).min(n - 1)] - t[i.saturating_sub(1)]);
-    dt < chord_m / r.data.airspeed_m_s[i]
+    dt <= 0.5 * SHEDDING_HALF_PERIOD * chord_m / r.data.airspeed_m_s[i]
 }
 
 /// A deviation recurs where it is found again with its sign and at least this share of its
