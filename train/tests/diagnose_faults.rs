@@ -51,7 +51,12 @@ fn cm(r: &mut Run) -> &mut Vec<f64> {
 type Plant = fn(&mut Campaign) -> Vec<(String, FaultKind)>;
 
 fn spike(c: &mut Campaign) -> Vec<(String, FaultKind)> {
-    let i = large_runs(c)[0];
+    // at the lower airspeed, where the 200 Hz sampling resolves the flow (dt about 0.5 c/V;
+    // at the higher one it is 0.68 c/V, where a flow event can fill one sample)
+    let i = large_runs(c)
+        .into_iter()
+        .find(|&i| c.runs[i].airspeed_m_s < Some(35.0))
+        .expect("a run at the lower airspeed");
     cm(&mut c.runs[i])[150] += 50.0 * SIGMA;
     vec![(c.runs[i].id.clone(), FaultKind::Spike)]
 }
@@ -77,9 +82,11 @@ fn clipping(c: &mut Campaign) -> Vec<(String, FaultKind)> {
     let i = large_runs(c)[3];
     let r = &mut c.runs[i];
     let y = cm(r);
-    let (lo, hi) = y.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
-        (a.min(*v), b.max(*v))
-    });
+    let (lo, hi) = y
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+            (a.min(*v), b.max(*v))
+        });
     let top = hi - 0.2 * (hi - lo);
     y.iter_mut().for_each(|v| *v = v.min(top));
     vec![(r.id.clone(), FaultKind::Clipping)]
@@ -88,7 +95,9 @@ fn clipping(c: &mut Campaign) -> Vec<(String, FaultKind)> {
 fn gap(c: &mut Campaign) -> Vec<(String, FaultKind)> {
     let i = large_runs(c)[4];
     let r = &mut c.runs[i];
-    let keep: Vec<bool> = (0..r.data.len()).map(|k| !(300..330).contains(&k)).collect();
+    let keep: Vec<bool> = (0..r.data.len())
+        .map(|k| !(300..330).contains(&k))
+        .collect();
     let d = &mut r.data;
     let pick = |v: &Vec<f64>| -> Vec<f64> {
         v.iter()
@@ -125,7 +134,10 @@ fn noise(c: &mut Campaign) -> Vec<(String, FaultKind)> {
         .expect("a small-amplitude run");
     // a deterministic rattle of 8 x the large-amplitude noise, alternating sample to sample
     for (k, v) in cm(&mut c.runs[i]).iter_mut().enumerate() {
-        *v += 8.0 * SIGMA * if k % 2 == 0 { 1.0 } else { -1.0 } * (0.6 + 0.4 * ((k * 7 % 11) as f64 / 10.0));
+        *v += 8.0
+            * SIGMA
+            * if k % 2 == 0 { 1.0 } else { -1.0 }
+            * (0.6 + 0.4 * ((k * 7 % 11) as f64 / 10.0));
     }
     vec![(c.runs[i].id.clone(), FaultKind::Noise)]
 }

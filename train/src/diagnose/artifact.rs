@@ -1085,9 +1085,7 @@ fn core_artifact_with(d: &Diagnosis, omit_stall: Option<String>) -> anyhow::Resu
     let val_mse_core: Vec<f64> = d
         .val
         .iter()
-        .map(|&i| {
-            d.series[i].mse(&predictions[i])
-        })
+        .map(|&i| d.series[i].mse(&predictions[i]))
         .collect();
     let rmse_validation_core = super::search::held_out_rmse(&d.series, &d.val, &val_mse_core);
     Ok(CoreArtifact {

@@ -358,7 +358,10 @@ fn fault_svg(
             f.column.clone().unwrap_or_else(|| coefficient.to_string())
         };
         let mut ch = ChartBuilder::on(&root)
-            .caption(format!("{}: {}", f.run, f.kind.as_str()), ("sans-serif", 13))
+            .caption(
+                format!("{}: {}", f.run, f.kind.as_str()),
+                ("sans-serif", 13),
+            )
             .margin(6)
             .x_label_area_size(30)
             .y_label_area_size(50)

@@ -309,7 +309,9 @@ fn warm_up(s: &Series) -> Option<(Box<Series>, usize)> {
     e.q_hat = smooth(&s.q_hat);
     e.y = smooth(&s.y);
     // the warm-up is simulated through, never fitted or scored
-    e.w = std::iter::repeat_n(0.0, m).chain(s.w.iter().copied()).collect();
+    e.w = std::iter::repeat_n(0.0, m)
+        .chain(s.w.iter().copied())
+        .collect();
     e.airspeed_m_s = linear(&s.airspeed_m_s);
     e.c_over_v_s = linear(&s.c_over_v_s);
     e.controls_rad = s

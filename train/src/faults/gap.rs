@@ -321,10 +321,7 @@ mod tests {
             .map(|i| i as f64 * 0.01 + if i % 2 == 0 { 0.004 } else { 0.0 })
             .collect();
         let mut none = Vec::new();
-        assert_eq!(
-            handle_gaps(osc(jit), Handling::Replace, &mut none).len(),
-            1
-        );
+        assert_eq!(handle_gaps(osc(jit), Handling::Replace, &mut none).len(), 1);
         assert!(none.is_empty());
     }
 }

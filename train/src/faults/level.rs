@@ -13,12 +13,14 @@
 //! run exceeds the noise sd is a drift, removed as a zero that grows from the run's start.
 //!
 //! **Offset.** Oscillations of one motion (mean within [`SAME_MEAN_DEG`], amplitude within
-//! [`SAME_AMPLITUDE`]) and one set of conditions ([`condition_keys`]) form a group; the cycle mean of a run whose
+//! [`SAME_AMPLITUDE`]), one airspeed ([`SAME_AIRSPEED`]) and one set of conditions
+//! ([`condition_keys`]) form a group; the cycle mean of a run whose
 //! dynamics are the same differs from the others' by noise, and through frequency smoothly;
 //! the level compared is the mean over the lower half of the swing ([`low_alpha_mean`]).
-//! The cycle means of a group of [`MIN_GROUP`] or more runs are fitted by a straight line in
-//! reduced frequency, robustly (Theil-Sen); a run whose cycle mean departs from it by more than
-//! [`OFFSET_Z`] robust sd of the group's departures has a zero offset, which is removed.
+//! In a group of [`MIN_GROUP`] or more runs each run's level is compared with what its
+//! neighbours in reduced frequency say ([`local_departures`]); a run that departs by more than
+//! [`OFFSET_Z`] times the spread of the other runs' departures ([`spread`]), largest first, has
+//! a zero offset, which is removed.
 
 use super::{median, weights_mut, Fault, FaultKind};
 use crate::campaign::{Campaign, ConditionValue, Run, RunKind};
@@ -40,6 +42,10 @@ pub const DRIFT_T: f64 = 6.0;
 pub const OFFSET_Z: f64 = 6.0;
 /// Mean angles within this are one motion (deg).
 pub const SAME_MEAN_DEG: f64 = 1.0;
+/// Airspeeds within this fraction are one test condition: within a group only the frequency
+/// changes, so that an effect that scales with f in Hz (a delay, a balance filter) and one that
+/// scales with k move the level alike.
+pub const SAME_AIRSPEED: f64 = 0.05;
 /// Amplitudes within this fraction are one motion.
 pub const SAME_AMPLITUDE: f64 = 0.1;
 
@@ -129,12 +135,17 @@ fn low_alpha_mean(r: &Run, col: &str, f: f64, mean_deg: f64, amp_deg: f64) -> Op
         return None;
     }
     let end = t[0] + whole * period - 0.25 * (t[1] - t[0]);
-    let v: Vec<f64> = (0..t.len())
+    let lower: Vec<usize> = (0..t.len())
         .filter(|&i| t[i] < end && a[i] <= mean_deg - 0.5 * amp_deg)
-        .filter(|&i| w.is_none_or(|w| w.sample[i] > 0.0))
-        .map(|i| y[i])
         .collect();
-    (v.len() >= 8).then(|| v.iter().sum::<f64>() / v.len() as f64)
+    let v: Vec<f64> = lower
+        .iter()
+        .filter(|&&i| w.is_none_or(|w| w.sample[i] > 0.0))
+        .map(|&i| y[i])
+        .collect();
+    // A stretch left out there (clipping) biases the mean of what is left: not comparable.
+    let left_out = lower.len() - v.len();
+    (v.len() >= 8 && left_out * 50 <= lower.len()).then(|| v.iter().sum::<f64>() / v.len() as f64)
 }
 
 fn frequency(r: &Run) -> Option<f64> {
@@ -204,7 +215,10 @@ fn drift(r: &mut Run, col: &str, faults: &mut Vec<Fault>) {
                 t[t.len() - 1],
                 (slope / se).abs()
             ),
-            action: format!("the trend ({:+.5} per s from the run's start) removed", slope),
+            action: format!(
+                "the trend ({:+.5} per s from the run's start) removed",
+                slope
+            ),
             span: (t[0], t[t.len() - 1]),
             size: change,
             trace: tr,
@@ -333,6 +347,11 @@ fn offset(c: &mut Campaign, col: &str, faults: &mut Vec<Fault>) {
         Some((mean, amp, k, c0))
     };
     let m: Vec<Option<(f64, f64, f64, f64)>> = c.runs.iter().map(motion).collect();
+    let v: Vec<f64> = c
+        .runs
+        .iter()
+        .map(|r| r.data.airspeed_m_s.iter().sum::<f64>() / r.data.len().max(1) as f64)
+        .collect();
     let mut found: Vec<(usize, f64, f64)> = Vec::new();
     for i in 0..c.runs.len() {
         let Some((mi, ai, _, _)) = m[i] else { continue };
@@ -341,6 +360,7 @@ fn offset(c: &mut Campaign, col: &str, faults: &mut Vec<Fault>) {
                 m[j].is_some_and(|(mj, aj, _, _)| {
                     (mj - mi).abs() <= SAME_MEAN_DEG
                         && (aj - ai).abs() <= SAME_AMPLITUDE * ai.max(aj)
+                        && (v[j] - v[i]).abs() <= SAME_AIRSPEED * v[i].max(v[j])
                         && same_conditions(&c.runs[i], &c.runs[j])
                 })
             })
@@ -348,18 +368,40 @@ fn offset(c: &mut Campaign, col: &str, faults: &mut Vec<Fault>) {
         if group.len() < MIN_GROUP {
             continue;
         }
-        let Some(departures) = robust_departures(&m, &group) else {
-            continue;
-        };
-        let Some(&(_, di)) = departures.iter().find(|x| x.0 == i) else {
-            continue;
-        };
-        let all: Vec<f64> = departures.iter().map(|x| x.1).collect();
-        let s = super::robust_sd(&all);
+        // Each run's departure is judged against the scatter of the others' departures with
+        // it left out (so that it does not inflate its own yardstick), the largest first: an
+        // offset run is taken out before its neighbours, which it pulls, are judged.
         let sd = super::noise_sd(&kept(&c.runs[i], col));
-        let s = s.max(sd / (c.runs[i].data.len() as f64).sqrt());
-        if s > 0.0 && di.abs() > OFFSET_Z * s {
-            found.push((i, di, di.abs() / s));
+        let floor = sd / (c.runs[i].data.len() as f64).sqrt();
+        let mut out: Vec<usize> = Vec::new();
+        loop {
+            let deps = local_departures(&m, &group, &out);
+            if deps.len() < MIN_GROUP - 1 {
+                break;
+            }
+            let scored: Vec<(usize, f64, f64)> = deps
+                .iter()
+                .map(|&(j, dj)| {
+                    let mut without = out.clone();
+                    without.push(j);
+                    let rest: Vec<f64> = local_departures(&m, &group, &without)
+                        .iter()
+                        .map(|x| x.1)
+                        .collect();
+                    (j, dj, dj.abs() / spread(&rest).max(floor))
+                })
+                .collect();
+            let Some(&(j, dj, z)) = scored.iter().max_by(|a, b| a.2.total_cmp(&b.2)) else {
+                break;
+            };
+            if !(z > OFFSET_Z) {
+                break;
+            }
+            if j == i {
+                found.push((i, dj, z));
+                break;
+            }
+            out.push(j);
         }
     }
     for (i, d, z) in found {
@@ -384,33 +426,65 @@ fn offset(c: &mut Campaign, col: &str, faults: &mut Vec<Fault>) {
     }
 }
 
-/// The cycle means of the runs of `group` less a straight line in reduced frequency fitted
-/// robustly (Theil-Sen: the median of the pairwise slopes, the median intercept), so that one
-/// offset run, or its repeat beside it, does not move the line.
-fn robust_departures(
+/// The yardstick of a departure: the larger of the robust sd and the root mean square of the
+/// other runs' departures. A handful of runs make the median absolute deviation unreliable
+/// (with five it can be a tenth of the true spread), and what a line between neighbours
+/// misses of the dynamics' change with k is part of that spread; runs already found
+/// offset are out of the set, so its mean square is not inflated by them.
+fn spread(v: &[f64]) -> f64 {
+    let rms = (v.iter().map(|x| x * x).sum::<f64>() / v.len().max(1) as f64).sqrt();
+    super::robust_sd(v).max(rms)
+}
+
+/// The level of each run of `group` (but those in `out`) less what its neighbours in
+/// reduced frequency say: the median of its repeats at the same k (within 1 %), else the
+/// straight line between the nearest run below and the nearest above. The fastest and the
+/// slowest run of a motion, unrepeated, are not judged: the dynamics change with k in ways a
+/// line does not follow, and there is nothing beyond them to compare with.
+fn local_departures(
     m: &[Option<(f64, f64, f64, f64)>],
     group: &[usize],
-) -> Option<Vec<(usize, f64)>> {
+    out: &[usize],
+) -> Vec<(usize, f64)> {
     let pts: Vec<(usize, f64, f64)> = group
         .iter()
+        .filter(|g| !out.contains(g))
         .filter_map(|&g| m[g].map(|x| (g, x.2, x.3)))
         .collect();
-    let mut slopes = Vec::new();
-    for a in 0..pts.len() {
-        for b in a + 1..pts.len() {
-            let dk = pts[b].1 - pts[a].1;
-            if dk.abs() > 1e-9 * pts[a].1.abs().max(pts[b].1.abs()) {
-                slopes.push((pts[b].2 - pts[a].2) / dk);
-            }
-        }
-    }
-    let slope = if slopes.is_empty() {
-        0.0
-    } else {
-        median(&mut slopes)
+    let level_at = |k: f64, others: &[&(usize, f64, f64)]| -> f64 {
+        let mut v: Vec<f64> = others
+            .iter()
+            .filter(|p| (p.1 - k).abs() <= 1e-9 * k.abs())
+            .map(|p| p.2)
+            .collect();
+        median(&mut v)
     };
-    let mut icpt: Vec<f64> = pts.iter().map(|p| p.2 - slope * p.1).collect();
-    let b = median(&mut icpt);
-    b.is_finite()
-        .then(|| pts.iter().map(|p| (p.0, p.2 - b - slope * p.1)).collect())
+    pts.iter()
+        .filter_map(|&(j, kj, cj)| {
+            let others: Vec<&(usize, f64, f64)> = pts.iter().filter(|p| p.0 != j).collect();
+            let twins: Vec<f64> = others
+                .iter()
+                .filter(|p| (p.1 - kj).abs() <= 0.01 * kj.abs())
+                .map(|p| p.2)
+                .collect();
+            if !twins.is_empty() {
+                return Some((j, cj - median(&mut twins.clone())));
+            }
+            let below = others
+                .iter()
+                .filter(|p| p.1 < kj)
+                .map(|p| p.1)
+                .fold(f64::NEG_INFINITY, f64::max);
+            let above = others
+                .iter()
+                .filter(|p| p.1 > kj)
+                .map(|p| p.1)
+                .fold(f64::INFINITY, f64::min);
+            if !below.is_finite() || !above.is_finite() {
+                return None;
+            }
+            let (lb, la) = (level_at(below, &others), level_at(above, &others));
+            Some((j, cj - lb - (la - lb) * (kj - below) / (above - below)))
+        })
+        .collect()
 }

@@ -132,7 +132,9 @@ pub fn screen_run(
             ),
             action: match handling {
                 Handling::Weights => "the flat stretch left out of every fit and score".into(),
-                Handling::Replace => "the flat stretch replaced by the straight line across it".into(),
+                Handling::Replace => {
+                    "the flat stretch replaced by the straight line across it".into()
+                }
             },
             span: span_of(t.as_deref(), a, b),
             size: y[a],
@@ -174,7 +176,10 @@ pub const RECUR_SHARE: f64 = 0.3;
 /// Whether the deviation `ri` of sample `i` of an oscillation recurs at the same phase in
 /// most of the run's other whole cycles (within one sample of it).
 fn recurs_in_cycles(r: &Run, x: &[f64], dev: &[Option<Deviation>], i: usize, ri: f64) -> bool {
-    let Some(f) = r.frequency_hz.filter(|f| *f > 0.0 && r.kind == RunKind::Oscillation) else {
+    let Some(f) = r
+        .frequency_hz
+        .filter(|f| *f > 0.0 && r.kind == RunKind::Oscillation)
+    else {
         return false;
     };
     let period = 1.0 / f;
@@ -344,9 +349,11 @@ fn parabola_at(x: &[f64], y: &[f64], idx: &[usize; 4], x0: f64) -> Option<(f64, 
 /// Stretches `(first, last)` of at least [`MIN_FLAT`] equal samples at the run's largest or
 /// smallest value that resolution cannot explain (see the module's doc).
 fn flat_extremes(y: &[f64], sd: f64) -> Vec<(usize, usize)> {
-    let (lo, hi) = y.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
-        (a.min(*v), b.max(*v))
-    });
+    let (lo, hi) = y
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+            (a.min(*v), b.max(*v))
+        });
     let q = y
         .windows(2)
         .map(|w| (w[1] - w[0]).abs())
@@ -410,7 +417,9 @@ mod tests {
             .map(|_| {
                 let mut acc = 0.0;
                 for _ in 0..12 {
-                    s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+                    s = s
+                        .wrapping_mul(6364136223846793005)
+                        .wrapping_add(1442695040888963407);
                     acc += (s >> 11) as f64 / (1u64 << 53) as f64;
                 }
                 (acc - 6.0) * 0.001
@@ -428,7 +437,14 @@ mod tests {
         y[100] += 0.05; // 50 sd
         let mut r = run(y);
         let mut f = Vec::new();
-        screen_run(&mut r, "cm", 1.0, Handling::Weights, &|_, _, _| false, &mut f);
+        screen_run(
+            &mut r,
+            "cm",
+            1.0,
+            Handling::Weights,
+            &|_, _, _| false,
+            &mut f,
+        );
         assert_eq!(f.len(), 1, "{f:?}");
         assert_eq!(f[0].kind, FaultKind::Spike);
         assert!(f[0].where_.starts_with("t 1.000 s"), "{}", f[0].where_);
@@ -444,7 +460,14 @@ mod tests {
             let y = noise(2000, seed);
             let mut r = run(y);
             let mut f = Vec::new();
-            screen_run(&mut r, "cm", 1.0, Handling::Weights, &|_, _, _| false, &mut f);
+            screen_run(
+                &mut r,
+                "cm",
+                1.0,
+                Handling::Weights,
+                &|_, _, _| false,
+                &mut f,
+            );
             assert!(f.is_empty(), "seed {seed}: {f:?}");
         }
     }
@@ -458,7 +481,14 @@ mod tests {
             .collect();
         let mut r = run(y);
         let mut f = Vec::new();
-        screen_run(&mut r, "cm", 1.0, Handling::Weights, &|_, _, _| false, &mut f);
+        screen_run(
+            &mut r,
+            "cm",
+            1.0,
+            Handling::Weights,
+            &|_, _, _| false,
+            &mut f,
+        );
         let clipped: Vec<&Fault> = f.iter().filter(|x| x.kind == FaultKind::Clipping).collect();
         assert!(!clipped.is_empty(), "{f:?}");
         assert!(clipped.iter().all(|x| x.size == 0.15));
@@ -468,7 +498,14 @@ mod tests {
             .collect();
         let mut r = run(y);
         let mut f = Vec::new();
-        screen_run(&mut r, "cm", 1.0, Handling::Weights, &|_, _, _| false, &mut f);
+        screen_run(
+            &mut r,
+            "cm",
+            1.0,
+            Handling::Weights,
+            &|_, _, _| false,
+            &mut f,
+        );
         assert!(f.iter().all(|x| x.kind != FaultKind::Clipping), "{f:?}");
     }
 }

@@ -244,7 +244,10 @@ pub fn screen_for_tool(c: &Campaign, columns: &[String], tool: &str) -> Screened
 /// Writes `faults.json` (`{"format": "faults/1", "data_faults": [...]}`) into `dir`.
 pub fn write_faults_json(dir: &std::path::Path, faults: &[Fault]) -> anyhow::Result<()> {
     let j = serde_json::json!({ "format": "faults/1", "data_faults": to_json(faults) });
-    crate::emit::write_atomic(&dir.join("faults.json"), serde_json::to_string_pretty(&j)?.as_bytes())
+    crate::emit::write_atomic(
+        &dir.join("faults.json"),
+        serde_json::to_string_pretty(&j)?.as_bytes(),
+    )
 }
 
 /// The faults as JSON entries (`data_faults` of diagnosis/1, and `faults.json`).
