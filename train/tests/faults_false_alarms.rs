@@ -4,6 +4,8 @@
 //! one is a false alarm. Screened (not diagnosed) at the seeds of the diagnosis suites and at
 //! fresh ones, each effect of the catalogue hidden in turn; the rate is printed.
 
+// Only the lab's campaigns are used here, not its diagnosis contract.
+#[allow(dead_code)]
 mod foreign_tunnel;
 
 use hialpha_train::campaign::{read_campaign, Campaign};

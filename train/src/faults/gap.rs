@@ -65,6 +65,11 @@ fn oscillation_period(t: &[f64], alpha: &[f64], nominal_hz: Option<f64>) -> Opti
     (ups.len() >= 2).then(|| (ups[ups.len() - 1] - ups[0]) / (ups.len() - 1) as f64)
 }
 
+/// A row of a filled run: its time, where its motion comes from (a recorded interval and the
+/// fraction into it; `None` for a recorded sample) and the index of the recorded sample at or
+/// after it.
+type Row = (f64, Option<(usize, f64)>, usize);
+
 /// The run with every gap filled at the median interval, each filled sample taken from the
 /// same phase of the nearest period that was recorded there. `None` when some filled sample
 /// has no recorded phase (a record shorter than the gap's period).
@@ -78,7 +83,7 @@ fn fill(r: &Run, t: &[f64], gaps: &[usize], dt: f64, period: f64) -> Option<Run>
         }
         Some((j, (tq - t[j]) / (t[j + 1] - t[j])))
     };
-    let mut rows: Vec<(f64, Option<(usize, f64)>, usize)> = Vec::with_capacity(n);
+    let mut rows: Vec<Row> = Vec::with_capacity(n);
     for i in 0..n {
         if gaps.contains(&i) {
             let m = ((t[i] - t[i - 1]) / dt).round() as usize;

@@ -90,7 +90,7 @@ fn noise(c: &mut Campaign, col: &str, faults: &mut Vec<Fault>) {
         let med = median(&mut logs.clone());
         let mut dev: Vec<f64> = logs.iter().map(|l| (l - med).abs()).collect();
         let mad = median(&mut dev);
-        if !(mad > 0.0) {
+        if mad.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
             continue;
         }
         for (&(i, sd), l) in members.iter().zip(&logs) {
@@ -394,7 +394,7 @@ fn offset(c: &mut Campaign, col: &str, faults: &mut Vec<Fault>) {
             let Some(&(j, dj, z)) = scored.iter().max_by(|a, b| a.2.total_cmp(&b.2)) else {
                 break;
             };
-            if !(z > OFFSET_Z) {
+            if z.partial_cmp(&OFFSET_Z) != Some(std::cmp::Ordering::Greater) {
                 break;
             }
             if j == i {

@@ -63,7 +63,7 @@ pub fn screen_run(
     let dev = deviations(&x, &y, &known);
     let rs: Vec<f64> = dev.iter().flatten().map(|d| d.r).collect();
     let sigma_r = super::robust_sd(&rs);
-    if !(sigma_r > 0.0) {
+    if sigma_r.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
         return;
     }
     let mut weight = w0.clone();
@@ -203,9 +203,12 @@ fn recurs_in_cycles(r: &Run, x: &[f64], dev: &[Option<Deviation>], i: usize, ri:
     seen > 0 && 2 * found >= seen
 }
 
+/// One static point: (alpha deg, rising, deviation r, the run's robust sd of r).
+pub type StaticPoint = (f64, bool, f64, f64);
+
 /// What the static runs of a column show at each angle: (alpha deg, rising, deviation r) of
 /// every sample with a deviation, per run (for [`recurs_at_angle`]).
-pub fn static_deviations(runs: &[Run], col: &str) -> Vec<Option<Vec<(f64, bool, f64, f64)>>> {
+pub fn static_deviations(runs: &[Run], col: &str) -> Vec<Option<Vec<StaticPoint>>> {
     runs.iter()
         .map(|r| {
             if r.kind != RunKind::Static {
@@ -236,7 +239,7 @@ pub fn static_deviations(runs: &[Run], col: &str) -> Vec<Option<Vec<(f64, bool, 
 /// deviation of its own (beyond [`SIDE_Z`] robust sd of that run): a point where the flow is
 /// bistable (at stall) deviates in the polars whose stall lies there, a fault in one only.
 pub fn recurs_at_angle(
-    table: &[Option<Vec<(f64, bool, f64, f64)>>],
+    table: &[Option<Vec<StaticPoint>>],
     me: usize,
     alpha_deg: f64,
     rising: bool,
