@@ -221,3 +221,65 @@ fn noise_alone() {
 fn all_together() {
     check(Some(all));
 }
+
+/// The bundled example campaign (a hidden separation lag, every test point flown once) with
+/// faults of the kinds a balance produces on a bad day planted together: 50-sigma spikes in
+/// three runs, a clipped run, a run listed twice, and a zero offset of 0.03 on one run. Read
+/// without the screening this campaign names a balance filter (measurement_dynamics) instead
+/// of the lag. The offset is not listed: each test point was flown once, only four runs share
+/// the offset run's motion and airspeed, and it is the slowest of them, so nothing in the data
+/// tells its level from the dynamics (the lag's search takes a free offset per run, so it
+/// does not move the lag).
+#[test]
+fn example_campaign_with_faults_together() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples/campaign");
+    let mut c = hialpha_train::campaign::read_campaign(&dir).expect("example campaign");
+    let clean = diagnose(&c, &Options::default()).expect("clean diagnosis");
+    let pos = |c: &Campaign, id: &str| c.runs.iter().position(|r| r.id == id).expect("run");
+    let mut planted = Vec::new();
+    for (id, k) in [("lao_01", 200), ("lao_02", 300), ("lao_04", 150)] {
+        let i = pos(&c, id);
+        cm(&mut c.runs[i])[k] += 50.0 * SIGMA;
+        planted.push((id.to_string(), FaultKind::Spike));
+    }
+    let i = pos(&c, "lao_06");
+    cm(&mut c.runs[i]).iter_mut().for_each(|v| *v += 0.03);
+    let i = pos(&c, "lao_08");
+    let y = cm(&mut c.runs[i]);
+    let (lo, hi) = y
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+            (a.min(*v), b.max(*v))
+        });
+    y.iter_mut().for_each(|v| *v = v.max(lo + 0.25 * (hi - lo)));
+    planted.push(("lao_08".to_string(), FaultKind::Clipping));
+    let mut copy = c.runs[pos(&c, "lao_03")].clone();
+    copy.id = "lao_03_copy".into();
+    c.runs.push(copy);
+    planted.push(("lao_03_copy".to_string(), FaultKind::DuplicateRun));
+    let d = diagnose(&c, &Options::default()).expect("diagnosis");
+    let listed: Vec<(String, FaultKind)> = d
+        .data_faults
+        .iter()
+        .map(|f| (f.run.clone(), f.kind))
+        .collect();
+    for p in &planted {
+        assert!(listed.contains(p), "{p:?} not listed: {listed:?}");
+    }
+    let lag = |d: &hialpha_train::diagnose::Diagnosis| match d.findings.as_slice() {
+        [f] => match f.effect {
+            Effect::SeparationLag { tau1, tau2, .. } => Some((tau1, tau2)),
+            _ => None,
+        },
+        _ => None,
+    };
+    let (Some((a1, a2)), Some((b1, b2))) = (lag(&clean), lag(&d)) else {
+        panic!(
+            "not one separation lag each: clean {:?}, with faults {:?}",
+            clean.findings.iter().map(|f| &f.effect).collect::<Vec<_>>(),
+            d.findings.iter().map(|f| &f.effect).collect::<Vec<_>>()
+        );
+    };
+    assert!((a1 - b1).abs() <= 0.05 * a1, "tau1 {b1} against {a1} clean");
+    assert!((a2 - b2).abs() <= 0.05 * a2, "tau2 {b2} against {a2} clean");
+}

@@ -111,9 +111,10 @@ pub fn screen_run(
             });
         }
     }
-    // clipping
+    // clipping: every flat stretch of the run, one fault
     let sd = super::noise_sd(&y);
-    for (a, b) in flat_extremes(&y, sd) {
+    let flats = flat_extremes(&y, sd);
+    for &(a, b) in &flats {
         for (k, wk) in weight.iter_mut().enumerate().take(b + 1).skip(a) {
             *wk = 0.0;
             if a > 0 && b + 1 < n {
@@ -121,22 +122,30 @@ pub fn screen_run(
                 fixed[k] = y[a - 1] + (y[b + 1] - y[a - 1]) * f;
             }
         }
+    }
+    if let (Some(&(a, b)), Some(&(_, last))) = (flats.first(), flats.last()) {
+        let samples: usize = flats.iter().map(|(a, b)| b + 1 - a).sum();
+        let first = where_words(r.kind, t.as_deref(), a, b);
+        let more = if flats.len() > 1 {
+            format!(
+                " and {} more stretches, {samples} samples in all",
+                flats.len() - 1
+            )
+        } else {
+            String::new()
+        };
         faults.push(Fault {
             run: r.id.clone(),
             kind: FaultKind::Clipping,
             column: Some(col.to_string()),
-            where_: format!(
-                "{}: {col} flat at {}",
-                where_words(r.kind, t.as_deref(), a, b),
-                y[a]
-            ),
+            where_: format!("{first}{more}: {col} flat at {}", y[a]),
             action: match handling {
-                Handling::Weights => "the flat stretch left out of every fit and score".into(),
+                Handling::Weights => "the flat stretches left out of every fit and score".into(),
                 Handling::Replace => {
-                    "the flat stretch replaced by the straight line across it".into()
+                    "the flat stretches replaced by the straight line across each".into()
                 }
             },
-            span: span_of(t.as_deref(), a, b),
+            span: span_of(t.as_deref(), a, last),
             size: y[a],
             trace: trace(&x, &y, a, b, 25),
         });
