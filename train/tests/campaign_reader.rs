@@ -333,6 +333,32 @@ fn csv_errors_name_file_line_and_column() {
         "t_s,alpha_deg,cm,cl,canard_deg\n0,1,0,1,nan\n",
         &["osc.csv:2", "`canard_deg`", "non-finite"],
     );
+    // physically impossible values, with their column
+    bad(
+        "t_s,alpha_deg,cm,cl\n0,1,0,0\n0.1,1e308,0,0\n",
+        &[
+            "osc.csv:3",
+            "`alpha_deg`",
+            "field 2",
+            "not a physical angle",
+        ],
+    );
+    bad(
+        "t_s,alpha_deg,cm,cl\n0,-361,0,0\n",
+        &["osc.csv:2", "`alpha_deg`", "not a physical angle"],
+    );
+    bad(
+        "t_s,alpha_deg,cm,cl,airspeed_m_s\n0,1,0,0,30\n0.1,1,0,0,0\n",
+        &["osc.csv:3", "`airspeed_m_s`", "not positive"],
+    );
+    bad(
+        "t_s,alpha_deg,cm,cl\n0,1,0,2500\n",
+        &["osc.csv:2", "`cl`", "beyond any physical coefficient"],
+    );
+    bad(
+        "t_s,alpha_deg,cm,cl,canard_deg\n0,1,0,1,400\n",
+        &["osc.csv:2", "`canard_deg`", "not a physical angle"],
+    );
     // wrong field count
     bad(
         "t_s,alpha_deg,cm,cl\n0,1,0,0\n0.1,1,0\n",

@@ -283,3 +283,37 @@ fn example_campaign_with_faults_together() {
     assert!((a1 - b1).abs() <= 0.05 * a1, "tau1 {b1} against {a1} clean");
     assert!((a2 - b2).abs() <= 0.05 * a2, "tau2 {b2} against {a2} clean");
 }
+
+/// Conditions on some runs only: a key that only the oscillations carry (their rig) is no
+/// level against the static runs that lack it, and a key whose value differs on every run (a
+/// source run number) identifies runs. Neither may become a condition effect on a clean
+/// campaign.
+#[test]
+fn missing_condition_values_are_no_level() {
+    use hialpha_train::campaign::ConditionValue;
+    use hialpha_train::diagnose::split::categorical_keys;
+    let specs: Vec<EffectSpec> = Vec::new();
+    let mut c = hialpha_train::generate::generate(2, &specs, &["cm".to_string()], None)
+        .expect("generate")
+        .campaign;
+    for (n, r) in c.runs.iter_mut().enumerate() {
+        if r.kind == RunKind::Oscillation {
+            r.conditions
+                .insert("rig".into(), ConditionValue::Text("forced".into()));
+        }
+        r.conditions.insert(
+            "source_run".into(),
+            ConditionValue::Number(1000.0 + n as f64),
+        );
+    }
+    let series = hialpha_train::diagnose::prep::prepare(&c, "cm").expect("prepare");
+    let keys = categorical_keys(&series);
+    assert!(!keys.contains(&"rig".to_string()), "{keys:?}");
+    assert!(!keys.contains(&"source_run".to_string()), "{keys:?}");
+    let d = diagnose(&c, &Options::default()).expect("diagnosis");
+    assert!(
+        d.findings.is_empty(),
+        "{:?}",
+        d.findings.iter().map(|f| &f.effect).collect::<Vec<_>>()
+    );
+}

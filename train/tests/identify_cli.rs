@@ -149,3 +149,61 @@ fn networks_on_measured_data() {
         }));
     }
 }
+
+/// `identify` and `compare` screen the data like `diagnose`: each fault printed and written to
+/// faults.json beside their outputs (a 50-sigma spike planted in one run's cm).
+#[test]
+fn identify_and_compare_report_data_faults() {
+    let t = tempfile::tempdir().unwrap();
+    let camp = t.path().join("c");
+    let ok = hialpha()
+        .args(["generate"])
+        .arg(&camp)
+        .args(["--seed", "4", "--coefficients", "cm"])
+        .status()
+        .unwrap();
+    assert!(ok.success());
+    // a large-amplitude run at the lower airspeed, where its 200 Hz sampling resolves the
+    // flow (the screening calls no lone sample a spike where a flow event could fill it)
+    let c = hialpha_train::campaign::read_campaign(&camp).unwrap();
+    let run = c
+        .runs
+        .iter()
+        .find(|r| r.id.starts_with("lao") && r.airspeed_m_s < Some(35.0))
+        .unwrap();
+    let (id, csv) = (run.id.clone(), camp.join(&run.file));
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let mut lines: Vec<String> = text.lines().map(str::to_string).collect();
+    let header: Vec<&str> = lines[0].split(',').collect();
+    let col = header.iter().position(|h| *h == "cm").unwrap();
+    let mut row: Vec<String> = lines[150].split(',').map(str::to_string).collect();
+    row[col] = format!("{}", row[col].parse::<f64>().unwrap() + 0.25);
+    lines[150] = row.join(",");
+    std::fs::write(&csv, lines.join("\n") + "\n").unwrap();
+    for (tool, extra) in [
+        ("identify", vec!["--model", "quasi_steady"]),
+        ("compare", vec![]),
+    ] {
+        let out = t.path().join(tool);
+        let o = hialpha()
+            .arg(tool)
+            .arg(&camp)
+            .args(&extra)
+            .args(["--coefficient", "cm", "--out"])
+            .arg(&out)
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(o.status.success(), "{tool}: {err}");
+        assert!(
+            err.contains(&format!("data fault: run {id} spike")),
+            "{tool} printed no fault: {err}"
+        );
+        let j: serde_json::Value =
+            serde_json::from_slice(&std::fs::read(out.join("faults.json")).unwrap()).unwrap();
+        let faults = j["data_faults"].as_array().unwrap();
+        assert_eq!(faults.len(), 1, "{tool}: {j}");
+        assert_eq!(faults[0]["run"], id.as_str());
+        assert_eq!(faults[0]["kind"], "spike");
+    }
+}

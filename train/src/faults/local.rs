@@ -466,6 +466,32 @@ mod tests {
         assert!(w[249] == 1.0 && w[250] == 1.0);
     }
 
+    /// A deviation below the detection threshold is no fault but weighs less (Huber), while a
+    /// step of the same height keeps its weight.
+    #[test]
+    fn moderate_deviation_is_down_weighted() {
+        let n = 400;
+        let e = noise(n, 5);
+        let mut y: Vec<f64> = (0..n)
+            .map(|i| (i as f64 * 0.02).sin() * 0.1 + e[i])
+            .collect();
+        y[120] += 0.0075; // about 5 sd of the leave-one-out residual
+        let mut r = run(y);
+        let mut f = Vec::new();
+        screen_run(
+            &mut r,
+            "cm",
+            1.0,
+            Handling::Weights,
+            &|_, _, _| false,
+            &mut f,
+        );
+        assert!(f.is_empty(), "{f:?}");
+        let w = &r.data.weights["cm"].sample;
+        assert!(w[120] < 0.9 && w[120] > 0.3, "{}", w[120]);
+        assert_eq!(w.iter().filter(|v| **v < 1.0).count(), 1);
+    }
+
     #[test]
     fn clean_noise_raises_no_alarm() {
         for seed in 0..20 {
