@@ -111,3 +111,143 @@ fn foreign_lab() {
     }
     report("foreign lab", &acc);
 }
+
+/// Faults planted in a campaign of each tunnel (screened, not diagnosed): a spike in a run
+/// whose sampling resolves the flow, a clipped top, a gap, a run listed twice, a noisy record
+/// and a drifting zero in an oscillation of six cycles or more (where the lab flew one). Each
+/// must be listed on its run with its kind, and nothing else.
+fn y<'a>(c: &'a mut Campaign, i: usize, col: &str) -> &'a mut Vec<f64> {
+    c.runs[i].data.coefficients.get_mut(col).expect("column")
+}
+
+fn plant_and_screen(mut c: Campaign, col: &str) {
+    use hialpha_train::campaign::RunKind;
+    use hialpha_train::faults::FaultKind;
+    let chord = c.reference_length_m;
+    let osc: Vec<usize> = (0..c.runs.len())
+        .filter(|&i| c.runs[i].kind == RunKind::Oscillation && c.runs[i].data.len() >= 200)
+        .collect();
+    let cycles = |i: usize| {
+        let r = &c.runs[i];
+        let t = r.data.t_s.as_ref().expect("t");
+        r.frequency_hz.unwrap_or(0.0) * (t[t.len() - 1] - t[0])
+    };
+    let resolves = |i: usize| {
+        let r = &c.runs[i];
+        let t = r.data.t_s.as_ref().expect("t");
+        let dt = (t[t.len() - 1] - t[0]) / (t.len() - 1) as f64;
+        dt <= 0.625 * chord / r.data.airspeed_m_s[0]
+    };
+    let spike = *osc
+        .iter()
+        .find(|&&i| resolves(i))
+        .expect("a run that resolves the flow");
+    // a drift shows only in a record of five cycles or more (some labs fly fewer)
+    let drift = osc
+        .iter()
+        .copied()
+        .find(|&i| i != spike && cycles(i) >= 6.0);
+    let rest: Vec<usize> = osc
+        .iter()
+        .copied()
+        .filter(|&i| i != spike && Some(i) != drift)
+        .collect();
+    let (clip, gap, dup, noisy) = (rest[0], rest[1], rest[2], rest[3]);
+    let sd = hialpha_train::faults::noise_sd(y(&mut c, spike, col));
+    y(&mut c, spike, col)[100] += 50.0 * sd;
+    if let Some(drift) = drift {
+        // ten noise sd over the run: a drift the cycle means can show
+        let t = c.runs[drift].data.t_s.clone().expect("t");
+        let v = y(&mut c, drift, col);
+        let sd = hialpha_train::faults::noise_sd(v);
+        let span = t[t.len() - 1] - t[0];
+        for (x, tt) in v.iter_mut().zip(&t) {
+            *x += 10.0 * sd * (tt - t[0]) / span;
+        }
+    }
+    {
+        let v = y(&mut c, clip, col);
+        let (lo, hi) = v
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
+                (a.min(*x), b.max(*x))
+            });
+        v.iter_mut().for_each(|x| *x = x.min(hi - 0.2 * (hi - lo)));
+    }
+    {
+        let d = &mut c.runs[gap].data;
+        let cut = |v: &mut Vec<f64>| {
+            v.drain(120..140);
+        };
+        cut(d.t_s.as_mut().expect("t"));
+        cut(&mut d.alpha_deg);
+        cut(&mut d.q_deg_s);
+        cut(&mut d.airspeed_m_s);
+        d.coefficients.values_mut().for_each(cut);
+        d.controls_deg.values_mut().for_each(cut);
+        d.extra.values_mut().for_each(cut);
+        d.extra_text.values_mut().for_each(|v| {
+            v.drain(120..140);
+        });
+        if let Some(b) = d.beta_deg.as_mut() {
+            cut(b);
+        }
+    }
+    {
+        let sd = hialpha_train::faults::noise_sd(y(&mut c, noisy, col));
+        for (k, x) in y(&mut c, noisy, col).iter_mut().enumerate() {
+            *x += 12.0 * sd * if k % 2 == 0 { 1.0 } else { -1.0 };
+        }
+    }
+    let mut copy = c.runs[dup].clone();
+    copy.id = format!("{}_again", copy.id);
+    c.runs.push(copy);
+    let mut planted = vec![
+        (c.runs[spike].id.clone(), FaultKind::Spike),
+        (c.runs[clip].id.clone(), FaultKind::Clipping),
+        (c.runs[gap].id.clone(), FaultKind::Gap),
+        (c.runs[noisy].id.clone(), FaultKind::Noise),
+        (format!("{}_again", c.runs[dup].id), FaultKind::DuplicateRun),
+    ];
+    if let Some(d) = drift {
+        planted.push((c.runs[d].id.clone(), FaultKind::Drift));
+    }
+    println!("{}: planted {planted:?}", c.name);
+    let s = screen(&c, &[col.to_string()], Handling::Weights);
+    let listed: Vec<(String, FaultKind)> =
+        s.faults.iter().map(|f| (f.run.clone(), f.kind)).collect();
+    let why = format!(
+        "{}: planted {planted:?}\nlisted {:#?}",
+        c.name,
+        s.faults
+            .iter()
+            .map(|f| format!("{} {} {}", f.run, f.kind.as_str(), f.where_))
+            .collect::<Vec<_>>()
+    );
+    for p in &planted {
+        assert!(listed.contains(p), "{p:?} not listed\n{why}");
+    }
+    for l in &listed {
+        assert!(planted.contains(l), "{l:?} not planted\n{why}");
+    }
+}
+
+#[test]
+fn planted_in_each_tunnel() {
+    let specs: Vec<EffectSpec> = vec!["separation_lag".parse().expect("spec")];
+    let g = generate(21, &specs, &["cm".into()], None).expect("generate");
+    plant_and_screen(g.campaign, "cm");
+    let c = testbed::campaign(&testbed::Hidden::draw(&["separation_lag"], 21), 21);
+    let col = c.coefficients[0].clone();
+    plant_and_screen(c, &col);
+    let tmp = tempfile::tempdir().expect("tmp");
+    let h = foreign_tunnel::Hidden::draw(&["separation_lag"], 21);
+    foreign_tunnel::write_campaign(
+        tmp.path(),
+        &h,
+        21,
+        "foreign lag 21",
+        foreign_tunnel::Layout::default(),
+    );
+    plant_and_screen(read_campaign(tmp.path()).expect("read"), "cm");
+}
