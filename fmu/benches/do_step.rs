@@ -8,9 +8,9 @@ use std::hint::black_box;
 use std::time::{Duration, Instant};
 
 use criterion::{criterion_group, Criterion};
-use fmi_sys::fmi2::*;
 use hialpha_core::aero::{AeroInput, AeroModel, ModelKind};
 use hialpha_fmu::fmi2::*;
+use hialpha_fmu::fmi2_types::*;
 use hialpha_fmu::variables::vr;
 
 const H: f64 = 1e-3;

@@ -10,7 +10,7 @@
 
 use std::ffi::{c_char, c_void};
 
-use fmi_sys::fmi2::*;
+use crate::fmi2_types::*;
 
 use crate::boundary::{call, guard};
 use crate::cargs::{no_variables_of_type, opt_str, out, slice, slice_mut};

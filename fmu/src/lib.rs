@@ -6,7 +6,7 @@
 //! `<target>/fmu/hialpha_aero-fmi3.fmu` (FMI 3.0) around the core's default model set;
 //! `cargo xtask fmu --model DIR/model.rs [--out DIR]` builds them around a model that
 //! `hialpha identify` wrote (its own GUID and start values follow). `libclang-dev` is needed
-//! (bindgen, through fmi-sys).
+//! (bindgen, through fmi-sys, for the FMI 3.0 types; the FMI 2.0 types are in [`fmi2_types`]).
 //!
 //! # Variables
 //! Inputs `alpha_deg`, `q_deg_s`, `airspeed_m_s`, `canard_deg`; outputs `cl`, `cd`, `cm`,
@@ -50,7 +50,9 @@ pub mod aircraft_reference;
 pub mod aircraft_variables;
 pub mod boundary;
 pub mod cargs;
+pub mod documentation;
 pub mod fmi2;
+pub mod fmi2_types;
 pub mod fmi3;
 pub mod fmu_plant;
 pub mod instance;

@@ -7,7 +7,7 @@
 
 use std::ffi::{c_char, CString};
 
-use fmi_sys::fmi2::{fmi2CallbackLogger, fmi2ComponentEnvironment};
+use crate::fmi2_types::{fmi2CallbackLogger, fmi2ComponentEnvironment};
 use fmi_sys::fmi3::{fmi3InstanceEnvironment, fmi3LogMessageCallback};
 
 /// FMU-side status, mapped onto fmi2Status / fmi3Status (same numbering, Pending omitted).

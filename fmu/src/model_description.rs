@@ -12,7 +12,7 @@ use crate::variables::{Causality, Start, VarType, Variability, Variable};
 pub const MODEL_IDENTIFIER: &str = "hialpha_aero";
 
 /// XML-escape an attribute value.
-fn esc(s: &str) -> String {
+pub fn esc(s: &str) -> String {
     s.replace('&', "&amp;")
         .replace('<', "&lt;")
         .replace('>', "&gt;")
@@ -25,7 +25,7 @@ pub fn num(x: f64) -> String {
     s.strip_suffix(".0").map(str::to_owned).unwrap_or(s)
 }
 
-fn start_value<P: FmuPlant>(v: &Variable, p: &P::Params) -> Option<String> {
+pub fn start_value<P: FmuPlant>(v: &Variable, p: &P::Params) -> Option<String> {
     match v.start {
         Start::None => None,
         Start::Real(x) => Some(num(x)),
@@ -34,7 +34,7 @@ fn start_value<P: FmuPlant>(v: &Variable, p: &P::Params) -> Option<String> {
     }
 }
 
-fn causality(c: Causality) -> &'static str {
+pub fn causality(c: Causality) -> &'static str {
     match c {
         Causality::Independent => "independent",
         Causality::Input => "input",
@@ -43,7 +43,7 @@ fn causality(c: Causality) -> &'static str {
     }
 }
 
-fn variability(v: Variability) -> &'static str {
+pub fn variability(v: Variability) -> &'static str {
     match v {
         Variability::Fixed => "fixed",
         Variability::Tunable => "tunable",

@@ -3,7 +3,7 @@
 <fmiModelDescription
   fmiVersion="3.0"
   modelName="hialpha_aero"
-  instantiationToken="{45dc5517-641c-d58b-d54e-6cfa98098971}"
+  instantiationToken="{93615227-ae8d-05ae-505f-b7149b178517}"
   description="Unsteady aerodynamic coefficients (cl, cd, cm) at high angles of attack from hialpha-core: quasi-steady, Goman-Khrabrov separation lag, neural networks"
   generationTool="hialpha-fmu 0.1.0"
   variableNamingConvention="flat">

@@ -17,7 +17,7 @@ mkdir -p "$user"
 tau1=6.25
 sed "s/^pub const TAU1_F64: f64 = .*;/pub const TAU1_F64: f64 = $tau1;/" core/src/default_model.rs > "$user/model.rs"
 grep -q "TAU1_F64: f64 = $tau1;" "$user/model.rs" || { echo "30-fmu: could not make the user model" >&2; exit 1; }
-cargo xtask fmu --model "$user/model.rs" --out "$user"
+cargo xtask fmu --model "$user/model.rs" --out "$user" --host-only
 cp "$target/release/hialpha-fmu-tool" "$user/hialpha-fmu-tool"
 
 # 2. The default FMUs (built last, so target/release holds the default build).

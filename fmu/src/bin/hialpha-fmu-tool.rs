@@ -6,6 +6,8 @@
 //!   [--trim-altitude-m X]` flies the core's aircraft directly: trims, then reads CSV rows
 //!   `dt_s,elevator_deg,aileron_deg,rudder_deg,throttle` (the first with dt_s = 0: the trim
 //!   point) and prints the trajectory columns per row (see `hialpha_fmu::aircraft_reference`).
+//! - `hialpha-fmu-tool documentation [aero|aircraft]` prints the FMU's
+//!   `documentation/index.html`.
 //! - `hialpha-fmu-tool token [aero|aircraft]` prints the GUID / instantiationToken.
 //! - `hialpha-fmu-tool kinds` prints the model kinds the compiled-in set provides.
 //! - `hialpha-fmu-tool reference [--model K] [--tau1 X] [--tau2 X] [--reference-length-m X]`
@@ -42,6 +44,14 @@ fn run(args: &[String]) -> Result<(), String> {
                 _ => return Err("usage: model-description fmi2|fmi3 [aero|aircraft]".into()),
             };
             print!("{xml}");
+            Ok(())
+        }
+        Some("documentation") => {
+            match args.get(1).map(String::as_str) {
+                None | Some("aero") => print!("{}", hialpha_fmu::documentation::aero()),
+                Some("aircraft") => print!("{}", hialpha_fmu::documentation::aircraft()),
+                Some(p) => return Err(format!("documentation: unknown plant {p} (aero|aircraft)")),
+            }
             Ok(())
         }
         Some("token") => {
