@@ -20,6 +20,8 @@ trap 'rm -rf "$work"' EXIT
 fail() { echo "20-ffi: FAIL: $*" >&2; exit 1; }
 t0=$(date +%s)
 step() { echo "--- $* (at $(( $(date +%s) - t0 )) s)"; }
+# shellcheck source=../lib/readme-c.sh
+source scripts/lib/readme-c.sh
 
 fuzz_seconds=${HIALPHA_FUZZ_SECONDS:-20}
 fuzz_aircraft_seconds=${HIALPHA_FUZZ_AIRCRAFT_SECONDS:-10}
@@ -68,11 +70,7 @@ step "Rust core reference runs (aerodynamic models, aircraft flights)"
 "$lib_dir/examples/aircraft_reference" >"$work/aircraft_reference.txt"
 
 step "the README's C examples (section 'Using the C ABI'), compiled as they stand"
-awk '/^## Using the C ABI/ {s = 1; next} /^## / {s = 0}
-     s && /^```c$/ {n++; f = sprintf("%s/readme_%d.c", dir, n); inb = 1; next}
-     inb && /^```$/ {inb = 0; next} inb {print > f}' dir="$work" README.md
-readme_examples=$(ls "$work"/readme_*.c 2>/dev/null | wc -l)
-[ "$readme_examples" -eq 2 ] || fail "expected 2 C blocks in the README's C API section, found $readme_examples"
+readme_c_extract "$work"
 for n in 1 2; do
   gcc "${cflags[@]}" -o "$work/readme_$n" "$work/readme_$n.c" "$lib_a" "${libs[@]}"
 done
@@ -85,14 +83,7 @@ tail -n 1 "$work/new_user.out"
 "$work/example"
 "$work/test_aircraft" | tail -n 2
 "$work/compare_aircraft" "$work/aircraft_reference.txt"
-"$work/readme_1" >"$work/readme_1.out" || fail "README aero example failed"
-grep -Eq '^cl [0-9.-]+ cd [0-9.-]+ cm [0-9.-]+ x_sep [0-9.]+$' "$work/readme_1.out" || fail "README aero example printed: $(cat "$work/readme_1.out")"
-"$work/readme_2" >"$work/readme_2.out" || fail "README aircraft example failed"
-# What the README says it shows: alpha past 80 deg, then back under 30 deg, speed down to ~76 m/s.
-awk '{a[NR] = $5; v[NR] = $11} END {
-       m = 0; for (i in a) if (a[i] + 0 > m) m = a[i] + 0;
-       exit !(NR == 12 && m > 80 && a[NR] + 0 < 30 && v[NR] + 0 < 85 && v[NR] + 0 > 65) }' "$work/readme_2.out" \
-  || { cat "$work/readme_2.out"; fail "README aircraft example does not fly the Cobra it describes"; }
+readme_c_check "$work/readme_1" "$work/readme_2"
 echo "README C examples: 2 compiled and run"
 
 step "the aircraft comparison can fail: one output bit changed is rejected"

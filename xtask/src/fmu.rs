@@ -32,11 +32,11 @@ use anyhow::{bail, Context, Result};
 
 const MODEL_ENV: &str = "HIALPHA_FMU_MODEL_RS";
 
-fn cargo() -> Command {
+pub fn cargo() -> Command {
     Command::new(std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into()))
 }
 
-fn workspace_root() -> PathBuf {
+pub fn workspace_root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
         .parent()
         .expect("xtask has a parent")
@@ -44,7 +44,7 @@ fn workspace_root() -> PathBuf {
 }
 
 /// The cargo target directory as cargo itself resolves it (env, config, default).
-fn target_dir() -> Result<PathBuf> {
+pub fn target_dir() -> Result<PathBuf> {
     let out = cargo()
         .args(["metadata", "--format-version", "1", "--no-deps"])
         .current_dir(workspace_root())
@@ -212,7 +212,7 @@ fn tool_output(tool: &Path, args: &[&str]) -> Result<String> {
 }
 
 /// Write `bytes` to `path` through a temporary file and a rename.
-fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
     let dir = path.parent().context("path has no parent")?;
     std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
     let tmp = dir.join(format!(
