@@ -1,13 +1,19 @@
 #!/usr/bin/env bash
 # Installs what a fresh machine of this kind lacks, idempotently.
 # Debian packages: libclang-dev (bindgen, for fmi-sys), qemu-system-arm (firmware runs),
-# gcc-arm-none-eabi + libnewlib-arm-none-eabi (C firmware test), valgrind (C/FMU leak tests).
-# Rust: the thumbv7em-none-eabihf target. Python: a venv with pinned fmpy for the FMU tests.
+# gcc-arm-none-eabi + libnewlib-arm-none-eabi (C firmware test), valgrind (C/FMU leak tests);
+# for the FMUs' other platforms: gcc-mingw-w64-x86-64 and wine64 (Windows binaries, built and
+# run), gcc-aarch64-linux-gnu, libc6-dev-arm64-cross, qemu-user (aarch64 Linux binaries, built
+# and run); cmake and pkg-config (the installed C library's test); libtbb12 (Ecos, an FMI master).
+# Rust: the thumbv7em-none-eabihf, x86_64-pc-windows-gnu and aarch64-unknown-linux-gnu targets.
+# Python: a venv with the pinned FMI masters for the FMU tests (fmpy, libcosimpy, ecospy).
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 
 need_pkgs=()
-for p in libclang-dev qemu-system-arm gcc-arm-none-eabi libnewlib-arm-none-eabi valgrind clang; do
+for p in libclang-dev qemu-system-arm gcc-arm-none-eabi libnewlib-arm-none-eabi valgrind clang \
+  gcc-mingw-w64-x86-64 binutils-mingw-w64-x86-64 wine64 gcc-aarch64-linux-gnu binutils-aarch64-linux-gnu \
+  libc6-dev-arm64-cross qemu-user cmake pkg-config libtbb12; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || need_pkgs+=("$p")
 done
 if [ ${#need_pkgs[@]} -gt 0 ]; then
@@ -17,10 +23,13 @@ if [ ${#need_pkgs[@]} -gt 0 ]; then
   DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${need_pkgs[@]}" >/dev/null
 fi
 
-if ! rustup target list --installed | grep -q '^thumbv7em-none-eabihf$'; then
-  echo "setup: adding Rust target thumbv7em-none-eabihf"
-  rustup target add thumbv7em-none-eabihf
-fi
+installed_targets=$(rustup target list --installed)
+for t in thumbv7em-none-eabihf x86_64-pc-windows-gnu aarch64-unknown-linux-gnu; do
+  if ! grep -qx "$t" <<<"$installed_targets"; then
+    echo "setup: adding Rust target $t"
+    rustup target add "$t"
+  fi
+done
 for comp in rustfmt clippy; do
   rustup component list --installed | grep -q "^$comp" || rustup component add "$comp"
 done
@@ -43,7 +52,16 @@ if [ ! -x "$venv/bin/python" ]; then
   echo "setup: creating Python venv $venv"
   python3 -m venv "$venv"
 fi
-if ! "$venv/bin/python" -c 'import fmpy' 2>/dev/null; then
+if ! "$venv/bin/python" - "$here/scripts/requirements-test.txt" 2>/dev/null <<'PY'
+import sys, importlib.metadata as m
+for line in open(sys.argv[1]):
+    line = line.split("#")[0].strip()
+    if "==" in line:
+        name, version = line.split("==")
+        if m.version(name) != version:
+            sys.exit(1)
+PY
+then
   echo "setup: installing pinned Python packages"
   "$venv/bin/pip" install -q -r "$here/scripts/requirements-test.txt"
 fi

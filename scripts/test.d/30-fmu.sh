@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # FMU stage: build the FMUs (hialpha_aero and hialpha_aircraft, FMI 2.0 and 3.0) with `cargo xtask fmu`, run the Python tests (fmpy from the
-# repo's .venv) against them, and check 10 000 instantiate/free cycles under valgrind.
+# repo's .venv, and the other masters libcosim and Ecos: test_masters) against them, and check 10 000 instantiate/free cycles under
+# valgrind. The user-model FMU is built for the host only (--host-only); the cross-built binaries are checked by 31-fmu-platforms.sh.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/../.."
 
@@ -25,8 +26,8 @@ cargo xtask fmu
 export HIALPHA_FMU_DIR="$target/fmu"
 export HIALPHA_FMU_TOOL="$target/release/hialpha-fmu-tool"
 
-echo "30-fmu: Python tests (fmpy $("$py" -c 'import fmpy; print(fmpy.__version__)'))"
-(cd tests/fmu && "../../$py" -m unittest -v test_validate test_simulate test_instances_state test_c_api test_readme_example test_aircraft test_aircraft_c_api)
+echo "30-fmu: Python tests (fmpy $("$py" -c 'import fmpy; print(fmpy.__version__)'); other masters: libcosimpy $("$py" -c 'import importlib.metadata as m; print(m.version("libcosimpy"))'), ecospy $("$py" -c 'import importlib.metadata as m; print(m.version("ecospy"))'))"
+(cd tests/fmu && "../../$py" -m unittest -v test_validate test_simulate test_instances_state test_c_api test_readme_example test_aircraft test_aircraft_c_api test_masters)
 
 echo "30-fmu: FMU of a user model.rs"
 (cd tests/fmu && HIALPHA_FMU_DIR="$user" HIALPHA_FMU_TOOL="$user/hialpha-fmu-tool" HIALPHA_USER_MODEL_TAU1="$tau1" \
