@@ -23,50 +23,11 @@
 #ifdef _WIN32
 #include <fcntl.h>
 #include <io.h>
-#define WIN32_LEAN_AND_MEAN
-#include <windows.h>
-static HMODULE lib;
-static void *load(const char *path) { return (void *)(lib = LoadLibraryA(path)); }
-static void *lookup(const char *n) { return (void *)GetProcAddress(lib, n); }
-static void unload(void) { FreeLibrary(lib); }
-#else
-#include <dlfcn.h>
-static void *lib;
-static void *load(const char *path) { return lib = dlopen(path, RTLD_NOW | RTLD_LOCAL); }
-static void *lookup(const char *n) { return dlsym(lib, n); }
-static void unload(void) { dlclose(lib); }
 #endif
 
-typedef void *comp;
-typedef unsigned int vr_t;
-typedef int status_t;
-
-static void *sym(const char *n) {
-    void *p = lookup(n);
-    if (!p) {
-        fprintf(stderr, "missing symbol %s\n", n);
-        exit(2);
-    }
-    return p;
-}
-
-#define CHECK(call)                                                                      \
-    do {                                                                                 \
-        status_t s_ = (call);                                                            \
-        if (s_ != 0) {                                                                   \
-            fprintf(stderr, "%s:%d: %s returned %d\n", __FILE__, __LINE__, #call, s_); \
-            exit(1);                                                                     \
-        }                                                                                \
-    } while (0)
+#include "fmi_loader.h"
 
 /* FMI 2.0 */
-typedef struct {
-    void (*logger)(void *, const char *, status_t, const char *, const char *, ...);
-    void *(*allocateMemory)(size_t, size_t);
-    void (*freeMemory)(void *);
-    void (*stepFinished)(void *, status_t);
-    void *componentEnvironment;
-} callbacks2_t;
 static struct {
     comp (*instantiate)(const char *, int, const char *, const char *, const callbacks2_t *, int, int);
     void (*free_instance)(comp);
@@ -102,20 +63,6 @@ static struct {
     status_t (*set_state)(comp, void *);
     status_t (*free_state)(comp, void **);
 } f3;
-
-static void logger2(void *env, const char *name, status_t s, const char *cat, const char *fmt, ...) {
-    (void)env;
-    va_list ap;
-    va_start(ap, fmt);
-    fprintf(stderr, "[%s %d %s] ", name, s, cat);
-    vfprintf(stderr, fmt, ap);
-    fputc('\n', stderr);
-    va_end(ap);
-}
-static void logger3(void *env, status_t s, const char *cat, const char *msg) {
-    (void)env;
-    fprintf(stderr, "[fmi3 %d %s] %s\n", s, cat, msg);
-}
 
 static void bind_all(void) {
     f2.instantiate = sym("fmi2Instantiate");
@@ -326,8 +273,8 @@ int main(int argc, char **argv) {
 #endif
     for (int plant = 0; plant < 2; plant++) {
         const char *path = argv[1 + 2 * plant], *token = argv[2 + 2 * plant];
-        if (!load(path)) {
-            fprintf(stderr, "cannot load %s\n", path);
+        if (!fmu_load(path)) {
+            fprintf(stderr, "cannot load %s: %s\n", path, fmu_load_error());
             return 2;
         }
         bind_all();
@@ -337,7 +284,7 @@ int main(int argc, char **argv) {
             else
                 for (int aero = 0; aero <= 1; aero++) aircraft_run(fmi, aero, token);
         }
-        unload();
+        fmu_unload();
     }
     printf("end\n");
     return 0;

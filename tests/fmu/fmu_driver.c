@@ -7,63 +7,13 @@
  *
  * Uses the standard headers only for types: the entry points are looked up by name, as an
  * importer does. Exit status 0 = every call returned the expected status. */
-#include <dlfcn.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
 
-typedef void *comp;
-typedef unsigned int vr_t;
-typedef int status_t;
-typedef void (*logger2_t)(void *, const char *, status_t, const char *, const char *, ...);
-typedef struct {
-    logger2_t logger;
-    void *(*allocateMemory)(size_t, size_t);
-    void (*freeMemory)(void *);
-    void (*stepFinished)(void *, status_t);
-    void *componentEnvironment;
-} callbacks2_t;
-
-static long n_logged; /* messages received */
-static int quiet;      /* leak mode: count messages instead of printing them */
-
-static void logger2(void *env, const char *name, status_t s, const char *cat, const char *fmt, ...) {
-    (void)env;
-    n_logged++;
-    if (quiet) return;
-    va_list ap;
-    va_start(ap, fmt);
-    fprintf(stderr, "[%s %d %s] ", name, s, cat);
-    vfprintf(stderr, fmt, ap);
-    fputc('\n', stderr);
-    va_end(ap);
-}
-static void logger3(void *env, status_t s, const char *cat, const char *msg) {
-    (void)env;
-    n_logged++;
-    if (quiet) return;
-    fprintf(stderr, "[fmi3 %d %s] %s\n", s, cat, msg);
-}
-
-static void *lib;
-static void *sym(const char *n) {
-    void *p = dlsym(lib, n);
-    if (!p) {
-        fprintf(stderr, "missing symbol %s\n", n);
-        exit(2);
-    }
-    return p;
-}
-#define CHECK(call)                                                         \
-    do {                                                                    \
-        status_t s_ = (call);                                               \
-        if (s_ != 0) {                                                      \
-            fprintf(stderr, "%s:%d: %s returned %d\n", __FILE__, __LINE__, #call, s_); \
-            exit(1);                                                        \
-        }                                                                   \
-    } while (0)
+#include "fmi_loader.h"
 
 static const vr_t IN_VR[4] = {1, 2, 3, 4};
 static const vr_t OUT_VR[4] = {5, 6, 7, 8};
@@ -81,9 +31,8 @@ int main(int argc, char **argv) {
     }
     const char *mode = argv[1], *token = argv[3];
     long n = atol(argv[4]);
-    lib = dlopen(argv[2], RTLD_NOW | RTLD_LOCAL);
-    if (!lib) {
-        fprintf(stderr, "dlopen: %s\n", dlerror());
+    if (!fmu_load(argv[2])) {
+        fprintf(stderr, "dlopen: %s\n", fmu_load_error());
         return 2;
     }
     comp (*inst2)(const char *, int, const char *, const char *, const callbacks2_t *, int, int) = sym("fmi2Instantiate");
@@ -117,7 +66,7 @@ int main(int argc, char **argv) {
 
     if (strcmp(mode, "leak") == 0) {
         char *buf = NULL;
-        quiet = 1;
+        fmu_quiet = 1;
         for (long i = 0; i < n; i++) {
             comp c = inst2("leak", 1, token, "file:///tmp/a%20b/resources", &cb, 0, 0);
             if (!c) return 1;
@@ -165,12 +114,12 @@ int main(int argc, char **argv) {
             free3(e);
         }
         free(buf);
-        dlclose(lib);
-        if (n_logged != n) {
-            fprintf(stderr, "expected %ld error messages, got %ld\n", n, n_logged);
+        fmu_unload();
+        if (fmu_n_logged != n) {
+            fprintf(stderr, "expected %ld error messages, got %ld\n", n, fmu_n_logged);
             return 1;
         }
-        printf("leak: %ld cycles done, %ld error messages logged as expected\n", n, n_logged);
+        printf("leak: %ld cycles done, %ld error messages logged as expected\n", n, fmu_n_logged);
         return 0;
     }
     if (strcmp(mode, "time") == 0) {
