@@ -3,7 +3,9 @@
 //!
 //! # Building
 //! `cargo xtask fmu` writes `<target>/fmu/hialpha_aero.fmu` (FMI 2.0) and
-//! `<target>/fmu/hialpha_aero-fmi3.fmu` (FMI 3.0) around the core's default model set;
+//! `<target>/fmu/hialpha_aero-fmi3.fmu` (FMI 3.0) around the core's default model set, with
+//! binaries for x86-64 Linux, x86-64 Windows and aarch64 Linux (and `hialpha_aero-aarch64.fmu`,
+//! FMI 2.0 for aarch64 Linux; see xtask/src/fmu.rs);
 //! `cargo xtask fmu --model DIR/model.rs [--out DIR]` builds them around a model that
 //! `hialpha identify` wrote (its own GUID and start values follow). `libclang-dev` is needed
 //! (bindgen, through fmi-sys, for the FMI 3.0 types; the FMI 2.0 types are in [`fmi2_types`]).
