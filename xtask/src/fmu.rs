@@ -71,8 +71,11 @@ struct Platform {
     triple: &'static str,
     /// FMI 2.0 directory. Both fmpy and the FMI Library look for FMI 2.0 binaries of 64-bit
     /// Linux in `linux64`, whatever the processor, so the aarch64 build goes into FMUs of its
-    /// own (`-aarch64.fmu`), where it takes that name.
+    /// own (`-aarch64.fmu`, `fmi2_fmu` below), where it takes that name.
     fmi2: &'static str,
+    /// The suffix of the FMI 2.0 FMU of its own, if the platform's binary cannot share the
+    /// main FMI 2.0 FMU.
+    fmi2_fmu: Option<&'static str>,
     fmi3: &'static str,
     cargo_file: &'static str,
     ext: &'static str,
@@ -85,6 +88,7 @@ struct Platform {
 const LINUX_X86_64: Platform = Platform {
     triple: "x86_64-unknown-linux-gnu",
     fmi2: "linux64",
+    fmi2_fmu: None,
     fmi3: "x86_64-linux",
     cargo_file: "libhialpha_fmu.so",
     ext: "so",
@@ -94,6 +98,7 @@ const LINUX_X86_64: Platform = Platform {
 const WINDOWS_X86_64: Platform = Platform {
     triple: "x86_64-pc-windows-gnu",
     fmi2: "win64",
+    fmi2_fmu: None,
     fmi3: "x86_64-windows",
     cargo_file: "hialpha_fmu.dll",
     ext: "dll",
@@ -103,6 +108,7 @@ const WINDOWS_X86_64: Platform = Platform {
 const LINUX_AARCH64: Platform = Platform {
     triple: "aarch64-unknown-linux-gnu",
     fmi2: "linux64",
+    fmi2_fmu: Some("aarch64"),
     fmi3: "aarch64-linux",
     cargo_file: "libhialpha_fmu.so",
     ext: "so",
@@ -257,21 +263,23 @@ impl PlantFmus<'_> {
         let doc = ("documentation/index.html".to_owned(), self.doc.as_bytes());
         let mut fmi2 = vec![("modelDescription.xml".to_owned(), self.xml2.as_bytes())];
         let mut fmi3 = vec![("modelDescription.xml".to_owned(), self.xml3.as_bytes())];
-        let mut arm2 = Vec::new();
+        let mut own = Vec::new();
         for (p, lib) in self.libs {
-            if std::ptr::eq(*p, &LINUX_AARCH64) {
-                arm2.push((bin(p.fmi2, p), lib.as_slice()));
-            } else {
-                fmi2.push((bin(p.fmi2, p), lib.as_slice()));
+            match p.fmi2_fmu {
+                Some(suffix) => own.push((
+                    format!("{}-{suffix}.fmu", self.id),
+                    vec![
+                        ("modelDescription.xml".to_owned(), self.xml2.as_bytes()),
+                        (bin(p.fmi2, p), lib.as_slice()),
+                    ],
+                )),
+                None => fmi2.push((bin(p.fmi2, p), lib.as_slice())),
             }
             fmi3.push((bin(p.fmi3, p), lib.as_slice()));
         }
         let mut fmus = vec![(format!("{}.fmu", self.id), fmi2)];
         fmus.push((format!("{}-fmi3.fmu", self.id), fmi3));
-        if !arm2.is_empty() {
-            arm2.insert(0, ("modelDescription.xml".to_owned(), self.xml2.as_bytes()));
-            fmus.push((format!("{}-aarch64.fmu", self.id), arm2));
-        }
+        fmus.extend(own);
         let mut paths = Vec::new();
         for (name, mut files) in fmus {
             files.push(doc.clone());
