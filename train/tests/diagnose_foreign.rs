@@ -51,18 +51,24 @@ const NO_SMALL: Layout = Layout {
     static_polars: true,
     small_amplitude: false,
     constant_damping: false,
+    rate_hz: None,
+    frequency_scale: None,
 };
 // A lab that flew no static polars: the static table comes from the two sweeps.
 const NO_POLARS: Layout = Layout {
     static_polars: false,
     small_amplitude: true,
     constant_damping: false,
+    rate_hz: None,
+    frequency_scale: None,
 };
 // A lab whose aircraft's pitch damping does not follow the separation state.
 const CONSTANT_DAMPING: Layout = Layout {
     static_polars: true,
     small_amplitude: true,
     constant_damping: true,
+    rate_hz: None,
+    frequency_scale: None,
 };
 
 // A lag and a balance filter that a least-squares damping table each absorbs when alone (each

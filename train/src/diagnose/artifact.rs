@@ -947,6 +947,7 @@ fn core_artifact_with(d: &Diagnosis, omit_stall: Option<String>) -> anyhow::Resu
             train: d.train.clone(),
             val: d.val.clone(),
             fit: Default::default(),
+            bounds: d.bounds.clone(),
         };
         data.score(&st).ok_or_else(|| {
             anyhow::anyhow!(

@@ -4,6 +4,7 @@
 use super::baseline::{self, Baseline};
 use super::metrics::{run_error, whiteness, RunError, Whiteness};
 use super::prep::{prepare, Series};
+use super::rules::{self, Ambiguity, AttachedLag, Bounds, Naming};
 use super::search::{self, Data, FreshRefit, Scored};
 use super::signatures::{measure, Signatures};
 use super::split::{categorical_keys, level_name, split, SPLIT_RULE};
@@ -55,6 +56,9 @@ pub struct Candidate {
     pub runs_worsened: usize,
     /// Whether it met the significance rule.
     pub significant: bool,
+    /// Why the naming rules ([`rules::timing_naming`]) keep it from being named.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub not_named: Option<String>,
 }
 
 /// A scored candidate, with the earlier findings' standard errors when they were refitted
@@ -125,6 +129,12 @@ pub struct Diagnosis {
     pub predictions: Vec<(Vec<f64>, Vec<f64>)>,
     /// Wall-clock time of the analysis (s).
     pub run_time_s: f64,
+    /// What the runs resolve of a filter or a delay.
+    pub bounds: Bounds,
+    /// The attached-flow phase estimate the timing rules used.
+    pub attached: Option<AttachedLag>,
+    /// Causes the data cannot tell apart.
+    pub ambiguous: Vec<Ambiguity>,
 }
 
 /// Node spacing (deg) of the damping and increment tables.
@@ -197,7 +207,12 @@ fn first_pair(
     ref_rmse: f64,
     qs_refit: &Scored,
 ) -> Option<(Scored, Scored, Candidate)> {
-    let top = &scored[..scored.len().min(JOINT_TOP)];
+    let allowed: Vec<ScoredCandidate> = scored
+        .iter()
+        .filter(|c| c.1.not_named.is_none())
+        .cloned()
+        .collect();
+    let top = &allowed[..allowed.len().min(JOINT_TOP)];
     let mut best: Option<(usize, Scored)> = None;
     let same_family = |n: &str| matches!(n, "separation_lag" | "second_order_stall");
     for (i, (one, ..)) in top.iter().enumerate() {
@@ -244,6 +259,7 @@ fn first_pair(
         runs_improved: imp,
         runs_worsened: wor,
         significant: true,
+        not_named: None,
     };
     Some((one.clone(), pair, row))
 }
@@ -465,7 +481,12 @@ pub fn diagnose(c: &Campaign, opts: &Options) -> anyhow::Result<Diagnosis> {
         train: train.clone(),
         val: val.clone(),
         fit: Default::default(),
+        bounds: Bounds::of(&series, &train),
     };
+    let speeds = rules::speeds_separate(&series, &train);
+    let mut ambiguous: Vec<Ambiguity> = Vec::new();
+    // The first round's separation lag: where the flow separates when no lag is named.
+    let mut first_lag: Option<Effect> = None;
     let baseline_scored = data.score_with(base_st.clone(), base.c_q.clone(), f64::NAN);
     let qs_refit = data.score(&base_st).ok_or_else(|| {
         anyhow::anyhow!(
@@ -499,6 +520,9 @@ pub fn diagnose(c: &Campaign, opts: &Options) -> anyhow::Result<Diagnosis> {
         if !has("separation_lag") && !has("second_order_stall") {
             if let Some(f) = search::fit_separation_lag(&data, st) {
                 lag_fit = f.0.effects.last().cloned();
+                if first_lag.is_none() {
+                    first_lag = lag_fit.clone();
+                }
                 fits.push(f);
             }
             if let Some(f) = search::fit_second_order(&data, st, lag_fit.as_ref()) {
@@ -601,10 +625,30 @@ pub fn diagnose(c: &Campaign, opts: &Options) -> anyhow::Result<Diagnosis> {
                     runs_improved: imp,
                     runs_worsened: wor,
                     significant: ok,
+                    not_named: None,
                 };
                 Some((sc, cand, pses))
             })
             .collect();
+        let attached = attached_lag(&data, st, first_lag.as_ref());
+        for (sc, cand, _) in scored.iter_mut() {
+            let Some(e) = sc.structure.effects.last() else {
+                continue;
+            };
+            match rules::timing_naming(&data.bounds, attached.as_ref(), speeds, e, &sc.se) {
+                Naming::Named(_) => {}
+                Naming::Barred(w) => cand.not_named = Some(w),
+                Naming::Inseparable(w) => {
+                    if cand.significant {
+                        note_ambiguity(&mut ambiguous, e.name(), &w);
+                    }
+                    cand.not_named = Some(w);
+                }
+            }
+            if cand.not_named.is_some() {
+                cand.significant = false;
+            }
+        }
         scored.sort_by(|a, b| a.0.rmse_validation.total_cmp(&b.0.rmse_validation));
         // Parsimony: prefer the first-order lag unless the second-order model is clearly better.
         if let (Some(i2), Some(i1)) = (
@@ -742,6 +786,14 @@ pub fn diagnose(c: &Campaign, opts: &Options) -> anyhow::Result<Diagnosis> {
             }
         }
     }
+    enforce_naming(
+        &data,
+        speeds,
+        first_lag.as_ref(),
+        &mut findings,
+        &mut current,
+        &mut ambiguous,
+    );
     let without = prune_findings(&data, &mut findings, &mut current);
     state_gains(&mut findings, &current, &without);
     if findings.is_empty() && base.damping_points.is_empty() {
@@ -793,6 +845,8 @@ pub fn diagnose(c: &Campaign, opts: &Options) -> anyhow::Result<Diagnosis> {
         noise_rms_validation,
     );
     let predictions = base_pred.into_iter().zip(fin_pred).collect();
+    let attached = attached_lag(&data, &current.structure, first_lag.as_ref());
+    let bounds = data.bounds.clone();
     let mut d = Diagnosis {
         campaign: c.name.clone(),
         data_hash: c.data_hash.clone(),
@@ -816,13 +870,104 @@ pub fn diagnose(c: &Campaign, opts: &Options) -> anyhow::Result<Diagnosis> {
         residual_description,
         predictions,
         run_time_s: 0.0,
+        bounds,
+        attached,
+        ambiguous,
     };
     for i in 0..d.findings.len() {
-        let ev = super::evidence::evidence(&d, i);
+        let mut ev = super::evidence::evidence(&d, i);
+        let f = &d.findings[i];
+        if let Naming::Named(Some(w)) =
+            rules::timing_naming(&d.bounds, d.attached.as_ref(), speeds, &f.effect, &f.se)
+        {
+            ev.push_str(&format!(" In attached flow: {w}."));
+        }
         d.findings[i].evidence = ev;
     }
     d.run_time_s = t0.elapsed().as_secs_f64();
     Ok(d)
+}
+
+/// The attached-flow phase estimate for a model `st`: attached flow lies below where the
+/// separation state of its lag (or second-order stall) leaves 1, else that of the first
+/// round's lag fit; `None` without either or without two attached-flow oscillations.
+fn attached_lag(data: &Data, st: &Structure, first_lag: Option<&Effect>) -> Option<AttachedLag> {
+    let lag = st
+        .effects
+        .iter()
+        .find(|e| matches!(e.name(), "separation_lag" | "second_order_stall"))
+        .or(first_lag);
+    let limit = rules::attached_limit_rad(lag)?;
+    let f_top = data
+        .train
+        .iter()
+        .filter_map(|&i| data.series[i].motion.frequency_hz)
+        .fold(0.0, f64::max);
+    let span = data
+        .bounds
+        .delay_max_s
+        .min(if f_top > 0.0 { 0.5 / f_top } else { 1.0 });
+    AttachedLag::fit(data.series, &data.train, limit, span)
+}
+
+/// Records that `effect` and a separation lag cannot be told apart (once per effect).
+fn note_ambiguity(ambiguous: &mut Vec<Ambiguity>, effect: &str, reason: &str) {
+    let effects = vec![effect.to_string(), "separation_lag".to_string()];
+    if !ambiguous.iter().any(|a| a.effects == effects) {
+        ambiguous.push(Ambiguity {
+            effects,
+            reason: reason.to_string(),
+        });
+    }
+}
+
+/// The naming rules ([`rules::timing_naming`]) applied to the findings as finally refitted: a
+/// delay or filter whose refitted parameters leave what the data resolve, or that the
+/// attached-flow runs rule out, is removed and the other findings are refitted without it.
+/// Why: a finding accepted in a round can move in the later joint refits (a filter found
+/// before the lag settles as a fast group delay).
+fn enforce_naming(
+    data: &Data,
+    speeds: bool,
+    first_lag: Option<&Effect>,
+    findings: &mut Vec<Finding>,
+    current: &mut Scored,
+    ambiguous: &mut Vec<Ambiguity>,
+) {
+    loop {
+        let attached = attached_lag(data, &current.structure, first_lag);
+        let bad = findings.iter().enumerate().find_map(|(k, f)| {
+            match rules::timing_naming(&data.bounds, attached.as_ref(), speeds, &f.effect, &f.se) {
+                Naming::Named(_) => None,
+                Naming::Barred(_) => Some((k, None)),
+                Naming::Inseparable(w) => Some((k, Some(w))),
+            }
+        });
+        let Some((k, inseparable)) = bad else {
+            return;
+        };
+        if let Some(w) = inseparable {
+            note_ambiguity(ambiguous, findings[k].effect.name(), &w);
+        }
+        let ses: Vec<Vec<f64>> = findings.iter().map(|f| f.se.clone()).collect();
+        let mut st = current.structure.clone();
+        st.effects.remove(k);
+        let mut rest = ses;
+        rest.remove(k);
+        let (pst, pses) = search::polish(data, &st, &rest);
+        let Some((sc, pses)) = data
+            .score(&pst)
+            .map(|sc| (sc, pses))
+            .or_else(|| data.score(&st).map(|sc| (sc, rest)))
+        else {
+            return;
+        };
+        let gone = findings.remove(k);
+        if let Some(next) = findings.get_mut(k) {
+            next.rmse_before = gone.rmse_before;
+        }
+        adopt(findings, current, sc, &pses);
+    }
 }
 
 /// Backward check of a second-order stall found beside other effects: the first-order

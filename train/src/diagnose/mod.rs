@@ -16,6 +16,7 @@ pub mod linalg;
 pub mod metrics;
 pub mod prep;
 pub mod report;
+pub mod rules;
 pub mod search;
 pub mod signatures;
 pub mod split;

@@ -78,6 +78,8 @@ pub fn json_report(d: &Diagnosis) -> Value {
             "rmse_validation": round(d.final_scored.rmse_validation),
         },
         "unexplained": d.unexplained,
+        "ambiguous": d.ambiguous,
+        "resolution": resolution(d),
         "residual": {
             "description": d.residual_description,
             "noise_rms_validation": round(d.noise_rms_validation),
@@ -96,6 +98,26 @@ pub fn json_report(d: &Diagnosis) -> Value {
         "data_hash": d.data_hash,
         "tool": format!("hialpha {}", env!("CARGO_PKG_VERSION")),
         "run_time_s": round(d.run_time_s),
+    })
+}
+
+/// What the runs resolve of a filter or a delay, and the attached-flow phase estimate
+/// (docs/diagnosis-report.md).
+fn resolution(d: &Diagnosis) -> Value {
+    let fin = |v: f64| v.is_finite().then(|| round(v));
+    json!({
+        "filter_max_hz": fin(d.bounds.filter_max_hz),
+        "filter_bound_run": d.bounds.filter_run.as_ref().map(|(id, nyq, top, n)| json!({
+            "run": id, "nyquist_hz": round(*nyq), "excited_top_hz": round(*top), "harmonics": n,
+        })),
+        "delay_max_s": fin(d.bounds.delay_max_s),
+        "attached_flow": d.attached.as_ref().map(|a| json!({
+            "runs": a.runs.len(),
+            "alpha_below_deg": round(a.alpha_attached_deg),
+            "lag_in_hz_s": round(a.delay_s),
+            "standard_error_s": fin(a.se_s),
+            "reduced_chi2": round(a.reduced_chi2),
+        })),
     })
 }
 

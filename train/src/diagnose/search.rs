@@ -7,6 +7,7 @@
 use super::linalg::{scan_golden, spd_inverse, Normal};
 use super::metrics::autocorrelation;
 use super::prep::Series;
+use super::rules::Bounds;
 use super::structure::{
     default_initial_branch, fit_linear_with, hysteresis_static, predict, residual_vector_with,
     Effect, FitOptions, LinearFit, Structure,
@@ -29,6 +30,8 @@ pub struct Data<'a> {
     pub val: Vec<usize>,
     /// How fits solve the linear unknowns (see [`Data::for_lag_search`]).
     pub fit: FitOptions,
+    /// What the runs resolve of a filter or a delay: every search stays inside.
+    pub bounds: Bounds,
 }
 
 /// A structure with its linear unknowns solved and its held-out score.
@@ -398,7 +401,7 @@ fn lm_effects(
         let mut st = start.clone();
         let mut at = 0;
         for ((&w, e), &n) in which.iter().zip(&olds).zip(&counts) {
-            st.effects[w] = e.with_nonlinear(&p[at..at + n]);
+            st.effects[w] = data.bounds.clamp(e.with_nonlinear(&p[at..at + n]));
             at += n;
         }
         st
@@ -727,7 +730,7 @@ pub fn fit_second_order(
 /// Fits a pure time delay added to `base` (scan plus golden section on the delay).
 pub fn fit_time_delay(data: &Data, base: &Structure) -> Option<(Structure, Vec<f64>)> {
     let (_, fmax) = dynamic_range(data);
-    let dmax = (0.3 / fmax).min(1.0);
+    let dmax = (0.3 / fmax).min(1.0).min(data.bounds.delay_max_s);
     let (d, _) = scan_golden(
         |d| data.cost(&with_last(base, Effect::TimeDelay { delay_s: d })),
         0.0,
@@ -838,10 +841,10 @@ pub fn fit_measurement(data: &Data, base: &Structure) -> Option<(Structure, Vec<
     let mut trials = Vec::new();
     for m in [1.5, 3.0, 6.0, 12.0, 25.0] {
         for z in [0.3, 0.7] {
-            trials.push(Effect::MeasurementDynamics {
+            trials.push(data.bounds.clamp(Effect::MeasurementDynamics {
                 natural_frequency_hz: fmax * m,
                 damping_ratio: z,
-            });
+            }));
         }
     }
     let start = best_of(data, base, trials)?;

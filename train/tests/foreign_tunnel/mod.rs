@@ -483,6 +483,12 @@ pub struct Layout {
     /// The truth's pitch damping does not follow the separation state (C_q(alpha) constant at
     /// its attached-flow value): a lab whose aircraft has no separation-dependent damping.
     pub constant_damping: bool,
+    /// Every dynamic run sampled at this one rate (Hz) instead of the plans' 100-1000 Hz: a
+    /// lab whose data system has one clock.
+    pub rate_hz: Option<f64>,
+    /// Every oscillation's frequency scaled by this factor (its duration and ramp by the
+    /// inverse): a lab whose rig pitches more slowly.
+    pub frequency_scale: Option<f64>,
 }
 
 impl Default for Layout {
@@ -491,6 +497,8 @@ impl Default for Layout {
             static_polars: true,
             small_amplitude: true,
             constant_damping: false,
+            rate_hz: None,
+            frequency_scale: None,
         }
     }
 }
@@ -678,6 +686,23 @@ fn plans(rng: &mut Rng, layout: Layout) -> Vec<Plan> {
     fr[3].nose = "tripped";
     fr[4].doublet_deg = -4.0;
     p.extend(fr);
+    if let Some(scale) = layout.frequency_scale {
+        for q in p.iter_mut() {
+            if let Motion::Sine { f, ramp_s, .. } = &mut q.motion {
+                *f *= scale;
+                *ramp_s /= scale;
+                q.duration_s /= scale;
+                if let Some(n) = q.nominal.as_mut() {
+                    n.2 *= scale;
+                }
+            }
+        }
+    }
+    if let Some(rate) = layout.rate_hz {
+        for q in p.iter_mut().filter(|q| q.rate_hz > 0.0) {
+            q.rate_hz = rate;
+        }
+    }
     p
 }
 

@@ -1,0 +1,859 @@
+//! What the data can resolve, and when a timing cause may be named: the physical bounds of
+//! the nonlinear parameters and the statistical tests of a cause's own signature. Every rule
+//! of this kind lives here, with what it tests.
+//!
+//! - [`Bounds`]: a balance or sensor filter is resolvable only below the Nyquist frequency of
+//!   a run whose motion excites the coefficient up to there; a pure delay only as long as the
+//!   runs' phase can pin it down. A fit that ends at a bound is not named.
+//! - [`AttachedLag`]: in attached flow a delay or a filter shows as a phase lag of the
+//!   coefficient behind alpha that grows with f in Hz, beside the pitch damping and the
+//!   circulatory lag, which grow with the reduced frequency k. Fitted to the first harmonics
+//!   of the attached-flow oscillations, it tests a timing candidate against the data.
+//! - [`speeds_separate`]: whether the dynamic runs span airspeeds, so that f and k do not
+//!   move together.
+
+use super::linalg::{spd_inverse, Normal};
+use super::prep::Series;
+use super::structure::Effect;
+
+const TWO_PI: f64 = 2.0 * std::f64::consts::PI;
+const DEG: f64 = std::f64::consts::PI / 180.0;
+
+/// Two-sided 95 % point of the standard normal: the level of every test here.
+pub const Z_95: f64 = 1.96;
+
+/// Family-wise false-alarm probability of the harmonic and band detections of one run
+/// (Bonferroni over the harmonics or bands tested).
+const DETECTION_ALPHA: f64 = 1e-3;
+
+/// Separation state x0 above which a run counts as attached flow throughout.
+const ATTACHED_X0: f64 = 0.95;
+
+/// Two airspeeds are distinct when they differ by more than this factor: below it a lag that
+/// scales with c/V moves by less than the scatter of one nominal setting.
+const DISTINCT_SPEED_RATIO: f64 = 1.1;
+
+/// The resolvable range of the timing effects' nonlinear parameters.
+#[derive(Debug, Clone)]
+pub struct Bounds {
+    /// Highest pole frequency (Hz) of a filter that a run resolves: over the runs, the largest
+    /// of each run's stricter limit (its Nyquist frequency, the top of the band its motion
+    /// excites in the coefficient).
+    pub filter_max_hz: f64,
+    /// Longest delay (s) the runs pin down.
+    pub delay_max_s: f64,
+    /// The run that sets `filter_max_hz`: (id, Nyquist Hz, excited top Hz, harmonics).
+    pub filter_run: Option<(String, f64, f64, usize)>,
+}
+
+impl Default for Bounds {
+    /// No bound (for fits outside a diagnosis).
+    fn default() -> Self {
+        Bounds {
+            filter_max_hz: f64::INFINITY,
+            delay_max_s: f64::INFINITY,
+            filter_run: None,
+        }
+    }
+}
+
+/// Fastest pole (Hz) of a second-order filter: omega_n for zeta <= 1, the fast real pole
+/// omega_n (zeta + sqrt(zeta^2 - 1)) above (an overdamped filter is a slow first-order lag
+/// and a fast pole, and only a fast pole within the data makes it a second-order filter).
+pub fn fast_pole_hz(natural_frequency_hz: f64, damping_ratio: f64) -> f64 {
+    let z = damping_ratio.abs();
+    natural_frequency_hz * (z + (z * z - 1.0).max(0.0).sqrt())
+}
+
+impl Bounds {
+    /// The bounds of `runs` (dynamic runs only; static runs resolve no timing).
+    ///
+    /// The filter: a run resolves a pole only below its Nyquist frequency (from its median
+    /// sampling interval) and within the band its motion excites in the measured
+    /// coefficient. For an oscillation that band is its fundamental times the highest harmonic
+    /// whose amplitude is detected above the record's residual noise (a Wald test of each
+    /// harmonic's sine and cosine, family-wise level [`DETECTION_ALPHA`] over the harmonics
+    /// tested); for another dynamic run (sweep, steps, chirp) the highest frequency band of
+    /// its Hann-windowed periodogram detected above the white-noise level of its noise
+    /// estimate (same level over the bands). The bound is the largest such limit over the
+    /// runs: a filter beyond it is outside every run's reach.
+    ///
+    /// The delay: a sinusoid's response cannot tell a delay from one a period longer, and the
+    /// loop of a nonlinear response flips after half a period, so the slowest oscillation
+    /// (the longest unambiguous range) pins a delay down up to half its period; a record
+    /// shorter than twice the delay holds less response than delay. The bound is the smaller
+    /// of half the slowest fundamental period and half the shortest dynamic record.
+    pub fn of(series: &[Series], runs: &[usize]) -> Bounds {
+        let mut b = Bounds {
+            filter_max_hz: 0.0,
+            delay_max_s: f64::INFINITY,
+            filter_run: None,
+        };
+        let mut f_slowest = f64::INFINITY;
+        let mut any = false;
+        for &i in runs {
+            let s = &series[i];
+            if s.is_static() || s.len() < 8 {
+                continue;
+            }
+            let Some(dt) = median_step(&s.t_s) else {
+                continue;
+            };
+            any = true;
+            let nyquist = 0.5 / dt;
+            let duration = s.t_s[s.len() - 1] - s.t_s[0];
+            b.delay_max_s = b.delay_max_s.min(0.5 * duration);
+            let (top, harmonics) = match s.motion.frequency_hz {
+                Some(f0) if f0 > 0.0 => {
+                    f_slowest = f_slowest.min(f0);
+                    let n = highest_harmonic(s, f0, nyquist);
+                    (n as f64 * f0, n)
+                }
+                _ => (highest_band_hz(s, dt), 0),
+            };
+            let reach = top.min(nyquist);
+            if reach > b.filter_max_hz {
+                b.filter_max_hz = reach;
+                b.filter_run = Some((s.id.clone(), nyquist, top, harmonics));
+            }
+        }
+        if !any {
+            return Bounds::default();
+        }
+        if f_slowest.is_finite() {
+            b.delay_max_s = b.delay_max_s.min(0.5 / f_slowest);
+        }
+        b
+    }
+
+    /// `e` with its timing parameters moved inside the bounds (a filter's natural frequency
+    /// lowered until its fastest pole sits at the bound, a delay shortened to the bound);
+    /// other effects unchanged. Searches see the bounded effect, so a fit cannot leave them.
+    pub fn clamp(&self, e: Effect) -> Effect {
+        match e {
+            Effect::MeasurementDynamics {
+                natural_frequency_hz,
+                damping_ratio,
+            } => {
+                let g = fast_pole_hz(1.0, damping_ratio);
+                Effect::MeasurementDynamics {
+                    natural_frequency_hz: natural_frequency_hz.min(self.filter_max_hz / g),
+                    damping_ratio,
+                }
+            }
+            Effect::TimeDelay { delay_s } => Effect::TimeDelay {
+                delay_s: delay_s.min(self.delay_max_s),
+            },
+            other => other,
+        }
+    }
+
+    /// Why `e` (with standard errors `se`, as [`Effect::nonlinear`]) is not resolved by the
+    /// data, or `None` when it is: its estimate sits at its bound, or the bound lies within
+    /// [`Z_95`] standard errors of it (the data do not place it below the bound).
+    pub fn violation(&self, e: &Effect, se: &[f64]) -> Option<String> {
+        match e {
+            Effect::MeasurementDynamics {
+                natural_frequency_hz,
+                damping_ratio,
+            } => {
+                let g = fast_pole_hz(1.0, *damping_ratio);
+                let pole = natural_frequency_hz * g;
+                let se_pole = se.first().copied().unwrap_or(f64::NAN) * g;
+                let at = pole >= self.filter_max_hz * (1.0 - 1e-6)
+                    || (se_pole.is_finite() && pole + Z_95 * se_pole >= self.filter_max_hz);
+                at.then(|| {
+                    let by = match &self.filter_run {
+                        Some((id, nyq, top, n)) if *n > 0 => format!(
+                            " (the most any run resolves: run {id}, Nyquist {nyq:.1} Hz, {n} harmonics of its fundamental detected, up to {top:.1} Hz)"
+                        ),
+                        Some((id, nyq, top, _)) => format!(
+                            " (the most any run resolves: run {id}, Nyquist {nyq:.1} Hz, excited band up to {top:.1} Hz)"
+                        ),
+                        None => String::new(),
+                    };
+                    format!(
+                        "its fastest pole, {pole:.1} Hz (natural frequency {natural_frequency_hz:.1} Hz, damping {damping_ratio:.2}), is not resolved below the bound of {:.1} Hz{by}",
+                        self.filter_max_hz
+                    )
+                })
+            }
+            Effect::TimeDelay { delay_s } => {
+                let s = se.first().copied().unwrap_or(f64::NAN);
+                let at = *delay_s >= self.delay_max_s * (1.0 - 1e-3)
+                    || (s.is_finite() && delay_s + Z_95 * s >= self.delay_max_s);
+                at.then(|| {
+                    format!(
+                        "the delay, {:.1} ms, is not resolved below the {:.1} ms that half the slowest oscillation's period and half the shortest record pin down",
+                        delay_s * 1e3,
+                        self.delay_max_s * 1e3
+                    )
+                })
+            }
+            _ => None,
+        }
+    }
+}
+
+fn median_step(t: &[f64]) -> Option<f64> {
+    let mut d: Vec<f64> = t
+        .windows(2)
+        .map(|w| w[1] - w[0])
+        .filter(|v| *v > 0.0)
+        .collect();
+    if d.is_empty() {
+        return None;
+    }
+    d.sort_by(f64::total_cmp);
+    Some(d[d.len() / 2])
+}
+
+/// Upper tail of the standard normal (Abramowitz and Stegun 26.2.17, error below 7.5e-8).
+fn normal_tail(z: f64) -> f64 {
+    if z < 0.0 {
+        return 1.0 - normal_tail(-z);
+    }
+    let t = 1.0 / (1.0 + 0.231_641_9 * z);
+    let poly = t
+        * (0.319_381_530
+            + t * (-0.356_563_782
+                + t * (1.781_477_937 + t * (-1.821_255_978 + t * 1.330_274_429))));
+    (-0.5 * z * z).exp() / (TWO_PI.sqrt()) * poly
+}
+
+/// The z with upper tail probability `p` (bisection on [`normal_tail`]).
+fn normal_quantile_upper(p: f64) -> f64 {
+    let (mut lo, mut hi) = (-10.0, 40.0);
+    for _ in 0..200 {
+        let m = 0.5 * (lo + hi);
+        if normal_tail(m) > p {
+            lo = m;
+        } else {
+            hi = m;
+        }
+    }
+    0.5 * (lo + hi)
+}
+
+/// Upper `p` point of chi-square with `nu` degrees of freedom (Wilson-Hilferty).
+fn chi2_upper(nu: f64, p: f64) -> f64 {
+    let z = normal_quantile_upper(p);
+    let a = 2.0 / (9.0 * nu);
+    nu * (1.0 - a + z * a.sqrt()).powi(3).max(0.0)
+}
+
+/// Least squares of `y` on harmonics 1..=n of `f0` and a constant over the record: the
+/// sine/cosine coefficients, their covariance blocks and the residual variance.
+struct HarmonicFit {
+    /// (cos, sin) coefficient of each harmonic 1..=n.
+    coef: Vec<(f64, f64)>,
+    /// 2 x 2 covariance (cc, cs, ss) of each harmonic's pair.
+    cov: Vec<(f64, f64, f64)>,
+    /// Residual variance.
+    var: f64,
+}
+
+fn harmonic_fit(t: &[f64], y: &[f64], f0: f64, n: usize) -> Option<HarmonicFit> {
+    let p = 2 * n + 1;
+    if y.len() <= p + 2 {
+        return None;
+    }
+    let w = TWO_PI * f0;
+    let t0 = t[0];
+    let mut m = Normal::new(p);
+    let mut row = vec![0.0; p];
+    let mut nz = Vec::new();
+    let fill = |ti: f64, row: &mut [f64]| {
+        row[0] = 1.0;
+        for h in 1..=n {
+            let (s, c) = (w * h as f64 * (ti - t0)).sin_cos();
+            row[2 * h - 1] = c;
+            row[2 * h] = s;
+        }
+    };
+    for (&ti, &yi) in t.iter().zip(y) {
+        fill(ti, &mut row);
+        m.add_row(&row, yi, 1.0, &mut nz);
+    }
+    let theta = m.solve(1e-12)?;
+    let mut rss = 0.0;
+    for (&ti, &yi) in t.iter().zip(y) {
+        fill(ti, &mut row);
+        let r = yi - row.iter().zip(&theta).map(|(a, b)| a * b).sum::<f64>();
+        rss += r * r;
+    }
+    let var = rss / (y.len() - p) as f64;
+    let inv = spd_inverse(&m.ata, p)?;
+    let coef = (1..=n).map(|h| (theta[2 * h - 1], theta[2 * h])).collect();
+    let cov = (1..=n)
+        .map(|h| {
+            let (a, b) = (2 * h - 1, 2 * h);
+            (
+                var * inv[a * p + a],
+                var * inv[a * p + b],
+                var * inv[b * p + b],
+            )
+        })
+        .collect();
+    Some(HarmonicFit { coef, cov, var })
+}
+
+/// Highest harmonic of `f0` detected in the run's coefficient (0 when none): each harmonic
+/// below the Nyquist frequency (at most 40, and no more than a quarter of the samples allow)
+/// is tested by the Wald statistic of its (cos, sin) pair, chi-square with 2 degrees of
+/// freedom under no signal, at family-wise level [`DETECTION_ALPHA`].
+fn highest_harmonic(s: &Series, f0: f64, nyquist_hz: f64) -> usize {
+    let by_nyquist = ((nyquist_hz / f0).ceil() as usize).saturating_sub(1);
+    let n = by_nyquist.min(40).min(s.len() / 8).max(1);
+    let Some(fit) = harmonic_fit(&s.t_s, &s.y, f0, n) else {
+        return 0;
+    };
+    // chi-square(2) upper tail is exp(-x/2).
+    let crit = -2.0 * (DETECTION_ALPHA / n as f64).ln();
+    let mut top = 0;
+    for (h, ((c, sn), (vcc, vcs, vss))) in fit.coef.iter().zip(&fit.cov).enumerate() {
+        let det = vcc * vss - vcs * vcs;
+        if det <= 0.0 {
+            continue;
+        }
+        let wald = (c * c * vss - 2.0 * c * sn * vcs + sn * sn * vcc) / det;
+        if wald > crit {
+            top = h + 1;
+        }
+    }
+    top
+}
+
+/// Top (Hz) of the band a non-periodic run excites: the centre of the highest band of 8
+/// periodogram bins (Hann window, linear trend removed) whose mean power exceeds the
+/// white-noise level of the run's noise estimate at family-wise level [`DETECTION_ALPHA`]
+/// (chi-square with 8 degrees of freedom, half the nominal 16 for the window's correlation
+/// of neighbouring bins). Zero when no band is detected or the noise is unknown.
+fn highest_band_hz(s: &Series, dt: f64) -> f64 {
+    let n = s.len();
+    let sigma2 = s.noise_sd * s.noise_sd;
+    if !(sigma2 > 0.0) || n < 32 {
+        return 0.0;
+    }
+    // Linear trend off.
+    let tm = (n - 1) as f64 / 2.0;
+    let ym = s.y.iter().sum::<f64>() / n as f64;
+    let (mut sxy, mut sxx) = (0.0, 0.0);
+    for (i, y) in s.y.iter().enumerate() {
+        let x = i as f64 - tm;
+        sxy += x * (y - ym);
+        sxx += x * x;
+    }
+    let slope = sxy / sxx.max(1e-300);
+    let w: Vec<f64> = (0..n)
+        .map(|i| 0.5 - 0.5 * (TWO_PI * i as f64 / (n - 1) as f64).cos())
+        .collect();
+    let w2: f64 = w.iter().map(|v| v * v).sum();
+    let z: Vec<f64> = (0..n)
+        .map(|i| w[i] * (s.y[i] - ym - slope * (i as f64 - tm)))
+        .collect();
+    const BAND: usize = 8;
+    let bins = n / 2;
+    let bands = bins / BAND;
+    if bands < 2 {
+        return 0.0;
+    }
+    let crit = chi2_upper(BAND as f64, DETECTION_ALPHA / bands as f64) / BAND as f64;
+    let mut top = 0.0;
+    // The lowest band holds the trend's leakage; it says nothing about the band's top.
+    for b in 1..bands {
+        let mut p = 0.0;
+        for j in b * BAND..(b + 1) * BAND {
+            let wj = TWO_PI * j as f64 / n as f64;
+            let (mut re, mut im) = (0.0, 0.0);
+            for (i, v) in z.iter().enumerate() {
+                let (sn, c) = (wj * i as f64).sin_cos();
+                re += v * c;
+                im -= v * sn;
+            }
+            p += (re * re + im * im) / w2;
+        }
+        if p / BAND as f64 > crit * sigma2 {
+            top = (b as f64 + 0.5) * BAND as f64 / (n as f64 * dt);
+        }
+    }
+    top
+}
+
+/// Whether the dynamic runs of `runs` span airspeeds (two mean airspeeds more than
+/// [`DISTINCT_SPEED_RATIO`] apart), so that a lag that scales with k (c/V) and one that scales
+/// with f in Hz differ between runs.
+pub fn speeds_separate(series: &[Series], runs: &[usize]) -> bool {
+    let v: Vec<f64> = runs
+        .iter()
+        .map(|&i| &series[i])
+        .filter(|s| !s.is_static() && s.motion.airspeed_m_s > 0.0)
+        .map(|s| s.motion.airspeed_m_s)
+        .collect();
+    let lo = v.iter().copied().fold(f64::INFINITY, f64::min);
+    let hi = v.iter().copied().fold(0.0, f64::max);
+    lo.is_finite() && hi > DISTINCT_SPEED_RATIO * lo
+}
+
+/// One attached-flow oscillation's first harmonic.
+#[derive(Debug, Clone)]
+pub struct AttachedRun {
+    /// Run id.
+    pub id: String,
+    /// Fundamental (Hz).
+    pub f_hz: f64,
+    /// Reduced frequency.
+    pub k: f64,
+    /// Mean alpha (deg).
+    pub mean_deg: f64,
+    /// First harmonic of the coefficient over that of alpha (re, im).
+    pub h: (f64, f64),
+    /// Standard error of each component of `h`.
+    pub se: f64,
+}
+
+/// The attached-flow phase test's estimate: the delay-like part of the attached-flow lag.
+#[derive(Debug, Clone)]
+pub struct AttachedLag {
+    /// The attached-flow runs used.
+    pub runs: Vec<AttachedRun>,
+    /// Estimated lag that scales with f in Hz (s).
+    pub delay_s: f64,
+    /// Its standard error (s), inflated by the misfit (reduced chi-square) when above one;
+    /// infinite when the runs cannot separate it from a lag that scales with k.
+    pub se_s: f64,
+    /// Reduced chi-square of the fit at the estimate.
+    pub reduced_chi2: f64,
+    /// Highest alpha (deg) a run may reach to count as attached flow.
+    pub alpha_attached_deg: f64,
+}
+
+/// What the attached-flow test says of a timing candidate.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Verdict {
+    /// The attached-flow runs show the candidate's lag.
+    Shown(String),
+    /// The attached-flow runs rule the candidate out.
+    RuledOut(String),
+    /// The attached-flow runs cannot tell the candidate's lag from none (no such runs, all at
+    /// one reduced-frequency-to-frequency ratio, or too noisy).
+    Uninformative(String),
+}
+
+/// Highest alpha (rad) of attached flow: where a separation state's x0 (of `lag`, a separation
+/// lag or a second-order stall) falls to [`ATTACHED_X0`]. `None` without one.
+pub fn attached_limit_rad(lag: Option<&Effect>) -> Option<f64> {
+    let (a_s, w, cubic) = match lag? {
+        Effect::SeparationLag {
+            alpha_star_rad,
+            width_rad,
+            x0_cubic,
+            ..
+        } => (*alpha_star_rad, *width_rad, *x0_cubic),
+        Effect::SecondOrderStall {
+            alpha_star_rad,
+            width_rad,
+            ..
+        } => (*alpha_star_rad, *width_rad, 0.0),
+        _ => return None,
+    };
+    // Logistic in u + k u^3 = -ln(1/x0 - 1): solve for u (monotone) by bisection.
+    let target = -(1.0 / ATTACHED_X0 - 1.0).ln();
+    let (mut lo, mut hi) = (-100.0, 0.0);
+    for _ in 0..100 {
+        let m = 0.5 * (lo + hi);
+        let z = m + cubic.max(0.0) * m * m * m;
+        // x0 = 1/(1+exp(z)) >= 0.95 <=> z <= -target
+        if z > -target {
+            hi = m;
+        } else {
+            lo = m;
+        }
+    }
+    Some(a_s + lo * w.abs())
+}
+
+impl AttachedLag {
+    /// Fits the first harmonics of the attached-flow oscillations of `runs` (every sample
+    /// below `alpha_attached_rad`).
+    ///
+    /// Model: H = Y1 / A1 = exp(-i omega d) L, where L = (a0 + a1 dm) C(k) + c k^2 + i k (b0 +
+    /// b1 dm) is the attached-flow linear response at the run's mean angle (offset dm from the
+    /// runs' average): slope through Theodorsen's circulation lag C(k) ([`theodorsen_jones`]),
+    /// pitch damping and the apparent-mass term, every part a function of k alone; d is the
+    /// part of the lag that scales with f in Hz (a delay's or a filter's).
+    /// Weighted least squares (weights 1/se^2 of each run's harmonic), linear in the
+    /// coefficients for fixed d, profiled over d. The mean-angle terms enter when the means
+    /// spread over a degree, the k^2 term with three distinct k.
+    ///
+    /// What it tests: d's standard error is the profile curvature's, inflated by the reduced
+    /// chi-square when the model misfits; a campaign whose attached runs all share one V (f
+    /// proportional to k) leaves d unresolved against the damping (a large error).
+    pub fn fit(
+        series: &[Series],
+        runs: &[usize],
+        alpha_attached_rad: f64,
+        d_span_s: f64,
+    ) -> Option<AttachedLag> {
+        let mut att = Vec::new();
+        for &i in runs {
+            let s = &series[i];
+            let Some(f0) = s.motion.frequency_hz else {
+                continue;
+            };
+            if s.is_static()
+                || f0 <= 0.0
+                || s.alpha_rad.iter().any(|a| *a > alpha_attached_rad)
+                || s.motion.amplitude_deg < 0.5
+            {
+                continue;
+            }
+            let (Some(fy), Some(fa)) = (
+                harmonic_fit(&s.t_s, &s.y, f0, 3),
+                harmonic_fit(&s.t_s, &s.alpha_rad, f0, 3),
+            ) else {
+                continue;
+            };
+            // Complex amplitudes with exp(+i w t): c cos + s sin = Re((c - i s) e^{iwt}).
+            let (yc, ys) = fy.coef[0];
+            let (ac, as_) = fa.coef[0];
+            let (yr, yi) = (yc, -ys);
+            let (ar, ai) = (ac, -as_);
+            let a2 = ar * ar + ai * ai;
+            if a2 <= 0.0 {
+                continue;
+            }
+            let h = ((yr * ar + yi * ai) / a2, (yi * ar - yr * ai) / a2);
+            let (vcc, _, vss) = fy.cov[0];
+            let se = (0.5 * (vcc + vss) / a2).sqrt();
+            let k = s.motion.k.unwrap_or(f64::NAN);
+            if !(se.is_finite() && se > 0.0 && k.is_finite()) {
+                continue;
+            }
+            att.push(AttachedRun {
+                id: s.id.clone(),
+                f_hz: f0,
+                k,
+                mean_deg: s.motion.mean_deg,
+                h,
+                se,
+            });
+            let _ = fy.var;
+        }
+        if att.len() < 2 {
+            return None;
+        }
+        let mean_m = att.iter().map(|r| r.mean_deg).sum::<f64>() / att.len() as f64;
+        let sd_m = (att
+            .iter()
+            .map(|r| (r.mean_deg - mean_m).powi(2))
+            .sum::<f64>()
+            / att.len() as f64)
+            .sqrt();
+        let with_mean = sd_m > 1.0;
+        let mut ks: Vec<f64> = att.iter().map(|r| r.k).collect();
+        ks.sort_by(f64::total_cmp);
+        let distinct_k = ks.windows(2).filter(|w| w[1] > 1.05 * w[0]).count() + 1;
+        let with_k2 = distinct_k >= 3;
+        let p = 2 + 2 * with_mean as usize + with_k2 as usize;
+        let dof = 2 * att.len() as isize - p as isize - 1;
+        if dof <= 0 {
+            return None;
+        }
+        let chi2 = |d: f64| -> f64 {
+            let mut m = Normal::new(p);
+            let mut nz = Vec::new();
+            let mut rows = Vec::new();
+            for r in &att {
+                let ph = TWO_PI * r.f_hz * d;
+                let (c, sn) = (ph.cos(), ph.sin());
+                // Z = H exp(+i w d)
+                let zr = r.h.0 * c - r.h.1 * sn;
+                let zi = r.h.0 * sn + r.h.1 * c;
+                let dm = (r.mean_deg - mean_m) * DEG;
+                let mut re = vec![0.0; p];
+                let mut im = vec![0.0; p];
+                let (cr, ci) = theodorsen_jones(r.k);
+                re[0] = cr;
+                im[0] = ci;
+                im[1] = r.k;
+                let mut j = 2;
+                if with_mean {
+                    re[j] = dm * cr;
+                    im[j] = dm * ci;
+                    im[j + 1] = r.k * dm;
+                    j += 2;
+                }
+                if with_k2 {
+                    re[j] = r.k * r.k;
+                }
+                let w = 1.0 / (r.se * r.se);
+                m.add_row(&re, zr, w, &mut nz);
+                m.add_row(&im, zi, w, &mut nz);
+                rows.push((re, zr, w));
+                rows.push((im, zi, w));
+            }
+            let Some(theta) = m.solve(1e-12) else {
+                return f64::INFINITY;
+            };
+            rows.iter()
+                .map(|(a, b, w)| {
+                    let r = b - a.iter().zip(&theta).map(|(x, y)| x * y).sum::<f64>();
+                    w * r * r
+                })
+                .sum()
+        };
+        // Profile over d: a fine scan (the profile can have a wrap minimum per fastest
+        // period), then golden refinement around the best node.
+        let n = 401;
+        let lo = -d_span_s;
+        let step = 2.0 * d_span_s / (n - 1) as f64;
+        let vals: Vec<f64> = (0..n).map(|i| chi2(lo + step * i as f64)).collect();
+        let (ib, _) = vals.iter().enumerate().min_by(|a, b| a.1.total_cmp(b.1))?;
+        let (d_hat, c_min) = super::linalg::scan_golden(
+            chi2,
+            lo + step * (ib as f64 - 1.0),
+            lo + step * (ib as f64 + 1.0),
+            5,
+            40,
+        );
+        if !c_min.is_finite() {
+            return None;
+        }
+        let h = (0.05 * d_span_s).max(1e-6);
+        let curv = (chi2(d_hat + h) + chi2(d_hat - h) - 2.0 * c_min) / (h * h);
+        let red = c_min / dof as f64;
+        let se = if curv > 0.0 {
+            (2.0 / curv).sqrt() * red.max(1.0).sqrt()
+        } else {
+            f64::INFINITY
+        };
+        Some(AttachedLag {
+            runs: att,
+            delay_s: d_hat,
+            se_s: se,
+            reduced_chi2: red,
+            alpha_attached_deg: alpha_attached_rad / DEG,
+        })
+    }
+
+    /// The lag that scales with f in Hz which timing effect `e` (standard errors `se`) puts
+    /// into these runs, with its standard error: a delay's own value; a filter's phase over
+    /// omega, averaged over the runs with the weights their phases carry (|H|^2 / se^2).
+    pub fn implied(&self, e: &Effect, se: &[f64]) -> Option<(f64, f64)> {
+        match e {
+            Effect::TimeDelay { delay_s } => Some((*delay_s, se.first().copied().unwrap_or(0.0))),
+            Effect::MeasurementDynamics {
+                natural_frequency_hz,
+                damping_ratio,
+            } => {
+                let (mut num, mut den) = (0.0, 0.0);
+                for r in &self.runs {
+                    let x = r.f_hz / natural_frequency_hz;
+                    let phase = (2.0 * damping_ratio * x).atan2(1.0 - x * x);
+                    let w = (r.h.0 * r.h.0 + r.h.1 * r.h.1) / (r.se * r.se);
+                    let om = TWO_PI * r.f_hz;
+                    num += w * phase * om;
+                    den += w * om * om;
+                }
+                if den <= 0.0 {
+                    return None;
+                }
+                let d = num / den;
+                // Low-frequency group delay 2 zeta / omega_n: its relative error.
+                let rel = (se.first().copied().unwrap_or(0.0) / natural_frequency_hz)
+                    .hypot(se.get(1).copied().unwrap_or(0.0) / damping_ratio);
+                Some((d, (d * rel).abs()))
+            }
+            _ => None,
+        }
+    }
+
+    /// The test of timing candidate `e`: with s the combined standard error of the estimate
+    /// and the candidate's implied lag d_c, uninformative when |d_c| < [`Z_95`] s (these runs
+    /// cannot tell it from no lag), shown when the estimate lies within Z_95 s of d_c,
+    /// ruled out otherwise (a two-sided test of H0: the attached-flow lag in Hz is d_c).
+    pub fn test(&self, e: &Effect, se: &[f64]) -> Verdict {
+        let Some((dc, sc)) = self.implied(e, se) else {
+            return Verdict::Uninformative("not a timing effect".into());
+        };
+        let sc = if sc.is_finite() { sc } else { 0.0 };
+        let s = self.se_s.hypot(sc);
+        let words = format!(
+            "{} attached-flow oscillations (alpha below {:.1} deg, f {:.2}-{:.2} Hz, k {:.3}-{:.3}) show a lag that grows with f in Hz of {:.1} +- {:.1} ms (beside what grows with k), against the {:.1} ms this effect puts there",
+            self.runs.len(),
+            self.alpha_attached_deg,
+            self.runs.iter().map(|r| r.f_hz).fold(f64::INFINITY, f64::min),
+            self.runs.iter().map(|r| r.f_hz).fold(0.0, f64::max),
+            self.runs.iter().map(|r| r.k).fold(f64::INFINITY, f64::min),
+            self.runs.iter().map(|r| r.k).fold(0.0, f64::max),
+            self.delay_s * 1e3,
+            self.se_s * 1e3,
+            dc * 1e3
+        );
+        if !s.is_finite() || dc.abs() < Z_95 * s {
+            Verdict::Uninformative(words)
+        } else if (self.delay_s - dc).abs() <= Z_95 * s {
+            Verdict::Shown(words)
+        } else {
+            Verdict::RuledOut(words)
+        }
+    }
+}
+
+/// Theodorsen's function C(k) (re, im), R. T. Jones's two-pole approximation: the lag of the
+/// circulation behind the motion in attached flow, a function of k alone.
+pub fn theodorsen_jones(k: f64) -> (f64, f64) {
+    if k <= 0.0 {
+        return (1.0, 0.0);
+    }
+    // C = 1 - sum a_j / (1 - i b_j / k) = 1 - sum a_j (1 + i b_j/k) / (1 + b_j^2/k^2)
+    let mut re = 1.0;
+    let mut im = 0.0;
+    for (a, b) in [(0.165, 0.0455), (0.335, 0.3)] {
+        let q = b / k;
+        let den = 1.0 + q * q;
+        re -= a / den;
+        im -= a * q / den;
+    }
+    (re, im)
+}
+
+/// Causes the data cannot tell apart, and why (report.json `ambiguous`).
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct Ambiguity {
+    /// The effects.
+    pub effects: Vec<String>,
+    /// Why, in words.
+    pub reason: String,
+}
+
+/// Whether a timing candidate may be named.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Naming {
+    /// It may; with the attached-flow evidence when the test was informative.
+    Named(Option<String>),
+    /// It may not: outside what the data resolve, or ruled out by the attached-flow runs.
+    Barred(String),
+    /// It may not, because the data cannot tell it from a separation lag.
+    Inseparable(String),
+}
+
+/// The naming rule of a delay or a balance filter `e` (standard errors `se`); other effects
+/// are always [`Naming::Named`].
+///
+/// 1. Inside [`Bounds`] ([`Bounds::violation`]), or barred.
+/// 2. Where the attached-flow runs are informative ([`AttachedLag::test`]), their phase
+///    decides: shown, or barred.
+/// 3. Otherwise only the stall runs can tell an f-scaled lag from a k-scaled one, and only
+///    when they span airspeeds ([`speeds_separate`]); at one airspeed the candidate and a
+///    separation lag are not separable, and it is not named.
+pub fn timing_naming(
+    bounds: &Bounds,
+    attached: Option<&AttachedLag>,
+    speeds_separate: bool,
+    e: &Effect,
+    se: &[f64],
+) -> Naming {
+    if !matches!(
+        e,
+        Effect::TimeDelay { .. } | Effect::MeasurementDynamics { .. }
+    ) {
+        return Naming::Named(None);
+    }
+    if let Some(w) = bounds.violation(e, se) {
+        return Naming::Barred(w);
+    }
+    let test = attached.map(|a| a.test(e, se));
+    match test {
+        Some(Verdict::Shown(w)) => Naming::Named(Some(w)),
+        Some(Verdict::RuledOut(w)) => Naming::Barred(format!("ruled out by attached flow: {w}")),
+        _ if speeds_separate => Naming::Named(None),
+        other => {
+            let why = match other {
+                Some(Verdict::Uninformative(w)) => {
+                    format!("the attached-flow runs cannot tell its lag from none ({w})")
+                }
+                _ => {
+                    "there are no attached-flow oscillations to show a lag that grows with f in Hz"
+                        .to_string()
+                }
+            };
+            Naming::Inseparable(format!(
+                "every dynamic run at one airspeed, so f and k move together, and {why}"
+            ))
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn fast_pole_is_omega_n_up_to_critical_damping_then_the_fast_real_pole() {
+        assert_eq!(fast_pole_hz(10.0, 0.3), 10.0);
+        assert_eq!(fast_pole_hz(10.0, 1.0), 10.0);
+        let p = fast_pole_hz(117.0, 22.8);
+        // poles multiply to omega_n^2
+        let slow = 117.0 * (22.8 - (22.8f64 * 22.8 - 1.0).sqrt());
+        assert!((p * slow - 117.0 * 117.0).abs() < 1e-6 * 117.0 * 117.0);
+        assert!(p > 5000.0);
+    }
+
+    #[test]
+    fn theodorsen_matches_its_table() {
+        // C(0.1) = 0.832 - 0.172 i, C(0.5) = 0.598 - 0.111 i (Bisplinghoff, Ashley, Halfman)
+        let (r, i) = theodorsen_jones(0.1);
+        assert!(
+            (r - 0.832).abs() < 0.01 && (i + 0.172).abs() < 0.01,
+            "{r} {i}"
+        );
+        let (r, i) = theodorsen_jones(0.5);
+        assert!(
+            (r - 0.598).abs() < 0.01 && (i + 0.111).abs() < 0.01,
+            "{r} {i}"
+        );
+    }
+
+    #[test]
+    fn chi2_and_normal_quantiles_match_tables() {
+        assert!((normal_quantile_upper(0.025) - 1.959_964).abs() < 1e-4);
+        // chi-square(8) upper 1 %: 20.090
+        assert!((chi2_upper(8.0, 0.01) - 20.09).abs() < 0.15);
+    }
+
+    #[test]
+    fn clamp_keeps_a_filter_inside_the_bound() {
+        let b = Bounds {
+            filter_max_hz: 50.0,
+            delay_max_s: 0.1,
+            filter_run: None,
+        };
+        let e = b.clamp(Effect::MeasurementDynamics {
+            natural_frequency_hz: 117.0,
+            damping_ratio: 22.8,
+        });
+        let Effect::MeasurementDynamics {
+            natural_frequency_hz,
+            damping_ratio,
+        } = e
+        else {
+            unreachable!()
+        };
+        assert!((fast_pole_hz(natural_frequency_hz, damping_ratio) - 50.0).abs() < 1e-9);
+        assert!(b.violation(&e, &[f64::NAN, f64::NAN]).is_some());
+        let ok = Effect::MeasurementDynamics {
+            natural_frequency_hz: 8.0,
+            damping_ratio: 0.2,
+        };
+        assert_eq!(b.clamp(ok.clone()), ok);
+        assert!(b.violation(&ok, &[0.2, 0.02]).is_none());
+        assert!(b
+            .violation(&Effect::TimeDelay { delay_s: 0.1 }, &[0.0])
+            .is_some());
+        assert!(b
+            .violation(&Effect::TimeDelay { delay_s: 0.02 }, &[0.002])
+            .is_none());
+    }
+}
