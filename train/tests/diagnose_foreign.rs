@@ -113,3 +113,31 @@ fn control_effect_no_polars_seed_1() {
 fn static_hysteresis_no_polars_seed_2() {
     check_layout(&["static_hysteresis"], 2, "cm", NO_POLARS);
 }
+
+// A lab with one 100 Hz clock and a rig that pitches at 0.36 x this tunnel's rates (0.18-1.8 Hz):
+// at these low k a heavily damped filter is a first-order lag, and without the bounds the
+// delay of lag + delay seed 21 was named a filter of 308 kHz at damping 60 476, far above the
+// 50 Hz Nyquist frequency of every run.
+const ONE_CLOCK_SLOW_RIG: Layout = Layout {
+    static_polars: true,
+    small_amplitude: true,
+    constant_damping: false,
+    rate_hz: Some(100.0),
+    frequency_scale: Some(0.36),
+};
+
+#[test]
+fn pair_lag_delay_100hz_slow_rig_seed_21() {
+    check_layout(
+        &["separation_lag", "time_delay"],
+        21,
+        "cm",
+        ONE_CLOCK_SLOW_RIG,
+    );
+}
+
+// A real balance mode (7-14 Hz) stays inside the bound and is named.
+#[test]
+fn measurement_dynamics_100hz_slow_rig_seed_21() {
+    check_layout(&["measurement_dynamics"], 21, "cm", ONE_CLOCK_SLOW_RIG);
+}

@@ -207,15 +207,15 @@ fn first_pair(
     ref_rmse: f64,
     qs_refit: &Scored,
 ) -> Option<(Scored, Scored, Candidate)> {
-    let allowed: Vec<ScoredCandidate> = scored
-        .iter()
-        .filter(|c| c.1.not_named.is_none())
-        .cloned()
-        .collect();
-    let top = &allowed[..allowed.len().min(JOINT_TOP)];
+    let top = &scored[..scored.len().min(JOINT_TOP)];
     let mut best: Option<(usize, Scored)> = None;
     let same_family = |n: &str| matches!(n, "separation_lag" | "second_order_stall");
-    for (i, (one, ..)) in top.iter().enumerate() {
+    for (i, (one, first_row, _)) in top.iter().enumerate() {
+        // The first member stands as fitted alone, so the naming rules must allow it; the
+        // second is refitted beside it (and the rules judge the pair's final parameters).
+        if first_row.not_named.is_some() {
+            continue;
+        }
         let first_effect = one.structure.effects.last()?;
         for (j, (other, ..)) in top.iter().enumerate() {
             let second = other.structure.effects.last()?;
@@ -471,6 +471,9 @@ pub fn diagnose(c: &Campaign, opts: &Options) -> anyhow::Result<Diagnosis> {
     );
     let grid = coarse_grid(&series);
     let base = baseline::identify(&series, &train, &grid);
+    // What the campaign resolves is a property of its design (sampling, excitation), not of a
+    // fit: every run counts.
+    let all_runs: Vec<usize> = (0..series.len()).collect();
     let base_st = Structure {
         grid: grid.clone(),
         c_static: base.c_static.clone(),
@@ -481,7 +484,7 @@ pub fn diagnose(c: &Campaign, opts: &Options) -> anyhow::Result<Diagnosis> {
         train: train.clone(),
         val: val.clone(),
         fit: Default::default(),
-        bounds: Bounds::of(&series, &train),
+        bounds: Bounds::of(&series, &all_runs),
     };
     let speeds = rules::speeds_separate(&series, &train);
     let mut ambiguous: Vec<Ambiguity> = Vec::new();

@@ -369,6 +369,14 @@ figure{{display:inline-block;margin:6px}} .finding{{border:1px solid #ddd;paddin
         d.val.len(),
         d.train.len()
     );
+    h.push_str("<h2>What the data cannot tell apart</h2><ul>");
+    for w in super::report::ambiguity_words(d)
+        .into_iter()
+        .chain(super::report::not_named_words(d))
+    {
+        let _ = write!(h, "<li>{}</li>", esc(&w));
+    }
+    h.push_str("</ul>");
     h.push_str("<h2>Findings</h2>");
     if d.findings.is_empty() {
         h.push_str(

@@ -167,6 +167,18 @@ pub fn markdown_report(d: &Diagnosis) -> String {
             f.evidence
         );
     }
+    let _ = writeln!(m, "## What the data cannot tell apart\n");
+    for w in ambiguity_words(d) {
+        let _ = writeln!(m, "- {w}");
+    }
+    let barred = not_named_words(d);
+    if !barred.is_empty() {
+        let _ = writeln!(m, "\n## Not named, although they cut the error\n");
+        for w in barred {
+            let _ = writeln!(m, "- {w}");
+        }
+    }
+    let _ = writeln!(m);
     let _ = writeln!(
         m,
         "## Final model\n\n`{}`, held-out RMSE **{:.4}**. Unexplained structure: **{}**. {}\n",
@@ -245,6 +257,43 @@ pub fn markdown_report(d: &Diagnosis) -> String {
         env!("CARGO_PKG_VERSION")
     );
     m
+}
+
+/// The report's `ambiguous` in words, one sentence per entry; one sentence saying so when
+/// the data told every candidate apart.
+pub fn ambiguity_words(d: &Diagnosis) -> Vec<String> {
+    if d.ambiguous.is_empty() {
+        return vec!["Nothing: every cause this diagnosis names or weighed was told apart from the others by the data.".into()];
+    }
+    d.ambiguous
+        .iter()
+        .map(|a| {
+            format!(
+                "{} cannot be told apart: {}. No finding names one of them as if it had been.",
+                a.effects.join(" and "),
+                a.reason
+            )
+        })
+        .collect()
+}
+
+/// Candidates that met the significance rule's error cut but that the naming rules
+/// ([`super::rules`]) keep out, each effect once with the last round's reason.
+pub fn not_named_words(d: &Diagnosis) -> Vec<String> {
+    let mut seen: Vec<(String, String)> = Vec::new();
+    for round in &d.rounds {
+        for c in round {
+            if let Some(w) = &c.not_named {
+                if c.step_gain >= super::engine::MIN_STEP_GAIN {
+                    seen.retain(|(e, _)| *e != c.effect);
+                    seen.push((c.effect.clone(), w.clone()));
+                }
+            }
+        }
+    }
+    seen.into_iter()
+        .map(|(e, w)| format!("{e}: {w}."))
+        .collect()
 }
 
 /// One sentence: what the diagnosis concluded.

@@ -22,6 +22,24 @@ const DEG: f64 = std::f64::consts::PI / 180.0;
 /// Two-sided 95 % point of the standard normal: the level of every test here.
 pub const Z_95: f64 = 1.96;
 
+/// Two-sided 95 % points of Student's t for 1..=30 degrees of freedom: the level of a test
+/// whose standard error was scaled by an estimated variance.
+const T_95: [f64; 30] = [
+    12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228, 2.201, 2.179, 2.160,
+    2.145, 2.131, 2.120, 2.110, 2.101, 2.093, 2.086, 2.080, 2.074, 2.069, 2.064, 2.060, 2.056,
+    2.052, 2.048, 2.045, 2.042,
+];
+
+/// Two-sided 95 % point of Student's t with `dof` degrees of freedom (the normal's beyond 30,
+/// with the first-order correction).
+pub fn t_95(dof: usize) -> f64 {
+    match dof {
+        0 => f64::INFINITY,
+        1..=30 => T_95[dof - 1],
+        _ => Z_95 + (Z_95.powi(3) + Z_95) / (4.0 * dof as f64),
+    }
+}
+
 /// Family-wise false-alarm probability of the harmonic and band detections of one run
 /// (Bonferroni over the harmonics or bands tested).
 const DETECTION_ALPHA: f64 = 1e-3;
@@ -424,6 +442,8 @@ pub struct AttachedLag {
     pub se_s: f64,
     /// Reduced chi-square of the fit at the estimate.
     pub reduced_chi2: f64,
+    /// Its degrees of freedom.
+    pub dof: usize,
     /// Highest alpha (deg) a run may reach to count as attached flow.
     pub alpha_attached_deg: f64,
 }
@@ -477,14 +497,15 @@ impl AttachedLag {
     /// Fits the first harmonics of the attached-flow oscillations of `runs` (every sample
     /// below `alpha_attached_rad`).
     ///
-    /// Model: H = Y1 / A1 = exp(-i omega d) L, where L = (a0 + a1 dm) C(k) + c k^2 + i k (b0 +
-    /// b1 dm) is the attached-flow linear response at the run's mean angle (offset dm from the
-    /// runs' average): slope through Theodorsen's circulation lag C(k) ([`theodorsen_jones`]),
-    /// pitch damping and the apparent-mass term, every part a function of k alone; d is the
-    /// part of the lag that scales with f in Hz (a delay's or a filter's).
+    /// Model: H = Y1 / A1 = exp(-i omega d) L, where L = a0 + a1 dm + e (C(k) - 1) + c k^2 +
+    /// i k (b0 + b1 dm) is the attached-flow linear response at the run's mean angle (offset dm
+    /// from the runs' average): slope, a circulation lag of Theodorsen's shape C(k)
+    /// ([`theodorsen_jones`]) of free size e (none in a quasi-steady truth, most of the slope
+    /// in a measured one), the apparent-mass term and pitch damping, every part a function of
+    /// k alone; d is the part of the lag that scales with f in Hz (a delay's or a filter's).
     /// Weighted least squares (weights 1/se^2 of each run's harmonic), linear in the
     /// coefficients for fixed d, profiled over d. The mean-angle terms enter when the means
-    /// spread over a degree, the k^2 term with three distinct k.
+    /// spread over a degree, the circulation-lag and k^2 terms with three distinct k.
     ///
     /// What it tests: d's standard error is the profile curvature's, inflated by the reduced
     /// chi-square when the model misfits; a campaign whose attached runs all share one V (f
@@ -554,8 +575,9 @@ impl AttachedLag {
         let mut ks: Vec<f64> = att.iter().map(|r| r.k).collect();
         ks.sort_by(f64::total_cmp);
         let distinct_k = ks.windows(2).filter(|w| w[1] > 1.05 * w[0]).count() + 1;
-        let with_k2 = distinct_k >= 3;
-        let p = 2 + 2 * with_mean as usize + with_k2 as usize;
+        // The k^2 and circulation-lag shapes need three k to stand apart from slope and damping.
+        let with_k_shape = distinct_k >= 3;
+        let p = 2 + 2 * with_mean as usize + 2 * with_k_shape as usize;
         let dof = 2 * att.len() as isize - p as isize - 1;
         if dof <= 0 {
             return None;
@@ -573,19 +595,19 @@ impl AttachedLag {
                 let dm = (r.mean_deg - mean_m) * DEG;
                 let mut re = vec![0.0; p];
                 let mut im = vec![0.0; p];
-                let (cr, ci) = theodorsen_jones(r.k);
-                re[0] = cr;
-                im[0] = ci;
+                re[0] = 1.0;
                 im[1] = r.k;
                 let mut j = 2;
                 if with_mean {
-                    re[j] = dm * cr;
-                    im[j] = dm * ci;
+                    re[j] = dm;
                     im[j + 1] = r.k * dm;
                     j += 2;
                 }
-                if with_k2 {
-                    re[j] = r.k * r.k;
+                if with_k_shape {
+                    let (cr, ci) = theodorsen_jones(r.k);
+                    re[j] = cr - 1.0;
+                    im[j] = ci;
+                    re[j + 1] = r.k * r.k;
                 }
                 let w = 1.0 / (r.se * r.se);
                 m.add_row(&re, zr, w, &mut nz);
@@ -633,6 +655,7 @@ impl AttachedLag {
             delay_s: d_hat,
             se_s: se,
             reduced_chi2: red,
+            dof: dof as usize,
             alpha_attached_deg: alpha_attached_rad / DEG,
         })
     }
@@ -670,9 +693,11 @@ impl AttachedLag {
     }
 
     /// The test of timing candidate `e`: with s the combined standard error of the estimate
-    /// and the candidate's implied lag d_c, uninformative when |d_c| < [`Z_95`] s (these runs
-    /// cannot tell it from no lag), shown when the estimate lies within Z_95 s of d_c,
-    /// ruled out otherwise (a two-sided test of H0: the attached-flow lag in Hz is d_c).
+    /// and the candidate's implied lag d_c, and q the two-sided 95 % point (Student's t with
+    /// the fit's degrees of freedom when its error was scaled by the misfit, else the
+    /// normal's), uninformative when |d_c| < q s (these runs cannot tell it from no lag), shown
+    /// when the estimate lies within q s of d_c, ruled out otherwise (a two-sided test of H0:
+    /// the attached-flow lag in Hz is d_c).
     pub fn test(&self, e: &Effect, se: &[f64]) -> Verdict {
         let Some((dc, sc)) = self.implied(e, se) else {
             return Verdict::Uninformative("not a timing effect".into());
@@ -691,9 +716,14 @@ impl AttachedLag {
             self.se_s * 1e3,
             dc * 1e3
         );
-        if !s.is_finite() || dc.abs() < Z_95 * s {
+        let q = if self.reduced_chi2 > 1.0 {
+            t_95(self.dof)
+        } else {
+            Z_95
+        };
+        if !s.is_finite() || dc.abs() < q * s {
             Verdict::Uninformative(words)
-        } else if (self.delay_s - dc).abs() <= Z_95 * s {
+        } else if (self.delay_s - dc).abs() <= q * s {
             Verdict::Shown(words)
         } else {
             Verdict::RuledOut(words)

@@ -118,6 +118,13 @@ fn check_inner(names: &[&str], seed: u64, coefficient: &str, layout: Layout) {
     let mut want = names.to_vec();
     want.sort();
     assert_eq!(found, want, "named effects differ\n{why}");
+    // Three airspeeds and attached-flow runs at two: f and k separate, nothing is ambiguous.
+    assert_eq!(
+        r["ambiguous"].as_array().map(Vec::len),
+        Some(0),
+        "ambiguous: {}\n{why}",
+        r["ambiguous"]
+    );
     if names.is_empty() {
         // no false alarm of another kind either: the quasi-steady model explains clean data
         assert_eq!(
