@@ -99,17 +99,17 @@ fn cl_names_dynamic_stall_and_no_delay_the_attached_flow_rules_out() {
     assert!(a.se_s < 0.005, "lag in Hz not resolved\n{why}");
     let delay = |s: f64| Effect::TimeDelay { delay_s: s };
     assert!(
-        matches!(a.test(&delay(0.022), &[0.001]), Verdict::RuledOut(_)),
+        matches!(a.test(&delay(0.022), &[0.001], true), Verdict::RuledOut(_)),
         "a 22 ms delay not ruled out\n{why}"
     );
     if a.delay_s > 0.0 {
         assert!(matches!(
-            a.test(&delay(a.delay_s), &[0.0]),
+            a.test(&delay(a.delay_s), &[0.0], true),
             Verdict::Shown(_) | Verdict::Uninformative(_)
         ));
     }
     assert!(matches!(
-        timing_naming(&d.bounds, Some(a), true, &delay(0.022), &[0.001]),
+        timing_naming(&d.bounds, Some(a), true, &delay(0.022), &[0.001], true),
         Naming::Barred(_)
     ));
 }

@@ -638,7 +638,7 @@ pub fn diagnose(c: &Campaign, opts: &Options) -> anyhow::Result<Diagnosis> {
             let Some(e) = sc.structure.effects.last() else {
                 continue;
             };
-            match rules::timing_naming(&data.bounds, attached.as_ref(), speeds, e, &sc.se) {
+            match rules::timing_naming(&data.bounds, attached.as_ref(), speeds, e, &sc.se, false) {
                 Naming::Named(_) => {}
                 Naming::Barred(w) => cand.not_named = Some(w),
                 Naming::Inseparable(w) => {
@@ -880,9 +880,14 @@ pub fn diagnose(c: &Campaign, opts: &Options) -> anyhow::Result<Diagnosis> {
     for i in 0..d.findings.len() {
         let mut ev = super::evidence::evidence(&d, i);
         let f = &d.findings[i];
-        if let Naming::Named(Some(w)) =
-            rules::timing_naming(&d.bounds, d.attached.as_ref(), speeds, &f.effect, &f.se)
-        {
+        if let Naming::Named(Some(w)) = rules::timing_naming(
+            &d.bounds,
+            d.attached.as_ref(),
+            speeds,
+            &f.effect,
+            &f.se,
+            true,
+        ) {
             ev.push_str(&format!(" In attached flow: {w}."));
         }
         d.findings[i].evidence = ev;
@@ -940,7 +945,14 @@ fn enforce_naming(
     loop {
         let attached = attached_lag(data, &current.structure, first_lag);
         let bad = findings.iter().enumerate().find_map(|(k, f)| {
-            match rules::timing_naming(&data.bounds, attached.as_ref(), speeds, &f.effect, &f.se) {
+            match rules::timing_naming(
+                &data.bounds,
+                attached.as_ref(),
+                speeds,
+                &f.effect,
+                &f.se,
+                true,
+            ) {
                 Naming::Named(_) => None,
                 Naming::Barred(_) => Some((k, None)),
                 Naming::Inseparable(w) => Some((k, Some(w))),

@@ -693,12 +693,17 @@ impl AttachedLag {
     }
 
     /// The test of timing candidate `e`: with s the combined standard error of the estimate
-    /// and the candidate's implied lag d_c, and q the two-sided 95 % point (Student's t with
+    /// d and the candidate's implied lag d_c, and q the two-sided 95 % point (Student's t with
     /// the fit's degrees of freedom when its error was scaled by the misfit, else the
-    /// normal's), uninformative when |d_c| < q s (these runs cannot tell it from no lag), shown
-    /// when the estimate lies within q s of d_c, ruled out otherwise (a two-sided test of H0:
-    /// the attached-flow lag in Hz is d_c).
-    pub fn test(&self, e: &Effect, se: &[f64]) -> Verdict {
+    /// normal's), uninformative when |d_c| < q s (these runs cannot tell it from no lag).
+    /// Otherwise, with `value` (the candidate at its final parameters, every other finding in
+    /// the model) shown when d lies within q s of d_c, ruled out beyond (a two-sided test of
+    /// H0: the attached-flow lag in Hz is d_c); without it (a candidate of a search round,
+    /// fitted before the other effects are known, so its value can carry theirs: a delay
+    /// fitted before a separation lag came out 30 ms where the truth and the attached flow
+    /// have 36) shown when d is positive beyond q times its own error, ruled out when the
+    /// attached flow is consistent with no lag in Hz, or with a lead.
+    pub fn test(&self, e: &Effect, se: &[f64], value: bool) -> Verdict {
         let Some((dc, sc)) = self.implied(e, se) else {
             return Verdict::Uninformative("not a timing effect".into());
         };
@@ -721,9 +726,14 @@ impl AttachedLag {
         } else {
             Z_95
         };
+        let shown = if value {
+            (self.delay_s - dc).abs() <= q * s
+        } else {
+            self.delay_s > q * self.se_s
+        };
         if !s.is_finite() || dc.abs() < q * s {
             Verdict::Uninformative(words)
-        } else if (self.delay_s - dc).abs() <= q * s {
+        } else if shown {
             Verdict::Shown(words)
         } else {
             Verdict::RuledOut(words)
@@ -770,7 +780,8 @@ pub enum Naming {
 }
 
 /// The naming rule of a delay or a balance filter `e` (standard errors `se`); other effects
-/// are always [`Naming::Named`].
+/// are always [`Naming::Named`]. `value`: whether `e` is at its final parameters (see
+/// [`AttachedLag::test`]).
 ///
 /// 1. Inside [`Bounds`] ([`Bounds::violation`]), or barred.
 /// 2. Where the attached-flow runs are informative ([`AttachedLag::test`]), their phase
@@ -784,6 +795,7 @@ pub fn timing_naming(
     speeds_separate: bool,
     e: &Effect,
     se: &[f64],
+    value: bool,
 ) -> Naming {
     if !matches!(
         e,
@@ -794,7 +806,7 @@ pub fn timing_naming(
     if let Some(w) = bounds.violation(e, se) {
         return Naming::Barred(w);
     }
-    let test = attached.map(|a| a.test(e, se));
+    let test = attached.map(|a| a.test(e, se, value));
     match test {
         Some(Verdict::Shown(w)) => Naming::Named(Some(w)),
         Some(Verdict::RuledOut(w)) => Naming::Barred(format!("ruled out by attached flow: {w}")),
