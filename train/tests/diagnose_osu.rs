@@ -27,6 +27,13 @@ fn summary(d: &Diagnosis) -> String {
         "baseline {:.4}, final {:.4}, noise {:.4}\n",
         d.baseline_scored.rmse_validation, d.final_scored.rmse_validation, d.noise_rms_validation
     );
+    s.push_str(&format!(
+        "attached flow {:?}; ambiguous {:?}\n",
+        d.attached
+            .as_ref()
+            .map(|a| (a.runs.len(), a.delay_s, a.se_s)),
+        d.ambiguous
+    ));
     for f in &d.findings {
         s.push_str(&format!(
             "  {:?} gain {:.3}\n",
@@ -64,6 +71,14 @@ fn clean_re_1e6_names_dynamic_stall_and_halves_the_error() {
         .iter()
         .any(|f| matches!(f.effect.name(), "separation_lag" | "second_order_stall"));
     assert!(stall, "no dynamic-stall effect named\n{why}");
+    // Every run at 33-34 m/s: f and k move together, and a delay or filter can only be named
+    // where attached-flow oscillations show its lag in Hz.
+    let timing = d
+        .findings
+        .iter()
+        .any(|f| matches!(f.effect.name(), "time_delay" | "measurement_dynamics"));
+    let shown = d.attached.as_ref().is_some_and(|a| a.delay_s > 2.0 * a.se_s);
+    assert!(!timing || shown, "a delay or filter named at one airspeed\n{why}");
     let cut = 1.0 - d.final_scored.rmse_validation / d.baseline_scored.rmse_validation;
     assert!(cut >= 0.5, "held-out error cut by {cut:.3} only\n{why}");
 }
