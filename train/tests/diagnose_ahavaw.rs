@@ -93,23 +93,28 @@ fn cl_names_dynamic_stall_and_no_delay_the_attached_flow_rules_out() {
     assert!(d.ambiguous.is_empty(), "ambiguous {:?}\n{why}", d.ambiguous);
     // The attached-flow cycles at several airspeeds and frequencies are there and resolve the
     // lag in Hz to a few ms: a 22 ms delay (what was named on another aerofoil of the same
-    // database) is ruled out, one equal to the estimate is shown.
+    // database) fits them no better than no lag and is ruled out, one equal to the estimate
+    // is shown.
     let a = d.attached.as_ref().expect("attached-flow estimate");
     assert!(a.runs.len() >= 10, "{} attached runs\n{why}", a.runs.len());
     assert!(a.se_s < 0.005, "lag in Hz not resolved\n{why}");
     let delay = |s: f64| Effect::TimeDelay { delay_s: s };
     assert!(
-        matches!(a.test(&delay(0.022), &[0.001], true), Verdict::RuledOut(_)),
+        matches!(a.test(&delay(0.022), &[0.001]), Verdict::RuledOut(_)),
         "a 22 ms delay not ruled out\n{why}"
     );
     if a.delay_s > 0.0 {
         assert!(matches!(
-            a.test(&delay(a.delay_s), &[0.0], true),
+            a.test(&delay(a.delay_s), &[0.0]),
             Verdict::Shown(_) | Verdict::Uninformative(_)
+        ));
+        assert!(matches!(
+            timing_naming(&d.bounds, Some(a), true, &delay(a.delay_s), &[0.0]),
+            Naming::Named(_)
         ));
     }
     assert!(matches!(
-        timing_naming(&d.bounds, Some(a), true, &delay(0.022), &[0.001], true),
+        timing_naming(&d.bounds, Some(a), true, &delay(0.022), &[0.001]),
         Naming::Barred(_)
     ));
 }

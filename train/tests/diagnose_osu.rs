@@ -77,8 +77,14 @@ fn clean_re_1e6_names_dynamic_stall_and_halves_the_error() {
         .findings
         .iter()
         .any(|f| matches!(f.effect.name(), "time_delay" | "measurement_dynamics"));
-    let shown = d.attached.as_ref().is_some_and(|a| a.delay_s > 2.0 * a.se_s);
-    assert!(!timing || shown, "a delay or filter named at one airspeed\n{why}");
+    let shown = d
+        .attached
+        .as_ref()
+        .is_some_and(|a| a.delay_s > 2.0 * a.se_s);
+    assert!(
+        !timing || shown,
+        "a delay or filter named at one airspeed\n{why}"
+    );
     let cut = 1.0 - d.final_scored.rmse_validation / d.baseline_scored.rmse_validation;
     assert!(cut >= 0.5, "held-out error cut by {cut:.3} only\n{why}");
 }

@@ -638,7 +638,7 @@ pub fn diagnose(c: &Campaign, opts: &Options) -> anyhow::Result<Diagnosis> {
             let Some(e) = sc.structure.effects.last() else {
                 continue;
             };
-            match rules::timing_naming(&data.bounds, attached.as_ref(), speeds, e, &sc.se, false) {
+            match rules::timing_naming(&data.bounds, attached.as_ref(), speeds, e, &sc.se) {
                 Naming::Named(_) => {}
                 Naming::Barred(w) => cand.not_named = Some(w),
                 Naming::Inseparable(w) => {
@@ -880,14 +880,9 @@ pub fn diagnose(c: &Campaign, opts: &Options) -> anyhow::Result<Diagnosis> {
     for i in 0..d.findings.len() {
         let mut ev = super::evidence::evidence(&d, i);
         let f = &d.findings[i];
-        if let Naming::Named(Some(w)) = rules::timing_naming(
-            &d.bounds,
-            d.attached.as_ref(),
-            speeds,
-            &f.effect,
-            &f.se,
-            true,
-        ) {
+        if let Naming::Named(Some(w)) =
+            rules::timing_naming(&d.bounds, d.attached.as_ref(), speeds, &f.effect, &f.se)
+        {
             ev.push_str(&format!(" In attached flow: {w}."));
         }
         d.findings[i].evidence = ev;
@@ -945,14 +940,7 @@ fn enforce_naming(
     loop {
         let attached = attached_lag(data, &current.structure, first_lag);
         let bad = findings.iter().enumerate().find_map(|(k, f)| {
-            match rules::timing_naming(
-                &data.bounds,
-                attached.as_ref(),
-                speeds,
-                &f.effect,
-                &f.se,
-                true,
-            ) {
+            match rules::timing_naming(&data.bounds, attached.as_ref(), speeds, &f.effect, &f.se) {
                 Naming::Named(_) => None,
                 Naming::Barred(_) => Some((k, None)),
                 Naming::Inseparable(w) => Some((k, Some(w))),

@@ -692,18 +692,19 @@ impl AttachedLag {
         }
     }
 
-    /// The test of timing candidate `e`: with s the combined standard error of the estimate
+    /// The test of timing candidate `e`: with d the estimate, s the combined standard error of
     /// d and the candidate's implied lag d_c, and q the two-sided 95 % point (Student's t with
     /// the fit's degrees of freedom when its error was scaled by the misfit, else the
-    /// normal's), uninformative when |d_c| < q s (these runs cannot tell it from no lag).
-    /// Otherwise, with `value` (the candidate at its final parameters, every other finding in
-    /// the model) shown when d lies within q s of d_c, ruled out beyond (a two-sided test of
-    /// H0: the attached-flow lag in Hz is d_c); without it (a candidate of a search round,
-    /// fitted before the other effects are known, so its value can carry theirs: a delay
-    /// fitted before a separation lag came out 30 ms where the truth and the attached flow
-    /// have 36) shown when d is positive beyond q times its own error, ruled out when the
-    /// attached flow is consistent with no lag in Hz, or with a lead.
-    pub fn test(&self, e: &Effect, se: &[f64], value: bool) -> Verdict {
+    /// normal's): uninformative when |d_c| < q s (these runs cannot tell it from no lag);
+    /// otherwise a likelihood-ratio test of the candidate's lag against none, L = chi2(0) -
+    /// chi2(d_c) = d_c (2 d - d_c) / s^2 on the profile's quadratic: shown when L >= q^2 (the
+    /// attached flow prefers the candidate's lag to none, significantly), ruled out otherwise
+    /// (no better than no lag: consistent with zero, or more than the data show by as much as
+    /// the data show). Against none, not against d itself: the SEs carry the noise only, and
+    /// a fit whose lag differs from d by its model's error (18.8 ms against 17.9 +- 0.2 on a
+    /// foreign lag + delay campaign, seed 79, truth 18.2; 30 against 35.6 before the lag was
+    /// in the model, seed 5) is still the cause the attached flow shows.
+    pub fn test(&self, e: &Effect, se: &[f64]) -> Verdict {
         let Some((dc, sc)) = self.implied(e, se) else {
             return Verdict::Uninformative("not a timing effect".into());
         };
@@ -726,14 +727,10 @@ impl AttachedLag {
         } else {
             Z_95
         };
-        let shown = if value {
-            (self.delay_s - dc).abs() <= q * s
-        } else {
-            self.delay_s > q * self.se_s
-        };
+        let lr = dc * (2.0 * self.delay_s - dc) / (s * s);
         if !s.is_finite() || dc.abs() < q * s {
             Verdict::Uninformative(words)
-        } else if shown {
+        } else if lr >= q * q {
             Verdict::Shown(words)
         } else {
             Verdict::RuledOut(words)
@@ -780,8 +777,7 @@ pub enum Naming {
 }
 
 /// The naming rule of a delay or a balance filter `e` (standard errors `se`); other effects
-/// are always [`Naming::Named`]. `value`: whether `e` is at its final parameters (see
-/// [`AttachedLag::test`]).
+/// are always [`Naming::Named`].
 ///
 /// 1. Inside [`Bounds`] ([`Bounds::violation`]), or barred.
 /// 2. Where the attached-flow runs are informative ([`AttachedLag::test`]), their phase
@@ -795,7 +791,6 @@ pub fn timing_naming(
     speeds_separate: bool,
     e: &Effect,
     se: &[f64],
-    value: bool,
 ) -> Naming {
     if !matches!(
         e,
@@ -806,7 +801,7 @@ pub fn timing_naming(
     if let Some(w) = bounds.violation(e, se) {
         return Naming::Barred(w);
     }
-    let test = attached.map(|a| a.test(e, se, value));
+    let test = attached.map(|a| a.test(e, se));
     match test {
         Some(Verdict::Shown(w)) => Naming::Named(Some(w)),
         Some(Verdict::RuledOut(w)) => Naming::Barred(format!("ruled out by attached flow: {w}")),

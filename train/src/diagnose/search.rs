@@ -847,14 +847,31 @@ pub fn fit_measurement(data: &Data, base: &Structure) -> Option<(Structure, Vec<
             }));
         }
     }
-    let start = best_of(data, base, trials)?;
-    Some(lm_last(
-        data,
-        &start,
-        &[Coord::Log, Coord::Log],
-        &[0.02, 0.03],
-        30,
-    ))
+    // From the three best starts, the best fit inside what the runs resolve: one at the bound
+    // cannot be named, and another basin may hold the balance's own resonance (a 11.8 Hz,
+    // damping 0.33 balance beside an unmodelled lag: the best start ran to a 25.6 Hz group
+    // delay at the 15.4 Hz bound of a 100 Hz lab, foreign seed 32).
+    let fits: Vec<(f64, Structure, Vec<f64>)> = best_n(data, base, trials, 3)
+        .par_iter()
+        .map(|st| {
+            let (st, se) = lm_last(data, st, &[Coord::Log, Coord::Log], &[0.02, 0.03], 30);
+            (data.cost(&st), st, se)
+        })
+        .filter(|c| c.0.is_finite())
+        .collect();
+    let inside = |c: &&(f64, Structure, Vec<f64>)| {
+        c.1.effects
+            .last()
+            .is_some_and(|e| data.bounds.violation(e, &c.2).is_none())
+    };
+    let by_cost =
+        |a: &&(f64, Structure, Vec<f64>), b: &&(f64, Structure, Vec<f64>)| a.0.total_cmp(&b.0);
+    let best = fits
+        .iter()
+        .filter(inside)
+        .min_by(by_cost)
+        .or_else(|| fits.iter().min_by(by_cost))?;
+    Some((best.1.clone(), best.2.clone()))
 }
 
 /// Refits the nonlinear parameters of every earlier effect with the others in place (one
