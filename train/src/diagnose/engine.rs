@@ -953,16 +953,7 @@ fn enforce_naming(
             note_ambiguity(ambiguous, findings[k].effect.name(), &w);
         }
         let ses: Vec<Vec<f64>> = findings.iter().map(|f| f.se.clone()).collect();
-        let mut st = current.structure.clone();
-        st.effects.remove(k);
-        let mut rest = ses;
-        rest.remove(k);
-        let (pst, pses) = search::polish(data, &st, &rest);
-        let Some((sc, pses)) = data
-            .score(&pst)
-            .map(|sc| (sc, pses))
-            .or_else(|| data.score(&st).map(|sc| (sc, rest)))
-        else {
+        let Some((sc, pses)) = without_effect(data, &current.structure, &ses, k) else {
             return;
         };
         let gone = findings.remove(k);
@@ -1069,6 +1060,25 @@ fn prefer_delay_over_filter(data: &Data, findings: &mut [Finding], current: &mut
     adopt(findings, current, delay, &delay_ses);
 }
 
+/// The model `st` without its effect `k` (standard errors `ses`), the others refitted in its
+/// absence, scored; as polished, else as it stands (a polish can wander where the held-out
+/// runs cannot be scored). `None` when neither can be scored.
+fn without_effect(
+    data: &Data,
+    st: &Structure,
+    ses: &[Vec<f64>],
+    k: usize,
+) -> Option<(Scored, Vec<Vec<f64>>)> {
+    let mut st = st.clone();
+    st.effects.remove(k);
+    let mut rest = ses.to_vec();
+    rest.remove(k);
+    let (pst, pses) = search::polish(data, &st, &rest);
+    data.score(&pst)
+        .map(|sc| (sc, pses))
+        .or_else(|| data.score(&st).map(|sc| (sc, rest)))
+}
+
 /// Backward check of every finding once all are in the model and refitted: each must still
 /// cut the held-out RMSE by [`MIN_STEP_GAIN`] against the model without it, the other
 /// findings' nonlinear parameters refitted in its absence. Accepted in a round where an
@@ -1090,18 +1100,7 @@ fn prune_findings(
         let mut weakest: Option<(f64, usize, Scored, Vec<Vec<f64>>)> = None;
         let mut without = vec![None; findings.len()];
         for (k, slot) in without.iter_mut().enumerate() {
-            let mut st = current.structure.clone();
-            st.effects.remove(k);
-            let mut rest = ses.clone();
-            rest.remove(k);
-            let (pst, pses) = search::polish(data, &st, &rest);
-            // The model without it as polished, else as it stands (a polish can wander where
-            // the held-out runs cannot be scored; the gain is then still stated).
-            let Some((sc, pses)) = data
-                .score(&pst)
-                .map(|sc| (sc, pses))
-                .or_else(|| data.score(&st).map(|sc| (sc, rest)))
-            else {
+            let Some((sc, pses)) = without_effect(data, &current.structure, &ses, k) else {
                 continue;
             };
             *slot = Some(sc.rmse_validation);

@@ -350,7 +350,7 @@ fn highest_harmonic(s: &Series, f0: f64, nyquist_hz: f64) -> usize {
 fn highest_band_hz(s: &Series, dt: f64) -> f64 {
     let n = s.len();
     let sigma2 = s.noise_sd * s.noise_sd;
-    if !(sigma2 > 0.0) || n < 32 {
+    if sigma2.is_nan() || sigma2 <= 0.0 || n < 32 {
         return 0.0;
     }
     // Linear trend off.
