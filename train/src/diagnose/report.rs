@@ -79,6 +79,8 @@ pub fn json_report(d: &Diagnosis) -> Value {
         },
         "unexplained": d.unexplained,
         "data_faults": crate::faults::to_json(&d.data_faults),
+        "ambiguous": d.ambiguous,
+        "resolution": resolution(d),
         "residual": {
             "description": d.residual_description,
             "noise_rms_validation": round(d.noise_rms_validation),
@@ -97,6 +99,26 @@ pub fn json_report(d: &Diagnosis) -> Value {
         "data_hash": d.data_hash,
         "tool": format!("hialpha {}", env!("CARGO_PKG_VERSION")),
         "run_time_s": round(d.run_time_s),
+    })
+}
+
+/// What the runs resolve of a filter or a delay, and the attached-flow phase estimate
+/// (docs/diagnosis-report.md).
+fn resolution(d: &Diagnosis) -> Value {
+    let fin = |v: f64| v.is_finite().then(|| round(v));
+    json!({
+        "filter_max_hz": fin(d.bounds.filter_max_hz),
+        "filter_bound_run": d.bounds.filter_run.as_ref().map(|(id, nyq, top, n)| json!({
+            "run": id, "nyquist_hz": round(*nyq), "excited_top_hz": round(*top), "harmonics": n,
+        })),
+        "delay_max_s": fin(d.bounds.delay_max_s),
+        "attached_flow": d.attached.as_ref().map(|a| json!({
+            "runs": a.runs.len(),
+            "alpha_below_deg": round(a.alpha_attached_deg),
+            "lag_in_hz_s": round(a.delay_s),
+            "standard_error_s": fin(a.se_s),
+            "reduced_chi2": round(a.reduced_chi2),
+        })),
     })
 }
 
@@ -151,6 +173,18 @@ pub fn markdown_report(d: &Diagnosis) -> String {
             f.evidence
         );
     }
+    let _ = writeln!(m, "## What the data cannot tell apart\n");
+    for w in ambiguity_words(d) {
+        let _ = writeln!(m, "- {w}");
+    }
+    let barred = not_named_words(d);
+    if !barred.is_empty() {
+        let _ = writeln!(m, "\n## Not named, although they cut the error\n");
+        for w in barred {
+            let _ = writeln!(m, "- {w}");
+        }
+    }
+    let _ = writeln!(m);
     let _ = writeln!(
         m,
         "## Final model\n\n`{}`, held-out RMSE **{:.4}**. Unexplained structure: **{}**. {}\n",
@@ -229,6 +263,43 @@ pub fn markdown_report(d: &Diagnosis) -> String {
         env!("CARGO_PKG_VERSION")
     );
     m
+}
+
+/// The report's `ambiguous` in words, one sentence per entry; one sentence saying so when
+/// the data told every candidate apart.
+pub fn ambiguity_words(d: &Diagnosis) -> Vec<String> {
+    if d.ambiguous.is_empty() {
+        return vec!["Nothing: every cause this diagnosis names or weighed was told apart from the others by the data.".into()];
+    }
+    d.ambiguous
+        .iter()
+        .map(|a| {
+            format!(
+                "{} cannot be told apart: {}. No finding names one of them as if it had been.",
+                a.effects.join(" and "),
+                a.reason
+            )
+        })
+        .collect()
+}
+
+/// Candidates that met the significance rule's error cut but that the naming rules
+/// ([`super::rules`]) keep out, each effect once with the last round's reason.
+pub fn not_named_words(d: &Diagnosis) -> Vec<String> {
+    let mut seen: Vec<(String, String)> = Vec::new();
+    for round in &d.rounds {
+        for c in round {
+            if let Some(w) = &c.not_named {
+                if c.step_gain >= super::engine::MIN_STEP_GAIN {
+                    seen.retain(|(e, _)| *e != c.effect);
+                    seen.push((c.effect.clone(), w.clone()));
+                }
+            }
+        }
+    }
+    seen.into_iter()
+        .map(|(e, w)| format!("{e}: {w}."))
+        .collect()
 }
 
 /// What the diagnosis concluded, in a sentence or two (the data faults first, when any).
