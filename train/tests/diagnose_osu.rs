@@ -85,6 +85,14 @@ fn clean_re_1e6_names_dynamic_stall_and_halves_the_error() {
         !timing || shown,
         "a delay or filter named at one airspeed\n{why}"
     );
+    // And the report says so: a delay or filter that cut the error stands beside the lag in
+    // `ambiguous`.
+    assert!(
+        d.ambiguous
+            .iter()
+            .any(|a| a.effects.iter().any(|e| e == "separation_lag")),
+        "no ambiguity stated at one airspeed\n{why}"
+    );
     let cut = 1.0 - d.final_scored.rmse_validation / d.baseline_scored.rmse_validation;
     assert!(cut >= 0.5, "held-out error cut by {cut:.3} only\n{why}");
 }
