@@ -80,7 +80,11 @@ impl Default for Bounds {
 /// and a fast pole, and only a fast pole within the data makes it a second-order filter).
 pub fn fast_pole_hz(natural_frequency_hz: f64, damping_ratio: f64) -> f64 {
     let z = damping_ratio.abs();
-    natural_frequency_hz * (z + (z * z - 1.0).max(0.0).sqrt())
+    if z <= 1.0 {
+        natural_frequency_hz
+    } else {
+        natural_frequency_hz * (z + (z * z - 1.0).sqrt())
+    }
 }
 
 impl Bounds {
@@ -840,15 +844,16 @@ mod tests {
 
     #[test]
     fn theodorsen_matches_its_table() {
-        // C(0.1) = 0.832 - 0.172 i, C(0.5) = 0.598 - 0.111 i (Bisplinghoff, Ashley, Halfman)
+        // C(0.1) = 0.832 - 0.172 i, C(0.5) = 0.598 - 0.151 i (Bisplinghoff, Ashley, Halfman);
+        // R. T. Jones's two-term form is within about 0.015 of them
         let (r, i) = theodorsen_jones(0.1);
         assert!(
-            (r - 0.832).abs() < 0.01 && (i + 0.172).abs() < 0.01,
+            (r - 0.832).abs() < 0.015 && (i + 0.172).abs() < 0.015,
             "{r} {i}"
         );
         let (r, i) = theodorsen_jones(0.5);
         assert!(
-            (r - 0.598).abs() < 0.01 && (i + 0.111).abs() < 0.01,
+            (r - 0.598).abs() < 0.015 && (i + 0.151).abs() < 0.015,
             "{r} {i}"
         );
     }
