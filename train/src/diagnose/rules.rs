@@ -75,16 +75,18 @@ impl Default for Bounds {
     }
 }
 
-/// Fastest pole (Hz) of a second-order filter: omega_n for zeta <= 1, the fast real pole
-/// omega_n (zeta + sqrt(zeta^2 - 1)) above (an overdamped filter is a slow first-order lag
-/// and a fast pole, and only a fast pole within the data makes it a second-order filter).
+/// The pole rate (Hz) a filter's bound is checked on: above critical damping the fast real
+/// pole omega_n (zeta + sqrt(zeta^2 - 1)) (an overdamped filter is a slow first-order lag and
+/// a fast pole, and only a fast pole within the data makes it a second-order filter); below
+/// it the poles' decay rate zeta omega_n. That is lenient for a lightly damped mode, whose
+/// resonance at about omega_n may sit above the bound: bounding omega_n itself there is
+/// stricter, but then a 13 Hz, damping 0.35 balance on a 100 Hz rig that excites up to about
+/// 15 Hz is barred and a delay, not barred, is named in its place (foreign tunnel,
+/// `measurement_dynamics_100hz_slow_rig_seed_21`); a barred filter whose phase a delay
+/// carries should leave the two ambiguous, which the rules do not do yet.
 pub fn fast_pole_hz(natural_frequency_hz: f64, damping_ratio: f64) -> f64 {
     let z = damping_ratio.abs();
-    if z <= 1.0 {
-        natural_frequency_hz
-    } else {
-        natural_frequency_hz * (z + (z * z - 1.0).sqrt())
-    }
+    natural_frequency_hz * (z + (z * z - 1.0).max(0.0).sqrt())
 }
 
 impl Bounds {
@@ -832,8 +834,8 @@ mod tests {
     use super::*;
 
     #[test]
-    fn fast_pole_is_omega_n_up_to_critical_damping_then_the_fast_real_pole() {
-        assert_eq!(fast_pole_hz(10.0, 0.3), 10.0);
+    fn pole_rate_is_the_decay_rate_up_to_critical_damping_then_the_fast_real_pole() {
+        assert_eq!(fast_pole_hz(10.0, 0.3), 3.0);
         assert_eq!(fast_pole_hz(10.0, 1.0), 10.0);
         let p = fast_pole_hz(117.0, 22.8);
         // poles multiply to omega_n^2
