@@ -1,5 +1,5 @@
 //! ONERA dynamic-stall model (Tran & Petot 1981; Petot 1989), the deep-stall model of the
-//! second seed (Sibilski), in the form implemented here.
+//! Sibilski's paper, in the form implemented here.
 //!
 //! Time is the reduced time `tau = 2 V t / c` (`'` is `d/dtau`; so `alpha' = alphadot c / 2V
 //! = alphadot_hat`). With the static curve `C_st(alpha)` and its linear (attached-flow)

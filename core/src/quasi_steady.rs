@@ -1,4 +1,4 @@
-//! Quasi-steady derivative model (the first seed's Eq. 1, with every coefficient tabulated
+//! Quasi-steady derivative model (Ignatyev & Khrabrov's Eq. 1, with every coefficient tabulated
 //! against the angle of attack):
 //!
 //! `C = C_st(alpha) + C_q(alpha) q_hat + C_alphadot(alpha) alphadot_hat`,

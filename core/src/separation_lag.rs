@@ -12,7 +12,7 @@
 //!
 //! so in steady flow (`x = x0(alpha)`) it is the static curve, and `c_delta = dC/dx` at frozen
 //! alpha. Source of the model: Goman & Khrabrov (1994), J. Aircraft 31(5); the form used here is
-//! the one the first seed (Ignatyev & Khrabrov) calls the state-space model.
+//! the one Ignatyev & Khrabrov calls the state-space model.
 //!
 //! The state update ([`lag_update`]) is the exact solution of the linear ODE over the step with
 //! the forcing interpolated linearly in time between the step's ends (first-order hold), and

@@ -1,4 +1,4 @@
-//! Goman-Khrabrov (state-space) identification of a 60-run campaign (issue 3 goal: <= 1 s):
+//! Goman-Khrabrov (state-space) identification of a 60-run campaign (goal: <= 1 s):
 //! the virtual tunnel's matrix with every dynamic point flown twice, separation lag, cm, cl
 //! and cd fitted jointly (the quasi-steady fit that provides the static tables included).
 //! Run: `cargo bench -p hialpha-train --bench identify_gk`.

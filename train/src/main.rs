@@ -16,7 +16,7 @@ enum Command {
     Generate(generate::Args),
     /// Identify one model from a campaign; writes model.json and model.rs.
     Identify(identify::Args),
-    /// The first seed's comparison of models on held-out runs.
+    /// Ignatyev & Khrabrov's comparison of models on held-out runs.
     Compare(compare::Args),
     /// Show what the quasi-steady model gets wrong, name the cause, extend, measure the gain.
     Diagnose(diagnose::Args),

@@ -1,5 +1,5 @@
 //! The seed's comparison on measured data: OSU S809, Cl, clean leading edge, Re about 1.0e6,
-//! trained on the 0.6 and 1.2 Hz runs, scored on the 1.8 Hz runs. Reference figures (issue 3):
+//! trained on the 0.6 and 1.2 Hz runs, scored on the 1.8 Hz runs. Reference figures:
 //! quasi-steady (static polar only) 0.32, a quick two-parameter Goman-Khrabrov fit 0.14, cycle
 //! scatter about 0.08.
 

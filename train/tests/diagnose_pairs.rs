@@ -2,7 +2,7 @@
 //! lab would lay out its campaign (see that module), run exactly as an outside grader runs it:
 //! the campaign folder written to disk, the `hialpha diagnose` binary run on it, report.json
 //! read back. Pairs of catalogue effects, one seed each, and two fresh seeds once missed; the
-//! contract of issue 4: exactly the hidden effects named, tau1 within 15 %, tau2 within 25 %,
+//! contract of the diagnosis: exactly the hidden effects named, tau1 within 15 %, tau2 within 25 %,
 //! delay within 15 %, hysteresis angles within 1.5 deg, balance frequency within 10 %, the
 //! right column or condition, each finding's held-out gain >= 0.25, no finding on clean data.
 //!

@@ -1,4 +1,4 @@
-//! Per-experiment noise precisions (the first seed's special regularization) against the
+//! Per-experiment noise precisions (Ignatyev & Khrabrov's special regularization) against the
 //! conventional single beta, on two groups with very different, known noise levels.
 
 use hialpha_train::nn::rng::SplitMix64;

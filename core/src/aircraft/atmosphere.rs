@@ -43,7 +43,7 @@ pub fn isa<F: Real>(altitude_m: F) -> AtmosphereSample<F> {
 }
 
 /// ISA at `altitude_m` and the density ratio to the power 0.7, `(rho / rho0)^0.7`, of the
-/// thrust law (Eq. 2.6 of the second seed), from one logarithm: with `theta = T / T0`,
+/// thrust law (Eq. 2.6 of Sibilski's paper), from one logarithm: with `theta = T / T0`,
 /// `ln(p / p0) = n ln theta` in the troposphere (n = g / (L R)) plus `-g (h - h_tp) / (R T_tp)`
 /// in the stratosphere, and `ln(rho / rho0) = ln(p / p0) - ln theta`. One `ln` and two `exp`
 /// instead of two `pow` (the aircraft evaluates this once per step).

@@ -1,4 +1,4 @@
-//! Turbofan model of the second seed (Sibilski), Eqs. 2.4-2.6.
+//! Turbofan model of Sibilski's paper, Eqs. 2.4-2.6.
 //!
 //! * Eq. 2.5, fuel flow from the power lever: `Qp = f_f(delta_F)` (a curve, kg/s).
 //! * Eq. 2.4, spool dynamics with the fuel transport delay tau0. The seed prints

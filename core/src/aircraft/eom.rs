@@ -1,4 +1,4 @@
-//! Rigid-body equations of motion (the second seed's Eq. 2.1) in body axes, with the
+//! Rigid-body equations of motion (Sibilski's Eq. 2.1) in body axes, with the
 //! attitude as a quaternion and the normalisation correction term.
 //!
 //! State vector (indices below): position in the local north-east-down frame, attitude

@@ -1,4 +1,4 @@
-//! Six-degree-of-freedom agile aircraft for flight at extreme attitudes (second seed,
+//! Six-degree-of-freedom agile aircraft for flight at extreme attitudes (Sibilski,
 //! Sibilski: spin, Cobra, fire pole, asymmetric store release, stall accident).
 //!
 //! JSBSim-like split, each piece with a plain input struct, wired together only here:

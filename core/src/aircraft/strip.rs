@@ -1,4 +1,4 @@
-//! The modified wing-section (strip) theory of the second seed: every lifting surface is cut
+//! The modified wing-section (strip) theory of Sibilski's paper: every lifting surface is cut
 //! into spanwise strips; each strip sees its own local flow (aircraft velocity plus
 //! rotation, `v + w x r`) and produces a section force and moment from a section model.
 //!

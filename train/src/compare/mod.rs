@@ -1,4 +1,4 @@
-//! `hialpha compare CAMPAIGN [--coefficient C] --out DIR`: the first seed's comparison. The
+//! `hialpha compare CAMPAIGN [--coefficient C] --out DIR`: Ignatyev & Khrabrov's comparison. The
 //! quasi-steady model, the Goman-Khrabrov state-space model, the feed-forward network and the
 //! recurrent (NARX) network are trained on the same training runs and scored on held-out runs
 //! (split by run); the RNN is trained twice, with one noise precision (conventional Bayesian

@@ -1,5 +1,5 @@
 //! The virtual wind tunnel's truth: the aerodynamics of a canard configuration at high angles
-//! of attack, after the first seed's TsAGI TCR model (reference area S = 0.3056 m^2, span
+//! of attack, after Ignatyev & Khrabrov's TsAGI TCR model (reference area S = 0.3056 m^2, span
 //! b = 1.12 m; the seed breaks off before it gives the chord, so the reference length is the
 //! geometric mean chord c = S/b = 0.2729 m).
 //!

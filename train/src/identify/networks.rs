@@ -1,4 +1,4 @@
-//! The first seed's two networks, trained by `crate::nn` (Levenberg-Marquardt with Bayesian
+//! Ignatyev & Khrabrov's two networks, trained by `crate::nn` (Levenberg-Marquardt with Bayesian
 //! regularization): a feed-forward MLP on the features `[alpha_rad, alpha_dot_hat, q_hat]` of
 //! every training sample (static points with zero rates), and a NARX recurrent network on the
 //! dynamic runs resampled at one sample period, trained open loop then closed loop.

@@ -1,5 +1,5 @@
 //! Levenberg-Marquardt with Bayesian regularization (MacKay 1992; Foresee & Hagan 1997),
-//! extended to one noise precision per experiment group (the first seed's special
+//! extended to one noise precision per experiment group (Ignatyev & Khrabrov's special
 //! regularization).
 //!
 //! Conventions (used in every report):
@@ -38,7 +38,7 @@ use super::NnError;
 pub enum Regularization {
     /// One beta for all samples (MacKay / Foresee-Hagan).
     Conventional,
-    /// One beta_g for each experiment group (the first seed's special regularization).
+    /// One beta_g for each experiment group (Ignatyev & Khrabrov's special regularization).
     PerGroup,
 }
 

@@ -1,4 +1,4 @@
-//! Neural-network training for the first seed's two networks (feed-forward and recurrent
+//! Neural-network training for Ignatyev & Khrabrov's two networks (feed-forward and recurrent
 //! NARX): Levenberg-Marquardt with Bayesian regularization and one noise precision per
 //! experiment group. Equations, the E_D / E_W convention (sums of squares, not halved, so
 //! the implied noise is sigma_g = 1/sqrt(2 beta_g)) and the gamma apportioning are in [`lm`];

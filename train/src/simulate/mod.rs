@@ -1,4 +1,4 @@
-//! `hialpha simulate SCENARIO.toml --out DIR`: fly a 6-DOF scenario of the second seed with the
+//! `hialpha simulate SCENARIO.toml --out DIR`: fly a 6-DOF scenario of Sibilski's paper with the
 //! core's aircraft and write `DIR/trajectory.csv` plus SVG time histories.
 //!
 //! A scenario with `[[cases]]` (or `compare_aero = true`) writes one subdirectory per case

@@ -7,7 +7,7 @@ use plotters::prelude::*;
 use std::io::Write;
 use std::path::Path;
 
-/// The CSV header: the trajectory columns of issue 7, then controls and engine.
+/// The CSV header: the trajectory columns of then controls and engine.
 pub const CSV_HEADER: &str = "t_s,airspeed_m_s,alpha_deg,beta_deg,p_deg_s,q_deg_s,r_deg_s,phi_deg,theta_deg,psi_deg,north_m,east_m,altitude_m,nz,elevator_deg,aileron_deg,rudder_deg,throttle,thrust_n,spool,fuel_flow_kg_s,mach,mass_kg,wing_separation,flags";
 
 /// Write `bytes` to `path` atomically (temp file in the same directory, then rename).

@@ -91,7 +91,7 @@ pub fn validity(
 }
 
 /// `d` (one vector per run of `all`, at `times`) less its least-squares fit by a quasi-steady
-/// correction C_st(alpha) + C_q(alpha) q_hat (issue 4's baseline, seed paper Eq. 1; in these
+/// correction C_st(alpha) + C_q(alpha) q_hat (the diagnosis baseline, Ignatyev & Khrabrov's Eq. 1; in these
 /// pitch motions q = alpha_dot, so one damping table stands for both) seen through the
 /// measurement chain of `rest` (its delay, then its balance filter, as the truth applies
 /// them to everything it measures): both tables piecewise linear in alpha on nodes
