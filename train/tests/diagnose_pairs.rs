@@ -37,11 +37,11 @@ cases! {
     p_stall_condition_14: ["second_order_stall", "condition_effect"], 14, "cm";
     p_lag_hyst_15: ["separation_lag", "static_hysteresis"], 15, "cm";
     p_stall_control_16: ["second_order_stall", "control_effect"], 16, "cm";
-    // Missed before session 8: each alone below the rule and the filter fifth of the single
+    // Once missed: each alone below the rule and the filter fifth of the single
     // candidates (the joint first step now pairs the best five); the lag's gain was stated
     // from its round because the final model without it could not be scored.
     p_lag_filter_56: ["separation_lag", "measurement_dynamics"], 56, "cm";
-    // Missed before session 8: the hysteresis judged with the filter frozen at what it had
+    // Once missed: the hysteresis judged with the filter frozen at what it had
     // absorbed of the jumps.
     p_hyst_filter_60: ["static_hysteresis", "measurement_dynamics"], 60, "cm";
 }
