@@ -185,41 +185,22 @@ fn check(plant: Option<Plant>) {
     assert!(gain >= 0.25, "gain {gain}\n{why}");
 }
 
-#[test]
-fn clean_lists_no_fault() {
-    check(None);
+macro_rules! cases {
+    ($($name:ident: $plant:expr;)*) => {
+        $(#[test] fn $name() { check($plant); })*
+    };
 }
-#[test]
-fn spike_alone() {
-    check(Some(spike));
-}
-#[test]
-fn offset_alone() {
-    check(Some(offset));
-}
-#[test]
-fn drift_alone() {
-    check(Some(drift));
-}
-#[test]
-fn clipping_alone() {
-    check(Some(clipping));
-}
-#[test]
-fn gap_alone() {
-    check(Some(gap));
-}
-#[test]
-fn duplicate_alone() {
-    check(Some(duplicate));
-}
-#[test]
-fn noise_alone() {
-    check(Some(noise));
-}
-#[test]
-fn all_together() {
-    check(Some(all));
+
+cases! {
+    clean_lists_no_fault: None;
+    spike_alone: Some(spike);
+    offset_alone: Some(offset);
+    drift_alone: Some(drift);
+    clipping_alone: Some(clipping);
+    gap_alone: Some(gap);
+    duplicate_alone: Some(duplicate);
+    noise_alone: Some(noise);
+    all_together: Some(all);
 }
 
 /// The bundled example campaign (a hidden separation lag, every test point flown once) with

@@ -422,6 +422,13 @@ mod tests {
         }
     }
 
+    /// The faults of a sweep's cm, screened alone (no other runs), chord 1 m.
+    fn screened(r: &mut Run) -> Vec<Fault> {
+        let mut f = Vec::new();
+        screen_run(r, "cm", 1.0, Handling::Weights, &|_, _, _| false, &mut f);
+        f
+    }
+
     /// Deterministic noise of sd about 0.001 (a sum of twelve uniform draws).
     fn noise(n: usize, seed: u64) -> Vec<f64> {
         let mut s = seed;
@@ -448,15 +455,7 @@ mod tests {
             .collect();
         y[100] += 0.05; // 50 sd
         let mut r = run(y);
-        let mut f = Vec::new();
-        screen_run(
-            &mut r,
-            "cm",
-            1.0,
-            Handling::Weights,
-            &|_, _, _| false,
-            &mut f,
-        );
+        let f = screened(&mut r);
         assert_eq!(f.len(), 1, "{f:?}");
         assert_eq!(f[0].kind, FaultKind::Spike);
         assert!(f[0].where_.starts_with("t 1.000 s"), "{}", f[0].where_);
@@ -477,15 +476,7 @@ mod tests {
             .collect();
         y[120] += 0.0075; // about 5 sd of the leave-one-out residual
         let mut r = run(y);
-        let mut f = Vec::new();
-        screen_run(
-            &mut r,
-            "cm",
-            1.0,
-            Handling::Weights,
-            &|_, _, _| false,
-            &mut f,
-        );
+        let f = screened(&mut r);
         assert!(f.is_empty(), "{f:?}");
         let w = &r.data.weights["cm"].sample;
         assert!(w[120] < 0.9 && w[120] > 0.3, "{}", w[120]);
@@ -497,15 +488,7 @@ mod tests {
         for seed in 0..20 {
             let y = noise(2000, seed);
             let mut r = run(y);
-            let mut f = Vec::new();
-            screen_run(
-                &mut r,
-                "cm",
-                1.0,
-                Handling::Weights,
-                &|_, _, _| false,
-                &mut f,
-            );
+            let f = screened(&mut r);
             assert!(f.is_empty(), "seed {seed}: {f:?}");
         }
     }
@@ -518,15 +501,7 @@ mod tests {
             .map(|i| ((i as f64 * 0.03).sin() * 0.2 + e[i]).min(0.15))
             .collect();
         let mut r = run(y);
-        let mut f = Vec::new();
-        screen_run(
-            &mut r,
-            "cm",
-            1.0,
-            Handling::Weights,
-            &|_, _, _| false,
-            &mut f,
-        );
+        let f = screened(&mut r);
         let clipped: Vec<&Fault> = f.iter().filter(|x| x.kind == FaultKind::Clipping).collect();
         assert!(!clipped.is_empty(), "{f:?}");
         assert!(clipped.iter().all(|x| x.size == 0.15));
@@ -535,15 +510,7 @@ mod tests {
             .map(|i| (((i as f64 * 0.03).sin() * 0.2 + e[i]) * 500.0).round() / 500.0)
             .collect();
         let mut r = run(y);
-        let mut f = Vec::new();
-        screen_run(
-            &mut r,
-            "cm",
-            1.0,
-            Handling::Weights,
-            &|_, _, _| false,
-            &mut f,
-        );
+        let f = screened(&mut r);
         assert!(f.iter().all(|x| x.kind != FaultKind::Clipping), "{f:?}");
     }
 }
