@@ -3,7 +3,7 @@
 <fmiModelDescription
   fmiVersion="3.0"
   modelName="hialpha_aircraft"
-  instantiationToken="{b78cc320-ff31-2b3f-3e8d-68b64cf55baa}"
+  instantiationToken="{fb59808b-174f-bd06-36c3-f0b2762cf230}"
   description="Six-degree-of-freedom agile fighter from hialpha-core (strip aerodynamics with Goman-Khrabrov separation lag or quasi-steady, fixed-step RK4 of at most 5 ms), trimmed in level flight at start"
   generationTool="hialpha-fmu 0.1.0"
   variableNamingConvention="flat">
