@@ -91,6 +91,15 @@ fn cl_names_dynamic_stall_and_no_delay_the_attached_flow_rules_out() {
     );
     assert!(!timing_named(&d), "a delay or filter named\n{why}");
     assert!(d.ambiguous.is_empty(), "ambiguous {:?}\n{why}", d.ambiguous);
+    // The leading-edge strip costs about a quarter of the lift slope and of Cl max, on 15 of
+    // the 239 runs: the surface condition is named.
+    assert!(
+        d.findings.iter().any(|f| matches!(
+            &f.effect,
+            Effect::ConditionEffect { key, .. } if key == "surface"
+        )),
+        "the roughness strip not named\n{why}"
+    );
     // The attached-flow cycles at several airspeeds and frequencies are there and resolve the
     // lag in Hz to a few ms: a 22 ms delay (what was named on another aerofoil of the same
     // database) fits them no better than no lag and is ruled out, one equal to the estimate

@@ -21,7 +21,7 @@ pub const LARGE_STEP_GAIN: f64 = 0.25;
 /// Held-out RMSE within this factor of the noise floor: nothing left to explain.
 pub const NOISE_FLOOR_FACTOR: f64 = 1.15;
 /// The significance rule, in words, for the report.
-pub const SIGNIFICANCE_RULE: &str = "an extension is added when (1) the held-out RMSE is at least 1.15 x the noise floor (estimated from second differences of the measured coefficient in the held-out runs), (2) it cuts the held-out RMSE by at least 12 % against the current model, and the first finding also by at least 10 % against the quasi-steady model with its damping refitted by least squares (so that a better damping fit alone never counts as a finding), and (3) the cut is consistent over runs: among held-out runs whose MSE changes by more than 4 %, at least three in four improve (two in three when the cut is 25 % or more); once every finding is in and refitted, a control or condition effect is kept only while removing it (the other findings refitted without it) raises the held-out RMSE by at least 12 %";
+pub const SIGNIFICANCE_RULE: &str = "an extension is added when (1) the held-out RMSE is at least 1.15 x the noise floor (estimated from second differences of the measured coefficient in the held-out runs, weighted as the held-out MSE), (2) it cuts the held-out RMSE by at least 12 % against the current model, and the first finding also by at least 10 % against the quasi-steady model with its damping refitted by least squares (so that a better damping fit alone never counts as a finding), and (3) the cut is consistent over runs: among held-out runs whose MSE changes by more than 4 %, at least three in four improve (two in three when the cut is 25 % or more); once every finding is in and refitted, a control or condition effect is kept only while removing it (the other findings refitted without it) raises the held-out RMSE by at least 12 %";
 
 /// Options of a diagnosis.
 #[derive(Debug, Clone)]
@@ -517,13 +517,16 @@ pub fn diagnose(c: &Campaign, opts: &Options) -> anyhow::Result<Diagnosis> {
             c.name
         )
     })?;
-    let noise_vals: Vec<f64> = val
+    // The noise floor is the same weighted mean over held-out runs as the held-out MSE it is
+    // compared with: a record the screening found noisy weighs less in both.
+    let (noise_num, noise_den) = val
         .iter()
-        .map(|&i| series[i].noise_sd)
-        .filter(|v| v.is_finite())
-        .collect();
-    let noise_rms_validation =
-        (noise_vals.iter().map(|v| v * v).sum::<f64>() / noise_vals.len().max(1) as f64).sqrt();
+        .map(|&i| &series[i])
+        .filter(|s| s.noise_sd.is_finite())
+        .fold((0.0, 0.0), |(n, d), s| {
+            (n + s.run_w * s.noise_sd * s.noise_sd, d + s.run_w)
+        });
+    let noise_rms_validation = (noise_num / noise_den.max(f64::MIN_POSITIVE)).sqrt();
 
     let mut current = baseline_scored.clone();
     let mut findings: Vec<Finding> = Vec::new();
