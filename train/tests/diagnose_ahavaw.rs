@@ -70,6 +70,19 @@ fn summary(d: &Diagnosis) -> String {
     s
 }
 
+/// The named causes explain at least 80 % of what the recurrent network explains on the same
+/// held-out runs, or the report says where the rest sits.
+fn reaches_the_ceiling(d: &Diagnosis, why: &str) {
+    let c = d.ceiling.as_ref().expect("ceiling measured");
+    eprintln!("{}", c.words());
+    assert!(
+        c.explained_by_findings >= 0.8 * c.explained_by_ceiling
+            || (c.remains && !c.places.is_empty()),
+        "{}\n{why}",
+        c.words()
+    );
+}
+
 fn timing_named(d: &Diagnosis) -> bool {
     d.findings
         .iter()
@@ -83,6 +96,7 @@ fn cl_names_dynamic_stall_and_no_delay_the_attached_flow_rules_out() {
     let d = run("cl");
     let why = summary(&d);
     eprintln!("AHAVAW cl: {why}");
+    reaches_the_ceiling(&d, &why);
     assert!(
         d.findings
             .iter()
@@ -134,6 +148,7 @@ fn cm_names_no_delay_or_filter() {
     let d = run("cm");
     let why = summary(&d);
     eprintln!("AHAVAW cm: {why}");
+    reaches_the_ceiling(&d, &why);
     assert!(!timing_named(&d), "a delay or filter named\n{why}");
     assert!(d.ambiguous.is_empty(), "ambiguous {:?}\n{why}", d.ambiguous);
     assert!(!d.findings.is_empty(), "nothing named\n{why}");

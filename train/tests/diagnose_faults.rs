@@ -12,6 +12,13 @@ use hialpha_train::faults::FaultKind;
 use hialpha_train::generate::{generate_repeated, EffectSpec, Generated};
 use std::sync::OnceLock;
 
+// These cases test what is named; the ceiling has its own suite (diagnose_ceiling.rs).
+const NAMING: Options = Options {
+    coefficient: None,
+    max_findings: 5,
+    ceiling: false,
+};
+
 /// Large-amplitude noise of cm in the tunnel (1 sigma).
 const SIGMA: f64 = 0.005;
 
@@ -150,7 +157,7 @@ fn all(c: &mut Campaign) -> Vec<(String, FaultKind)> {
 fn check(plant: Option<Plant>) {
     let mut c = base().campaign.clone();
     let planted = plant.map(|p| p(&mut c)).unwrap_or_default();
-    let d = diagnose(&c, &Options::default()).expect("diagnosis");
+    let d = diagnose(&c, &NAMING).expect("diagnosis");
     let listed: Vec<(String, FaultKind)> = d
         .data_faults
         .iter()
@@ -215,7 +222,7 @@ cases! {
 fn example_campaign_with_faults_together() {
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples/campaign");
     let mut c = hialpha_train::campaign::read_campaign(&dir).expect("example campaign");
-    let clean = diagnose(&c, &Options::default()).expect("clean diagnosis");
+    let clean = diagnose(&c, &NAMING).expect("clean diagnosis");
     let pos = |c: &Campaign, id: &str| c.runs.iter().position(|r| r.id == id).expect("run");
     let mut planted = Vec::new();
     for (id, k) in [("lao_01", 200), ("lao_02", 300), ("lao_04", 150)] {
@@ -238,7 +245,7 @@ fn example_campaign_with_faults_together() {
     copy.id = "lao_03_copy".into();
     c.runs.push(copy);
     planted.push(("lao_03_copy".to_string(), FaultKind::DuplicateRun));
-    let d = diagnose(&c, &Options::default()).expect("diagnosis");
+    let d = diagnose(&c, &NAMING).expect("diagnosis");
     let listed: Vec<(String, FaultKind)> = d
         .data_faults
         .iter()
@@ -291,7 +298,7 @@ fn missing_condition_values_are_no_level() {
     let keys = categorical_keys(&series);
     assert!(!keys.contains(&"rig".to_string()), "{keys:?}");
     assert!(!keys.contains(&"source_run".to_string()), "{keys:?}");
-    let d = diagnose(&c, &Options::default()).expect("diagnosis");
+    let d = diagnose(&c, &NAMING).expect("diagnosis");
     assert!(
         d.findings.is_empty(),
         "{:?}",

@@ -21,6 +21,13 @@ use hialpha_train::diagnose::{diagnose, Diagnosis, Options};
 use std::collections::BTreeMap;
 use std::path::PathBuf;
 
+// These cases test what is named; the ceiling has its own suite (diagnose_ceiling.rs).
+const NAMING: Options = Options {
+    coefficient: None,
+    max_findings: 5,
+    ceiling: false,
+};
+
 const DEG: f64 = std::f64::consts::PI / 180.0;
 const CHORD_M: f64 = 0.25;
 
@@ -264,7 +271,7 @@ fn summary(d: &Diagnosis) -> String {
 
 fn check(up: f64, down: f64, seed: u64) {
     let c = campaign(Some((up, down)), seed);
-    let d = diagnose(&c, &Options::default()).expect("diagnosis");
+    let d = diagnose(&c, &NAMING).expect("diagnosis");
     let why = format!("truth up {up} down {down} seed {seed}\n{}", summary(&d));
     let names: Vec<&str> = d.findings.iter().map(|f| f.effect.name()).collect();
     assert_eq!(names, ["static_hysteresis"], "{why}");
@@ -303,6 +310,6 @@ fn runs_starting_on_either_branch_seed_2() {
 #[test]
 fn no_hysteresis_no_finding() {
     let c = campaign(None, 3);
-    let d = diagnose(&c, &Options::default()).expect("diagnosis");
+    let d = diagnose(&c, &NAMING).expect("diagnosis");
     assert!(d.findings.is_empty(), "false alarm\n{}", summary(&d));
 }

@@ -10,6 +10,13 @@ use hialpha_train::diagnose::structure::{ConditionCoding, Effect};
 use hialpha_train::diagnose::testbed::{campaign, Hidden};
 use hialpha_train::diagnose::{diagnose, Diagnosis, Options};
 
+// These cases test what is named; the ceiling has its own suite (diagnose_ceiling.rs).
+const NAMING: Options = Options {
+    coefficient: None,
+    max_findings: 5,
+    ceiling: false,
+};
+
 const DEG: f64 = std::f64::consts::PI / 180.0;
 
 fn summary(d: &Diagnosis) -> String {
@@ -37,7 +44,7 @@ fn rel(a: f64, b: f64) -> f64 {
 fn check(names: &[&str], seed: u64) {
     let h = Hidden::draw(names, seed);
     let c = campaign(&h, seed);
-    let d = diagnose(&c, &Options::default()).expect("diagnosis");
+    let d = diagnose(&c, &NAMING).expect("diagnosis");
     let why = format!("hidden {h:?}\n{}", summary(&d));
     let mut found: Vec<&str> = d.findings.iter().map(|f| f.effect.name()).collect();
     found.sort();

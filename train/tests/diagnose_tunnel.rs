@@ -11,6 +11,13 @@ use hialpha_train::diagnose::{diagnose, Diagnosis, Options};
 use hialpha_train::generate::{generate, EffectSpec};
 use serde_json::Value;
 
+// These cases test what is named; the ceiling has its own suite (diagnose_ceiling.rs).
+const NAMING: Options = Options {
+    coefficient: None,
+    max_findings: 5,
+    ceiling: false,
+};
+
 const DEG: f64 = std::f64::consts::PI / 180.0;
 
 fn truth_param(truth: &Value, effect: &str, key: &str) -> f64 {
@@ -63,7 +70,7 @@ fn check(names: &[&str], seed: u64) {
         .collect();
     let g = generate(seed, &specs, &["cm".to_string()], None).expect("generate");
     let t = &g.truth_json;
-    let d = diagnose(&g.campaign, &Options::default()).expect("diagnosis");
+    let d = diagnose(&g.campaign, &NAMING).expect("diagnosis");
     let why = format!("{names:?} seed {seed}\n{}", summary(&d));
     let mut found: Vec<&str> = d.findings.iter().map(|f| f.effect.name()).collect();
     found.sort();

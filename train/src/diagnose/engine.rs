@@ -30,6 +30,9 @@ pub struct Options {
     pub coefficient: Option<String>,
     /// Largest number of findings.
     pub max_findings: usize,
+    /// Measure the black-box ceiling (it trains a recurrent network: a fifth to a third of the
+    /// diagnosis's time).
+    pub ceiling: bool,
 }
 
 impl Default for Options {
@@ -37,6 +40,7 @@ impl Default for Options {
         Options {
             coefficient: None,
             max_findings: 5,
+            ceiling: true,
         }
     }
 }
@@ -137,6 +141,8 @@ pub struct Diagnosis {
     pub attached: Option<AttachedLag>,
     /// Causes the data cannot tell apart.
     pub ambiguous: Vec<Ambiguity>,
+    /// The black-box ceiling on the same runs, or why it could not be measured.
+    pub ceiling: Result<super::ceiling::Ceiling, String>,
 }
 
 /// Node spacing (deg) of the damping and increment tables.
@@ -870,9 +876,21 @@ pub fn diagnose(c: &Campaign, opts: &Options) -> anyhow::Result<Diagnosis> {
         current.rmse_validation,
         noise_rms_validation,
     );
-    let predictions = base_pred.into_iter().zip(fin_pred).collect();
+    let predictions: Vec<(Vec<f64>, Vec<f64>)> = base_pred.into_iter().zip(fin_pred).collect();
     let attached = attached_lag(&data, &current.structure, first_lag.as_ref());
     let bounds = data.bounds.clone();
+    let ceiling = if opts.ceiling {
+        super::ceiling::measure(
+            &screened.campaign,
+            &coefficient,
+            &series,
+            &train,
+            &val,
+            &predictions,
+        )
+    } else {
+        Err("not measured (--no-ceiling)".into())
+    };
     let mut d = Diagnosis {
         campaign: c.name.clone(),
         data_hash: c.data_hash.clone(),
@@ -900,6 +918,7 @@ pub fn diagnose(c: &Campaign, opts: &Options) -> anyhow::Result<Diagnosis> {
         bounds,
         attached,
         ambiguous,
+        ceiling,
     };
     for i in 0..d.findings.len() {
         let mut ev = super::evidence::evidence(&d, i);

@@ -497,6 +497,11 @@ figure{{display:inline-block;margin:6px}} .finding{{border:1px solid #ddd;paddin
         if d.unexplained { "yes" } else { "no" },
         esc(&d.residual_description)
     );
+    let _ = write!(
+        h,
+        "<p><b>Black-box ceiling:</b> {}</p>",
+        esc(&super::report::ceiling_words(d))
+    );
     h.push_str("<h2>Measured against simulated loops (worst held-out runs)</h2><p class=\"small\">Grey dots: measurement. Red: quasi-steady baseline. Blue: the extended model.</p>");
     let mut worst: Vec<usize> = d
         .val

@@ -9,6 +9,7 @@
 
 pub mod artifact;
 pub mod baseline;
+pub mod ceiling;
 pub mod engine;
 pub mod evidence;
 pub mod html;
@@ -38,6 +39,9 @@ pub struct Args {
     /// Output folder (default: a new folder `diagnosis-<campaign>-<n>` in the working directory).
     #[arg(long)]
     pub out: Option<PathBuf>,
+    /// Skip the black-box ceiling (report.json's `ceiling` then says it was not measured).
+    #[arg(long)]
+    pub no_ceiling: bool,
 }
 
 /// Writes `bytes` to `path` via a temporary file in the same folder and a rename.
@@ -121,6 +125,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let campaign = crate::campaign::read_campaign(&args.campaign)?;
     let opts = Options {
         coefficient: args.coefficient.clone(),
+        ceiling: !args.no_ceiling,
         ..Options::default()
     };
     let mut d = diagnose(&campaign, &opts)?;

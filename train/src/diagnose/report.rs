@@ -80,6 +80,10 @@ pub fn json_report(d: &Diagnosis) -> Value {
         "unexplained": d.unexplained,
         "data_faults": crate::faults::to_json(&d.data_faults),
         "ambiguous": d.ambiguous,
+        "ceiling": match &d.ceiling {
+            Ok(c) => c.json(),
+            Err(e) => json!({"model": "rnn", "error": e}),
+        },
         "resolution": resolution(d),
         "residual": {
             "description": d.residual_description,
@@ -193,6 +197,7 @@ pub fn markdown_report(d: &Diagnosis) -> String {
         if d.unexplained { "yes" } else { "no" },
         d.residual_description
     );
+    let _ = writeln!(m, "## Ceiling\n\n{}\n", ceiling_words(d));
     let _ = writeln!(m, "## Candidates tried\n");
     for (r, round) in d.rounds.iter().enumerate() {
         let _ = writeln!(m, "Round {}:\n\n| effect | held-out RMSE | step gain | runs better/worse | significant |\n|---|---|---|---|---|", r + 1);
@@ -338,5 +343,13 @@ fn conclusion(d: &Diagnosis) -> String {
             d.val.len(),
             if d.unexplained { " Structure remains in the residuals." } else { "" }
         )
+    }
+}
+
+/// The black-box ceiling in words (report.md, report.html).
+pub fn ceiling_words(d: &Diagnosis) -> String {
+    match &d.ceiling {
+        Ok(c) => c.words(),
+        Err(e) => format!("No black-box ceiling: {e}."),
     }
 }

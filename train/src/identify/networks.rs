@@ -227,29 +227,36 @@ pub fn predict_rnn(
     s: &Series,
     c_m: f64,
 ) -> anyhow::Result<(Vec<f64>, Vec<f64>, Vec<f64>)> {
+    let (first, pred) = predict_rnn_aligned(net, s, c_m)?;
+    let ks = first..first + pred.len();
+    Ok((pred, s.y[0][ks.clone()].to_vec(), s.alpha_rad[ks].to_vec()))
+}
+
+/// The closed-loop RNN prediction of [`predict_rnn`] as (index of the run's first predicted
+/// sample, prediction of that sample and of each one after it).
+pub fn predict_rnn_aligned(
+    net: &TrainedNarx,
+    s: &Series,
+    c_m: f64,
+) -> anyhow::Result<(usize, Vec<f64>)> {
     let period = net.spec.sample_period_s;
     let (seq, _) = resample(s, period, c_m, 0, 0);
     let w = net.spec.warmup();
     let p = net.simulate(&seq.inputs, &seq.outputs)?;
     let t0 = s.t_s[0];
     let t_first = t0 + w as f64 * period;
-    let (mut pred, mut meas, mut alpha) = (Vec::new(), Vec::new(), Vec::new());
-    for k in 0..s.len() {
-        let t = s.t_s[k];
-        if t < t_first {
-            continue;
-        }
-        let x = (t - t0) / period;
+    let first = s.t_s.iter().take_while(|t| **t < t_first).count();
+    let mut pred = Vec::new();
+    for k in first..s.len() {
+        let x = (s.t_s[k] - t0) / period;
         let i = (x.floor() as usize).min(p.len().saturating_sub(2));
         if i + 1 >= p.len() {
             break;
         }
         let f = (x - i as f64).clamp(0.0, 1.0);
         pred.push((1.0 - f) * p[i] + f * p[i + 1]);
-        meas.push(s.y[0][k]);
-        alpha.push(s.alpha_rad[k]);
     }
-    Ok((pred, meas, alpha))
+    Ok((first, pred))
 }
 
 /// Calls `$f::<$in, H>($args)` for the run-time hidden size `$h` (2..=16): the core's networks

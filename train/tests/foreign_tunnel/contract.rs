@@ -93,6 +93,8 @@ fn check_inner(names: &[&str], seed: u64, coefficient: &str, layout: Layout) {
         .arg(&out)
         .arg("--coefficient")
         .arg(coefficient)
+        // These cases test what is named; the ceiling has its own suite.
+        .arg("--no-ceiling")
         .output()
         .expect("run hialpha");
     assert!(
