@@ -203,6 +203,23 @@ pub fn figures(h: &Hidden, names: &[&str], seed: u64) -> Figures {
     }
 }
 
+/// Per run: RMS of the noiseless truth of `h` less its own quasi-steady fit (what no
+/// quasi-steady model can carry; zero up to table interpolation on clean truth).
+pub fn qs_misfit(h: &Hidden, seed: u64) -> Vec<(String, f64)> {
+    let runs = plans(seed);
+    let times: Vec<Vec<f64>> = runs.iter().map(RunPlan::times).collect();
+    let y: Vec<Vec<f64>> = runs
+        .iter()
+        .zip(&times)
+        .map(|(p, t)| measured(p, h, t).iter().map(|c| c[0]).collect())
+        .collect();
+    let r = qs_residual(&runs, &times, &Hidden::default(), &y);
+    runs.iter()
+        .zip(&r)
+        .map(|(p, ri)| (p.id.clone(), (ri.iter().map(|v| v * v).sum::<f64>() / ri.len() as f64).sqrt()))
+        .collect()
+}
+
 /// Independent samples of the campaign: each dynamic sample counts by the share of its error
 /// variance that is white against the long-run variance of white plus turbulence (an AR(1)
 /// process of coefficient rho has long-run variance (1 + rho) / (1 - rho) times its own);
@@ -358,9 +375,9 @@ fn qs_residual(runs: &[RunPlan], times: &[Vec<f64>], chain: &Hidden, d: &[Vec<f6
 }
 
 /// y'' + 2 zeta w y' + w^2 y = w^2 u over 100 Hz samples u (linear between them), from rest
-/// at u[0]; RK4, 16 steps a sample.
+/// at u[0]; RK4, 4 steps a sample (w h <= 0.15 up to 9.5 Hz).
 fn balance_filter(u: &[f64], f_hz: f64, zeta: f64) -> Vec<f64> {
-    const SUB: usize = 16;
+    const SUB: usize = 4;
     let w = TWO_PI * f_hz;
     let h = 1.0 / (RATE_HZ * SUB as f64);
     let rhs = |y: [f64; 2], u: f64| [y[1], w * w * (u - y[0]) - 2.0 * zeta * w * y[1]];
