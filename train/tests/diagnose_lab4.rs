@@ -64,6 +64,9 @@ fn sweep() {
 fn lab_clean_truth_is_quasi_steady() {
     let noise = lab4::validity::figures(&Default::default(), &[], 41).noise;
     for (id, r) in lab4::validity::qs_misfit(&Default::default(), 41) {
-        assert!(r < 0.05 * noise, "{id}: quasi-steady misfit {r} of clean truth");
+        assert!(
+            r < 0.05 * noise,
+            "{id}: quasi-steady misfit {r} of clean truth"
+        );
     }
 }

@@ -12,7 +12,10 @@ use std::path::Path;
 pub fn write(dir: &Path, hidden: &Hidden, seed: u64, name: &str) {
     std::fs::create_dir_all(dir.join("runs")).unwrap();
     let mut toml = String::new();
-    let _ = writeln!(toml, "# lab 4: pitch rig, six-component balance, canard model");
+    let _ = writeln!(
+        toml,
+        "# lab 4: pitch rig, six-component balance, canard model"
+    );
     let _ = writeln!(toml, "format = \"campaign/1\"");
     let _ = writeln!(toml, "name = \"{name}\"");
     let _ = writeln!(toml, "reference_length_m = {CHORD_M}");

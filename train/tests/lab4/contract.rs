@@ -31,6 +31,11 @@ impl Verdict {
     }
 }
 
+/// x <= limit, false when either is NaN (a missing parameter fails).
+fn within(x: f64, limit: f64) -> bool {
+    x <= limit
+}
+
 fn rel(a: f64, b: f64) -> f64 {
     (a - b).abs() / b.abs()
 }
@@ -84,7 +89,12 @@ pub fn evaluate(names: &[&str], seed: u64) -> Verdict {
     };
     let _ = std::fs::remove_dir_all(&root);
     let (camp, out) = (root.join("campaign"), root.join("out"));
-    campaign::write(&camp, &h, seed, &format!("lab 4 {} seed {seed}", names.join("+")));
+    campaign::write(
+        &camp,
+        &h,
+        seed,
+        &format!("lab 4 {} seed {seed}", names.join("+")),
+    );
     let o = Command::new(env!("CARGO_BIN_EXE_hialpha"))
         .arg("diagnose")
         .arg(&camp)
@@ -120,7 +130,10 @@ fn judge(
 ) -> Verdict {
     let mut failures = Vec::new();
     if r["format"] != "diagnosis/1" || r["coefficient"] != "cm" {
-        failures.push(format!("format {} coefficient {}", r["format"], r["coefficient"]));
+        failures.push(format!(
+            "format {} coefficient {}",
+            r["format"], r["coefficient"]
+        ));
     }
     let findings: Vec<Value> = r["findings"].as_array().cloned().unwrap_or_default();
     let named: Vec<String> = findings
@@ -140,7 +153,7 @@ fn judge(
         let effect = f["effect"].as_str().unwrap_or("?");
         let gain = f["gain"].as_f64().unwrap_or(f64::NAN);
         let mut bad = Vec::new();
-        if !(gain >= 0.25) {
+        if !within(0.25, gain) {
             bad.push(format!("gain {gain:.3} < 0.25"));
         }
         let line = match effect {
@@ -148,10 +161,10 @@ fn judge(
                 let (t1, t2) = (p(f, "tau1"), p(f, "tau2"));
                 match h.lag {
                     Some((a, b)) => {
-                        if !(rel(t1, a) <= 0.15) {
+                        if !within(rel(t1, a), 0.15) {
                             bad.push(format!("tau1 {t1:.2} vs {a:.2}"));
                         }
-                        if !(rel(t2, b) <= 0.25) {
+                        if !within(rel(t2, b), 0.25) {
                             bad.push(format!("tau2 {t2:.2} vs {b:.2}"));
                         }
                         format!("tau1 {t1:.2} ({a:.2}) tau2 {t2:.2} ({b:.2})")
@@ -163,7 +176,7 @@ fn judge(
                 let d = p(f, "delay_s");
                 match h.delay_s {
                     Some(d0) => {
-                        if !(rel(d, d0) <= 0.15) {
+                        if !within(rel(d, d0), 0.15) {
                             bad.push(format!("delay {d:.4} vs {d0:.4}"));
                         }
                         format!("delay {:.1} ms ({:.1})", 1e3 * d, 1e3 * d0)
@@ -175,10 +188,10 @@ fn judge(
                 let (u, d) = (p(f, "alpha_up_deg"), p(f, "alpha_down_deg"));
                 match h.hysteresis {
                     Some((u0, d0, _)) => {
-                        if !((u - u0).abs() <= 1.5) {
+                        if !within((u - u0).abs(), 1.5) {
                             bad.push(format!("alpha_up {u:.2} vs {u0:.2}"));
                         }
-                        if !((d - d0).abs() <= 1.5) {
+                        if !within((d - d0).abs(), 1.5) {
                             bad.push(format!("alpha_down {d:.2} vs {d0:.2}"));
                         }
                         format!("up {u:.2} ({u0:.2}) down {d:.2} ({d0:.2})")
@@ -190,7 +203,7 @@ fn judge(
                 let (fn_, z) = (p(f, "natural_frequency_hz"), p(f, "damping_ratio"));
                 match h.balance {
                     Some((f0, z0)) => {
-                        if !(rel(fn_, f0) <= 0.10) {
+                        if !within(rel(fn_, f0), 0.10) {
                             bad.push(format!("f_n {fn_:.2} vs {f0:.2}"));
                         }
                         format!("f_n {fn_:.2} Hz ({f0:.2}) zeta {z:.3} ({z0:.3})")
@@ -206,7 +219,10 @@ fn judge(
                 format!("input {input}")
             }
             "condition_effect" => {
-                let c = f["parameters"]["condition"].as_str().unwrap_or("?").to_string();
+                let c = f["parameters"]["condition"]
+                    .as_str()
+                    .unwrap_or("?")
+                    .to_string();
                 if c != "config" {
                     bad.push(format!("condition {c}"));
                 }

@@ -44,6 +44,7 @@
 //!   tables have moved to hide it) still changes the truth by at least 3 noise RMS /
 //!   sqrt(N_eff), N_eff the campaign's independent samples: detectable at 3 sigma by the
 //!   truth's own model form; and a balance mode lies below 0.8 of the Nyquist frequency.
+//!
 //! An effect that breaks the rule is redrawn (the others kept) from the stream (seed, effect,
 //! attempt), at most 10 times; every redraw is printed with its reason.
 

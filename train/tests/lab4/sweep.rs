@@ -51,7 +51,10 @@ pub fn run(first: u64, count: u64) -> String {
     let mut done = done.into_inner().unwrap();
     done.sort_by_key(|d| d.0);
     let mut t = String::new();
-    let _ = writeln!(t, "case | seed | named | parameters vs truth (gain) | verdict");
+    let _ = writeln!(
+        t,
+        "case | seed | named | parameters vs truth (gain) | verdict"
+    );
     let mut per_class = vec![(0usize, 0usize); CLASSES.len()];
     for (i, v) in &done {
         let c = jobs[*i].0;

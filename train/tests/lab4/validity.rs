@@ -58,7 +58,8 @@ impl Figures {
                     format!("tolerance error {:.2} x noise", res.unwrap() / self.noise),
                 ));
             } else if name == "measurement_dynamics"
-                && h.balance.is_some_and(|b| b.0 >= NYQUIST_SHARE * 0.5 * RATE_HZ)
+                && h.balance
+                    .is_some_and(|b| b.0 >= NYQUIST_SHARE * 0.5 * RATE_HZ)
             {
                 out.push((name.clone(), "mode above the resolvable band".into()));
             }
@@ -216,7 +217,12 @@ pub fn qs_misfit(h: &Hidden, seed: u64) -> Vec<(String, f64)> {
     let r = qs_residual(&runs, &times, &Hidden::default(), &y);
     runs.iter()
         .zip(&r)
-        .map(|(p, ri)| (p.id.clone(), (ri.iter().map(|v| v * v).sum::<f64>() / ri.len() as f64).sqrt()))
+        .map(|(p, ri)| {
+            (
+                p.id.clone(),
+                (ri.iter().map(|v| v * v).sum::<f64>() / ri.len() as f64).sqrt(),
+            )
+        })
         .collect()
 }
 
@@ -294,7 +300,12 @@ fn rms_runs(r: &[Vec<f64>]) -> f64 {
 /// `d` less its least-squares fit by quasi-steady tables C_st(alpha) + C_q(alpha) q_hat
 /// (piecewise linear on [`QS_NODE_DEG`] nodes, one pair for every run), the regressors seen
 /// through `chain`'s delay and balance mode as the truth measures everything.
-fn qs_residual(runs: &[RunPlan], times: &[Vec<f64>], chain: &Hidden, d: &[Vec<f64>]) -> Vec<Vec<f64>> {
+fn qs_residual(
+    runs: &[RunPlan],
+    times: &[Vec<f64>],
+    chain: &Hidden,
+    d: &[Vec<f64>],
+) -> Vec<Vec<f64>> {
     let (lo, hi) = (-3.0, 33.0);
     let nodes = ((hi - lo) / QS_NODE_DEG).round() as usize + 1;
     let m = 2 * nodes;
@@ -388,8 +399,14 @@ fn balance_filter(u: &[f64], f_hz: f64, zeta: f64) -> Vec<f64> {
         for k in 0..SUB {
             let kf = k as f64;
             let k1 = rhs(y, at(kf));
-            let k2 = rhs([y[0] + 0.5 * h * k1[0], y[1] + 0.5 * h * k1[1]], at(kf + 0.5));
-            let k3 = rhs([y[0] + 0.5 * h * k2[0], y[1] + 0.5 * h * k2[1]], at(kf + 0.5));
+            let k2 = rhs(
+                [y[0] + 0.5 * h * k1[0], y[1] + 0.5 * h * k1[1]],
+                at(kf + 0.5),
+            );
+            let k3 = rhs(
+                [y[0] + 0.5 * h * k2[0], y[1] + 0.5 * h * k2[1]],
+                at(kf + 0.5),
+            );
             let k4 = rhs([y[0] + h * k3[0], y[1] + h * k3[1]], at(kf + 1.0));
             y[0] += h / 6.0 * (k1[0] + 2.0 * k2[0] + 2.0 * k3[0] + k4[0]);
             y[1] += h / 6.0 * (k1[1] + 2.0 * k2[1] + 2.0 * k3[1] + k4[1]);
