@@ -15,12 +15,11 @@ macro_rules! cases {
 }
 
 // Cases the current diagnosis fails are ignored, each with what it names instead (measured);
-// most failing lag cases share one pattern: tau1 right, tau2 pushed towards zero.
+// the failing lag cases share one pattern: tau1 right, tau2 wrong (mostly pushed to zero).
 cases! {
     clean_seed_41: [], 41;
     #[ignore = "measured failure: names static_hysteresis (alpha_up 20.19, alpha_down 1.00 at its bound, gain 0.59) on clean data"]
     clean_seed_42: [], 42;
-    #[ignore = "measured failure: separation_lag tau1 7.76 (7.85) right, tau2 0.64 against 2.01"]
     separation_lag_seed_43: ["separation_lag"], 43;
     time_delay_seed_44: ["time_delay"], 44;
     measurement_dynamics_seed_45: ["measurement_dynamics"], 45;
@@ -29,13 +28,13 @@ cases! {
     static_hysteresis_seed_48: ["static_hysteresis"], 48;
     #[ignore = "measured failure: canard named; separation_lag tau1 8.67 (8.72) right, tau2 0.00 against 3.59"]
     pair_lag_canard_seed_49: ["separation_lag", "control_effect"], 49;
-    #[ignore = "measured failure: names only time_delay (18.2 ms, gain 0.46, unexplained) for a lag plus a 5.9 Hz balance mode"]
+    #[ignore = "measured failure: names measurement_dynamics (5.63 Hz against 5.90, gain 0.29) and second_order_stall (gain 0.20), no separation_lag"]
     pair_lag_balance_seed_50: ["separation_lag", "measurement_dynamics"], 50;
-    #[ignore = "measured failure: names only time_delay (24.1 ms, gain 0.60, unexplained) for a lag plus a 5.4 Hz balance mode"]
+    #[ignore = "measured failure: names only time_delay (25.0 ms, gain 0.60, unexplained) for a lag plus a 5.4 Hz balance mode"]
     pair_lag_balance_seed_51: ["separation_lag", "measurement_dynamics"], 51;
-    #[ignore = "measured failure: config named; separation_lag tau1 4.02 against 5.91, tau2 8.89 against 1.95"]
+    #[ignore = "measured failure: config named; separation_lag tau1 8.40 (8.82) right, tau2 4.70 against 3.69 (27 %)"]
     pair_lag_config_seed_52: ["separation_lag", "condition_effect"], 52;
-    #[ignore = "measured failure: delay 36.1 ms (37.8) right, separation_lag tau1 6.75 (6.72) right, tau2 0.01 against 2.60"]
+    #[ignore = "measured failure: delay 35.2 ms (37.8) right, separation_lag tau1 8.26 (8.24) right, tau2 0.00 against 3.13"]
     pair_lag_delay_seed_53: ["separation_lag", "time_delay"], 53;
 }
 

@@ -10,8 +10,6 @@ use std::process::Command;
 /// What the diagnosis said about one case, and whether that meets the contract.
 #[derive(Debug, Clone)]
 pub struct Verdict {
-    pub names: Vec<String>,
-    pub seed: u64,
     pub hidden: Hidden,
     /// Effects named, in report order.
     pub named: Vec<String>,
@@ -71,9 +69,10 @@ fn summary(r: &Value) -> String {
     s
 }
 
-/// Draws the case (under the validity rule), writes it, runs the diagnosis, judges it.
-pub fn evaluate(names: &[&str], seed: u64) -> Verdict {
-    let (h, fig, draw_log) = valid_draw(names, seed);
+/// Draws the case (under the validity rule), writes it, runs the diagnosis, judges it; Err
+/// when the rule finds no valid draw (no test, not a failure).
+pub fn evaluate(names: &[&str], seed: u64) -> Result<Verdict, String> {
+    let (h, fig, draw_log) = valid_draw(names, seed)?;
     let tmp = tempfile::tempdir().expect("tempdir");
     // LAB4_KEEP_DIR=/some/dir keeps each campaign and its report there.
     let root = match std::env::var_os("LAB4_KEEP_DIR") {
@@ -114,20 +113,13 @@ pub fn evaluate(names: &[&str], seed: u64) -> Verdict {
         &std::fs::read_to_string(out.join("report.json")).expect("report.json"),
     )
     .expect("report.json is JSON");
-    judge(names, seed, h, &r, fig.describe(), draw_log)
+    Ok(judge(names, h, &r, fig.describe(), draw_log))
 }
 
 /// The contract: exactly the hidden effects named (nothing on clean data); tau1 within 15 %,
 /// tau2 within 25 %, delay within 15 %, hysteresis angles within 1.5 deg, balance frequency
 /// within 10 %; the right column and condition; every finding's held-out gain >= 0.25.
-fn judge(
-    names: &[&str],
-    seed: u64,
-    h: Hidden,
-    r: &Value,
-    figures: String,
-    draw_log: Vec<String>,
-) -> Verdict {
+fn judge(names: &[&str], h: Hidden, r: &Value, figures: String, draw_log: Vec<String>) -> Verdict {
     let mut failures = Vec::new();
     if r["format"] != "diagnosis/1" || r["coefficient"] != "cm" {
         failures.push(format!(
@@ -234,8 +226,6 @@ fn judge(
         failures.extend(bad.into_iter().map(|b| format!("{effect}: {b}")));
     }
     Verdict {
-        names: names.iter().map(|s| s.to_string()).collect(),
-        seed,
         hidden: h,
         named,
         details,
@@ -248,7 +238,7 @@ fn judge(
 
 /// Runs a case and panics with the whole story when the contract is not met.
 pub fn check(names: &[&str], seed: u64) {
-    let v = evaluate(names, seed);
+    let v = evaluate(names, seed).unwrap_or_else(|e| panic!("lab4: {e}"));
     for l in &v.draw_log {
         eprintln!("{l}");
     }

@@ -40,8 +40,8 @@
 //!   least [`validity::VISIBILITY_MARGIN`] (1.5) times the measurement-error RMS, so that a
 //!   perfect model adding it last gains >= 0.45;
 //! - resolvable: a tolerance-sized error of its toleranced parameters in the worst direction
-//!   (after its nuisance parameters, a hysteresis's branch shift or a mode's damping, and the
-//!   tables have moved to hide it) still changes the truth by at least 3 noise RMS /
+//!   (after its nuisance parameters, a lag's x0 place and width, a hysteresis's branch shift
+//!   or a mode's damping, and the tables have moved to hide it) still changes the truth by at least 3 noise RMS /
 //!   sqrt(N_eff), N_eff the campaign's independent samples: detectable at 3 sigma by the
 //!   truth's own model form; and a balance mode lies below 0.8 of the Nyquist frequency.
 //!

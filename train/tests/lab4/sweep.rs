@@ -27,13 +27,41 @@ fn label(names: &[String]) -> String {
     }
 }
 
+/// One table row: case, seed, named effects, parameters against truth, verdict.
+fn row(names: &[&str], seed: u64, v: &Result<Verdict, String>) -> String {
+    let case = label(&names.iter().map(|s| s.to_string()).collect::<Vec<_>>());
+    let v = match v {
+        Ok(v) => v,
+        Err(e) => return format!("{case} | {seed} | - | - | no valid draw: {e}"),
+    };
+    let redrawn = if v.draw_log.is_empty() {
+        ""
+    } else {
+        " (redrawn)"
+    };
+    format!(
+        "{case} | {seed}{redrawn} | {} | {} | {}",
+        label(&v.named),
+        if v.details.is_empty() {
+            "-".into()
+        } else {
+            v.details.join("; ")
+        },
+        if v.pass() {
+            "pass".into()
+        } else {
+            format!("FAIL: {}", v.failures.join("; "))
+        }
+    )
+}
+
 /// Runs every class at seeds first..first+count and returns the table.
 pub fn run(first: u64, count: u64) -> String {
     let jobs: Vec<(usize, u64)> = (0..CLASSES.len())
         .flat_map(|c| (first..first + count).map(move |s| (c, s)))
         .collect();
     let next = Mutex::new(0usize);
-    let done: Mutex<Vec<(usize, Verdict)>> = Mutex::new(Vec::new());
+    let done: Mutex<Vec<(usize, Result<Verdict, String>)>> = Mutex::new(Vec::new());
     std::thread::scope(|sc| {
         for _ in 0..2 {
             sc.spawn(|| loop {
@@ -44,6 +72,8 @@ pub fn run(first: u64, count: u64) -> String {
                 };
                 let Some(&(c, seed)) = jobs.get(i) else { break };
                 let v = evaluate(CLASSES[c], seed);
+                // each row as it comes, so that a long sweep shows progress
+                eprintln!("sweep row: {}", row(CLASSES[c], seed, &v));
                 done.lock().unwrap().push((i, v));
             });
         }
@@ -55,43 +85,28 @@ pub fn run(first: u64, count: u64) -> String {
         t,
         "case | seed | named | parameters vs truth (gain) | verdict"
     );
-    let mut per_class = vec![(0usize, 0usize); CLASSES.len()];
+    let mut per_class = vec![(0usize, 0usize, 0usize); CLASSES.len()];
     for (i, v) in &done {
-        let c = jobs[*i].0;
-        per_class[c].1 += 1;
-        if v.pass() {
-            per_class[c].0 += 1;
+        let (c, seed) = jobs[*i];
+        match v {
+            Ok(v) if v.pass() => per_class[c].0 += 1,
+            Ok(_) => per_class[c].1 += 1,
+            Err(_) => per_class[c].2 += 1,
         }
-        let redrawn = if v.draw_log.is_empty() {
-            ""
-        } else {
-            " (redrawn)"
-        };
-        let _ = writeln!(
-            t,
-            "{} | {}{redrawn} | {} | {} | {}",
-            label(&v.names),
-            v.seed,
-            label(&v.named),
-            if v.details.is_empty() {
-                "-".into()
-            } else {
-                v.details.join("; ")
-            },
-            if v.pass() {
-                "pass".into()
-            } else {
-                format!("FAIL: {}", v.failures.join("; "))
-            }
-        );
+        let _ = writeln!(t, "{}", row(CLASSES[c], seed, v));
     }
     let _ = writeln!(t, "\npass rate by case:");
     let (mut p, mut n) = (0, 0);
-    for (c, (pc, nc)) in per_class.iter().enumerate() {
+    for (c, (pass, fail, invalid)) in per_class.iter().enumerate() {
         let names: Vec<String> = CLASSES[c].iter().map(|s| s.to_string()).collect();
-        let _ = writeln!(t, "  {}: {pc}/{nc}", label(&names));
-        p += pc;
-        n += nc;
+        let _ = writeln!(
+            t,
+            "  {}: {pass}/{} pass ({invalid} without a valid draw)",
+            label(&names),
+            pass + fail
+        );
+        p += pass;
+        n += pass + fail;
     }
     let _ = writeln!(
         t,

@@ -28,6 +28,9 @@ pub struct Hidden {
     pub canard: Option<f64>,
     /// Stall-angle shift of `config = "B"` (deg).
     pub config_shift: Option<f64>,
+    /// The shoulder moved (deg) and stretched about its 17 deg centre: not a hidden effect,
+    /// a nuisance direction of the validity rule (any lag model must estimate x0 too).
+    pub shoulder_moved: Option<(f64, f64)>,
 }
 
 /// The effects of the catalogue this lab hides, in report.json's names.
@@ -92,7 +95,10 @@ fn target(h: &Hidden, a_deg: f64, config_b: bool, separated: bool) -> f64 {
     if let Some((_, _, s)) = h.hysteresis {
         shift += if separated { -s } else { s };
     }
-    shoulder(a_deg - shift)
+    match h.shoulder_moved {
+        Some((c, w)) => shoulder(17.0 + (a_deg - shift - 17.0 - c) / w),
+        None => shoulder(a_deg - shift),
+    }
 }
 
 /// Which hysteresis branch after alpha reaches `a_deg`.

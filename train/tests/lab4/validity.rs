@@ -28,7 +28,7 @@ pub const NYQUIST_SHARE: f64 = 0.8;
 /// rule errs towards calling a draw invalid).
 pub const QS_NODE_DEG: f64 = 1.0;
 /// Redraws of one case before it panics.
-pub const MAX_REDRAWS: usize = 10;
+pub const MAX_REDRAWS: usize = 20;
 
 /// What the rule measured on one draw.
 #[derive(Debug, Clone)]
@@ -122,21 +122,22 @@ pub fn first_draw(names: &[&str], seed: u64) -> Hidden {
 
 /// The draw a case uses: the first draw, then each effect that breaks the rule redrawn (the
 /// others kept) from the stream (seed, effect, attempt), at most [`MAX_REDRAWS`] times.
-/// Returns the draw, its figures and a line per redraw.
-pub fn valid_draw(names: &[&str], seed: u64) -> (Hidden, Figures, Vec<String>) {
+/// Returns the draw, its figures and a line per redraw; or, when no draw is valid, why.
+pub fn valid_draw(names: &[&str], seed: u64) -> Result<(Hidden, Figures, Vec<String>), String> {
     let mut h = first_draw(names, seed);
     let mut log = Vec::new();
     for attempt in 0..=MAX_REDRAWS {
         let fig = figures(&h, names, seed);
         let bad = fig.broken(&h);
         if bad.is_empty() {
-            return (h, fig, log);
+            return Ok((h, fig, log));
         }
-        assert!(
-            attempt < MAX_REDRAWS,
-            "lab4: no valid draw of {names:?} seed {seed} in {MAX_REDRAWS} redraws: {} ({h:?})",
-            fig.describe()
-        );
+        if attempt == MAX_REDRAWS {
+            return Err(format!(
+                "no valid draw of {names:?} seed {seed} in {MAX_REDRAWS} redraws: {} ({h:?})",
+                fig.describe()
+            ));
+        }
         for (name, why) in bad {
             let before = h.clone();
             let mut r = Rng::stream(seed, &[0x5245_4452, effect_index(&name), attempt as u64]);
@@ -256,9 +257,12 @@ fn steps(h: &Hidden, name: &str) -> Vec<(Hidden, bool)> {
     match name {
         "separation_lag" => {
             let (t1, t2) = h.lag.unwrap();
+            // nuisance: x0's place and width, which every lag model estimates with tau1, tau2
             vec![
                 (with(&|c| c.lag = Some((1.15 * t1, t2))), true),
                 (with(&|c| c.lag = Some((t1, 1.25 * t2))), true),
+                (with(&|c| c.shoulder_moved = Some((0.3, 1.0))), false),
+                (with(&|c| c.shoulder_moved = Some((0.0, 1.05))), false),
             ]
         }
         "time_delay" => {
