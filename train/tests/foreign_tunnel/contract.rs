@@ -1,4 +1,4 @@
-//! The issue-4 contract checked on a campaign of the foreign tunnel: the campaign written to
+//! The diagnosis contract checked on a campaign of the foreign tunnel: the campaign written to
 //! disk, the `hialpha diagnose` binary run on it, report.json read back and compared with the
 //! hidden truth. Shared by the single-effect suite and the pairs suite.
 

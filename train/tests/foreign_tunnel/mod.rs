@@ -32,7 +32,7 @@
 //! 0.4 (dC/dC_ref)^2), nonlinear in the load).
 //!
 //! Draw validity (`Hidden::draw_valid`, what the tests use): a case is a valid test of the
-//! issue-4 contract only if the truth itself could pass its gain rule (each finding >= 0.25
+//! diagnosis contract only if the truth itself could pass its gain rule (each finding >= 0.25
 //! on held-out runs). For every hidden effect, take its part of the noiseless truth (truth
 //! with every hidden effect minus truth with that one removed, on the campaign's own runs),
 //! less what the rest of the truth could carry of it with quasi-steady tables of its own

@@ -101,6 +101,8 @@ pub fn evaluate(names: &[&str], seed: u64) -> Result<Verdict, String> {
         .arg(&out)
         .arg("--coefficient")
         .arg("cm")
+        // The cases test what is named; the ceiling has its own suite.
+        .arg("--no-ceiling")
         .output()
         .expect("run hialpha");
     assert!(
