@@ -4,7 +4,7 @@
 use super::baseline::{self, Baseline};
 use super::metrics::{run_error, whiteness, RunError, Whiteness};
 use super::prep::{prepare, Series};
-use super::rules::{self, Ambiguity, AttachedLag, Bounds, Naming};
+use super::rules::{self, Ambiguity, AttachedLag, Bounds, Naming, Verdict};
 use super::search::{self, Data, FreshRefit, Scored};
 use super::signatures::{measure, Signatures};
 use super::split::{categorical_keys, level_name, split, SPLIT_RULE};
@@ -667,6 +667,18 @@ pub fn diagnose(c: &Campaign, opts: &Options) -> anyhow::Result<Diagnosis> {
             let Some(e) = sc.structure.effects.last() else {
                 continue;
             };
+            if let Effect::StaticHysteresis {
+                alpha_up_rad,
+                alpha_down_rad,
+                ..
+            } = e
+            {
+                if let Some(Verdict::RuledOut(w)) =
+                    rules::static_loop(&series, *alpha_up_rad, *alpha_down_rad)
+                {
+                    cand.not_named = Some(w);
+                }
+            }
             match rules::timing_naming(&data.bounds, attached.as_ref(), speeds, e, &sc.se) {
                 Naming::Named(_) => {}
                 Naming::Barred(w) => cand.not_named = Some(w),
@@ -983,6 +995,18 @@ fn enforce_naming(
     loop {
         let attached = attached_lag(data, &current.structure, first_lag);
         let bad = findings.iter().enumerate().find_map(|(k, f)| {
+            if let Effect::StaticHysteresis {
+                alpha_up_rad,
+                alpha_down_rad,
+                ..
+            } = &f.effect
+            {
+                if let Some(Verdict::RuledOut(_)) =
+                    rules::static_loop(data.series, *alpha_up_rad, *alpha_down_rad)
+                {
+                    return Some((k, None));
+                }
+            }
             match rules::timing_naming(&data.bounds, attached.as_ref(), speeds, &f.effect, &f.se) {
                 Naming::Named(_) => None,
                 Naming::Barred(_) => Some((k, None)),

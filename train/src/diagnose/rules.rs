@@ -11,6 +11,8 @@
 //!   of the attached-flow oscillations, it tests a timing candidate against the data.
 //! - [`speeds_separate`]: whether the dynamic runs span airspeeds, so that f and k do not
 //!   move together.
+//! - [`static_loop`]: a static hysteresis shows in the static polars that pass its band up
+//!   and down; where such polars exist, they decide.
 
 use super::linalg::{spd_inverse, Normal};
 use super::prep::Series;
@@ -827,6 +829,76 @@ pub fn timing_naming(
             ))
         }
     }
+}
+
+/// Level of the static-loop test (a static hysteresis named against polars that show no loop
+/// is a wrong cause, so the test asks for strong evidence).
+pub const STATIC_LOOP_P: f64 = 1e-3;
+
+/// Whether the static polars show the loop of a static hysteresis switching up at `up` and
+/// down at `down` (rad). A polar counts when its up pass (test order to its highest angle) and
+/// its down pass (after it) both reach below `down` and above `up`: it has then been on both
+/// branches across the band. For each down-pass point inside the band, d = its value less the
+/// up pass interpolated at its angle; without a loop the d are noise of variance 2 s^2 (s the
+/// polar's noise from second differences along it), so S = sum d^2 / (2 s^2) is chi-square
+/// with one degree of freedom per point. Shown when S exceeds the upper [`STATIC_LOOP_P`]
+/// point, ruled out otherwise; `None` when no polar passes the band both ways (the dynamic
+/// runs alone then decide, as for any effect).
+pub fn static_loop(series: &[Series], up: f64, down: f64) -> Option<Verdict> {
+    let (mut s_sum, mut n, mut polars) = (0.0, 0usize, 0usize);
+    for s in series.iter().filter(|s| s.is_static() && s.len() >= 6) {
+        let Some(top) = (0..s.len()).max_by(|&a, &b| s.alpha_rad[a].total_cmp(&s.alpha_rad[b]))
+        else {
+            continue;
+        };
+        let kept = |i: &usize| s.w[*i] > 0.0;
+        let mut up_pass: Vec<usize> = (0..=top).filter(kept).collect();
+        let down_pass: Vec<usize> = (top + 1..s.len()).filter(kept).collect();
+        let spans = |idx: &[usize]| {
+            idx.iter().any(|&i| s.alpha_rad[i] < down) && idx.iter().any(|&i| s.alpha_rad[i] > up)
+        };
+        if !spans(&up_pass) || !spans(&down_pass) {
+            continue;
+        }
+        let sd = crate::faults::noise_sd(&s.y);
+        if !(sd.is_finite() && sd > 0.0) {
+            continue;
+        }
+        up_pass.sort_by(|&a, &b| s.alpha_rad[a].total_cmp(&s.alpha_rad[b]));
+        polars += 1;
+        for &i in &down_pass {
+            let a = s.alpha_rad[i];
+            if a <= down || a >= up {
+                continue;
+            }
+            let k = up_pass.partition_point(|&j| s.alpha_rad[j] <= a);
+            if k == 0 || k == up_pass.len() {
+                continue;
+            }
+            let (j0, j1) = (up_pass[k - 1], up_pass[k]);
+            let (a0, a1) = (s.alpha_rad[j0], s.alpha_rad[j1]);
+            let f = if a1 > a0 { (a - a0) / (a1 - a0) } else { 0.5 };
+            let d = s.y[i] - ((1.0 - f) * s.y[j0] + f * s.y[j1]);
+            s_sum += d * d / (2.0 * sd * sd);
+            n += 1;
+        }
+    }
+    if polars == 0 || n == 0 {
+        return None;
+    }
+    let crit = chi2_upper(n as f64, STATIC_LOOP_P);
+    let w = format!(
+        "{polars} static polar(s) pass {:.1}-{:.1} deg up and down: {n} points, sum of squared up-down differences {:.1} noise variances against {:.1} at p = {STATIC_LOOP_P}",
+        down / DEG,
+        up / DEG,
+        s_sum,
+        crit
+    );
+    Some(if s_sum > crit {
+        Verdict::Shown(w)
+    } else {
+        Verdict::RuledOut(format!("no static loop: {w}"))
+    })
 }
 
 #[cfg(test)]
