@@ -1,6 +1,6 @@
 //! The `hialpha` command line.
 use clap::{Parser, Subcommand};
-use hialpha_train::{compare, diagnose, generate, identify, simulate};
+use hialpha_train::{compare, diagnose, flight, generate, identify, simulate};
 
 /// hialpha: unsteady aerodynamics at high angles of attack.
 #[derive(Debug, Parser)]
@@ -22,6 +22,9 @@ enum Command {
     Diagnose(diagnose::Args),
     /// Fly a 6-DOF scenario.
     Simulate(simulate::Args),
+    /// Check flight records against kinematics (sensor errors with standard errors) and
+    /// derive the aerodynamic coefficients they imply.
+    Reconstruct(flight::Args),
 }
 
 fn main() {
@@ -32,6 +35,7 @@ fn main() {
         Command::Compare(a) => compare::run(a),
         Command::Diagnose(a) => diagnose::run(a),
         Command::Simulate(a) => simulate::run(a),
+        Command::Reconstruct(a) => flight::run(a),
     };
     if let Err(e) = result {
         eprintln!("hialpha: error: {e:#}");

@@ -325,6 +325,26 @@ pub struct AircraftOutputs<F> {
     pub flags: Flags,
 }
 
+/// The loads at one instant, split into aerodynamics and thrust ([`Aircraft::load_breakdown`]).
+/// Store drag counts as aerodynamic.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct LoadBreakdown<F> {
+    /// Aerodynamic force, body axes (N).
+    pub aero_force_n: Vec3<F>,
+    /// Aerodynamic moment about the cg, body axes (N m).
+    pub aero_moment_n_m: Vec3<F>,
+    /// Thrust magnitude (N).
+    pub thrust_n: F,
+    /// Thrust force, body axes (N).
+    pub thrust_force_n: Vec3<F>,
+    /// Thrust moment about the cg, body axes (N m).
+    pub thrust_moment_n_m: Vec3<F>,
+    /// Specific force at the cg, body axes (m/s^2): what ideal accelerometers read.
+    pub specific_force_m_s2: Vec3<F>,
+    /// Dynamic pressure rho V^2 / 2 (Pa).
+    pub dynamic_pressure_pa: F,
+}
+
 /// The aircraft stepper: data plus the aerodynamic mode. Immutable while flying.
 #[derive(Clone, Copy, Debug)]
 pub struct Aircraft<F> {
@@ -954,6 +974,52 @@ impl<F: Real> Aircraft<F> {
             mass_kg: state.mass.mass_kg,
             wing_separation: if n > F::ZERO { sep / n } else { F::ONE },
             flags,
+        }
+    }
+
+    /// What acts on the aircraft at `state` with `controls`, split as a flight-test engineer
+    /// reconstructs it: the aerodynamic force (body axes, N) and moment about the cg (N m)
+    /// without the engine's share, the thrust (N) with its force and moment about the cg, and
+    /// the specific force the accelerometers at the cg read, `(F_aero + F_thrust + F_stores) / m`
+    /// (m/s^2). Evaluated as the next step's first stage sees it (held separation and downwash).
+    pub fn load_breakdown(
+        &self,
+        state: &AircraftState<F>,
+        controls: &Controls<F>,
+    ) -> LoadBreakdown<F> {
+        let c = self.limit_controls(controls);
+        let (fuel_delayed, _) = state.fuel_delay.delayed(0);
+        let separation = match self.mode {
+            AeroMode::QuasiSteady => None,
+            AeroMode::Unsteady => Some(&state.separation),
+        };
+        let h = self.held(
+            &state.x,
+            &c,
+            state.downwash_rad,
+            fuel_delayed,
+            &state.mass,
+            separation,
+        );
+        let l = self.loads(&state.x, &h);
+        let (fs, ms) = self.store_loads(&state.x, state.stores_attached, h.half_rho, &state.mass);
+        let thrust_force = match h.thrust_direction {
+            None => [l.thrust, F::ZERO, F::ZERO],
+            Some(t) => vector::scale(t, l.thrust),
+        };
+        let thrust_moment = vector::cross(h.thrust_arm, thrust_force);
+        let total = vector::add(l.force, fs);
+        let inv_m = F::ONE / state.mass.mass_kg;
+        let v = self.vel(&state.x);
+        let speed = vector::norm(v);
+        LoadBreakdown {
+            aero_force_n: vector::sub(vector::add(l.force, fs), thrust_force),
+            aero_moment_n_m: vector::sub(vector::add(l.moment, ms), thrust_moment),
+            thrust_n: l.thrust,
+            thrust_force_n: thrust_force,
+            thrust_moment_n_m: thrust_moment,
+            specific_force_m_s2: vector::scale(total, inv_m),
+            dynamic_pressure_pa: h.half_rho * speed * speed,
         }
     }
 

@@ -8,8 +8,44 @@
 //! at least one field parses, else as text in `RunData::extra_text`.
 
 use super::manifest::RunPlan;
-use super::{CampaignError, RunData, RunKind};
+use super::{CampaignError, FlightChannels, RunData, RunKind};
 use std::path::Path;
+
+/// The flight-record columns beside the air data, `q_deg_s` and the controls.
+pub(crate) const FLIGHT_COLUMNS: [&str; 12] = [
+    "p_deg_s",
+    "r_deg_s",
+    "ax_m_s2",
+    "ay_m_s2",
+    "az_m_s2",
+    "phi_deg",
+    "theta_deg",
+    "psi_deg",
+    "altitude_m",
+    "throttle",
+    "mass_kg",
+    "thrust_n",
+];
+
+/// What a flight record must carry beyond a tunnel run (set for `free` runs of a campaign that
+/// names an aircraft).
+#[derive(Debug, Clone)]
+pub(crate) struct FlightNeeds {
+    /// Control columns of the aircraft.
+    pub controls: Vec<String>,
+    /// The aircraft takes its thrust from the record's `thrust_n`.
+    pub thrust_column: bool,
+    /// Coefficient columns are required (the analyses that fit them) or optional (the flight
+    /// reader: they are what the reconstruction derives).
+    pub require_coefficients: bool,
+}
+
+/// Largest |body rate| (deg/s) a flight record may carry: ten turns a second.
+pub const MAX_RATE_DEG_S: f64 = 3600.0;
+/// Largest |specific force| (m/s^2) an accelerometer channel may carry: 100 g.
+pub const MAX_SPECIFIC_FORCE_M_S2: f64 = 1000.0;
+/// Pressure-altitude range of a flight record (m).
+pub const ALTITUDE_RANGE_M: [f64; 2] = [-1000.0, 30000.0];
 
 /// What a column is, for the reader.
 #[derive(Debug, Clone, PartialEq)]
@@ -21,6 +57,8 @@ enum Role {
     Beta,
     Control(String),
     Coefficient(String),
+    /// A flight-record channel (index into [`FLIGHT_COLUMNS`]).
+    Flight(usize),
     /// t_s of a static run: ignored by the format, kept as an extra column.
     Extra(String),
 }
@@ -31,6 +69,7 @@ pub(crate) fn parse_run_csv(
     text: &str,
     plan: &RunPlan,
     coefficients: &[String],
+    flight: Option<&FlightNeeds>,
 ) -> Result<RunData, CampaignError> {
     let line_err = |line: usize, message: String| CampaignError::Line {
         file: file.to_path_buf(),
@@ -76,6 +115,9 @@ pub(crate) fn parse_run_csv(
             "q_deg_s" => Role::Q,
             "airspeed_m_s" => Role::Airspeed,
             "beta_deg" => Role::Beta,
+            c if flight.is_some() && FLIGHT_COLUMNS.contains(&c) => {
+                Role::Flight(FLIGHT_COLUMNS.iter().position(|k| *k == c).unwrap_or(0))
+            }
             c if coefficients.iter().any(|k| k == c) => Role::Coefficient(n.clone()),
             c if c.ends_with("_deg") && c.len() > 4 => Role::Control(n.clone()),
             _ => Role::Extra(n.clone()),
@@ -94,9 +136,35 @@ pub(crate) fn parse_run_csv(
     if plan.kind != RunKind::Static && !roles.contains(&Role::Time) {
         return Err(missing("t_s"));
     }
+    let coefficients_required = flight.is_none_or(|f| f.require_coefficients);
     for c in coefficients {
-        if !roles.contains(&Role::Coefficient(c.clone())) {
-            return Err(missing(c));
+        if coefficients_required && !roles.contains(&Role::Coefficient(c.clone())) {
+            return Err(match flight {
+                None => missing(c),
+                Some(_) => line_err(
+                    header_line,
+                    format!(
+                        "required column `{c}` is missing from the header: this is a flight \
+                         record; `hialpha reconstruct` derives its coefficients"
+                    ),
+                ),
+            });
+        }
+    }
+    if let Some(f) = flight {
+        let mut need: Vec<&str> = vec!["airspeed_m_s", "beta_deg", "q_deg_s"];
+        need.extend(FLIGHT_COLUMNS[..10].iter().copied());
+        need.extend(f.controls.iter().map(String::as_str));
+        if f.thrust_column {
+            need.push("thrust_n");
+        }
+        for n in need {
+            if !names.iter().any(|h| h == n) {
+                return Err(line_err(
+                    header_line,
+                    format!("required column `{n}` of a flight record is missing from the header"),
+                ));
+            }
         }
     }
     let has_airspeed_col = roles.contains(&Role::Airspeed);
@@ -175,6 +243,23 @@ pub(crate) fn parse_run_csv(
             Role::Coefficient(n) => {
                 d.coefficients.insert(n.clone(), col);
             }
+            Role::Flight(k) => {
+                let ch = d.flight.get_or_insert_with(FlightChannels::default);
+                match *k {
+                    0 => ch.p_deg_s = col,
+                    1 => ch.r_deg_s = col,
+                    2 => ch.ax_m_s2 = col,
+                    3 => ch.ay_m_s2 = col,
+                    4 => ch.az_m_s2 = col,
+                    5 => ch.phi_deg = col,
+                    6 => ch.theta_deg = col,
+                    7 => ch.psi_deg = col,
+                    8 => ch.altitude_m = col,
+                    9 => ch.throttle = col,
+                    10 => ch.mass_kg = Some(col),
+                    _ => ch.thrust_n = Some(col),
+                }
+            }
             Role::Extra(n) => {
                 if text_cols[j].iter().any(|s| s.parse::<f64>().is_ok()) {
                     d.extra.insert(n.clone(), col);
@@ -202,6 +287,21 @@ pub(crate) fn parse_run_csv(
                     ),
                 });
             }
+        }
+    }
+    if flight.is_some() {
+        let qcol = roles.iter().position(|r| *r == Role::Q).unwrap_or(0);
+        if let Some(i) = d.q_deg_s.iter().position(|q| q.abs() > MAX_RATE_DEG_S) {
+            return Err(CampaignError::Field {
+                file: file.to_path_buf(),
+                line: line_nos[i],
+                column: "q_deg_s".into(),
+                column_index: qcol + 1,
+                message: format!(
+                    "{} deg/s is beyond any body rate of a flight record (|rate| <= {MAX_RATE_DEG_S})",
+                    d.q_deg_s[i]
+                ),
+            });
         }
     }
     if !has_airspeed_col {
@@ -245,8 +345,36 @@ fn physical(role: &Role, v: f64) -> Result<f64, String> {
         Role::Coefficient(_) if v.abs() > MAX_COEFFICIENT => Err(format!(
             "{v} is beyond any physical coefficient (|c| <= {MAX_COEFFICIENT})"
         )),
+        Role::Flight(k) => flight_physical(FLIGHT_COLUMNS[*k], v),
         _ => Ok(v),
     }
+}
+
+/// `v` when it is possible in flight-record column `name`: attitudes within one turn, body
+/// rates within [`MAX_RATE_DEG_S`], specific forces within [`MAX_SPECIFIC_FORCE_M_S2`], a
+/// pressure altitude in [`ALTITUDE_RANGE_M`], a throttle in [0, 1], a positive mass, a thrust
+/// that is not negative.
+fn flight_physical(name: &str, v: f64) -> Result<f64, String> {
+    let bad = match name {
+        "phi_deg" | "theta_deg" | "psi_deg" if v.abs() > MAX_ANGLE_DEG => Some(format!(
+            "{v} deg is not a physical angle (|angle| <= {MAX_ANGLE_DEG} deg)"
+        )),
+        "p_deg_s" | "r_deg_s" if v.abs() > MAX_RATE_DEG_S => Some(format!(
+            "{v} deg/s is beyond any body rate of a flight record (|rate| <= {MAX_RATE_DEG_S})"
+        )),
+        "ax_m_s2" | "ay_m_s2" | "az_m_s2" if v.abs() > MAX_SPECIFIC_FORCE_M_S2 => Some(format!(
+            "{v} m/s^2 is beyond any specific force of a flight (|a| <= {MAX_SPECIFIC_FORCE_M_S2})"
+        )),
+        "altitude_m" if !(ALTITUDE_RANGE_M[0]..=ALTITUDE_RANGE_M[1]).contains(&v) => Some(format!(
+            "altitude {v} m is outside [{}, {}] m",
+            ALTITUDE_RANGE_M[0], ALTITUDE_RANGE_M[1]
+        )),
+        "throttle" if !(0.0..=1.0).contains(&v) => Some(format!("throttle {v} is outside [0, 1]")),
+        "mass_kg" if v <= 0.0 => Some(format!("mass {v} kg is not positive")),
+        "thrust_n" if v < 0.0 => Some(format!("thrust {v} N is negative")),
+        _ => None,
+    };
+    bad.map_or(Ok(v), Err)
 }
 
 /// d(alpha)/dt by finite differences: the three-point formula for unequal spacing inside

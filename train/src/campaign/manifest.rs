@@ -32,6 +32,8 @@ pub(crate) struct Manifest {
     pub reference_length_m: f64,
     pub coefficients: Vec<String>,
     pub runs: Vec<RunPlan>,
+    /// `aircraft`: the campaign's free runs are flight records of this aircraft.
+    pub aircraft: Option<String>,
 }
 
 /// Column names the format reserves; a coefficient may not use one of them.
@@ -132,6 +134,10 @@ pub(crate) fn parse_manifest(file: &Path, text: &str) -> Result<Manifest, Campai
     }
     let name = c.req_string(&table, "", "name")?;
     let description = c.string(&table, "", "description")?;
+    let aircraft = c.string(&table, "", "aircraft")?;
+    if aircraft.as_deref() == Some("") {
+        return Err(c.err("aircraft", "is empty"));
+    }
     let reference_length_m = c
         .positive(&table, "", "reference_length_m")?
         .ok_or_else(|| c.err("reference_length_m", "required key is missing"))?;
@@ -276,6 +282,7 @@ pub(crate) fn parse_manifest(file: &Path, text: &str) -> Result<Manifest, Campai
         reference_length_m,
         coefficients,
         runs,
+        aircraft,
     })
 }
 

@@ -1,8 +1,9 @@
 //! `read_campaign`: campaign.toml plus every run's CSV, validated, into a [`Campaign`].
 
-use super::csv::parse_run_csv;
+use super::aircraft::{resolve, AircraftSpec};
+use super::csv::{parse_run_csv, FlightNeeds};
 use super::manifest::parse_manifest;
-use super::{Campaign, CampaignError, Run};
+use super::{Campaign, CampaignError, Run, RunKind};
 use rayon::prelude::*;
 use sha2::{Digest, Sha256};
 use std::path::{Path, PathBuf};
@@ -12,7 +13,36 @@ use std::path::{Path, PathBuf};
 /// Rejects bad input with an error naming the file and the line and column (CSV) or the key
 /// (campaign.toml). Reads only; nothing is written. Run files are parsed in parallel; when
 /// several are bad, the error of the first bad run in campaign order is returned.
+///
+/// A campaign that names an `aircraft` is read with its flight records validated as such
+/// (docs/campaign-format.md, "Flight records"); the analyses that fit coefficients read it
+/// through this function, so every coefficient column is required there too. Flight records
+/// without coefficient columns are read by [`read_flight_campaign`].
 pub fn read_campaign(dir: &Path) -> Result<Campaign, CampaignError> {
+    read_impl(dir, true).map(|(c, _)| c)
+}
+
+/// A flight-record campaign and its aircraft: as [`read_campaign`], but the coefficient columns
+/// of flight records are optional (they are what the reconstruction derives), and the campaign
+/// must name an aircraft (an error naming the `aircraft` key otherwise).
+pub fn read_flight_campaign(dir: &Path) -> Result<(Campaign, AircraftSpec), CampaignError> {
+    let (c, a) = read_impl(dir, false)?;
+    match a {
+        Some(a) => Ok((c, a)),
+        None => Err(CampaignError::Key {
+            file: c.root.join("campaign.toml"),
+            key: "aircraft".into(),
+            message: "required key is missing: a flight-record campaign names its aircraft \
+                      (\"generic_fighter\" or a file in the campaign folder)"
+                .into(),
+        }),
+    }
+}
+
+fn read_impl(
+    dir: &Path,
+    require_coefficients: bool,
+) -> Result<(Campaign, Option<AircraftSpec>), CampaignError> {
     let root = dir.canonicalize().map_err(|e| CampaignError::Io {
         file: dir.to_path_buf(),
         what: "cannot open the campaign folder".into(),
@@ -26,6 +56,29 @@ pub fn read_campaign(dir: &Path) -> Result<Campaign, CampaignError> {
     })?;
     let toml_text = utf8(&toml_path, &toml_bytes)?;
     let manifest = parse_manifest(&toml_path, toml_text)?;
+    let aircraft = match &manifest.aircraft {
+        Some(k) => Some(resolve(&root, &toml_path, k)?),
+        None => None,
+    };
+    if let Some(a) = &aircraft {
+        // One reference length for the pitching moment: the aircraft's mean chord.
+        let rel = (manifest.reference_length_m - a.mean_chord_m).abs();
+        if rel > 1e-9 * a.mean_chord_m.max(1.0) {
+            return Err(CampaignError::Key {
+                file: toml_path.clone(),
+                key: "reference_length_m".into(),
+                message: format!(
+                    "{} m is not the mean chord of aircraft {:?} ({} m)",
+                    manifest.reference_length_m, a.key, a.mean_chord_m
+                ),
+            });
+        }
+    }
+    let needs = aircraft.as_ref().map(|a| FlightNeeds {
+        controls: a.controls.clone(),
+        thrust_column: a.thrust == super::ThrustSource::Column,
+        require_coefficients,
+    });
 
     // Resolve every file before reading any: a missing or escaping file is a manifest error.
     let mut paths: Vec<PathBuf> = Vec::with_capacity(manifest.runs.len());
@@ -67,7 +120,8 @@ pub fn read_campaign(dir: &Path) -> Result<Campaign, CampaignError> {
                 source: e,
             })?;
             let text = utf8(path, &bytes)?;
-            let data = parse_run_csv(path, text, plan, &manifest.coefficients)?;
+            let flight = needs.as_ref().filter(|_| plan.kind == RunKind::Free);
+            let data = parse_run_csv(path, text, plan, &manifest.coefficients, flight)?;
             let run = Run {
                 id: plan.id.clone(),
                 file: plan.file.clone(),
@@ -96,7 +150,7 @@ pub fn read_campaign(dir: &Path) -> Result<Campaign, CampaignError> {
         .iter()
         .map(|b| format!("{b:02x}"))
         .collect::<String>();
-    Ok(Campaign {
+    let campaign = Campaign {
         name: manifest.name,
         description: manifest.description,
         reference_length_m: manifest.reference_length_m,
@@ -104,7 +158,8 @@ pub fn read_campaign(dir: &Path) -> Result<Campaign, CampaignError> {
         runs,
         root,
         data_hash,
-    })
+    };
+    Ok((campaign, aircraft))
 }
 
 /// The data hash covers, in order, campaign.toml and each run's file: for each part its name

@@ -106,6 +106,40 @@ pub struct RunData {
     /// Weights of a coefficient column's samples, set by the data screening
     /// (`crate::faults`), never by the reader: a column without an entry weighs 1 everywhere.
     pub weights: BTreeMap<String, SampleWeights>,
+    /// The flight-record channels of a `free` run in a campaign that names an aircraft
+    /// (docs/campaign-format.md, "Flight records"); `None` in tunnel campaigns. The air data
+    /// (`alpha_deg`, `beta_deg`, `airspeed_m_s`), `q_deg_s` and the controls stay in the fields
+    /// above.
+    pub flight: Option<FlightChannels>,
+}
+
+/// What an instrumented aircraft records beside the air data, pitch rate and controls.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct FlightChannels {
+    /// Roll rate (deg/s).
+    pub p_deg_s: Vec<f64>,
+    /// Yaw rate (deg/s).
+    pub r_deg_s: Vec<f64>,
+    /// Specific force along body x at the cg (m/s^2).
+    pub ax_m_s2: Vec<f64>,
+    /// Specific force along body y (m/s^2).
+    pub ay_m_s2: Vec<f64>,
+    /// Specific force along body z (m/s^2; about -9.8 in level flight).
+    pub az_m_s2: Vec<f64>,
+    /// Roll attitude (deg).
+    pub phi_deg: Vec<f64>,
+    /// Pitch attitude (deg).
+    pub theta_deg: Vec<f64>,
+    /// Heading (deg).
+    pub psi_deg: Vec<f64>,
+    /// Pressure altitude (m).
+    pub altitude_m: Vec<f64>,
+    /// Power lever, 0..1.
+    pub throttle: Vec<f64>,
+    /// Current mass (kg), where recorded.
+    pub mass_kg: Option<Vec<f64>>,
+    /// Engine thrust along body x (N), where recorded.
+    pub thrust_n: Option<Vec<f64>>,
 }
 
 /// How much each sample of one coefficient column counts in fits and scores.

@@ -22,6 +22,34 @@ pub fn write_campaign_with(
     dir: &Path,
     extra_files: &[(&str, &[u8])],
 ) -> Result<(), CampaignError> {
+    write_impl(campaign, None, dir, extra_files)
+}
+
+/// A flight-record campaign: as [`write_campaign_with`], with `aircraft = "<aircraft>"` in
+/// campaign.toml (`generic_fighter`, or the name of an aircraft file passed in `extra_files`).
+/// Runs that carry [`super::FlightChannels`] are written with every flight-record column and
+/// need no coefficient columns.
+pub fn write_flight_campaign(
+    campaign: &Campaign,
+    aircraft: &str,
+    dir: &Path,
+    extra_files: &[(&str, &[u8])],
+) -> Result<(), CampaignError> {
+    if aircraft.is_empty() {
+        return Err(CampaignError::Write {
+            file: dir.to_path_buf(),
+            message: "the aircraft name is empty".into(),
+        });
+    }
+    write_impl(campaign, Some(aircraft), dir, extra_files)
+}
+
+fn write_impl(
+    campaign: &Campaign,
+    aircraft: Option<&str>,
+    dir: &Path,
+    extra_files: &[(&str, &[u8])],
+) -> Result<(), CampaignError> {
     validate(campaign, dir)?;
     if dir.exists() {
         let empty = std::fs::read_dir(dir)
@@ -53,7 +81,7 @@ pub fn write_campaign_with(
     };
     put(
         Path::new("campaign.toml"),
-        manifest_text(campaign).as_bytes(),
+        manifest_text(campaign, aircraft).as_bytes(),
     )?;
     for run in &campaign.runs {
         put(&run.file, csv_text(campaign, run).as_bytes())?;
@@ -145,7 +173,19 @@ fn validate(c: &Campaign, dir: &Path) -> Result<(), CampaignError> {
         for k in &c.coefficients {
             match d.coefficients.get(k) {
                 Some(v) => lens.push(("coefficient", v.len())),
+                None if d.flight.is_some() => {}
                 None => return Err(bad(format!("run {:?} lacks coefficient {k:?}", r.id))),
+            }
+        }
+        if let Some(f) = &d.flight {
+            for (name, v) in flight_columns(f) {
+                lens.push((name, v.len()));
+            }
+            if d.beta_deg.is_none() || !d.q_measured || d.t_s.is_none() {
+                return Err(bad(format!(
+                    "run {:?}: a flight record needs t_s, beta_deg and a measured q_deg_s",
+                    r.id
+                )));
             }
         }
         for (name, v) in d.controls_deg.iter().chain(d.extra.iter()) {
@@ -184,13 +224,39 @@ fn tnum(x: f64) -> String {
     toml::Value::Float(x).to_string()
 }
 
+/// The flight-record columns of `f` in the order they are written.
+fn flight_columns(f: &super::FlightChannels) -> Vec<(&'static str, &[f64])> {
+    let mut v: Vec<(&'static str, &[f64])> = vec![
+        ("p_deg_s", &f.p_deg_s),
+        ("r_deg_s", &f.r_deg_s),
+        ("ax_m_s2", &f.ax_m_s2),
+        ("ay_m_s2", &f.ay_m_s2),
+        ("az_m_s2", &f.az_m_s2),
+        ("phi_deg", &f.phi_deg),
+        ("theta_deg", &f.theta_deg),
+        ("psi_deg", &f.psi_deg),
+        ("altitude_m", &f.altitude_m),
+        ("throttle", &f.throttle),
+    ];
+    if let Some(m) = &f.mass_kg {
+        v.push(("mass_kg", m));
+    }
+    if let Some(t) = &f.thrust_n {
+        v.push(("thrust_n", t));
+    }
+    v
+}
+
 /// campaign.toml, keys in the order the format documents them.
-pub(crate) fn manifest_text(c: &Campaign) -> String {
+fn manifest_text(c: &Campaign, aircraft: Option<&str>) -> String {
     let mut s = String::new();
     let _ = writeln!(s, "format = {}", tstr(FORMAT));
     let _ = writeln!(s, "name = {}", tstr(&c.name));
     if let Some(d) = &c.description {
         let _ = writeln!(s, "description = {}", tstr(d));
+    }
+    if let Some(a) = aircraft {
+        let _ = writeln!(s, "aircraft = {}", tstr(a));
     }
     let _ = writeln!(s, "reference_length_m = {}", tnum(c.reference_length_m));
     let coefs: Vec<String> = c.coefficients.iter().map(|k| tstr(k)).collect();
@@ -261,6 +327,9 @@ pub(crate) fn csv_text(c: &Campaign, r: &Run) -> String {
         if let Some(v) = d.coefficients.get(k) {
             cols.push((k, v));
         }
+    }
+    if let Some(f) = &d.flight {
+        cols.extend(flight_columns(f));
     }
     for (k, v) in &d.extra {
         cols.push((k, v));

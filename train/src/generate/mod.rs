@@ -21,7 +21,13 @@ use truth::{nominal_shape, EffectParams, Motion, RunInputs, Truth, TCR_CHORD_M};
 #[derive(Debug, clap::Args)]
 pub struct Args {
     /// Output folder (must not exist, or be empty).
-    pub out: PathBuf,
+    #[arg(required_unless_present = "flight", conflicts_with = "flight")]
+    pub out: Option<PathBuf>,
+    /// A virtual flight test instead of the tunnel: the core's generic fighter flown through
+    /// a flight-test programme and recorded with sensor errors into this folder (campaign/1
+    /// flight records, truth.json). `--effect` is then separation_lag (default) or none.
+    #[arg(long, value_name = "OUT_DIR")]
+    pub flight: Option<PathBuf>,
     /// Add an effect of the diagnosis catalogue, optionally with parameters:
     /// NAME[:k=v,...]. Repeatable. Names: separation_lag (tau1, tau2, alpha_star_deg),
     /// time_delay (delay_s), static_hysteresis (alpha_up_deg, alpha_down_deg),
@@ -497,6 +503,22 @@ fn fly(truth: &Truth, spec: &matrix::RunSpec, id: &str, seed: u64, coefficients:
 
 /// Runs `hialpha generate`.
 pub fn run(args: Args) -> anyhow::Result<()> {
+    if let Some(dir) = &args.flight {
+        let effect = crate::flight::generate::FlightEffect::from_args(&args.effects)?;
+        let ft = crate::flight::generate::generate_flight(args.seed, effect)?;
+        crate::flight::generate::write_flight_test(&ft, dir)?;
+        let n: usize = ft.campaign.runs.iter().map(|r| r.data.len()).sum();
+        eprintln!(
+            "hialpha generate --flight: {} runs, {n} samples at 100 Hz, effect {} -> {}",
+            ft.campaign.runs.len(),
+            effect.name(),
+            dir.display()
+        );
+        return Ok(());
+    }
+    let Some(out) = args.out.as_deref() else {
+        bail!("give the output folder OUT (or --flight OUT_DIR)");
+    };
     let effects: Vec<EffectSpec> = args
         .effects
         .iter()
@@ -509,7 +531,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         args.name.as_deref(),
         args.repeats,
     )?;
-    write_generated(&g, &args.out)?;
+    write_generated(&g, out)?;
     let n: usize = g.campaign.runs.iter().map(|r| r.data.len()).sum();
     eprintln!(
         "hialpha generate: {} runs, {n} samples, effects [{}] -> {}",
@@ -519,7 +541,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             .map(|e| e.name.as_str())
             .collect::<Vec<_>>()
             .join(", "),
-        args.out.display()
+        out.display()
     );
     Ok(())
 }

@@ -6,7 +6,7 @@ use super::scenario::{
 };
 use anyhow::{anyhow, bail, Result};
 use hialpha_core::aircraft::vectoring::ThrustVectoring;
-use hialpha_core::aircraft::{data, AeroMode, Aircraft, Controls, InitialCondition};
+use hialpha_core::aircraft::{data, AeroMode, Aircraft, AircraftState, Controls, InitialCondition};
 
 /// One logged sample.
 #[derive(Debug, Clone, Copy)]
@@ -15,6 +15,8 @@ pub struct Row {
     pub out: hialpha_core::aircraft::AircraftOutputs<f64>,
     /// Controls applied (after limits).
     pub controls: Controls<f64>,
+    /// The full state at the sample (for what the outputs do not carry: loads, spool).
+    pub state: AircraftState<f64>,
 }
 
 /// A flown case.
@@ -229,6 +231,7 @@ pub fn fly(s: &Scenario, case: &CaseSpec) -> Result<Flight> {
     rows.push(Row {
         out: ac.outputs(&state, &controls),
         controls,
+        state,
     });
     for k in 0..n_steps {
         let t = k as f64 * dt;
@@ -283,7 +286,11 @@ pub fn fly(s: &Scenario, case: &CaseSpec) -> Result<Flight> {
         let last = k + 1 == n_steps;
         let ground = out.altitude_m < s.stop_altitude_m;
         if (k + 1) % s.output_every == 0 || last || ground {
-            rows.push(Row { out, controls });
+            rows.push(Row {
+                out,
+                controls,
+                state,
+            });
         }
         if ground {
             notes.push(format!(

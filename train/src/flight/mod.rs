@@ -1,0 +1,466 @@
+//! Diagnosis from a recorded flight, its first parts: the virtual flight test
+//! (`hialpha generate --flight`, [`generate`]) and the flight-path reconstruction
+//! (`hialpha reconstruct`, [`kinematics`], [`coefficients`]).
+//!
+//! `hialpha reconstruct CAMPAIGN --out DIR` checks every flight record against kinematics
+//! before any aerodynamics: one output-error fit over all records estimates the sensor errors
+//! (gyro and accelerometer biases, air-data scale factors and offsets, the probe's position,
+//! the air-data time skew) with their standard errors; a record that no constant bias, scale
+//! or skew reconciles with the others is named as a data fault and left out. It then derives
+//! the aerodynamic coefficients each record implies and writes
+//!
+//! - `DIR/sensor_errors.json` (`flight-reconstruction/1`): estimates, standard errors, noise
+//!   levels, residuals per run, data faults;
+//! - `DIR/campaign/`: a campaign/1 folder of `free` runs with `alpha_deg`, `q_deg_s`,
+//!   `airspeed_m_s`, `beta_deg`, the controls and the coefficients `cm, cl, cd, cy, cll, cln`,
+//!   which `hialpha diagnose` reads.
+
+pub mod coefficients;
+pub mod generate;
+pub mod kinematics;
+pub mod programme;
+pub mod sensors;
+
+use crate::campaign::{
+    read_flight_campaign, write_campaign_with, AircraftSpec, Campaign, Run, RunData, RunKind,
+};
+use anyhow::{bail, Context, Result};
+use kinematics::{Fit, FreeMask, Record, GROUPS};
+use rayon::prelude::*;
+use sensors::{SensorErrors, N_SENSOR, SENSOR_NAMES};
+use serde_json::{json, Value};
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+/// Arguments of `hialpha reconstruct`.
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// Campaign of flight records (campaign/1 with `aircraft`).
+    pub campaign: PathBuf,
+    /// Output folder (must not exist, or be empty): sensor_errors.json and campaign/.
+    #[arg(long)]
+    pub out: PathBuf,
+}
+
+/// A record that contradicts kinematics: what was found, where, and what was done.
+#[derive(Debug, Clone, PartialEq)]
+pub struct KinematicFault {
+    /// Run id.
+    pub run: String,
+    /// Residual groups beyond the limits, with the run's RMS and the reference it exceeds.
+    pub groups: Vec<(String, f64, f64)>,
+    /// A channel whose sign reversal reconciles the record, where one does.
+    pub sign_reversed: Option<String>,
+    /// The message printed and written.
+    pub message: String,
+}
+
+/// What the reconstruction found.
+#[derive(Debug, Clone)]
+pub struct Reconstruction {
+    /// The fit over the consistent records.
+    pub fit: Fit,
+    /// Ids of the records in the fit, in campaign order.
+    pub runs: Vec<String>,
+    /// Records left out.
+    pub faults: Vec<KinematicFault>,
+    /// The reconstructed tunnel-style campaign (free runs with coefficients).
+    pub campaign: Campaign,
+}
+
+/// Residual RMS at which a record is inconsistent whatever the others show, per group
+/// (rad, m/s, rad, rad, m): 3 deg of attitude or flow angle, 5 m/s, 50 m.
+const HARD_LIMIT: [f64; 5] = [0.0524, 5.0, 0.0524, 0.0524, 50.0];
+/// Floors below which a record is never inconsistent (0.5 deg, 1.5 m/s, 10 m).
+const FLOOR: [f64; 5] = [0.0087, 1.5, 0.0087, 0.0087, 10.0];
+/// A record is inconsistent when a group's RMS exceeds this multiple of the median of the
+/// records' (and the floor).
+const RATIO_LIMIT: f64 = 6.0;
+
+/// The record of a flight run in the units of the equations; errors name the run.
+pub fn record(run: &Run) -> Result<Record> {
+    let d = &run.data;
+    let Some(f) = &d.flight else {
+        bail!("run {:?} is not a flight record", run.id);
+    };
+    let t = d
+        .t_s
+        .clone()
+        .with_context(|| format!("run {:?} has no t_s", run.id))?;
+    if t.len() < 50 {
+        bail!(
+            "run {:?}: {} samples are too few for a flight-path reconstruction (at least 50)",
+            run.id,
+            t.len()
+        );
+    }
+    let r = f64::to_radians;
+    let n = t.len();
+    let beta = d.beta_deg.clone().unwrap_or_else(|| vec![0.0; n]);
+    Ok(Record {
+        id: run.id.clone(),
+        pqr: (0..n)
+            .map(|k| [r(f.p_deg_s[k]), r(d.q_deg_s[k]), r(f.r_deg_s[k])])
+            .collect(),
+        acc: (0..n)
+            .map(|k| [f.ax_m_s2[k], f.ay_m_s2[k], f.az_m_s2[k]])
+            .collect(),
+        euler: (0..n)
+            .map(|k| [r(f.phi_deg[k]), r(f.theta_deg[k]), r(f.psi_deg[k])])
+            .collect(),
+        airspeed: d.airspeed_m_s.clone(),
+        alpha: d.alpha_deg.iter().map(|&a| r(a)).collect(),
+        beta: beta.iter().map(|&b| r(b)).collect(),
+        altitude: f.altitude_m.clone(),
+        t,
+    })
+}
+
+fn median(v: &mut [f64]) -> f64 {
+    v.sort_by(f64::total_cmp);
+    let n = v.len();
+    if n % 2 == 1 {
+        v[n / 2]
+    } else {
+        0.5 * (v[n / 2 - 1] + v[n / 2])
+    }
+}
+
+/// Every sensor parameter is estimated.
+pub const ALL_FREE: FreeMask = [true; N_SENSOR];
+
+/// The groups of `rms` beyond the limits (against `reference` per group).
+fn beyond(rms: &[f64; 5], reference: &[f64; 5]) -> Vec<(String, f64, f64)> {
+    (0..5)
+        .filter_map(|g| {
+            let lim = (RATIO_LIMIT * reference[g])
+                .max(FLOOR[g])
+                .min(HARD_LIMIT[g]);
+            (rms[g] > lim).then(|| (GROUPS[g].to_string(), rms[g], lim))
+        })
+        .collect()
+}
+
+/// A fault's channel diagnosis: does reversing one rate gyro's sign reconcile the record
+/// with the sensor errors of the consistent records?
+fn sign_hint(rec: &Record, sensors: &SensorErrors, limits: &[f64; 5]) -> Option<String> {
+    for (i, name) in ["p_deg_s", "q_deg_s", "r_deg_s"].iter().enumerate() {
+        let mut flipped = rec.clone();
+        for w in flipped.pqr.iter_mut() {
+            w[i] = -w[i];
+        }
+        // The bias of a reversed channel reverses too.
+        let mut s = *sensors;
+        s.gyro_bias_deg_s[i] = -s.gyro_bias_deg_s[i];
+        let mut free = [false; N_SENSOR];
+        free[i] = true;
+        let f = kinematics::fit(&[&flipped], &s, &free);
+        if (0..5).all(|g| f.rms[0][g] <= limits[g]) {
+            return Some((*name).to_string());
+        }
+    }
+    None
+}
+
+/// Flight-path reconstruction of every record of `campaign` (flown by `aircraft`), the
+/// inconsistent ones named and left out, and the coefficients of the others.
+pub fn reconstruct(campaign: &Campaign, aircraft: &AircraftSpec) -> Result<Reconstruction> {
+    let flights: Vec<&Run> = campaign
+        .runs
+        .iter()
+        .filter(|r| r.kind == RunKind::Free && r.data.flight.is_some())
+        .collect();
+    if flights.is_empty() {
+        bail!(
+            "campaign {:?} has no flight records (runs of kind free with the flight-record columns)",
+            campaign.name
+        );
+    }
+    let records: Vec<Record> = flights.iter().map(|r| record(r)).collect::<Result<_>>()?;
+    let mut active: Vec<usize> = (0..records.len()).collect();
+    let mut faults = Vec::new();
+    let fit = loop {
+        let recs: Vec<&Record> = active.iter().map(|&i| &records[i]).collect();
+        let fit = kinematics::fit(&recs, &SensorErrors::ideal(), &ALL_FREE);
+        let reference: [f64; 5] = std::array::from_fn(|g| {
+            let mut v: Vec<f64> = fit.rms.iter().map(|r| r[g]).collect();
+            if v.len() >= 3 {
+                median(&mut v)
+            } else {
+                // Too few records for a median: only the hard limits apply.
+                f64::INFINITY
+            }
+        });
+        let worst = fit
+            .rms
+            .iter()
+            .enumerate()
+            .filter_map(|(j, r)| {
+                let b = beyond(r, &reference);
+                let ratio = b.iter().map(|(_, v, l)| v / l).fold(0.0, f64::max);
+                (!b.is_empty()).then_some((j, ratio, b))
+            })
+            .max_by(|a, b| a.1.total_cmp(&b.1));
+        let Some((j, _, groups)) = worst else {
+            break fit;
+        };
+        let rec = &records[active[j]];
+        let limits: [f64; 5] = std::array::from_fn(|g| {
+            (RATIO_LIMIT * reference[g])
+                .max(FLOOR[g])
+                .min(HARD_LIMIT[g])
+        });
+        let others: Vec<&Record> = active
+            .iter()
+            .filter(|&&i| i != active[j])
+            .map(|&i| &records[i])
+            .collect();
+        // The sensor errors without the bad record (when others remain) for the channel hint.
+        let base = if others.is_empty() {
+            fit.sensors
+        } else {
+            kinematics::fit(&others, &SensorErrors::ideal(), &ALL_FREE).sensors
+        };
+        let sign_reversed = sign_hint(rec, &base, &limits);
+        let what: Vec<String> = groups
+            .iter()
+            .map(|(g, v, l)| {
+                let (scale, unit) = match g.as_str() {
+                    "airspeed" => (1.0, "m/s"),
+                    "altitude" => (1.0, "m"),
+                    _ => (180.0 / std::f64::consts::PI, "deg"),
+                };
+                format!(
+                    "{g} residual RMS {:.3} {unit} (limit {:.3})",
+                    v * scale,
+                    l * scale
+                )
+            })
+            .collect();
+        let mut message = format!(
+            "run {:?} contradicts kinematics beyond any constant bias, scale factor or time \
+             skew: the rates and accelerations integrated do not give its measured {}; left \
+             out of the reconstruction",
+            rec.id,
+            what.join(", ")
+        );
+        if let Some(ch) = &sign_reversed {
+            message.push_str(&format!(
+                " ({ch} behaves as if its sign were reversed: with it reversed the record is \
+                 consistent)"
+            ));
+        }
+        faults.push(KinematicFault {
+            run: rec.id.clone(),
+            groups,
+            sign_reversed,
+            message,
+        });
+        active.remove(j);
+        if active.is_empty() {
+            let msgs: Vec<&str> = faults.iter().map(|f| f.message.as_str()).collect();
+            bail!(
+                "no flight record of {} is consistent with kinematics: {}",
+                campaign.root.display(),
+                msgs.join("; ")
+            );
+        }
+    };
+    let s = fit.sensors;
+    let runs_out: Vec<Run> = active
+        .par_iter()
+        .zip(fit.initial.par_iter())
+        .map(|(&i, ic)| {
+            let run = flights[i];
+            let rec = &records[i];
+            let tr = kinematics::integrate(rec, &s, ic);
+            let f = run.data.flight.as_ref().expect("flight records only");
+            let c = coefficients::coefficients(
+                aircraft,
+                &rec.t,
+                &tr,
+                &f.throttle,
+                f.mass_kg.as_deref(),
+                f.thrust_n.as_deref(),
+            );
+            let mut coefs = BTreeMap::new();
+            for (name, j) in [
+                ("cm", 4),
+                ("cl", 6),
+                ("cd", 7),
+                ("cy", 1),
+                ("cll", 3),
+                ("cln", 5),
+            ] {
+                coefs.insert(name.to_string(), c.c.iter().map(|v| v[j]).collect());
+            }
+            Run {
+                id: run.id.clone(),
+                file: run.file.clone(),
+                kind: RunKind::Free,
+                airspeed_m_s: None,
+                mean_deg: None,
+                amplitude_deg: None,
+                frequency_hz: None,
+                conditions: run.conditions.clone(),
+                data: RunData {
+                    t_s: Some(rec.t.clone()),
+                    alpha_deg: c.alpha_deg.clone(),
+                    q_deg_s: c.pqr_deg_s.iter().map(|w| w[1]).collect(),
+                    q_measured: true,
+                    airspeed_m_s: c.airspeed_m_s.clone(),
+                    beta_deg: Some(c.beta_deg.clone()),
+                    controls_deg: run.data.controls_deg.clone(),
+                    coefficients: coefs,
+                    ..RunData::default()
+                },
+            }
+        })
+        .collect();
+    let out = Campaign {
+        name: format!("{} (reconstructed)", campaign.name),
+        description: Some(format!(
+            "hialpha reconstruct: the aerodynamic coefficients of the flight records of \
+             {:?}, flown by {}, after the flight-path reconstruction",
+            campaign.name, aircraft.key
+        )),
+        reference_length_m: aircraft.mean_chord_m,
+        coefficients: ["cm", "cl", "cd", "cy", "cll", "cln"]
+            .iter()
+            .map(|s| s.to_string())
+            .collect(),
+        runs: runs_out,
+        root: PathBuf::from("."),
+        data_hash: String::new(),
+    };
+    Ok(Reconstruction {
+        runs: active.iter().map(|&i| records[i].id.clone()).collect(),
+        fit,
+        faults,
+        campaign: out,
+    })
+}
+
+/// `sensor_errors.json` of a reconstruction.
+pub fn report_json(r: &Reconstruction, source: &Campaign) -> Value {
+    let est = r.fit.sensors.to_vec();
+    let params: serde_json::Map<String, Value> = SENSOR_NAMES
+        .iter()
+        .enumerate()
+        .map(|(i, n)| {
+            (
+                n.to_string(),
+                json!({
+                    "estimate": est[i],
+                    "standard_error": r.fit.se[i],
+                    "standard_error_white": r.fit.se_white[i],
+                }),
+            )
+        })
+        .collect();
+    let deg = 180.0 / std::f64::consts::PI;
+    let noise_scale = [deg, 1.0, deg, deg, 1.0];
+    let units = ["deg", "m/s", "deg", "deg", "m"];
+    let noise: serde_json::Map<String, Value> = GROUPS
+        .iter()
+        .enumerate()
+        .map(|(g, n)| {
+            (
+                format!("{n}_{}", units[g].replace('/', "_")),
+                json!(r.fit.sigma[g] * noise_scale[g]),
+            )
+        })
+        .collect();
+    json!({
+        "format": "flight-reconstruction/1",
+        "source": {"campaign": source.name, "data_hash": source.data_hash},
+        "sensor_errors": params,
+        "sensor_errors_model": "see train/src/flight/sensors.rs: biases add to the true \
+             rates and specific forces; alpha_m = alpha_scale atan2(w - q vane_x, u) + \
+             alpha_offset, beta alike with r; V_m = airspeed_scale V; air data of t are \
+             those of t - air_data_skew_s",
+        "standard_errors": "standard_error: sandwich covariance with the scores summed over \
+             0.5 s blocks (residual correlation accounted for); standard_error_white: the \
+             inverse information matrix as if the residuals were white",
+        "noise_sd": noise,
+        "runs": r.runs.iter().zip(&r.fit.rms).map(|(id, rms)| {
+            let m: serde_json::Map<String, Value> = GROUPS.iter().enumerate()
+                .map(|(g, n)| (format!("{n}_rms_{}", units[g].replace('/', "_")), json!(rms[g] * noise_scale[g])))
+                .collect();
+            json!({"id": id, "residuals": m})
+        }).collect::<Vec<_>>(),
+        "data_faults": r.faults.iter().map(|f| json!({
+            "run": f.run,
+            "kind": "kinematic_inconsistency",
+            "residuals": f.groups.iter().map(|(g, v, l)| json!({
+                "group": g, "rms": v, "limit": l,
+                "unit": if g == "airspeed" { "m/s" } else if g == "altitude" { "m" } else { "rad" },
+            })).collect::<Vec<_>>(),
+            "sign_reversed_channel": f.sign_reversed,
+            "action": "left out of the reconstruction",
+            "message": f.message,
+        })).collect::<Vec<_>>(),
+        "iterations": r.fit.iterations,
+    })
+}
+
+/// Writes `DIR/sensor_errors.json` and `DIR/campaign/` (all or nothing).
+pub fn write_reconstruction(r: &Reconstruction, source: &Campaign, out: &Path) -> Result<()> {
+    let json = serde_json::to_vec_pretty(&report_json(r, source))?;
+    if out.exists()
+        && std::fs::read_dir(out)
+            .with_context(|| format!("cannot list {}", out.display()))?
+            .next()
+            .is_some()
+    {
+        bail!(
+            "{}: the output folder exists and is not empty; nothing written",
+            out.display()
+        );
+    }
+    let parent = match out.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    std::fs::create_dir_all(&parent)
+        .with_context(|| format!("cannot create {}", parent.display()))?;
+    let tmp = tempfile::Builder::new()
+        .prefix(".hialpha-reconstruct-")
+        .tempdir_in(&parent)
+        .with_context(|| format!("cannot create a temporary folder in {}", parent.display()))?;
+    write_campaign_with(&r.campaign, &tmp.path().join("campaign"), &[])?;
+    std::fs::write(tmp.path().join("sensor_errors.json"), json)
+        .context("cannot write sensor_errors.json")?;
+    if out.exists() {
+        std::fs::remove_dir(out)
+            .with_context(|| format!("cannot replace the empty folder {}", out.display()))?;
+    }
+    let kept = tmp.keep();
+    std::fs::rename(&kept, out).map_err(|e| {
+        let _ = std::fs::remove_dir_all(&kept);
+        anyhow::anyhow!("cannot move the reconstruction into {}: {e}", out.display())
+    })?;
+    Ok(())
+}
+
+/// Runs `hialpha reconstruct`.
+pub fn run(args: Args) -> Result<()> {
+    let (campaign, aircraft) = read_flight_campaign(&args.campaign)?;
+    let r = reconstruct(&campaign, &aircraft)?;
+    for f in &r.faults {
+        eprintln!("hialpha reconstruct: data fault: {}", f.message);
+    }
+    write_reconstruction(&r, &campaign, &args.out)?;
+    let est = r.fit.sensors.to_vec();
+    for (i, n) in SENSOR_NAMES.iter().enumerate() {
+        println!("{n:<22} {:>12.5} +- {:.5}", est[i], r.fit.se[i]);
+    }
+    eprintln!(
+        "hialpha reconstruct: {} of {} records consistent, {} left out -> {}",
+        r.runs.len(),
+        r.runs.len() + r.faults.len(),
+        r.faults.len(),
+        args.out.display()
+    );
+    Ok(())
+}
