@@ -243,8 +243,17 @@ fn cubic(y: &[f64], t0: f64, h: f64, t: f64) -> f64 {
 
 /// Generates the virtual flight test of `seed` with `effect` (in memory).
 pub fn generate_flight(seed: u64, effect: FlightEffect) -> Result<FlightTest> {
-    let errors = draw_errors(seed);
-    let noise = NOISE;
+    generate_flight_with(seed, effect, &draw_errors(seed), &NOISE)
+}
+
+/// As [`generate_flight`] with given sensor errors and noise levels.
+pub fn generate_flight_with(
+    seed: u64,
+    effect: FlightEffect,
+    errors: &SensorErrors,
+    noise: &NoiseLevels,
+) -> Result<FlightTest> {
+    let (errors, noise) = (*errors, *noise);
     let flown: Vec<Flown> = PROGRAMME
         .par_iter()
         .map(|m| fly_one(m, effect))

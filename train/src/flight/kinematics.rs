@@ -21,6 +21,7 @@
 use super::sensors::{SensorErrors, N_SENSOR};
 use hialpha_core::aircraft::eom;
 use nalgebra::{DMatrix, DVector};
+use rayon::prelude::*;
 
 /// Initial-state unknowns of a run: u, v, w (m/s), phi, theta, psi (rad), h (m).
 pub const N_INITIAL: usize = 7;
@@ -55,6 +56,21 @@ pub struct Record {
     pub beta: Vec<f64>,
     /// Measured altitude (m).
     pub altitude: Vec<f64>,
+    /// Measured attitude as direction-cosine matrices (body to NED), from `euler` by
+    /// [`Record::with_attitude_dcm`].
+    pub attitude_dcm: Vec<[[f64; 3]; 3]>,
+}
+
+impl Record {
+    /// Fills `attitude_dcm` from `euler` (once: every residual evaluation uses it).
+    pub fn with_attitude_dcm(mut self) -> Record {
+        self.attitude_dcm = self
+            .euler
+            .iter()
+            .map(|e| eom::dcm(eom::quat_from_euler(e[0], e[1], e[2])))
+            .collect();
+        self
+    }
 }
 
 /// The integrated states of a run at its samples.
@@ -229,10 +245,8 @@ pub fn residuals(rec: &Record, s: &SensorErrors, ic: &[f64]) -> Vec<f64> {
     let (t0, t1) = (rec.t[0] + MAX_SKEW_S, rec.t[n - 1] - MAX_SKEW_S);
     let tau = s.air_data_skew_s;
     for k in 0..n {
-        let e = rec.euler[k];
-        let cm = eom::dcm(eom::quat_from_euler(e[0], e[1], e[2]));
         let cp = eom::dcm(tr.quat[k]);
-        let d = rot_err(&cp, &cm);
+        let d = rot_err(&cp, &rec.attitude_dcm[k]);
         let o = k * PER_SAMPLE;
         r[o..o + 3].copy_from_slice(&d);
         let tk = rec.t[k];
@@ -277,8 +291,8 @@ pub struct Fit {
     pub sensors: SensorErrors,
     /// Initial states, per record.
     pub initial: Vec<[f64; N_INITIAL]>,
-    /// Standard errors of the sensor parameters, residual correlation accounted for
-    /// (batch means of the scores over 0.5 s blocks); 0 for parameters held fixed.
+    /// Standard errors of the sensor parameters with the input noise accounted for
+    /// ([`monte_carlo_cov`]); 0 for parameters held fixed.
     pub se: [f64; N_SENSOR],
     /// Standard errors as if the residuals were white (the Cramer-Rao bound of the fit).
     pub se_white: [f64; N_SENSOR],
@@ -357,7 +371,11 @@ fn pooled_sigma(rs: &[Vec<f64>], recs: &[&Record]) -> [f64; 5] {
 
 /// Output-error fit of `recs` (one set of sensor errors, one initial state each), starting at
 /// `start` with the parameters of `free` estimated.
-pub fn fit(recs: &[&Record], start: &SensorErrors, free: &FreeMask) -> Fit {
+///
+/// With `with_se` the standard errors include what the noise of the rates and accelerometers
+/// does (see [`monte_carlo_cov`]); without it they are the white-residual ones (cheaper, for
+/// the screening fits).
+pub fn fit(recs: &[&Record], start: &SensorErrors, free: &FreeMask, with_se: bool) -> Fit {
     let nr = recs.len();
     let free_idx: Vec<usize> = (0..N_SENSOR).filter(|&i| free[i]).collect();
     let ng = free_idx.len();
@@ -376,17 +394,20 @@ pub fn fit(recs: &[&Record], start: &SensorErrors, free: &FreeMask) -> Fit {
     let mut rs = eval(&sens, &ics);
     let mut iterations = 0;
     let mut jac: Vec<DMatrix<f64>> = Vec::new();
+    // Screening fits stop earlier: they only need to see whether a record fits at all.
+    let max_iterations = if with_se { 40 } else { 20 };
     for outer in 0..3 {
         if outer > 0 {
             sigma = pooled_sigma(&rs, recs);
         }
         let mut cost = weighted_cost(&rs, recs, &sigma);
         let mut lambda = 1e-3;
-        for _ in 0..40 {
+        for _ in 0..max_iterations {
             iterations += 1;
             // Jacobian of each record's residuals: its free sensor columns, then its own
             // initial state.
             jac = (0..nr)
+                .into_par_iter()
                 .map(|ri| {
                     let rec = recs[ri];
                     let m = rec.t.len() * PER_SAMPLE;
@@ -465,35 +486,11 @@ pub fn fit(recs: &[&Record], start: &SensorErrors, free: &FreeMask) -> Fit {
         .clone()
         .try_inverse()
         .unwrap_or_else(|| DMatrix::from_element(np, np, f64::NAN));
-    // Batch means of the scores over blocks of 0.5 s: the middle of the sandwich.
-    let mut middle = DMatrix::<f64>::zeros(np, np);
-    for (ri, rec) in recs.iter().enumerate() {
-        let jm = &jac[ri];
-        let mut block = DVector::<f64>::zeros(np);
-        let mut block_start = rec.t[0];
-        let n = rec.t.len();
-        for k in 0..n {
-            for j in 0..PER_SAMPLE {
-                if !counted(rec, k, j) {
-                    continue;
-                }
-                let i = k * PER_SAMPLE + j;
-                let w = rs[ri][i] / (sigma[GROUP_OF[j]] * sigma[GROUP_OF[j]]);
-                for c in 0..ng {
-                    block[c] += jm[(i, c)] * w;
-                }
-                for c in 0..N_INITIAL {
-                    block[ng + ri * N_INITIAL + c] += jm[(i, ng + c)] * w;
-                }
-            }
-            if rec.t[k] - block_start >= 0.5 || k + 1 == n {
-                middle += &block * block.transpose();
-                block.fill(0.0);
-                block_start = rec.t[k];
-            }
-        }
-    }
-    let cov = &cov_white * middle * &cov_white;
+    let cov = if with_se {
+        monte_carlo_cov(recs, &sens, &ics, &jac, &rs, &sigma, &cov_white, ng, np)
+    } else {
+        cov_white.clone()
+    };
     let mut se = [0.0; N_SENSOR];
     let mut se_white = [0.0; N_SENSOR];
     for (c, &pi) in free_idx.iter().enumerate() {
@@ -511,6 +508,107 @@ pub fn fit(recs: &[&Record], start: &SensorErrors, free: &FreeMask) -> Fit {
         iterations,
         cost,
     }
+}
+
+/// Replicates of the linearized estimator's error, `delta = -(J^T W J)^-1 J^T W e`.
+pub const SE_REPLICATES: usize = 200;
+
+/// Robust white-noise level of each input channel (p, q, r in rad/s; ax, ay, az in m/s^2)
+/// from the second differences of the records: `median |y[k+1] - 2 y[k] + y[k-1]| /
+/// (0.6745 sqrt(6))`, which the smooth motion at 100 Hz leaves to the noise except at the
+/// input edges, which the median ignores.
+pub fn input_noise(recs: &[&Record]) -> [f64; 6] {
+    std::array::from_fn(|c| {
+        let mut d: Vec<f64> = Vec::new();
+        for rec in recs {
+            let y = |k: usize| {
+                if c < 3 {
+                    rec.pqr[k][c]
+                } else {
+                    rec.acc[k][c - 3]
+                }
+            };
+            for k in 1..rec.t.len().saturating_sub(1) {
+                d.push((y(k + 1) - 2.0 * y(k) + y(k - 1)).abs());
+            }
+        }
+        if d.is_empty() {
+            return 0.0;
+        }
+        d.sort_by(f64::total_cmp);
+        d[d.len() / 2] / (0.6745 * 6f64.sqrt())
+    })
+}
+
+/// Covariance of the estimate under the noise the records show. Output error treats the
+/// measured rates and accelerations as exact, but their noise, integrated, is a random walk
+/// in attitude and velocity that white-residual standard errors do not see (and that
+/// dominates a gyro bias's error on records of ten seconds). So the linearized estimator
+/// `delta = -(J^T W J)^-1 J^T W e` is replicated with `e` the residual change that white noise
+/// of the [`input_noise`] levels on the inputs causes (the records re-integrated with it) plus
+/// white output noise of the fit's levels; `SE_REPLICATES` replicates, a fixed seed, summed
+/// in order (deterministic).
+#[allow(clippy::too_many_arguments)]
+fn monte_carlo_cov(
+    recs: &[&Record],
+    sens: &[f64; N_SENSOR],
+    ics: &[[f64; N_INITIAL]],
+    jac: &[DMatrix<f64>],
+    rs: &[Vec<f64>],
+    sigma: &[f64; 5],
+    minv: &DMatrix<f64>,
+    ng: usize,
+    np: usize,
+) -> DMatrix<f64> {
+    let s = SensorErrors::from_slice(sens);
+    let sd_in = input_noise(recs);
+    let sd_out = pooled_sigma(rs, recs);
+    let base: Vec<Vec<f64>> = recs
+        .iter()
+        .zip(ics)
+        .map(|(r, ic)| residuals(r, &s, ic))
+        .collect();
+    let deltas: Vec<DVector<f64>> = (0..SE_REPLICATES)
+        .into_par_iter()
+        .map(|rep| {
+            let mut rng = crate::generate::rng::Rng::fork(rep as u64, "flight-standard-errors");
+            let mut g = DVector::<f64>::zeros(np);
+            for (ri, rec) in recs.iter().enumerate() {
+                let mut noisy = (*rec).clone();
+                for k in 0..noisy.t.len() {
+                    for c in 0..3 {
+                        noisy.pqr[k][c] += sd_in[c] * rng.normal();
+                        noisy.acc[k][c] += sd_in[3 + c] * rng.normal();
+                    }
+                }
+                let r1 = residuals(&noisy, &s, &ics[ri]);
+                let jm = &jac[ri];
+                for k in 0..rec.t.len() {
+                    for j in 0..PER_SAMPLE {
+                        if !counted(rec, k, j) {
+                            continue;
+                        }
+                        let i = k * PER_SAMPLE + j;
+                        let gr = GROUP_OF[j];
+                        let e = r1[i] - base[ri][i] + sd_out[gr] * rng.normal();
+                        let w = e / (sigma[gr] * sigma[gr]);
+                        for c in 0..ng {
+                            g[c] += jm[(i, c)] * w;
+                        }
+                        for c in 0..N_INITIAL {
+                            g[ng + ri * N_INITIAL + c] += jm[(i, ng + c)] * w;
+                        }
+                    }
+                }
+            }
+            -(minv * g)
+        })
+        .collect();
+    let mut cov = DMatrix::<f64>::zeros(np, np);
+    for d in &deltas {
+        cov += d * d.transpose();
+    }
+    cov / SE_REPLICATES as f64
 }
 
 /// `J^T W J` and `J^T W r` of the stacked records.

@@ -66,6 +66,8 @@ pub struct Reconstruction {
     pub faults: Vec<KinematicFault>,
     /// The reconstructed tunnel-style campaign (free runs with coefficients).
     pub campaign: Campaign,
+    /// Noise levels of the inputs (p, q, r rad/s; ax, ay, az m/s^2), from the records.
+    pub input_noise: [f64; 6],
 }
 
 /// Residual RMS at which a record is inconsistent whatever the others show, per group
@@ -112,8 +114,10 @@ pub fn record(run: &Run) -> Result<Record> {
         alpha: d.alpha_deg.iter().map(|&a| r(a)).collect(),
         beta: beta.iter().map(|&b| r(b)).collect(),
         altitude: f.altitude_m.clone(),
+        attitude_dcm: Vec::new(),
         t,
-    })
+    }
+    .with_attitude_dcm())
 }
 
 fn median(v: &mut [f64]) -> f64 {
@@ -141,21 +145,50 @@ fn beyond(rms: &[f64; 5], reference: &[f64; 5]) -> Vec<(String, f64, f64)> {
         .collect()
 }
 
-/// A fault's channel diagnosis: does reversing one rate gyro's sign reconcile the record
-/// with the sensor errors of the consistent records?
-fn sign_hint(rec: &Record, sensors: &SensorErrors, limits: &[f64; 5]) -> Option<String> {
+/// Sensor errors no calibrated installation has: scale factors outside 0.8-1.2, a vane offset
+/// beyond 10 deg, a gyro bias beyond 10 deg/s, an accelerometer bias beyond 2 m/s^2, a probe
+/// more than 30 m from the cg, a skew at the fit's bound. A fit that needs them is absorbing a
+/// record that contradicts kinematics.
+pub fn implausible(s: &SensorErrors) -> Vec<String> {
+    let v = s.to_vec();
+    let mut out = Vec::new();
+    for (i, name) in SENSOR_NAMES.iter().enumerate() {
+        let bad = match i {
+            0..=2 => v[i].abs() > 10.0,
+            3..=5 => v[i].abs() > 2.0,
+            6 | 8 | 10 => !(0.8..=1.2).contains(&v[i]),
+            7 | 9 => v[i].abs() > 10.0,
+            11 => v[i].abs() > 30.0,
+            _ => v[i].abs() >= 0.999 * kinematics::MAX_SKEW_S,
+        };
+        if bad {
+            out.push(format!("{name} = {:.4}", v[i]));
+        }
+    }
+    out
+}
+
+/// A fault's channel diagnosis: does reversing one rate gyro's sign reconcile the record?
+/// With the sensor errors of the consistent records (`base`) only that gyro's bias is refitted;
+/// without them every sensor error is, and must come out plausible.
+fn sign_hint(rec: &Record, base: Option<&SensorErrors>, limits: &[f64; 5]) -> Option<String> {
     for (i, name) in ["p_deg_s", "q_deg_s", "r_deg_s"].iter().enumerate() {
         let mut flipped = rec.clone();
         for w in flipped.pqr.iter_mut() {
             w[i] = -w[i];
         }
-        // The bias of a reversed channel reverses too.
-        let mut s = *sensors;
-        s.gyro_bias_deg_s[i] = -s.gyro_bias_deg_s[i];
-        let mut free = [false; N_SENSOR];
-        free[i] = true;
-        let f = kinematics::fit(&[&flipped], &s, &free);
-        if (0..5).all(|g| f.rms[0][g] <= limits[g]) {
+        let f = match base {
+            Some(b) => {
+                // The bias of a reversed channel reverses too.
+                let mut s = *b;
+                s.gyro_bias_deg_s[i] = -s.gyro_bias_deg_s[i];
+                let mut free = [false; N_SENSOR];
+                free[i] = true;
+                kinematics::fit(&[&flipped], &s, &free, false)
+            }
+            None => kinematics::fit(&[&flipped], &SensorErrors::ideal(), &ALL_FREE, false),
+        };
+        if (0..5).all(|g| f.rms[0][g] <= limits[g]) && implausible(&f.sensors).is_empty() {
             return Some((*name).to_string());
         }
     }
@@ -181,7 +214,7 @@ pub fn reconstruct(campaign: &Campaign, aircraft: &AircraftSpec) -> Result<Recon
     let mut faults = Vec::new();
     let fit = loop {
         let recs: Vec<&Record> = active.iter().map(|&i| &records[i]).collect();
-        let fit = kinematics::fit(&recs, &SensorErrors::ideal(), &ALL_FREE);
+        let fit = kinematics::fit(&recs, &SensorErrors::ideal(), &ALL_FREE, false);
         let reference: [f64; 5] = std::array::from_fn(|g| {
             let mut v: Vec<f64> = fit.rms.iter().map(|r| r[g]).collect();
             if v.len() >= 3 {
@@ -191,7 +224,7 @@ pub fn reconstruct(campaign: &Campaign, aircraft: &AircraftSpec) -> Result<Recon
                 f64::INFINITY
             }
         });
-        let worst = fit
+        let mut worst = fit
             .rms
             .iter()
             .enumerate()
@@ -201,8 +234,21 @@ pub fn reconstruct(campaign: &Campaign, aircraft: &AircraftSpec) -> Result<Recon
                 (!b.is_empty()).then_some((j, ratio, b))
             })
             .max_by(|a, b| a.1.total_cmp(&b.1));
+        let odd = implausible(&fit.sensors);
+        if worst.is_none() && !odd.is_empty() {
+            if active.len() > 1 {
+                bail!(
+                    "the flight records of {} together contradict kinematics: reconciling \
+                     them takes sensor errors no installation has ({}); no record stands out",
+                    campaign.root.display(),
+                    odd.join(", ")
+                );
+            }
+            worst = Some((0, f64::INFINITY, Vec::new()));
+        }
         let Some((j, _, groups)) = worst else {
-            break fit;
+            // The consistent records: refitted from this estimate with the standard errors.
+            break kinematics::fit(&recs, &fit.sensors, &ALL_FREE, true);
         };
         let rec = &records[active[j]];
         let limits: [f64; 5] = std::array::from_fn(|g| {
@@ -216,12 +262,9 @@ pub fn reconstruct(campaign: &Campaign, aircraft: &AircraftSpec) -> Result<Recon
             .map(|&i| &records[i])
             .collect();
         // The sensor errors without the bad record (when others remain) for the channel hint.
-        let base = if others.is_empty() {
-            fit.sensors
-        } else {
-            kinematics::fit(&others, &SensorErrors::ideal(), &ALL_FREE).sensors
-        };
-        let sign_reversed = sign_hint(rec, &base, &limits);
+        let base = (!others.is_empty())
+            .then(|| kinematics::fit(&others, &SensorErrors::ideal(), &ALL_FREE, false).sensors);
+        let sign_reversed = sign_hint(rec, base.as_ref(), &limits);
         let what: Vec<String> = groups
             .iter()
             .map(|(g, v, l)| {
@@ -237,12 +280,22 @@ pub fn reconstruct(campaign: &Campaign, aircraft: &AircraftSpec) -> Result<Recon
                 )
             })
             .collect();
+        let evidence = if what.is_empty() {
+            format!(
+                "its measured attitude and air data follow from its rates and accelerations \
+                 only with sensor errors no installation has ({})",
+                odd.join(", ")
+            )
+        } else {
+            format!(
+                "the rates and accelerations integrated do not give its measured {}",
+                what.join(", ")
+            )
+        };
         let mut message = format!(
             "run {:?} contradicts kinematics beyond any constant bias, scale factor or time \
-             skew: the rates and accelerations integrated do not give its measured {}; left \
-             out of the reconstruction",
-            rec.id,
-            what.join(", ")
+             skew: {evidence}; left out of the reconstruction",
+            rec.id
         );
         if let Some(ch) = &sign_reversed {
             message.push_str(&format!(
@@ -333,7 +386,9 @@ pub fn reconstruct(campaign: &Campaign, aircraft: &AircraftSpec) -> Result<Recon
         root: PathBuf::from("."),
         data_hash: String::new(),
     };
+    let used: Vec<&Record> = active.iter().map(|&i| &records[i]).collect();
     Ok(Reconstruction {
+        input_noise: kinematics::input_noise(&used),
         runs: active.iter().map(|&i| records[i].id.clone()).collect(),
         fit,
         faults,
@@ -379,9 +434,19 @@ pub fn report_json(r: &Reconstruction, source: &Campaign) -> Value {
              rates and specific forces; alpha_m = alpha_scale atan2(w - q vane_x, u) + \
              alpha_offset, beta alike with r; V_m = airspeed_scale V; air data of t are \
              those of t - air_data_skew_s",
-        "standard_errors": "standard_error: sandwich covariance with the scores summed over \
-             0.5 s blocks (residual correlation accounted for); standard_error_white: the \
-             inverse information matrix as if the residuals were white",
+        "standard_errors": "standard_error: covariance of the linearized estimator under \
+             white noise of the input_noise_sd levels on the rates and accelerometers \
+             (re-integrated: the random walk they cause) and of the noise_sd levels on the \
+             outputs, 200 replicates; standard_error_white: the inverse information matrix as \
+             if the residuals were white",
+        "input_noise_sd": {
+            "p_deg_s": r.input_noise[0].to_degrees(),
+            "q_deg_s": r.input_noise[1].to_degrees(),
+            "r_deg_s": r.input_noise[2].to_degrees(),
+            "ax_m_s2": r.input_noise[3],
+            "ay_m_s2": r.input_noise[4],
+            "az_m_s2": r.input_noise[5],
+        },
         "noise_sd": noise,
         "runs": r.runs.iter().zip(&r.fit.rms).map(|(id, rms)| {
             let m: serde_json::Map<String, Value> = GROUPS.iter().enumerate()
