@@ -363,7 +363,7 @@ fn flight_physical(name: &str, v: f64) -> Result<f64, String> {
             "{v} deg/s is beyond any body rate of a flight record (|rate| <= {MAX_RATE_DEG_S})"
         )),
         "ax_m_s2" | "ay_m_s2" | "az_m_s2" if v.abs() > MAX_SPECIFIC_FORCE_M_S2 => Some(format!(
-            "{v} m/s^2 is beyond any specific force of a flight (|a| <= {MAX_SPECIFIC_FORCE_M_S2})"
+            "{v} m/s^2 is beyond any specific force of a flight (|a| <= {MAX_SPECIFIC_FORCE_M_S2} m/s^2, 100 g)"
         )),
         "altitude_m" if !(ALTITUDE_RANGE_M[0]..=ALTITUDE_RANGE_M[1]).contains(&v) => Some(format!(
             "altitude {v} m is outside [{}, {}] m",
