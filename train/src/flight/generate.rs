@@ -308,7 +308,9 @@ pub fn generate_flight_with(
             let t = fl.t[i];
             let ts = t - tau;
             let t_rec = (t * 1e6).round() / 1e6;
-            d.t_s.as_mut().map(|v| v.push(t_rec));
+            if let Some(v) = d.t_s.as_mut() {
+                v.push(t_rec);
+            }
             d.airspeed_m_s
                 .push(cubic(&vf, t0, STEP_S, ts) + white(noise.airspeed_m_s));
             d.alpha_deg

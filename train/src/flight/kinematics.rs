@@ -584,12 +584,11 @@ fn monte_carlo_cov(
                 let r1 = residuals(&noisy, &s, &ics[ri]);
                 let jm = &jac[ri];
                 for k in 0..rec.t.len() {
-                    for j in 0..PER_SAMPLE {
+                    for (j, &gr) in GROUP_OF.iter().enumerate() {
                         if !counted(rec, k, j) {
                             continue;
                         }
                         let i = k * PER_SAMPLE + j;
-                        let gr = GROUP_OF[j];
                         let e = r1[i] - base[ri][i] + sd_out[gr] * rng.normal();
                         let w = e / (sigma[gr] * sigma[gr]);
                         for c in 0..ng {
