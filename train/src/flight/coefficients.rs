@@ -39,13 +39,15 @@ pub struct Coefficients {
     pub c: Vec<[f64; 8]>,
 }
 
-/// d/dt of `y(t)` by a local quadratic least-squares fit over `+-w` samples (fewer at ends).
+/// d/dt of `y(t)` by a local quadratic least-squares fit over `2w + 1` samples, centred on
+/// the sample where the record allows.
 pub fn smooth_derivative(t: &[f64], y: &[f64], w: usize) -> Vec<f64> {
     let n = t.len();
     (0..n)
         .map(|k| {
-            let lo = k.saturating_sub(w);
-            let hi = (k + w).min(n - 1);
+            // The same 2w + 1 samples everywhere: off-centre at the ends of the record.
+            let lo = k.saturating_sub(w).min(n.saturating_sub(2 * w + 1));
+            let hi = (lo + 2 * w).min(n - 1);
             // Fit y = c0 + c1 s + c2 s^2, s = t - t_k: the derivative at t_k is c1.
             let mut m = [[0.0; 3]; 3];
             let mut b = [0.0; 3];

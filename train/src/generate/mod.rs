@@ -39,13 +39,18 @@ pub struct Args {
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
     /// Coefficients to generate (of cm, cl, cd), in this column order.
-    #[arg(long, value_delimiter = ',', default_value = "cm,cl,cd")]
+    #[arg(
+        long,
+        value_delimiter = ',',
+        default_value = "cm,cl,cd",
+        conflicts_with = "flight"
+    )]
     pub coefficients: Vec<String>,
     /// Campaign name (default: derived from the seed and effects).
-    #[arg(long)]
+    #[arg(long, conflicts_with = "flight")]
     pub name: Option<String>,
     /// Fly every dynamic test point this many times (repeat runs, each with its own noise).
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, conflicts_with = "flight")]
     pub repeats: usize,
 }
 
