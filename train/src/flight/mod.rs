@@ -195,6 +195,63 @@ fn sign_hint(rec: &Record, base: Option<&SensorErrors>, limits: &[f64; 5]) -> Op
     None
 }
 
+/// The data fault of an inconsistent record: what exceeded its limits (or the implausible
+/// sensor errors it needed), and the channel hint against `base`, the sensor errors of the
+/// records without it (none when it was the last).
+fn fault(
+    rec: &Record,
+    groups: Vec<(String, f64, f64)>,
+    limits: &[f64; 5],
+    odd: &[String],
+    base: Option<&SensorErrors>,
+) -> KinematicFault {
+    let sign_reversed = sign_hint(rec, base, limits);
+    let what: Vec<String> = groups
+        .iter()
+        .map(|(g, v, l)| {
+            let (scale, unit) = match g.as_str() {
+                "airspeed" => (1.0, "m/s"),
+                "altitude" => (1.0, "m"),
+                _ => (180.0 / std::f64::consts::PI, "deg"),
+            };
+            format!(
+                "{g} residual RMS {:.3} {unit} (limit {:.3})",
+                v * scale,
+                l * scale
+            )
+        })
+        .collect();
+    let evidence = if what.is_empty() {
+        format!(
+            "its measured attitude and air data follow from its rates and accelerations only \
+             with sensor errors no installation has ({})",
+            odd.join(", ")
+        )
+    } else {
+        format!(
+            "the rates and accelerations integrated do not give its measured {}",
+            what.join(", ")
+        )
+    };
+    let mut message = format!(
+        "run {:?} contradicts kinematics beyond any constant bias, scale factor or time skew: \
+         {evidence}; left out of the reconstruction",
+        rec.id
+    );
+    if let Some(ch) = &sign_reversed {
+        message.push_str(&format!(
+            " ({ch} behaves as if its sign were reversed: with it reversed the record is \
+             consistent)"
+        ));
+    }
+    KinematicFault {
+        run: rec.id.clone(),
+        groups,
+        sign_reversed,
+        message,
+    }
+}
+
 /// Flight-path reconstruction of every record of `campaign` (flown by `aircraft`), the
 /// inconsistent ones named and left out, and the coefficients of the others.
 pub fn reconstruct(campaign: &Campaign, aircraft: &AircraftSpec) -> Result<Reconstruction> {
@@ -212,9 +269,21 @@ pub fn reconstruct(campaign: &Campaign, aircraft: &AircraftSpec) -> Result<Recon
     let records: Vec<Record> = flights.iter().map(|r| record(r)).collect::<Result<_>>()?;
     let mut active: Vec<usize> = (0..records.len()).collect();
     let mut faults = Vec::new();
+    // A record found inconsistent waits for the next fit, the one without it, whose sensor
+    // errors the channel hint needs.
+    let mut pending: Option<(usize, Vec<(String, f64, f64)>, [f64; 5], Vec<String>)> = None;
     let fit = loop {
         let recs: Vec<&Record> = active.iter().map(|&i| &records[i]).collect();
         let fit = kinematics::fit(&recs, &SensorErrors::ideal(), &ALL_FREE, false);
+        if let Some((i, groups, limits, odd)) = pending.take() {
+            faults.push(fault(
+                &records[i],
+                groups,
+                &limits,
+                &odd,
+                Some(&fit.sensors),
+            ));
+        }
         let reference: [f64; 5] = std::array::from_fn(|g| {
             let mut v: Vec<f64> = fit.rms.iter().map(|r| r[g]).collect();
             if v.len() >= 3 {
@@ -250,67 +319,14 @@ pub fn reconstruct(campaign: &Campaign, aircraft: &AircraftSpec) -> Result<Recon
             // The consistent records: refitted from this estimate with the standard errors.
             break kinematics::fit(&recs, &fit.sensors, &ALL_FREE, true);
         };
-        let rec = &records[active[j]];
         let limits: [f64; 5] = std::array::from_fn(|g| {
             (RATIO_LIMIT * reference[g])
                 .max(FLOOR[g])
                 .min(HARD_LIMIT[g])
         });
-        let others: Vec<&Record> = active
-            .iter()
-            .filter(|&&i| i != active[j])
-            .map(|&i| &records[i])
-            .collect();
-        // The sensor errors without the bad record (when others remain) for the channel hint.
-        let base = (!others.is_empty())
-            .then(|| kinematics::fit(&others, &SensorErrors::ideal(), &ALL_FREE, false).sensors);
-        let sign_reversed = sign_hint(rec, base.as_ref(), &limits);
-        let what: Vec<String> = groups
-            .iter()
-            .map(|(g, v, l)| {
-                let (scale, unit) = match g.as_str() {
-                    "airspeed" => (1.0, "m/s"),
-                    "altitude" => (1.0, "m"),
-                    _ => (180.0 / std::f64::consts::PI, "deg"),
-                };
-                format!(
-                    "{g} residual RMS {:.3} {unit} (limit {:.3})",
-                    v * scale,
-                    l * scale
-                )
-            })
-            .collect();
-        let evidence = if what.is_empty() {
-            format!(
-                "its measured attitude and air data follow from its rates and accelerations \
-                 only with sensor errors no installation has ({})",
-                odd.join(", ")
-            )
-        } else {
-            format!(
-                "the rates and accelerations integrated do not give its measured {}",
-                what.join(", ")
-            )
-        };
-        let mut message = format!(
-            "run {:?} contradicts kinematics beyond any constant bias, scale factor or time \
-             skew: {evidence}; left out of the reconstruction",
-            rec.id
-        );
-        if let Some(ch) = &sign_reversed {
-            message.push_str(&format!(
-                " ({ch} behaves as if its sign were reversed: with it reversed the record is \
-                 consistent)"
-            ));
-        }
-        faults.push(KinematicFault {
-            run: rec.id.clone(),
-            groups,
-            sign_reversed,
-            message,
-        });
-        active.remove(j);
+        let i = active.remove(j);
         if active.is_empty() {
+            faults.push(fault(&records[i], groups, &limits, &odd, None));
             let msgs: Vec<&str> = faults.iter().map(|f| f.message.as_str()).collect();
             bail!(
                 "no flight record of {} is consistent with kinematics: {}",
@@ -318,6 +334,7 @@ pub fn reconstruct(campaign: &Campaign, aircraft: &AircraftSpec) -> Result<Recon
                 msgs.join("; ")
             );
         }
+        pending = Some((i, groups, limits, odd));
     };
     let s = fit.sensors;
     let runs_out: Vec<Run> = active
