@@ -195,6 +195,10 @@ fn sign_hint(rec: &Record, base: Option<&SensorErrors>, limits: &[f64; 5]) -> Op
     None
 }
 
+/// A record found inconsistent: its index, the groups beyond their limits, the limits, the
+/// implausible sensor errors of the fit that found it.
+type Pending = (usize, Vec<(String, f64, f64)>, [f64; 5], Vec<String>);
+
 /// The data fault of an inconsistent record: what exceeded its limits (or the implausible
 /// sensor errors it needed), and the channel hint against `base`, the sensor errors of the
 /// records without it (none when it was the last).
@@ -271,7 +275,7 @@ pub fn reconstruct(campaign: &Campaign, aircraft: &AircraftSpec) -> Result<Recon
     let mut faults = Vec::new();
     // A record found inconsistent waits for the next fit, the one without it, whose sensor
     // errors the channel hint needs.
-    let mut pending: Option<(usize, Vec<(String, f64, f64)>, [f64; 5], Vec<String>)> = None;
+    let mut pending: Option<Pending> = None;
     let fit = loop {
         let recs: Vec<&Record> = active.iter().map(|&i| &records[i]).collect();
         let fit = kinematics::fit(&recs, &SensorErrors::ideal(), &ALL_FREE, false);
