@@ -39,7 +39,10 @@ fn generate_then_reconstruct_gives_a_campaign_diagnose_reads() {
         "skew {e} +- {se} against {planted}"
     );
     let c = read_campaign(&out.join("campaign")).expect("the reconstructed campaign reads");
-    assert_eq!(c.runs.len(), 7);
+    assert_eq!(
+        c.runs.len(),
+        hialpha_train::flight::programme::PROGRAMME.len()
+    );
     assert_eq!(c.coefficients, ["cm", "cl", "cd", "cy", "cll", "cln"]);
     assert!(c
         .runs

@@ -7,6 +7,7 @@ use hialpha_train::campaign::{
     read_flight_campaign, write_flight_campaign, Campaign, GENERIC_FIGHTER,
 };
 use hialpha_train::flight::generate::{generate_flight, FlightEffect};
+use hialpha_train::flight::programme::PROGRAMME;
 use hialpha_train::flight::reconstruct;
 use std::path::Path;
 use std::process::Command;
@@ -65,8 +66,8 @@ fn a_reversed_gyro_and_a_foreign_pitch_rate_are_named_and_left_out() {
         .runs
         .iter()
         .all(|x| x.id != "aileron_doublet" && x.id != "elevator_3211"));
-    assert_eq!(r.campaign.runs.len(), 5);
-    // The other five still give the planted errors.
+    assert_eq!(r.campaign.runs.len(), PROGRAMME.len() - 2);
+    // The others still give the planted errors.
     let (t, est) = (ft.errors.to_vec(), r.fit.sensors.to_vec());
     for i in 0..t.len() {
         assert!(

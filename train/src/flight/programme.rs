@@ -25,7 +25,7 @@ pub struct Manoeuvre {
 }
 
 /// The programme, in flying order.
-pub const PROGRAMME: [Manoeuvre; 7] = [
+pub const PROGRAMME: [Manoeuvre; 9] = [
     Manoeuvre {
         id: "elevator_doublet",
         what: "elevator doublet, 3 deg, 0.5 s a half",
@@ -78,10 +78,10 @@ pub const PROGRAMME: [Manoeuvre; 7] = [
         airspeed_m_s: 170.0,
         altitude_m: 4000.0,
         duration_s: 10.0,
-        inputs: "t_s = [0.0, 0.5, 0.6, 1.6, 1.7, 3.0, 8.0, 8.5, 10.0]\n\
-                 aileron_deg = [0.0, 0.0, 6.0, 6.0, 0.0, 0.0, 0.0, 0.0, 0.0]\n\
-                 elevator_deg = [0.0, 0.0, 0.0, 0.0, 0.0, -2.0, -12.0, 0.0, 0.0]\n\
-                 throttle = [0.0, 0.0, 0.0, 0.0, 0.0, 0.3, 0.3, 0.3, 0.3]\n",
+        inputs: "t_s = [0.0, 0.5, 0.6, 1.1, 1.2, 1.4, 1.5, 3.0, 8.0, 8.5, 10.0]\n\
+                 aileron_deg = [0.0, 0.0, 5.0, 5.0, -5.0, -5.0, 0.0, 0.0, 0.0, 0.0, 0.0]\n\
+                 elevator_deg = [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, -2.0, -12.0, 0.0, 0.0]\n\
+                 throttle = [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.3, 0.3, 0.3, 0.3]\n",
     },
     Manoeuvre {
         id: "cobra",
@@ -90,6 +90,26 @@ pub const PROGRAMME: [Manoeuvre; 7] = [
         altitude_m: 4000.0,
         duration_s: 8.0,
         inputs: "t_s = [0.0, 1.0, 1.3, 2.6, 3.0, 3.6, 4.2, 8.0]\n\
+                 elevator_deg = [0.0, 0.0, -40.0, -40.0, 3.0, 3.0, -4.0, -4.0]\n\
+                 throttle = [0.0, 0.0, 0.0, 0.0, 0.0, 0.6, 0.6, 0.6]\n",
+    },
+    Manoeuvre {
+        id: "stall_approach_fast",
+        what: "stall approach at a faster pull: to 30 deg alpha in 4 s and release",
+        airspeed_m_s: 130.0,
+        altitude_m: 4000.0,
+        duration_s: 9.0,
+        inputs: "t_s = [0.0, 0.5, 1.0, 4.5, 5.0, 6.0, 9.0]\n\
+                 elevator_deg = [0.0, 0.0, -3.0, -14.0, -14.0, 2.0, 2.0]\n\
+                 throttle = [0.0, 0.0, -0.3, -0.3, -0.3, -0.3, -0.3]\n",
+    },
+    Manoeuvre {
+        id: "cobra_short",
+        what: "Cobra-type pull from a higher speed, a shorter hold",
+        airspeed_m_s: 160.0,
+        altitude_m: 4000.0,
+        duration_s: 8.0,
+        inputs: "t_s = [0.0, 1.0, 1.3, 2.2, 2.6, 3.2, 3.8, 8.0]\n\
                  elevator_deg = [0.0, 0.0, -40.0, -40.0, 3.0, 3.0, -4.0, -4.0]\n\
                  throttle = [0.0, 0.0, 0.0, 0.0, 0.0, 0.6, 0.6, 0.6]\n",
     },
