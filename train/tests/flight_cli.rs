@@ -1,6 +1,7 @@
 //! The two commands end to end: `hialpha generate --flight` writes flight records that
 //! `hialpha reconstruct` turns into sensor errors with standard errors and a campaign that the
-//! analyses read (every coefficient column present); bad arguments are refused.
+//! analyses read (every coefficient column present), the same bytes on every run; bad
+//! arguments are refused.
 
 use hialpha_train::campaign::{read_campaign, RunKind};
 use std::process::Command;
@@ -49,6 +50,21 @@ fn generate_then_reconstruct_gives_a_campaign_diagnose_reads() {
         .iter()
         .all(|r| r.kind == RunKind::Free && r.data.q_measured));
     assert!(c.runs.iter().all(|r| r.data.flight.is_none()));
+    // Deterministic: a second run gives the same bytes (the standard errors' replicates too).
+    let out2 = d.path().join("rec2");
+    let r2 = hialpha(&["reconstruct", f, "--out", out2.to_str().unwrap()]);
+    assert!(r2.status.success());
+    for file in [
+        "sensor_errors.json",
+        "campaign/campaign.toml",
+        "campaign/data/cobra.csv",
+    ] {
+        assert_eq!(
+            std::fs::read(out.join(file)).unwrap(),
+            std::fs::read(out2.join(file)).unwrap(),
+            "{file} differs between two runs"
+        );
+    }
     // Into a folder that is not empty: refused, nothing changed.
     let again = hialpha(&["reconstruct", f, "--out", o]);
     assert!(!again.status.success());
