@@ -79,6 +79,9 @@ const FLOOR: [f64; 5] = [0.0087, 1.5, 0.0087, 0.0087, 10.0];
 /// records' (and the floor).
 const RATIO_LIMIT: f64 = 6.0;
 
+/// Shortest record the reconstruction takes (s).
+pub const MIN_RECORD_S: f64 = 2.0;
+
 /// The record of a flight run in the units of the equations; errors name the run.
 pub fn record(run: &Run) -> Result<Record> {
     let d = &run.data;
@@ -94,6 +97,15 @@ pub fn record(run: &Run) -> Result<Record> {
             "run {:?}: {} samples are too few for a flight-path reconstruction (at least 50)",
             run.id,
             t.len()
+        );
+    }
+    let span = t[t.len() - 1] - t[0];
+    if span < MIN_RECORD_S {
+        bail!(
+            "run {:?}: {span} s is too short for a flight-path reconstruction (at least \
+             {MIN_RECORD_S} s: the air data of {} s at each end are not compared)",
+            run.id,
+            kinematics::MAX_SKEW_S
         );
     }
     let r = f64::to_radians;
