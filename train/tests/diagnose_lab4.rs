@@ -18,7 +18,7 @@ macro_rules! cases {
 // the failing lag cases share one pattern: tau1 right, tau2 wrong (mostly pushed to zero).
 cases! {
     clean_seed_41: [], 41;
-    #[ignore = "measured failure: names static_hysteresis (alpha_up 20.19, alpha_down 1.00 at its bound, gain 0.59) on clean data"]
+    #[ignore = "measured failure: names separation_lag (tau1 76, tau2 16 c/V, gain 0.59 on 3 held-out runs) on clean data; the static_hysteresis it named before is now ruled out by the static polars"]
     clean_seed_42: [], 42;
     separation_lag_seed_43: ["separation_lag"], 43;
     time_delay_seed_44: ["time_delay"], 44;
