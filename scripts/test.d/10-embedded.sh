@@ -9,7 +9,13 @@ set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/../.."
 root=$(pwd)
 target=thumbv7em-none-eabihf
-built_elf="$root/firmware/target/$target/release/hialpha-firmware"
+# Cargo's target folder of the firmware workspace (CARGO_TARGET_DIR, if set, relative to firmware/).
+case "${CARGO_TARGET_DIR:-}" in
+  "") fw_target="$root/firmware/target" ;;
+  /*) fw_target="$CARGO_TARGET_DIR" ;;
+  *) fw_target="$root/firmware/$CARGO_TARGET_DIR" ;;
+esac
+built_elf="$fw_target/$target/release/hialpha-firmware"
 work=$(mktemp -d)
 fw_elf="$work/hialpha-firmware.elf"
 trap 'rm -rf "$work"' EXIT

@@ -45,8 +45,13 @@ step "hialpha-ffi static + shared libraries and the reference programs (release)
 # --release`, so after the test stage this reuses its build instead of compiling the
 # dependencies a second time with another feature set.
 cargo build --locked --release --workspace --lib --examples
-lib_a="$root/target/release/libhialpha_ffi.a"
-lib_dir="$root/target/release"
+case "${CARGO_TARGET_DIR:-}" in
+  "") tdir="$root/target" ;;
+  /*) tdir="$CARGO_TARGET_DIR" ;;
+  *) tdir="$root/$CARGO_TARGET_DIR" ;;
+esac
+lib_a="$tdir/release/libhialpha_ffi.a"
+lib_dir="$tdir/release"
 [ -f "$lib_a" ] && [ -f "$lib_dir/libhialpha_ffi.so" ] || fail "libraries not built"
 
 step "header stands alone (C99 and C++17, warnings as errors)"
@@ -130,7 +135,7 @@ echo "sanitizers: 5 programs clean"
 
 step "thumbv7em static library (no std) and the C firmware"
 cargo rustc --locked --release -p hialpha-ffi --lib --crate-type staticlib --target "$thumb" --no-default-features
-lib_thumb="$root/target/$thumb/release/libhialpha_ffi.a"
+lib_thumb="$tdir/$thumb/release/libhialpha_ffi.a"
 arm=(-mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16)
 emb=tests/c/embedded
 arm-none-eabi-gcc "${cflags[@]}" -ffp-contract=off "${arm[@]}" -ffunction-sections -fdata-sections \

@@ -3,7 +3,7 @@
 <fmiModelDescription
   fmiVersion="3.0"
   modelName="hialpha_aircraft"
-  instantiationToken="{fb59808b-174f-bd06-36c3-f0b2762cf230}"
+  instantiationToken="{34eba05e-b842-956e-c8c3-0c7e2df153b7}"
   description="Six-degree-of-freedom agile fighter from hialpha-core (strip aerodynamics with Goman-Khrabrov separation lag or quasi-steady, fixed-step RK4 of at most 5 ms), trimmed in level flight at start"
   generationTool="hialpha-fmu 0.1.0"
   variableNamingConvention="flat">

@@ -129,21 +129,23 @@ fn signed_rank_p(d: &[f64]) -> f64 {
         i = j + 1;
     }
     let w: usize = (0..n).filter(|&k| a[k].1).map(|k| r2[k]).sum();
-    // counts[s]: sign assignments whose positive ranks sum to s (half units).
+    // prob[s]: probability that the positive ranks sum to s (half units), each sign a fair
+    // coin; kept as probabilities so that no count overflows however many runs.
     let total: usize = r2.iter().sum();
-    let mut counts = vec![0.0f64; total + 1];
-    counts[0] = 1.0;
+    let mut prob = vec![0.0f64; total + 1];
+    prob[0] = 1.0;
     let mut reach = 0;
     for &r in &r2 {
         for s in (0..=reach).rev() {
-            if counts[s] > 0.0 {
-                counts[s + r] += counts[s];
+            let p = prob[s];
+            if p > 0.0 {
+                prob[s + r] += 0.5 * p;
+                prob[s] = 0.5 * p;
             }
         }
         reach += r;
     }
-    let tail: f64 = counts[w..].iter().sum();
-    (tail / libm::exp2(n as f64)).min(1.0)
+    prob[w..].iter().sum::<f64>().min(1.0)
 }
 
 /// 1 - (e^2 - s^2) / (b^2 - s^2).
@@ -413,6 +415,12 @@ mod tests {
         assert!((signed_rank_p(&d) - 43.0 / 1024.0).abs() < 1e-15);
         // Zeros are dropped.
         assert_eq!(signed_rank_p(&[0.0, 1.0]), 0.5);
+        // Two thousand runs, half better by chance: p near one half, finite.
+        let d: Vec<f64> = (1..=2000)
+            .map(|k| if k % 2 == 0 { k as f64 } else { -(k as f64) })
+            .collect();
+        let p = signed_rank_p(&d);
+        assert!(p.is_finite() && (p - 0.5).abs() < 0.05, "{p}");
     }
 
     #[test]
