@@ -14,7 +14,7 @@ need_pkgs=()
 for p in libclang-dev qemu-system-arm gcc-arm-none-eabi libnewlib-arm-none-eabi valgrind clang \
   gcc-mingw-w64-x86-64 binutils-mingw-w64-x86-64 wine64 gcc-aarch64-linux-gnu binutils-aarch64-linux-gnu \
   libc6-dev-arm64-cross qemu-user cmake pkg-config libtbb12; do
-  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || need_pkgs+=("$p")
+  grep -q "install ok installed" <<<"$(dpkg-query -W -f='${Status}' "$p" 2>/dev/null)" || need_pkgs+=("$p")
 done
 if [ ${#need_pkgs[@]} -gt 0 ]; then
   echo "setup: installing Debian packages: ${need_pkgs[*]}"
@@ -31,7 +31,7 @@ for t in thumbv7em-none-eabihf x86_64-pc-windows-gnu aarch64-unknown-linux-gnu; 
   fi
 done
 for comp in rustfmt clippy; do
-  rustup component list --installed | grep -q "^$comp" || rustup component add "$comp"
+  grep -q "^$comp" <<<"$(rustup component list --installed)" || rustup component add "$comp"
 done
 
 # cargo-nextest runs the workspace tests (scripts/test-all.sh); a machine of this kind has it.

@@ -23,7 +23,7 @@ trap 'rm -rf "$work"' EXIT
 for tool in qemu-system-arm arm-none-eabi-size timeout; do
   command -v "$tool" >/dev/null || { echo "10-embedded: FAIL: '$tool' not found (run scripts/setup.sh)" >&2; exit 1; }
 done
-rustup target list --installed | grep -qx "$target" \
+grep -qx "$target" <<<"$(rustup target list --installed)" \
   || { echo "10-embedded: FAIL: Rust target $target not installed (run scripts/setup.sh)" >&2; exit 1; }
 
 run_qemu() { # elf stdout stderr -> QEMU's exit status

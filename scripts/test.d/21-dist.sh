@@ -31,7 +31,7 @@ diff <(cd "$prefix" && find . \( -type f -o -type l \) | sort) - <<'LIST' || fai
 ./lib/libhialpha.so.0.1.0
 ./lib/pkgconfig/hialpha.pc
 LIST
-readelf -d "$prefix/lib/libhialpha.so" | grep -q 'Library soname: \[libhialpha.so.0.1\]' || fail "soname is not libhialpha.so.0.1"
+grep -q 'Library soname: \[libhialpha.so.0.1\]' <<<"$(readelf -d "$prefix/lib/libhialpha.so")" || fail "soname is not libhialpha.so.0.1"
 extra=$(nm -D --defined-only "$prefix/lib/libhialpha.so" | awk '{print $3}' | grep -v '^hialpha_' || true)
 [ -z "$extra" ] || fail "the shared library exports more than the C API: $extra"
 echo "21-dist: prefix tree relocatable: libhialpha.a $(stat -c %s "$prefix/lib/libhialpha.a") bytes," \
@@ -48,8 +48,8 @@ echo "21-dist: CMake, find_package(hialpha REQUIRED) (the README's CMakeLists.tx
 cmake -S "$src" -B "$work/build" -DCMAKE_PREFIX_PATH="$prefix" -DCMAKE_BUILD_TYPE=Release \
   -DCMAKE_C_FLAGS="-Wall -Wextra -Werror -pedantic" >"$work/cmake.log" 2>&1 || { cat "$work/cmake.log"; fail "cmake configure failed"; }
 cmake --build "$work/build" -j 2 >"$work/build.log" 2>&1 || { cat "$work/build.log"; fail "cmake build failed"; }
-ldd "$work/build/aero" | grep -q "$prefix/lib/libhialpha.so.0.1" || fail "aero (hialpha::hialpha) does not use the installed shared library"
-if ldd "$work/build/cobra" | grep -q libhialpha; then fail "cobra (hialpha::hialpha_static) uses the shared library"; fi
+grep -q "$prefix/lib/libhialpha.so.0.1" <<<"$(ldd "$work/build/aero")" || fail "aero (hialpha::hialpha) does not use the installed shared library"
+if grep -q libhialpha <<<"$(ldd "$work/build/cobra")"; then fail "cobra (hialpha::hialpha_static) uses the shared library"; fi
 readme_c_check "$work/build/aero" "$work/build/cobra"
 
 echo "21-dist: pkg-config --cflags --libs hialpha"
@@ -60,5 +60,9 @@ for prog in aero cobra; do
   gcc -std=c99 -Wall -Wextra -Werror -pedantic -O2 -o "$work/pc_$prog" "$src/$prog.c" $(pkg-config --cflags --libs hialpha)
 done
 readme_c_check "$work/pc_aero" "$work/pc_cobra" env LD_LIBRARY_PATH="$prefix/lib"
-ldd "$work/pc_aero" | grep -q 'libhialpha.so.0.1 => not found' || fail "the pkg-config build is not linked to libhialpha.so.0.1"
+# The link must record the soname (DT_NEEDED), not a path: what the loader then finds depends on
+# the machine (LD_LIBRARY_PATH, ld.so.cache), so the dynamic section is read, not ldd. Outputs
+# are read whole before grep -q: under pipefail a writer cut short by grep's exit fails the line.
+grep -q 'Shared library: \[libhialpha.so.0.1\]' <<<"$(readelf -d "$work/pc_aero")" || fail "the pkg-config build does not record libhialpha.so.0.1 (DT_NEEDED)"
+if grep -E 'R(UN)?PATH' <<<"$(readelf -d "$work/pc_aero")" | grep -q "$prefix"; then fail "the pkg-config build hard-codes the prefix as its run path"; fi
 echo "21-dist: ok: 2 README examples x (CMake shared, CMake static, pkg-config) built from the prefix and run ($(( $(date +%s) - t0 )) s)"

@@ -74,16 +74,16 @@ for id in hialpha_aero hialpha_aircraft; do
       aarch64-linux) lib="$d/$plat/$id.so"; fmt=elf64-littleaarch64; pre=aarch64-linux-gnu- ;;
       x86_64-windows) lib="$d/$plat/$id.dll"; fmt=pei-x86-64; pre=x86_64-w64-mingw32- ;;
     esac
-    "${pre}objdump" -f "$lib" | grep -q "file format $fmt" || fail "$plat/$id: not $fmt"
+    grep -q "file format $fmt" <<<"$("${pre}objdump" -f "$lib")" || fail "$plat/$id: not $fmt"
     if [ "$plat" = x86_64-windows ]; then
-      x86_64-w64-mingw32-objdump -t "$lib" | grep -q '^no symbols' || fail "$plat/$id: not stripped"
+      grep -q '^no symbols' <<<"$(x86_64-w64-mingw32-objdump -t "$lib")" || fail "$plat/$id: not stripped"
       x86_64-w64-mingw32-objdump -p "$lib" >"$work/pe.txt"
       sed -n '/^\[Ordinal\/Name Pointer\] Table/,/^$/p' "$work/pe.txt" | awk '/^\t\[ *[0-9]+\]/ {print $NF}' | sort >"$work/exports"
       # System DLLs only: no libgcc_s_seh-1.dll, libwinpthread-1.dll or other mingw runtime.
       awk '/DLL Name:/ {print tolower($3)}' "$work/pe.txt" | sort -u >"$work/needs"
       bad=$(grep -Ev '^(kernel32|msvcrt|ntdll|userenv|ws2_32|bcryptprimitives|api-ms-win-core-[a-z0-9-]+)\.dll$' "$work/needs" || true)
     else
-      "${pre}nm" "$lib" 2>&1 | grep -q 'no symbols' || fail "$plat/$id: not stripped"
+      grep -q 'no symbols' <<<"$("${pre}nm" "$lib" 2>&1)" || fail "$plat/$id: not stripped"
       "${pre}nm" -D --defined-only "$lib" | awk '{print $3}' | sort >"$work/exports"
       "${pre}readelf" -d "$lib" | sed -n 's/.*(NEEDED).*\[\(.*\)\]/\1/p' | sort -u >"$work/needs"
       bad=$(grep -Ev '^(libc\.so\.6|libm\.so\.6|libgcc_s\.so\.1|ld-linux-(x86-64|aarch64)\.so\.[12])$' "$work/needs" || true)
