@@ -28,6 +28,13 @@ enum Command {
 }
 
 fn main() {
+    // Rust ignores SIGPIPE, so `hialpha ... | head` would panic in println! once head has
+    // closed the pipe; with the default action the command ends quietly, as Unix tools do.
+    #[cfg(unix)]
+    // SAFETY: called first in main, before any thread exists; SIG_DFL is a valid action.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Generate(a) => generate::run(a),
