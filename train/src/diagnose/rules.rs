@@ -16,7 +16,7 @@
 
 use super::linalg::{spd_inverse, Normal};
 use super::prep::Series;
-use super::structure::Effect;
+use super::structure::{default_initial_branch, Effect};
 
 const TWO_PI: f64 = 2.0 * std::f64::consts::PI;
 const DEG: f64 = std::f64::consts::PI / 180.0;
@@ -836,9 +836,13 @@ pub fn timing_naming(
 pub const STATIC_LOOP_P: f64 = 1e-3;
 
 /// Whether the static polars show the loop of a static hysteresis switching up at `up` and
-/// down at `down` (rad). A polar counts when its up pass (test order to its highest angle) and
-/// its down pass (after it) both reach below `down` and above `up`: it has then been on both
-/// branches across the band. For each down-pass point inside the band, d = its value less the
+/// down at `down` (rad). A polar counts when its up pass (test order to its highest angle)
+/// starts on the attached branch (below `down`, or inside the band nearer `down`, the branch
+/// a record starting there takes) and reaches above `up`: the model then has its down pass
+/// (after the highest angle) on the separated branch at every angle inside the band, down to
+/// `down` or to the polar's lowest angle, whichever comes first. A band reaching below every
+/// angle a polar was tested at does not escape the test: what the polar shows above its
+/// lowest angle is what such a band predicts there. For each down-pass point inside the band, d = its value less the
 /// up pass interpolated at its angle; without a loop the d are noise of variance 2 s^2 (s the
 /// polar's noise from second differences along it), so S = sum d^2 / (2 s^2) is chi-square
 /// with one degree of freedom per point. Shown when S exceeds the upper [`STATIC_LOOP_P`]
@@ -854,10 +858,14 @@ pub fn static_loop(series: &[Series], up: f64, down: f64) -> Option<Verdict> {
         let kept = |i: &usize| s.w[*i] > 0.0;
         let mut up_pass: Vec<usize> = (0..=top).filter(kept).collect();
         let down_pass: Vec<usize> = (top + 1..s.len()).filter(kept).collect();
-        let spans = |idx: &[usize]| {
-            idx.iter().any(|&i| s.alpha_rad[i] < down) && idx.iter().any(|&i| s.alpha_rad[i] > up)
-        };
-        if !spans(&up_pass) || !spans(&down_pass) {
+        let starts_attached = up_pass
+            .first()
+            .is_some_and(|&i| default_initial_branch(s.alpha_rad[i], up, down) == 0.0);
+        let switches = up_pass.iter().any(|&i| s.alpha_rad[i] > up);
+        let returns = down_pass
+            .iter()
+            .any(|&i| s.alpha_rad[i] > down && s.alpha_rad[i] < up);
+        if !(starts_attached && switches && returns) {
             continue;
         }
         let sd = crate::faults::noise_sd(&s.y);
@@ -887,12 +895,9 @@ pub fn static_loop(series: &[Series], up: f64, down: f64) -> Option<Verdict> {
         return None;
     }
     let crit = chi2_upper(n as f64, STATIC_LOOP_P);
+    let (d_deg, u_deg) = (down / DEG, up / DEG);
     let w = format!(
-        "{polars} static polar(s) pass {:.1}-{:.1} deg up and down: {n} points, sum of squared up-down differences {:.1} noise variances against {:.1} at p = {STATIC_LOOP_P}",
-        down / DEG,
-        up / DEG,
-        s_sum,
-        crit
+        "{polars} static polar(s) start attached, pass {u_deg:.1} deg going up and come back into {d_deg:.1}-{u_deg:.1} deg: {n} points, sum of squared up-down differences {s_sum:.1} noise variances against {crit:.1} at p = {STATIC_LOOP_P}"
     );
     Some(if s_sum > crit {
         Verdict::Shown(w)
@@ -904,6 +909,82 @@ pub fn static_loop(series: &[Series], up: f64, down: f64) -> Option<Verdict> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A static polar in test order: up from `lo` to `hi` deg and back, `y` of the angle and
+    /// of the pass (true going down), with a small deterministic noise.
+    fn polar(lo: f64, hi: f64, y: impl Fn(f64, bool) -> f64) -> Series {
+        let step = 0.47;
+        let mut a: Vec<f64> = Vec::new();
+        let mut down: Vec<bool> = Vec::new();
+        let mut x = lo;
+        while x <= hi {
+            a.push(x);
+            down.push(false);
+            x += step;
+        }
+        x -= 2.0 * step;
+        while x >= lo {
+            a.push(x);
+            down.push(true);
+            x -= step;
+        }
+        let n = a.len();
+        let mut state = 0x2545_f491_4f6c_dd1du64;
+        let yv: Vec<f64> = a
+            .iter()
+            .zip(&down)
+            .map(|(a, d)| {
+                state ^= state << 13;
+                state ^= state >> 7;
+                state ^= state << 17;
+                y(*a, *d) + 1e-3 * ((state >> 11) as f64 / (1u64 << 53) as f64 - 0.5)
+            })
+            .collect();
+        Series {
+            id: "static".into(),
+            index: 0,
+            kind: crate::campaign::RunKind::Static,
+            t_s: (0..n).map(|i| i as f64).collect(),
+            alpha_rad: a.iter().map(|a| a * DEG).collect(),
+            alpha_dot_rad_s: vec![0.0; n],
+            q_hat: vec![0.0; n],
+            airspeed_m_s: vec![40.0; n],
+            c_over_v_s: vec![0.01; n],
+            controls_rad: Default::default(),
+            y: yv,
+            motion: Default::default(),
+            conditions: Default::default(),
+            noise_sd: 1e-3,
+            warm: None,
+            w: vec![1.0; n],
+            run_w: 1.0,
+            n_kept: n,
+        }
+    }
+
+    #[test]
+    fn a_band_reaching_below_every_tested_angle_is_still_tested_by_the_polars() {
+        // Polars from -1.9 deg, a band down to -2.2 deg: the model has every down-pass point
+        // below 20.6 deg on the separated branch, so a polar without a loop rules it out.
+        let stall = |a: f64| 0.1 * a - 0.08 * (a - 16.0).max(0.0);
+        let none = polar(-1.9, 26.0, |a, _| stall(a));
+        let v = static_loop(&[none], 20.6 * DEG, -2.2 * DEG).expect("the polar is a test");
+        assert!(matches!(v, Verdict::RuledOut(_)), "{v:?}");
+        // The same band with a loop in the polar (separated on the way down to 14 deg).
+        let looped = polar(-1.9, 26.0, |a, down| {
+            stall(a)
+                - if down && a > 14.0 && a < 20.6 {
+                    0.3
+                } else {
+                    0.0
+                }
+        });
+        let v = static_loop(&[looped], 20.6 * DEG, -2.2 * DEG).expect("the polar is a test");
+        assert!(matches!(v, Verdict::Shown(_)), "{v:?}");
+        // A polar that never reaches the upper switch tests nothing.
+        let low = polar(-1.9, 18.0, |a, _| stall(a));
+        assert!(static_loop(&[low], 20.6 * DEG, -2.2 * DEG).is_none());
+    }
 
     #[test]
     fn pole_rate_is_the_decay_rate_up_to_critical_damping_then_the_fast_real_pole() {
