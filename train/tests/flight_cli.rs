@@ -44,7 +44,24 @@ fn generate_then_reconstruct_gives_a_campaign_diagnose_reads() {
         c.runs.len(),
         hialpha_train::flight::programme::PROGRAMME.len()
     );
-    assert_eq!(c.coefficients, ["cm", "cl", "cd", "cy", "cll", "cln"]);
+    // Referred to the fighter's quasi-steady model's static condition, then as flown.
+    assert_eq!(
+        c.coefficients,
+        [
+            "cm",
+            "cl",
+            "cd",
+            "cy",
+            "cll",
+            "cln",
+            "cm_flight",
+            "cl_flight",
+            "cd_flight",
+            "cy_flight",
+            "cll_flight",
+            "cln_flight"
+        ]
+    );
     assert!(c
         .runs
         .iter()

@@ -11,6 +11,7 @@ use hialpha_train::flight::generate::{
     generate_flight, write_flight_test, FlightEffect, FlightTest,
 };
 use hialpha_train::flight::sensors::{N_SENSOR, SENSOR_NAMES};
+use hialpha_train::flight::FLIGHT_SUFFIX;
 use hialpha_train::flight::{reconstruct, Reconstruction};
 use std::path::Path;
 
@@ -90,7 +91,8 @@ fn check_coefficients(ft: &FlightTest, r: &Reconstruction, seed: u64) {
         let j = ft.truth.iter().position(|t| t.id == run.id).unwrap();
         let truth = &ft.truth[j];
         for name in ["cm", "cl", "cd", "cy", "cll", "cln"] {
-            let rec = &run.data.coefficients[name];
+            // The coefficients as flown (`cm` is referred to the model's static condition).
+            let rec = &run.data.coefficients[&format!("{name}{FLIGHT_SUFFIX}")];
             let tru = &truth.coefficients[name];
             assert_eq!(rec.len(), tru.len());
             // The ends of a record: the rate derivative has only one side there.

@@ -100,6 +100,13 @@ impl AircraftSpec {
         }
     }
 
+    /// The aircraft's quasi-steady aerodynamic model, where the campaign's aircraft has one:
+    /// the core's generic fighter does; an aircraft file has mass, inertia, geometry and engine
+    /// only.
+    pub fn quasi_steady_model(&self) -> Option<Aircraft<f64>> {
+        (self.key == GENERIC_FIGHTER).then(|| Self::fighter_aircraft(AeroMode::QuasiSteady))
+    }
+
     /// The core's stepper for the generic fighter (for its engine and data).
     pub fn fighter_aircraft(mode: AeroMode) -> Aircraft<f64> {
         // The core's own data set is valid by construction (its tests check it).

@@ -17,7 +17,7 @@ use super::kinematics::Trajectory;
 use crate::campaign::{AircraftSpec, ThrustSource};
 use hialpha_core::aircraft::atmosphere;
 use hialpha_core::aircraft::engine::{EngineParams, SpoolState};
-use hialpha_core::aircraft::{eom, vector};
+use hialpha_core::aircraft::{eom, vector, Aircraft, Controls, InitialCondition};
 
 /// Half-width (samples) of the local quadratic fit that differentiates the rates.
 pub const DERIVATIVE_HALF_WIDTH: usize = 3;
@@ -200,4 +200,91 @@ pub fn coefficients(
         out.thrust_n.push(thrust[k]);
     }
     out
+}
+
+/// Body coefficients `[CX, CY, CZ, Cl, Cm, Cn]` with lift and drag in stability axes appended,
+/// the order of [`Coefficients::c`].
+fn with_stability_axes(b: [f64; 6], alpha: f64) -> [f64; 8] {
+    let (sa, ca) = alpha.sin_cos();
+    let [cx, cy, cz, cll, cm, cn] = b;
+    [
+        cx,
+        cy,
+        cz,
+        cll,
+        cm,
+        cn,
+        -cz * ca + cx * sa,
+        -cx * ca - cz * sa,
+    ]
+}
+
+/// What the aircraft's quasi-steady model says the controls, the body rates and the sideslip
+/// add to each coefficient at every sample of a reconstructed run: the model's coefficients at
+/// the reconstructed air data, rates, altitude and recorded controls, minus its static
+/// coefficients at the same alpha with zero sideslip, rates and deflections. In the order of
+/// [`Coefficients::c`].
+///
+/// Subtracted from the reconstructed coefficients it leaves the static table of the model plus
+/// what the model does not have, which is what a diagnosis of the flight asks about: a
+/// tunnel-style baseline of alpha tables alone sees the elevator's large moment (in flight the
+/// stick moves with alpha) and the tail's pitch damping (no small-amplitude oscillation in a
+/// flight programme to measure it from) as missing, although the simulator has them.
+///
+/// `controls_rad[k]` is `[elevator, aileron, rudder]` at sample `k`.
+pub fn quasi_steady_increments(
+    ac: &Aircraft<f64>,
+    c: &Coefficients,
+    altitude_m: &[f64],
+    controls_rad: &[[f64; 3]],
+    throttle: &[f64],
+) -> Vec<[f64; 8]> {
+    let d = ac.data();
+    let (s, b, ch) = (d.reference_area_m2, d.reference_span_m, d.reference_chord_m);
+    let zero = Controls {
+        elevator_rad: 0.0,
+        aileron_rad: 0.0,
+        rudder_rad: 0.0,
+        throttle: 0.0,
+    };
+    (0..c.alpha_deg.len())
+        .map(|k| {
+            let alpha = c.alpha_deg[k].to_radians();
+            let ctl = Controls {
+                elevator_rad: controls_rad[k][0],
+                aileron_rad: controls_rad[k][1],
+                rudder_rad: controls_rad[k][2],
+                throttle: throttle[k].clamp(0.0, 1.0),
+            };
+            let ic = InitialCondition {
+                airspeed_m_s: c.airspeed_m_s[k],
+                alpha_rad: alpha,
+                beta_rad: c.beta_deg[k].to_radians(),
+                rates_rad_s: c.pqr_deg_s[k].map(f64::to_radians),
+                altitude_m: altitude_m[k],
+                ..InitialCondition::default()
+            };
+            let Ok(st) = ac.initial_state(&ic, &ctl) else {
+                // A state the model refuses (not finite): nothing to remove.
+                return [0.0; 8];
+            };
+            let lb = ac.load_breakdown(&st, &ctl);
+            let qs = lb.dynamic_pressure_pa * s;
+            let f = lb.aero_force_n;
+            let m = lb.aero_moment_n_m;
+            let full = with_stability_axes(
+                [
+                    f[0] / qs,
+                    f[1] / qs,
+                    f[2] / qs,
+                    m[0] / (qs * b),
+                    m[1] / (qs * ch),
+                    m[2] / (qs * b),
+                ],
+                alpha,
+            );
+            let stat = with_stability_axes(ac.static_coefficients(alpha, 0.0, &zero, 0), alpha);
+            std::array::from_fn(|i| full[i] - stat[i])
+        })
+        .collect()
 }

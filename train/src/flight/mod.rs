@@ -79,6 +79,23 @@ const FLOOR: [f64; 5] = [0.0087, 1.5, 0.0087, 0.0087, 10.0];
 /// records' (and the floor).
 const RATIO_LIMIT: f64 = 6.0;
 
+/// The coefficients of the reconstructed campaign and their index in
+/// [`coefficients::Coefficients::c`].
+pub const COEFFICIENT_INDEX: [(&str, usize); 6] = [
+    ("cm", 4),
+    ("cl", 6),
+    ("cd", 7),
+    ("cy", 1),
+    ("cll", 3),
+    ("cln", 5),
+];
+
+/// Suffix of the coefficients as the flight implies them (`cm_flight`, ...) where the
+/// aircraft has a quasi-steady model: then `cm`, ... are referred to the model's static
+/// condition (its control, rate and sideslip terms removed), so that the diagnosis's
+/// baseline of alpha tables is the aircraft's quasi-steady model.
+pub const FLIGHT_SUFFIX: &str = "_flight";
+
 /// Shortest record the reconstruction takes (s).
 pub const MIN_RECORD_S: f64 = 2.0;
 
@@ -353,6 +370,7 @@ pub fn reconstruct(campaign: &Campaign, aircraft: &AircraftSpec) -> Result<Recon
         pending = Some((i, groups, limits, odd));
     };
     let s = fit.sensors;
+    let model = aircraft.quasi_steady_model();
     let runs_out: Vec<Run> = active
         .par_iter()
         .zip(fit.initial.par_iter())
@@ -370,15 +388,37 @@ pub fn reconstruct(campaign: &Campaign, aircraft: &AircraftSpec) -> Result<Recon
                 f.thrust_n.as_deref(),
             );
             let mut coefs = BTreeMap::new();
-            for (name, j) in [
-                ("cm", 4),
-                ("cl", 6),
-                ("cd", 7),
-                ("cy", 1),
-                ("cll", 3),
-                ("cln", 5),
-            ] {
-                coefs.insert(name.to_string(), c.c.iter().map(|v| v[j]).collect());
+            match &model {
+                Some(ac) => {
+                    let ctl = |name: &str| run.data.controls_deg.get(name);
+                    let (e, a, r) = (ctl("elevator_deg"), ctl("aileron_deg"), ctl("rudder_deg"));
+                    let at = |v: Option<&Vec<f64>>, k: usize| v.map_or(0.0, |v| v[k].to_radians());
+                    let controls: Vec<[f64; 3]> = (0..c.c.len())
+                        .map(|k| [at(e, k), at(a, k), at(r, k)])
+                        .collect();
+                    let inc = coefficients::quasi_steady_increments(
+                        ac,
+                        &c,
+                        &tr.altitude,
+                        &controls,
+                        &f.throttle,
+                    );
+                    for (name, j) in COEFFICIENT_INDEX {
+                        coefs.insert(
+                            name.to_string(),
+                            c.c.iter().zip(&inc).map(|(v, d)| v[j] - d[j]).collect(),
+                        );
+                        coefs.insert(
+                            format!("{name}{FLIGHT_SUFFIX}"),
+                            c.c.iter().map(|v| v[j]).collect(),
+                        );
+                    }
+                }
+                None => {
+                    for (name, j) in COEFFICIENT_INDEX {
+                        coefs.insert(name.to_string(), c.c.iter().map(|v| v[j]).collect());
+                    }
+                }
             }
             Run {
                 id: run.id.clone(),
@@ -411,9 +451,15 @@ pub fn reconstruct(campaign: &Campaign, aircraft: &AircraftSpec) -> Result<Recon
             campaign.name, aircraft.key
         )),
         reference_length_m: aircraft.mean_chord_m,
-        coefficients: ["cm", "cl", "cd", "cy", "cll", "cln"]
+        coefficients: COEFFICIENT_INDEX
             .iter()
-            .map(|s| s.to_string())
+            .map(|(s, _)| s.to_string())
+            .chain(
+                COEFFICIENT_INDEX
+                    .iter()
+                    .filter(|_| model.is_some())
+                    .map(|(s, _)| format!("{s}{FLIGHT_SUFFIX}")),
+            )
             .collect(),
         runs: runs_out,
         root: PathBuf::from("."),
