@@ -25,7 +25,7 @@ pub struct Manoeuvre {
 }
 
 /// The programme, in flying order.
-pub const PROGRAMME: [Manoeuvre; 9] = [
+pub const PROGRAMME: [Manoeuvre; 13] = [
     Manoeuvre {
         id: "elevator_doublet",
         what: "elevator doublet, 3 deg, 0.5 s a half",
@@ -110,6 +110,50 @@ pub const PROGRAMME: [Manoeuvre; 9] = [
         altitude_m: 4000.0,
         duration_s: 8.0,
         inputs: "t_s = [0.0, 1.0, 1.3, 2.2, 2.6, 3.2, 3.8, 8.0]\n\
+                 elevator_deg = [0.0, 0.0, -40.0, -40.0, 3.0, 3.0, -4.0, -4.0]\n\
+                 throttle = [0.0, 0.0, 0.0, 0.0, 0.0, 0.6, 0.6, 0.6]\n",
+    },
+    Manoeuvre {
+        id: "stall_approach_brisk",
+        what: "stall approach at a brisk pull: to 38 deg alpha in 2.5 s and release",
+        airspeed_m_s: 125.0,
+        altitude_m: 4000.0,
+        duration_s: 8.0,
+        inputs: "t_s = [0.0, 0.5, 0.8, 3.3, 3.8, 4.6, 8.0]\n\
+                 elevator_deg = [0.0, 0.0, -3.0, -16.0, -16.0, 2.0, 2.0]\n\
+                 throttle = [0.0, 0.0, -0.3, -0.3, -0.3, -0.3, -0.3]\n",
+    },
+    Manoeuvre {
+        id: "high_alpha_doublet",
+        what: "pull to about 25 deg alpha, elevator doublet, 4 deg, 0.7 s a half, release",
+        airspeed_m_s: 130.0,
+        altitude_m: 4000.0,
+        duration_s: 10.0,
+        inputs: "t_s = [0.0, 0.5, 2.5, 3.5, 3.6, 4.3, 4.4, 5.1, 5.2, 6.5, 7.3, 10.0]\n\
+                 elevator_deg = [0.0, 0.0, -9.0, -9.0, -13.0, -13.0, -5.0, -5.0, -9.0, \
+                 -9.0, 0.0, 0.0]\n\
+                 throttle = [0.0, 0.0, 0.2, 0.2, 0.2, 0.2, 0.2, 0.2, 0.2, 0.2, 0.2, 0.2]\n",
+    },
+    Manoeuvre {
+        id: "high_alpha_3211",
+        what: "pull to about 30 deg alpha, elevator 3-2-1-1, 3 deg, unit 0.4 s, release",
+        airspeed_m_s: 140.0,
+        altitude_m: 4000.0,
+        duration_s: 10.0,
+        inputs: "t_s = [0.0, 0.5, 2.5, 3.0, 3.05, 4.2, 4.25, 5.0, 5.05, 5.4, 5.45, 5.8, 5.85, \
+                 6.5, 7.3, 10.0]\n\
+                 elevator_deg = [0.0, 0.0, -10.0, -10.0, -13.0, -13.0, -7.0, -7.0, -13.0, \
+                 -13.0, -7.0, -7.0, -10.0, -10.0, 0.0, 0.0]\n\
+                 throttle = [0.0, 0.0, 0.3, 0.3, 0.3, 0.3, 0.3, 0.3, 0.3, 0.3, 0.3, 0.3, 0.3, \
+                 0.3, 0.3, 0.3]\n",
+    },
+    Manoeuvre {
+        id: "cobra_long",
+        what: "Cobra-type pull from a lower speed, a longer hold",
+        airspeed_m_s: 125.0,
+        altitude_m: 4000.0,
+        duration_s: 8.0,
+        inputs: "t_s = [0.0, 1.0, 1.3, 2.9, 3.3, 3.9, 4.5, 8.0]\n\
                  elevator_deg = [0.0, 0.0, -40.0, -40.0, 3.0, 3.0, -4.0, -4.0]\n\
                  throttle = [0.0, 0.0, 0.0, 0.0, 0.0, 0.6, 0.6, 0.6]\n",
     },
