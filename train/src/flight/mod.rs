@@ -19,12 +19,14 @@ pub mod coefficients;
 pub mod generate;
 pub mod kinematics;
 pub mod programme;
+pub mod reflight;
 pub mod sensors;
 
 use crate::campaign::{
     read_flight_campaign, write_campaign_with, AircraftSpec, Campaign, Run, RunData, RunKind,
 };
 use anyhow::{bail, Context, Result};
+use hialpha_core::aircraft::eom;
 use kinematics::{Fit, FreeMask, Record, GROUPS};
 use rayon::prelude::*;
 use sensors::{SensorErrors, N_SENSOR, SENSOR_NAMES};
@@ -68,6 +70,8 @@ pub struct Reconstruction {
     pub campaign: Campaign,
     /// Noise levels of the inputs (p, q, r rad/s; ax, ay, az m/s^2), from the records.
     pub input_noise: [f64; 6],
+    /// The reconstructed flight of each record of the fit, for the re-flight check.
+    pub flown: Vec<reflight::FlownRecord>,
 }
 
 /// Residual RMS at which a record is inconsistent whatever the others show, per group
@@ -371,7 +375,7 @@ pub fn reconstruct(campaign: &Campaign, aircraft: &AircraftSpec) -> Result<Recon
     };
     let s = fit.sensors;
     let model = aircraft.quasi_steady_model();
-    let runs_out: Vec<Run> = active
+    let (runs_out, flown): (Vec<Run>, Vec<reflight::FlownRecord>) = active
         .par_iter()
         .zip(fit.initial.par_iter())
         .map(|(&i, ic)| {
@@ -387,15 +391,34 @@ pub fn reconstruct(campaign: &Campaign, aircraft: &AircraftSpec) -> Result<Recon
                 f.mass_kg.as_deref(),
                 f.thrust_n.as_deref(),
             );
+            let ctl = |name: &str| run.data.controls_deg.get(name);
+            let (e, a, r) = (ctl("elevator_deg"), ctl("aileron_deg"), ctl("rudder_deg"));
+            let at = |v: Option<&Vec<f64>>, k: usize| v.map_or(0.0, |v| v[k].to_radians());
+            let controls: Vec<[f64; 3]> = (0..c.c.len())
+                .map(|k| [at(e, k), at(a, k), at(r, k)])
+                .collect();
+            let flown = reflight::FlownRecord {
+                id: run.id.clone(),
+                t: rec.t.clone(),
+                airspeed_m_s: c.airspeed_m_s.clone(),
+                alpha_rad: c.alpha_deg.iter().map(|a| a.to_radians()).collect(),
+                beta_rad: c.beta_deg.iter().map(|b| b.to_radians()).collect(),
+                pqr_rad_s: tr.pqr.clone(),
+                euler_rad: tr
+                    .quat
+                    .iter()
+                    .map(|q| {
+                        let (phi, theta, psi) = eom::euler_from_quat(*q);
+                        [phi, theta, psi]
+                    })
+                    .collect(),
+                altitude_m: tr.altitude.clone(),
+                controls_rad: controls.clone(),
+                throttle: f.throttle.clone(),
+            };
             let mut coefs = BTreeMap::new();
             match &model {
                 Some(ac) => {
-                    let ctl = |name: &str| run.data.controls_deg.get(name);
-                    let (e, a, r) = (ctl("elevator_deg"), ctl("aileron_deg"), ctl("rudder_deg"));
-                    let at = |v: Option<&Vec<f64>>, k: usize| v.map_or(0.0, |v| v[k].to_radians());
-                    let controls: Vec<[f64; 3]> = (0..c.c.len())
-                        .map(|k| [at(e, k), at(a, k), at(r, k)])
-                        .collect();
                     let inc = coefficients::quasi_steady_increments(
                         ac,
                         &c,
@@ -420,7 +443,7 @@ pub fn reconstruct(campaign: &Campaign, aircraft: &AircraftSpec) -> Result<Recon
                     }
                 }
             }
-            Run {
+            let out = Run {
                 id: run.id.clone(),
                 file: run.file.clone(),
                 kind: RunKind::Free,
@@ -440,9 +463,10 @@ pub fn reconstruct(campaign: &Campaign, aircraft: &AircraftSpec) -> Result<Recon
                     coefficients: coefs,
                     ..RunData::default()
                 },
-            }
+            };
+            (out, flown)
         })
-        .collect();
+        .unzip();
     let out = Campaign {
         name: format!("{} (reconstructed)", campaign.name),
         description: Some(format!(
@@ -472,6 +496,7 @@ pub fn reconstruct(campaign: &Campaign, aircraft: &AircraftSpec) -> Result<Recon
         fit,
         faults,
         campaign: out,
+        flown,
     })
 }
 
