@@ -25,6 +25,9 @@ enum Command {
     /// Check flight records against kinematics (sensor errors with standard errors) and
     /// derive the aerodynamic coefficients they imply.
     Reconstruct(flight::Args),
+    /// Re-fly the held-out manoeuvres of a diagnosed flight from their recorded controls with
+    /// the quasi-steady model and with the diagnosed extension.
+    Reflight(flight::reflight::Args),
 }
 
 fn main() {
@@ -36,6 +39,7 @@ fn main() {
         Command::Diagnose(a) => diagnose::run(a),
         Command::Simulate(a) => simulate::run(a),
         Command::Reconstruct(a) => flight::run(a),
+        Command::Reflight(a) => flight::reflight::run(a),
     };
     if let Err(e) = result {
         eprintln!("hialpha: error: {e:#}");

@@ -1,6 +1,7 @@
 //! The re-flight check on a separation-lag flight: each held-out manoeuvre flown again from its
 //! recorded controls with the aircraft's quasi-steady model and with the separation lag as the
-//! diagnosis identified it, against the reconstructed flight.
+//! diagnosis identified it, against the reconstructed flight (the functions and `hialpha
+//! reflight`).
 
 use hialpha_core::aircraft::AeroMode;
 use hialpha_train::campaign::{read_flight_campaign, AircraftSpec};
@@ -62,6 +63,13 @@ fn the_extended_model_flies_the_held_out_manoeuvres_closer_than_the_baseline() {
     let rec = reconstruct(&c, &a).unwrap();
     let base = AircraftSpec::fighter_aircraft(AeroMode::QuasiSteady);
     let ext = lagged_fighter(tau1, tau2).unwrap();
+    // The command writes what the functions give.
+    let x = d.path().join("reflight");
+    hialpha(&["reflight", &p(&f), "--diagnosis", &p(&g), "--out", &p(&x)]);
+    let written: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(x.join("reflight.json")).unwrap()).unwrap();
+    assert_eq!(written["format"], "flight-reflight/1");
+    assert_eq!(written["extended"]["tau1"].as_f64(), Some(tau1));
     let mut checked = 0;
     for id in rep["validation_runs"].as_array().unwrap() {
         let id = id.as_str().unwrap();
@@ -83,6 +91,17 @@ fn the_extended_model_flies_the_held_out_manoeuvres_closer_than_the_baseline() {
             b.ended,
             e.ended
         );
+        let w = written["runs"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|r| r["id"] == id)
+            .unwrap();
+        // (serde_json reads a float back to within an ulp)
+        let near = |v: &serde_json::Value, want: f64| (v.as_f64().unwrap() - want).abs() < 1e-12;
+        assert!(near(&w["baseline"]["rms"]["rms_alpha_deg"], b.rms[0]));
+        assert!(near(&w["extended"]["rms"]["rms_alpha_deg"], e.rms[0]));
+        assert!(x.join(format!("{id}.csv")).exists());
         // Never worse (attached-flow manoeuvres fly alike with either model).
         for (i, name) in SIGNALS.iter().enumerate() {
             assert!(

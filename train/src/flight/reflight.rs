@@ -153,3 +153,196 @@ pub fn reflight(ac: &Aircraft<f64>, r: &FlownRecord) -> Result<Reflown> {
         ended,
     })
 }
+
+/// Arguments of `hialpha reflight`.
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// Campaign of flight records (campaign/1 with `aircraft`), as given to `hialpha
+    /// reconstruct`.
+    pub campaign: std::path::PathBuf,
+    /// The diagnosis of its reconstruction (the folder `hialpha diagnose` wrote).
+    #[arg(long)]
+    pub diagnosis: std::path::PathBuf,
+    /// Output folder (must not exist, or be empty): reflight.json and a CSV per run.
+    #[arg(long)]
+    pub out: std::path::PathBuf,
+}
+
+/// The extension a diagnosis report names that the aircraft can fly: the separation lag's
+/// `(tau1, tau2)`, or why there is none.
+pub fn flown_extension(report: &serde_json::Value) -> std::result::Result<(f64, f64), String> {
+    let findings = report["findings"].as_array().cloned().unwrap_or_default();
+    match findings.iter().find(|f| f["effect"] == "separation_lag") {
+        Some(f) => {
+            let p = &f["parameters"];
+            match (p["tau1"].as_f64(), p["tau2"].as_f64()) {
+                (Some(t1), Some(t2)) => Ok((t1, t2)),
+                _ => Err("the separation lag's tau1 and tau2 are missing".into()),
+            }
+        }
+        None => Err(format!(
+            "the diagnosis names no separation lag ({}): nothing the strips can fly",
+            if findings.is_empty() {
+                "no finding".to_string()
+            } else {
+                findings
+                    .iter()
+                    .map(|f| f["effect"].as_str().unwrap_or("?").to_string())
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            }
+        )),
+    }
+}
+
+fn reflown_json(r: &Reflown) -> serde_json::Value {
+    let rms: serde_json::Map<String, serde_json::Value> = SIGNALS
+        .iter()
+        .zip(r.rms)
+        .map(|(n, v)| (format!("rms_{n}"), serde_json::json!(v)))
+        .collect();
+    serde_json::json!({
+        "rms": rms,
+        "departure_s": r.departure_s,
+        "ended_early": r.ended,
+    })
+}
+
+/// Runs `hialpha reflight`.
+pub fn run(args: Args) -> Result<()> {
+    use anyhow::Context;
+    let text = std::fs::read(args.diagnosis.join("report.json"))
+        .with_context(|| format!("cannot read {}/report.json", args.diagnosis.display()))?;
+    let report: serde_json::Value = serde_json::from_slice(&text)
+        .with_context(|| format!("{}/report.json", args.diagnosis.display()))?;
+    let (campaign, aircraft) = crate::campaign::read_flight_campaign(&args.campaign)?;
+    if aircraft.quasi_steady_model().is_none() {
+        bail!(
+            "aircraft {:?} has no aerodynamic model to fly (the re-flight flies the core's \
+             generic fighter)",
+            aircraft.key
+        );
+    }
+    let rec = super::reconstruct(&campaign, &aircraft)?;
+    if report["campaign"].as_str() != Some(rec.campaign.name.as_str()) {
+        bail!(
+            "the diagnosis is of {:?}, not of this flight's reconstruction {:?}",
+            report["campaign"],
+            rec.campaign.name
+        );
+    }
+    let held: Vec<String> = report["validation_runs"]
+        .as_array()
+        .map(|v| {
+            v.iter()
+                .filter_map(|x| x.as_str().map(String::from))
+                .collect()
+        })
+        .unwrap_or_default();
+    if held.is_empty() {
+        bail!("the diagnosis report has no validation_runs");
+    }
+    let base = crate::campaign::AircraftSpec::fighter_aircraft(AeroMode::QuasiSteady);
+    let ext = match flown_extension(&report) {
+        Ok((t1, t2)) => Some(((t1, t2), lagged_fighter(t1, t2)?)),
+        Err(why) => {
+            eprintln!("hialpha reflight: {why}; the baseline alone is flown");
+            None
+        }
+    };
+    let out = &args.out;
+    if out.exists()
+        && std::fs::read_dir(out)
+            .with_context(|| format!("cannot list {}", out.display()))?
+            .next()
+            .is_some()
+    {
+        bail!(
+            "{}: the output folder exists and is not empty; nothing written",
+            out.display()
+        );
+    }
+    let mut runs = Vec::new();
+    let mut csvs = Vec::new();
+    println!(
+        "{:<22} {:>43} {:>43}",
+        "run", "baseline RMS alpha q theta V, departure", "extended RMS alpha q theta V, departure"
+    );
+    for id in &held {
+        let fl = rec
+            .flown
+            .iter()
+            .find(|f| &f.id == id)
+            .with_context(|| format!("held-out run {id:?} is not among the reconstructed"))?;
+        let b = reflight(&base, fl)?;
+        let e = ext.as_ref().map(|(_, ac)| reflight(ac, fl)).transpose()?;
+        let fmt = |r: &Reflown| {
+            format!(
+                "{:>7.3} {:>7.3} {:>7.3} {:>7.3} {:>10}",
+                r.rms[0],
+                r.rms[1],
+                r.rms[2],
+                r.rms[3],
+                r.departure_s
+                    .map_or("-".to_string(), |t| format!("{t:.2} s"))
+            )
+        };
+        println!(
+            "{id:<22} {:>43} {:>43}",
+            fmt(&b),
+            e.as_ref().map_or("-".into(), fmt)
+        );
+        let mut csv = String::from("t_s");
+        for who in ["record", "baseline", "extended"] {
+            if who == "extended" && e.is_none() {
+                continue;
+            }
+            for s in SIGNALS {
+                csv.push_str(&format!(",{s}_{who}"));
+            }
+        }
+        csv.push('\n');
+        for k in 0..fl.t.len() {
+            csv.push_str(&format!("{}", fl.t[k]));
+            let mut row = vec![Some(signals(fl, k)), b.flown.get(k).copied()];
+            if let Some(e) = &e {
+                row.push(e.flown.get(k).copied());
+            }
+            for v in row {
+                for i in 0..4 {
+                    match v {
+                        Some(v) => csv.push_str(&format!(",{}", v[i])),
+                        None => csv.push(','),
+                    }
+                }
+            }
+            csv.push('\n');
+        }
+        csvs.push((format!("{id}.csv"), csv));
+        runs.push(serde_json::json!({
+            "id": id,
+            "baseline": reflown_json(&b),
+            "extended": e.as_ref().map(reflown_json),
+        }));
+    }
+    let json = serde_json::json!({
+        "format": "flight-reflight/1",
+        "campaign": campaign.name,
+        "diagnosis": report["campaign"],
+        "baseline": "the aircraft's quasi-steady model",
+        "extended": ext.as_ref().map(|((t1, t2), _)| serde_json::json!({
+            "effect": "separation_lag", "tau1": t1, "tau2": t2,
+            "how": "every strip separates with the diagnosed tau1, tau2 (c/V) towards its own \
+                    static separation x0",
+        })),
+        "signals": SIGNALS,
+        "departure_margin_alpha_deg": DEPARTURE_ALPHA_DEG,
+        "runs": runs,
+    });
+    std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
+    for (name, csv) in csvs {
+        std::fs::write(out.join(name), csv)?;
+    }
+    std::fs::write(out.join("reflight.json"), serde_json::to_vec_pretty(&json)?)?;
+    Ok(())
+}
