@@ -1,6 +1,6 @@
-//! Diagnosis from a recorded flight, its first parts: the virtual flight test
-//! (`hialpha generate --flight`, [`generate`]) and the flight-path reconstruction
-//! (`hialpha reconstruct`, [`kinematics`], [`coefficients`]).
+//! Diagnosis from a recorded flight: the virtual flight test (`hialpha generate --flight`,
+//! [`generate`]), the flight-path reconstruction (`hialpha reconstruct`, [`kinematics`],
+//! [`coefficients`]) and the re-flight check (`hialpha reflight`, [`reflight`]).
 //!
 //! `hialpha reconstruct CAMPAIGN --out DIR` checks every flight record against kinematics
 //! before any aerodynamics: one output-error fit over all records estimates the sensor errors
@@ -13,7 +13,9 @@
 //!   levels, residuals per run, data faults;
 //! - `DIR/campaign/`: a campaign/1 folder of `free` runs with `alpha_deg`, `q_deg_s`,
 //!   `airspeed_m_s`, `beta_deg`, the controls and the coefficients `cm, cl, cd, cy, cll, cln`,
-//!   which `hialpha diagnose` reads.
+//!   which `hialpha diagnose` reads; where the aircraft has a quasi-steady model they are
+//!   referred to its static condition ([`FLIGHT_SUFFIX`]) and the coefficients as flown are
+//!   beside them.
 
 pub mod coefficients;
 pub mod generate;
