@@ -1,6 +1,6 @@
-//! Diagnosis from a recorded flight, its first parts: the virtual flight test
-//! (`hialpha generate --flight`, [`generate`]) and the flight-path reconstruction
-//! (`hialpha reconstruct`, [`kinematics`], [`coefficients`]).
+//! Diagnosis from a recorded flight: the virtual flight test (`hialpha generate --flight`,
+//! [`generate`]), the flight-path reconstruction (`hialpha reconstruct`, [`kinematics`],
+//! [`coefficients`]) and the re-flight check (`hialpha reflight`, [`reflight`]).
 //!
 //! `hialpha reconstruct CAMPAIGN --out DIR` checks every flight record against kinematics
 //! before any aerodynamics: one output-error fit over all records estimates the sensor errors
@@ -13,18 +13,22 @@
 //!   levels, residuals per run, data faults;
 //! - `DIR/campaign/`: a campaign/1 folder of `free` runs with `alpha_deg`, `q_deg_s`,
 //!   `airspeed_m_s`, `beta_deg`, the controls and the coefficients `cm, cl, cd, cy, cll, cln`,
-//!   which `hialpha diagnose` reads.
+//!   which `hialpha diagnose` reads; where the aircraft has a quasi-steady model they are
+//!   referred to its static condition ([`FLIGHT_SUFFIX`]) and the coefficients as flown are
+//!   beside them.
 
 pub mod coefficients;
 pub mod generate;
 pub mod kinematics;
 pub mod programme;
+pub mod reflight;
 pub mod sensors;
 
 use crate::campaign::{
     read_flight_campaign, write_campaign_with, AircraftSpec, Campaign, Run, RunData, RunKind,
 };
 use anyhow::{bail, Context, Result};
+use hialpha_core::aircraft::eom;
 use kinematics::{Fit, FreeMask, Record, GROUPS};
 use rayon::prelude::*;
 use sensors::{SensorErrors, N_SENSOR, SENSOR_NAMES};
@@ -68,6 +72,8 @@ pub struct Reconstruction {
     pub campaign: Campaign,
     /// Noise levels of the inputs (p, q, r rad/s; ax, ay, az m/s^2), from the records.
     pub input_noise: [f64; 6],
+    /// The reconstructed flight of each record of the fit, for the re-flight check.
+    pub flown: Vec<reflight::FlownRecord>,
 }
 
 /// Residual RMS at which a record is inconsistent whatever the others show, per group
@@ -78,6 +84,23 @@ const FLOOR: [f64; 5] = [0.0087, 1.5, 0.0087, 0.0087, 10.0];
 /// A record is inconsistent when a group's RMS exceeds this multiple of the median of the
 /// records' (and the floor).
 const RATIO_LIMIT: f64 = 6.0;
+
+/// The coefficients of the reconstructed campaign and their index in
+/// [`coefficients::Coefficients::c`].
+pub const COEFFICIENT_INDEX: [(&str, usize); 6] = [
+    ("cm", 4),
+    ("cl", 6),
+    ("cd", 7),
+    ("cy", 1),
+    ("cll", 3),
+    ("cln", 5),
+];
+
+/// Suffix of the coefficients as the flight implies them (`cm_flight`, ...) where the
+/// aircraft has a quasi-steady model: then `cm`, ... are referred to the model's static
+/// condition (its control, rate and sideslip terms removed), so that the diagnosis's
+/// baseline of alpha tables is the aircraft's quasi-steady model.
+pub const FLIGHT_SUFFIX: &str = "_flight";
 
 /// Shortest record the reconstruction takes (s).
 pub const MIN_RECORD_S: f64 = 2.0;
@@ -353,7 +376,8 @@ pub fn reconstruct(campaign: &Campaign, aircraft: &AircraftSpec) -> Result<Recon
         pending = Some((i, groups, limits, odd));
     };
     let s = fit.sensors;
-    let runs_out: Vec<Run> = active
+    let model = aircraft.quasi_steady_model();
+    let (runs_out, flown): (Vec<Run>, Vec<reflight::FlownRecord>) = active
         .par_iter()
         .zip(fit.initial.par_iter())
         .map(|(&i, ic)| {
@@ -369,18 +393,59 @@ pub fn reconstruct(campaign: &Campaign, aircraft: &AircraftSpec) -> Result<Recon
                 f.mass_kg.as_deref(),
                 f.thrust_n.as_deref(),
             );
+            let ctl = |name: &str| run.data.controls_deg.get(name);
+            let (e, a, r) = (ctl("elevator_deg"), ctl("aileron_deg"), ctl("rudder_deg"));
+            let at = |v: Option<&Vec<f64>>, k: usize| v.map_or(0.0, |v| v[k].to_radians());
+            let controls: Vec<[f64; 3]> = (0..c.c.len())
+                .map(|k| [at(e, k), at(a, k), at(r, k)])
+                .collect();
+            let flown = reflight::FlownRecord {
+                id: run.id.clone(),
+                t: rec.t.clone(),
+                airspeed_m_s: c.airspeed_m_s.clone(),
+                alpha_rad: c.alpha_deg.iter().map(|a| a.to_radians()).collect(),
+                beta_rad: c.beta_deg.iter().map(|b| b.to_radians()).collect(),
+                pqr_rad_s: tr.pqr.clone(),
+                euler_rad: tr
+                    .quat
+                    .iter()
+                    .map(|q| {
+                        let (phi, theta, psi) = eom::euler_from_quat(*q);
+                        [phi, theta, psi]
+                    })
+                    .collect(),
+                altitude_m: tr.altitude.clone(),
+                controls_rad: controls.clone(),
+                throttle: f.throttle.clone(),
+            };
             let mut coefs = BTreeMap::new();
-            for (name, j) in [
-                ("cm", 4),
-                ("cl", 6),
-                ("cd", 7),
-                ("cy", 1),
-                ("cll", 3),
-                ("cln", 5),
-            ] {
-                coefs.insert(name.to_string(), c.c.iter().map(|v| v[j]).collect());
+            match &model {
+                Some(ac) => {
+                    let inc = coefficients::quasi_steady_increments(
+                        ac,
+                        &c,
+                        &tr.altitude,
+                        &controls,
+                        &f.throttle,
+                    );
+                    for (name, j) in COEFFICIENT_INDEX {
+                        coefs.insert(
+                            name.to_string(),
+                            c.c.iter().zip(&inc).map(|(v, d)| v[j] - d[j]).collect(),
+                        );
+                        coefs.insert(
+                            format!("{name}{FLIGHT_SUFFIX}"),
+                            c.c.iter().map(|v| v[j]).collect(),
+                        );
+                    }
+                }
+                None => {
+                    for (name, j) in COEFFICIENT_INDEX {
+                        coefs.insert(name.to_string(), c.c.iter().map(|v| v[j]).collect());
+                    }
+                }
             }
-            Run {
+            let out = Run {
                 id: run.id.clone(),
                 file: run.file.clone(),
                 kind: RunKind::Free,
@@ -400,9 +465,10 @@ pub fn reconstruct(campaign: &Campaign, aircraft: &AircraftSpec) -> Result<Recon
                     coefficients: coefs,
                     ..RunData::default()
                 },
-            }
+            };
+            (out, flown)
         })
-        .collect();
+        .unzip();
     let out = Campaign {
         name: format!("{} (reconstructed)", campaign.name),
         description: Some(format!(
@@ -411,9 +477,15 @@ pub fn reconstruct(campaign: &Campaign, aircraft: &AircraftSpec) -> Result<Recon
             campaign.name, aircraft.key
         )),
         reference_length_m: aircraft.mean_chord_m,
-        coefficients: ["cm", "cl", "cd", "cy", "cll", "cln"]
+        coefficients: COEFFICIENT_INDEX
             .iter()
-            .map(|s| s.to_string())
+            .map(|(s, _)| s.to_string())
+            .chain(
+                COEFFICIENT_INDEX
+                    .iter()
+                    .filter(|_| model.is_some())
+                    .map(|(s, _)| format!("{s}{FLIGHT_SUFFIX}")),
+            )
             .collect(),
         runs: runs_out,
         root: PathBuf::from("."),
@@ -426,6 +498,7 @@ pub fn reconstruct(campaign: &Campaign, aircraft: &AircraftSpec) -> Result<Recon
         fit,
         faults,
         campaign: out,
+        flown,
     })
 }
 
