@@ -673,9 +673,12 @@ pub fn diagnose(c: &Campaign, opts: &Options) -> anyhow::Result<Diagnosis> {
                 ..
             } = e
             {
-                if let Some(Verdict::RuledOut(w)) =
-                    rules::static_loop(&series, *alpha_up_rad, *alpha_down_rad)
-                {
+                if let Some(Verdict::RuledOut(w)) = rules::static_loop(
+                    &series,
+                    *alpha_up_rad,
+                    *alpha_down_rad,
+                    sc.structure.hysteresis_jump(&sc.theta),
+                ) {
                     cand.not_named = Some(w);
                 }
             }
@@ -1001,9 +1004,12 @@ fn enforce_naming(
                 ..
             } = &f.effect
             {
-                if let Some(Verdict::RuledOut(_)) =
-                    rules::static_loop(data.series, *alpha_up_rad, *alpha_down_rad)
-                {
+                if let Some(Verdict::RuledOut(_)) = rules::static_loop(
+                    data.series,
+                    *alpha_up_rad,
+                    *alpha_down_rad,
+                    current.structure.hysteresis_jump(&current.theta),
+                ) {
                     return Some((k, None));
                 }
             }

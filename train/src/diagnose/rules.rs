@@ -845,11 +845,23 @@ pub const STATIC_LOOP_P: f64 = 1e-3;
 /// lowest angle is what such a band predicts there. For each down-pass point inside the band, d = its value less the
 /// up pass interpolated at its angle; without a loop the d are noise of variance 2 s^2 (s the
 /// polar's noise from second differences along it), so S = sum d^2 / (2 s^2) is chi-square
-/// with one degree of freedom per point. Shown when S exceeds the upper [`STATIC_LOOP_P`]
-/// point, ruled out otherwise; `None` when no polar passes the band both ways (the dynamic
-/// runs alone then decide, as for any effect).
-pub fn static_loop(series: &[Series], up: f64, down: f64) -> Option<Verdict> {
-    let (mut s_sum, mut n, mut polars) = (0.0, 0usize, 0usize);
+/// with one degree of freedom per point. Ruled out when S stays below the upper
+/// [`STATIC_LOOP_P`] point. Above it the polars show a loop, and with `jump` (the model's
+/// J(alpha) = d0 + d1 (alpha - mid) / half between the branches, [`band_line`]) it must be
+/// the model's: S with d - J(alpha) in place of d must be smaller than S, else the band is
+/// ruled out too (a band that puts runs on a branch to stand in for their level differences
+/// has a jump where the polars have none). `None` when no polar passes the band so (the
+/// dynamic runs alone then decide, as for any effect).
+///
+/// [`band_line`]: super::structure::band_line
+pub fn static_loop(
+    series: &[Series],
+    up: f64,
+    down: f64,
+    jump: Option<[f64; 2]>,
+) -> Option<Verdict> {
+    let (mut s_sum, mut s_model, mut n, mut polars) = (0.0, 0.0, 0usize, 0usize);
+    let (mid, half) = super::structure::band_line(up, down);
     for s in series.iter().filter(|s| s.is_static() && s.len() >= 6) {
         let Some(top) = (0..s.len()).max_by(|&a, &b| s.alpha_rad[a].total_cmp(&s.alpha_rad[b]))
         else {
@@ -888,6 +900,10 @@ pub fn static_loop(series: &[Series], up: f64, down: f64) -> Option<Verdict> {
             let f = if a1 > a0 { (a - a0) / (a1 - a0) } else { 0.5 };
             let d = s.y[i] - ((1.0 - f) * s.y[j0] + f * s.y[j1]);
             s_sum += d * d / (2.0 * sd * sd);
+            if let Some(j) = jump {
+                let r = d - (j[0] + j[1] * (a - mid) / half);
+                s_model += r * r / (2.0 * sd * sd);
+            }
             n += 1;
         }
     }
@@ -899,10 +915,16 @@ pub fn static_loop(series: &[Series], up: f64, down: f64) -> Option<Verdict> {
     let w = format!(
         "{polars} static polar(s) start attached, pass {u_deg:.1} deg going up and come back into {d_deg:.1}-{u_deg:.1} deg: {n} points, sum of squared up-down differences {s_sum:.1} noise variances against {crit:.1} at p = {STATIC_LOOP_P}"
     );
-    Some(if s_sum > crit {
-        Verdict::Shown(w)
-    } else {
-        Verdict::RuledOut(format!("no static loop: {w}"))
+    if s_sum <= crit {
+        return Some(Verdict::RuledOut(format!("no static loop: {w}")));
+    }
+    Some(match jump {
+        Some(j) if s_model >= s_sum => Verdict::RuledOut(format!(
+            "the static polars show a loop, but not this one: {w}; the jump the model puts between the branches ({:+.4} at {d_deg:.1} deg, {:+.4} at {u_deg:.1} deg) leaves {s_model:.1} noise variances, no better than no loop",
+            j[0] - j[1],
+            j[0] + j[1]
+        )),
+        _ => Verdict::Shown(w),
     })
 }
 
@@ -968,7 +990,7 @@ mod tests {
         // below 20.6 deg on the separated branch, so a polar without a loop rules it out.
         let stall = |a: f64| 0.1 * a - 0.08 * (a - 16.0).max(0.0);
         let none = polar(-1.9, 26.0, |a, _| stall(a));
-        let v = static_loop(&[none], 20.6 * DEG, -2.2 * DEG).expect("the polar is a test");
+        let v = static_loop(&[none], 20.6 * DEG, -2.2 * DEG, None).expect("the polar is a test");
         assert!(matches!(v, Verdict::RuledOut(_)), "{v:?}");
         // The same band with a loop in the polar (separated on the way down to 14 deg).
         let looped = polar(-1.9, 26.0, |a, down| {
@@ -979,11 +1001,23 @@ mod tests {
                     0.0
                 }
         });
-        let v = static_loop(&[looped], 20.6 * DEG, -2.2 * DEG).expect("the polar is a test");
+        let v = static_loop(std::slice::from_ref(&looped), 20.6 * DEG, -2.2 * DEG, None)
+            .expect("the polar is a test");
         assert!(matches!(v, Verdict::Shown(_)), "{v:?}");
+        // With the model's jump: the loop of the polars (0.3 down at 14-20.6 deg) against a
+        // jump that is the loop (about right) and one that is not (the same size everywhere).
+        let right = static_loop(
+            std::slice::from_ref(&looped),
+            20.6 * DEG,
+            14.0 * DEG,
+            Some([-0.3, 0.0]),
+        );
+        assert!(matches!(right, Some(Verdict::Shown(_))), "{right:?}");
+        let wide = static_loop(&[looped], 20.6 * DEG, -2.2 * DEG, Some([-0.3, 0.0]));
+        assert!(matches!(wide, Some(Verdict::RuledOut(_))), "{wide:?}");
         // A polar that never reaches the upper switch tests nothing.
         let low = polar(-1.9, 18.0, |a, _| stall(a));
-        assert!(static_loop(&[low], 20.6 * DEG, -2.2 * DEG).is_none());
+        assert!(static_loop(&[low], 20.6 * DEG, -2.2 * DEG, None).is_none());
     }
 
     #[test]

@@ -578,6 +578,28 @@ impl Structure {
         Some(e.initial_branch(s.index, a0) > 0.5)
     }
 
+    /// The jump J(alpha) = d0 + d1 (alpha - mid) / half ([`band_line`]) from the attached to
+    /// the separated branch inside a static hysteresis's band, as the structure with linear
+    /// unknowns `theta` applies it: the jump fitted with the static table plus the line the
+    /// training runs add. `None` without a hysteresis.
+    pub fn hysteresis_jump(&self, theta: &[f64]) -> Option<[f64; 2]> {
+        let js = self.effects.iter().find_map(|e| match e {
+            Effect::StaticHysteresis { static_fit, .. } => {
+                Some(static_fit.as_ref().map_or([0.0; 2], |f| f.1))
+            }
+            _ => None,
+        })?;
+        let start = self
+            .table_layout()
+            .iter()
+            .find(|t| t.0.starts_with("static_hysteresis"))?
+            .1;
+        Some([
+            js[0] + theta.get(start).copied().unwrap_or(0.0),
+            js[1] + theta.get(start + 1).copied().unwrap_or(0.0),
+        ])
+    }
+
     /// Whether control effect `e` acts also through the separation lag's state: a control
     /// surface's effectiveness may depend on the separation point, so with a lag it may act
     /// through the lagged flow state (its effectiveness depends on the separation point):
