@@ -182,17 +182,8 @@ pub fn coefficients(
         let cll = mom[0] / (qs * b);
         let cm = (mom[1] + xr * f[2]) / (qs * c);
         let cn = (mom[2] - xr * f[1]) / (qs * b);
-        let (sa, ca) = alpha.sin_cos();
-        out.c.push([
-            cx,
-            cy,
-            cz,
-            cll,
-            cm,
-            cn,
-            -cz * ca + cx * sa,
-            -cx * ca - cz * sa,
-        ]);
+        out.c
+            .push(with_stability_axes([cx, cy, cz, cll, cm, cn], alpha));
         out.airspeed_m_s.push(v);
         out.alpha_deg.push(alpha.to_degrees());
         out.beta_deg.push(beta.to_degrees());

@@ -575,9 +575,9 @@ pub fn report_json(r: &Reconstruction, source: &Campaign) -> Value {
     })
 }
 
-/// Writes `DIR/sensor_errors.json` and `DIR/campaign/` (all or nothing).
-pub fn write_reconstruction(r: &Reconstruction, source: &Campaign, out: &Path) -> Result<()> {
-    let json = serde_json::to_vec_pretty(&report_json(r, source))?;
+/// An error unless `out` is absent or an empty folder: a command's outputs never mix with
+/// what a folder already holds.
+pub(crate) fn refuse_non_empty(out: &Path) -> Result<()> {
     if out.exists()
         && std::fs::read_dir(out)
             .with_context(|| format!("cannot list {}", out.display()))?
@@ -589,6 +589,13 @@ pub fn write_reconstruction(r: &Reconstruction, source: &Campaign, out: &Path) -
             out.display()
         );
     }
+    Ok(())
+}
+
+/// Writes `DIR/sensor_errors.json` and `DIR/campaign/` (all or nothing).
+pub fn write_reconstruction(r: &Reconstruction, source: &Campaign, out: &Path) -> Result<()> {
+    let json = serde_json::to_vec_pretty(&report_json(r, source))?;
+    refuse_non_empty(out)?;
     let parent = match out.parent() {
         Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
         _ => PathBuf::from("."),

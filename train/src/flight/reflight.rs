@@ -251,17 +251,7 @@ pub fn run(args: Args) -> Result<()> {
         }
     };
     let out = &args.out;
-    if out.exists()
-        && std::fs::read_dir(out)
-            .with_context(|| format!("cannot list {}", out.display()))?
-            .next()
-            .is_some()
-    {
-        bail!(
-            "{}: the output folder exists and is not empty; nothing written",
-            out.display()
-        );
-    }
+    super::refuse_non_empty(out)?;
     let mut runs = Vec::new();
     let mut csvs = Vec::new();
     println!(
