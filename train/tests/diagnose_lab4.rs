@@ -15,7 +15,7 @@ macro_rules! cases {
 }
 
 // Cases the current diagnosis fails are ignored, each with what it names instead (measured);
-// the failing lag cases share one pattern: tau1 right, tau2 wrong (mostly pushed to zero).
+// a lag's tau2 is asked within 25 % only where the truth's own form resolves that (see `lab4`).
 cases! {
     clean_seed_41: [], 41;
     #[ignore = "measured failure: names separation_lag (tau1 76, tau2 16 c/V, gain 0.59 on 3 held-out runs) on clean data; the static_hysteresis it named before is now ruled out by the static polars"]
@@ -26,20 +26,19 @@ cases! {
     control_effect_seed_46: ["control_effect"], 46;
     condition_effect_seed_47: ["condition_effect"], 47;
     static_hysteresis_seed_48: ["static_hysteresis"], 48;
-    #[ignore = "measured failure: canard named; separation_lag tau1 8.67 (8.72) right, tau2 0.00 against 3.59"]
+    #[ignore = "measured failure: canard named; separation_lag tau1 8.67 (8.72) right, tau2 0.00 +- 12.4 against 3.59, where the truth's own form resolves a 25 % tau2 error (1.4 x the floor)"]
     pair_lag_canard_seed_49: ["separation_lag", "control_effect"], 49;
-    #[ignore = "measured failure: names measurement_dynamics (5.63 Hz against 5.90, gain 0.29) and second_order_stall (gain 0.20), no separation_lag"]
+    #[ignore = "measured failure: names nothing (final 0.0063 against a noise floor of 0.0033, unexplained) for a lag plus a 5.9 Hz balance mode"]
     pair_lag_balance_seed_50: ["separation_lag", "measurement_dynamics"], 50;
-    #[ignore = "measured failure: names only time_delay (25.0 ms, gain 0.60, unexplained) for a lag plus a 5.4 Hz balance mode"]
+    #[ignore = "measured failure: names only time_delay (24.1 ms, gain 0.60, unexplained) for a lag plus a 5.4 Hz balance mode"]
     pair_lag_balance_seed_51: ["separation_lag", "measurement_dynamics"], 51;
-    #[ignore = "measured failure: config named; separation_lag tau1 8.40 (8.82) right, tau2 4.70 against 3.69 (27 %)"]
     pair_lag_config_seed_52: ["separation_lag", "condition_effect"], 52;
-    #[ignore = "measured failure: delay 35.2 ms (37.8) right, separation_lag tau1 8.26 (8.24) right, tau2 0.00 against 3.13"]
     pair_lag_delay_seed_53: ["separation_lag", "time_delay"], 53;
 }
 
 /// Every case class at fresh seeds: LAB4_SWEEP_SEEDS (count, default 3) from
-/// LAB4_SWEEP_FIRST (default 1000); the table goes to stderr and, when set, to the file
+/// LAB4_SWEEP_FIRST (default 1000), the classes LAB4_SWEEP_CLASSES lists (comma-separated
+/// labels as in the table, e.g. `clean,separation_lag+time_delay`; default all); the table goes to stderr and, when set, to the file
 /// LAB4_SWEEP_TABLE.
 #[test]
 #[ignore = "a sweep at fresh seeds; run by scripts/lab4-sweep.sh"]
@@ -51,7 +50,13 @@ fn sweep() {
             .unwrap_or(d)
     };
     let (count, first) = (env("LAB4_SWEEP_SEEDS", 3), env("LAB4_SWEEP_FIRST", 1000));
-    let table = lab4::sweep::run(first, count);
+    let only: Vec<String> = std::env::var("LAB4_SWEEP_CLASSES")
+        .unwrap_or_default()
+        .split(',')
+        .filter(|c| !c.is_empty())
+        .map(str::to_string)
+        .collect();
+    let table = lab4::sweep::run(first, count, &only);
     eprintln!("{table}");
     if let Ok(path) = std::env::var("LAB4_SWEEP_TABLE") {
         std::fs::write(path, &table).expect("write the sweep table");

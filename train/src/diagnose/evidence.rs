@@ -109,6 +109,21 @@ pub fn parameters(e: &Effect, se: &[f64]) -> (Map<String, Value>, Map<String, Va
     (p, s)
 }
 
+/// The effect's parameters its runs do not resolve ([`super::rules::unresolved`]), from the
+/// report's parameters and standard errors.
+pub fn unresolved_parameters(e: &Effect, se: &[f64]) -> Vec<super::rules::Unresolved> {
+    let (p, s) = parameters(e, se);
+    let triples: Vec<(&str, f64, f64)> = p
+        .iter()
+        .filter_map(|(k, v)| {
+            let v = v.as_f64()?;
+            let e = s.get(k).and_then(Value::as_f64).unwrap_or(f64::NAN);
+            Some((k.as_str(), v, e))
+        })
+        .collect();
+    super::rules::unresolved(&triples)
+}
+
 /// Rounds to 6 significant digits for the report (the model files keep full precision).
 pub fn round(v: f64) -> f64 {
     if !v.is_finite() || v == 0.0 {

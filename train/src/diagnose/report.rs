@@ -1,7 +1,7 @@
 //! `report.json` (the `diagnosis/1` contract, docs/diagnosis-report.md) and `report.md`.
 
 use super::engine::{effect_label, Diagnosis, SIGNIFICANCE_RULE};
-use super::evidence::{parameters, round};
+use super::evidence::{parameters, round, unresolved_parameters};
 use super::split::SPLIT_RULE;
 use serde_json::{json, Value};
 use std::fmt::Write as _;
@@ -32,6 +32,7 @@ pub fn json_report(d: &Diagnosis) -> Value {
                 "effect": f.effect.name(),
                 "parameters": p,
                 "standard_errors": se,
+                "unresolved": unresolved_parameters(&f.effect, &f.se),
                 "rmse_validation_before": round(f.rmse_before),
                 "rmse_validation_after": round(f.rmse_after),
                 "gain": round(1.0 - f.rmse_after / f.rmse_before),
@@ -162,6 +163,22 @@ pub fn markdown_report(d: &Diagnosis) -> String {
                     let _ = writeln!(m, "- {k} = {v}");
                 }
             }
+        }
+        for u in unresolved_parameters(&f.effect, &f.se) {
+            let _ = match u.interval_95 {
+                Some([lo, hi]) => writeln!(
+                    m,
+                    "- {} is not resolved by these runs: its 95 % interval, {} to {}, reaches zero; the value above fits them no better than others in it",
+                    u.parameter,
+                    round(lo),
+                    round(hi)
+                ),
+                None => writeln!(
+                    m,
+                    "- {} is not resolved by these runs: no standard error could be estimated",
+                    u.parameter
+                ),
+            };
         }
         let _ = writeln!(
             m,

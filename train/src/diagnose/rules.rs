@@ -13,6 +13,8 @@
 //!   move together.
 //! - [`static_loop`]: a static hysteresis shows in the static polars that pass its band up
 //!   and down; where such polars exist, they decide.
+//! - [`unresolved`]: a named effect's parameter that is positive by nature and whose 95 %
+//!   interval reaches zero is reported as not resolved by the runs.
 
 use super::linalg::{spd_inverse, Normal};
 use super::prep::Series;
@@ -764,6 +766,58 @@ pub fn theodorsen_jones(k: f64) -> (f64, f64) {
     (re, im)
 }
 
+/// Parameters of the catalogue that are positive by nature: time constants, a delay, a
+/// filter's natural frequency and damping ratio. Zero is each one's physical null (no lag, no
+/// delay), so an interval that reaches it says the runs cannot tell the parameter from its
+/// absence.
+pub const POSITIVE_PARAMETERS: [&str; 7] = [
+    "tau1",
+    "tau2",
+    "tau",
+    "zeta",
+    "delay_s",
+    "natural_frequency_hz",
+    "damping_ratio",
+];
+
+/// A parameter of a named effect that the runs do not resolve (report.json, per finding:
+/// `unresolved`).
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct Unresolved {
+    /// The parameter's report name.
+    pub parameter: String,
+    /// Its 95 % interval (estimate +- 1.96 standard errors, cut at zero); `None` when no
+    /// standard error could be estimated.
+    pub interval_95: Option<[f64; 2]>,
+}
+
+/// The parameters among `params` (report name, estimate, standard error) that the runs do not
+/// resolve: each of [`POSITIVE_PARAMETERS`] whose interval estimate +- [`Z_95`] standard errors
+/// reaches zero (at the 5 % level the data are as consistent with its null as with the
+/// estimate), or whose standard error is not finite. The estimate stays in the model (any value
+/// in the interval fits the runs about as well); the report says that the value is not a
+/// measurement. A separation lag's tau2 is the usual case: at low reduced frequency the
+/// convective delay and the scale of the lag's increment table enter the first-order response
+/// only as their product, so without small-amplitude or faster runs tau2 is weakly determined.
+pub fn unresolved(params: &[(&str, f64, f64)]) -> Vec<Unresolved> {
+    params
+        .iter()
+        .filter(|(name, _, _)| POSITIVE_PARAMETERS.contains(name))
+        .filter_map(|&(name, v, se)| {
+            if !se.is_finite() {
+                return Some(Unresolved {
+                    parameter: name.to_string(),
+                    interval_95: None,
+                });
+            }
+            (v.abs() <= Z_95 * se).then(|| Unresolved {
+                parameter: name.to_string(),
+                interval_95: Some([(v - Z_95 * se).max(0.0), v + Z_95 * se]),
+            })
+        })
+        .collect()
+}
+
 /// Causes the data cannot tell apart, and why (report.json `ambiguous`).
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Ambiguity {
@@ -931,6 +985,25 @@ pub fn static_loop(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_positive_parameter_whose_interval_reaches_zero_is_unresolved() {
+        let u = unresolved(&[
+            ("tau1", 5.66, 0.165),
+            ("tau2", 1.85, 1.76),
+            ("alpha_star_deg", 17.6, 12.0),
+            ("delay_s", 0.03, f64::NAN),
+        ]);
+        assert_eq!(u.len(), 2, "{u:?}");
+        assert_eq!(u[0].parameter, "tau2");
+        let [lo, hi] = u[0].interval_95.unwrap();
+        assert_eq!(lo, 0.0);
+        assert!((hi - (1.85 + 1.96 * 1.76)).abs() < 1e-12);
+        assert_eq!(u[1].parameter, "delay_s");
+        assert!(u[1].interval_95.is_none());
+        // just resolved: the interval stops short of zero
+        assert!(unresolved(&[("tau2", 1.0, 0.5)]).is_empty());
+    }
 
     /// A static polar in test order: up from `lo` to `hi` deg and back, `y` of the angle and
     /// of the pass (true going down), with a small deterministic noise.

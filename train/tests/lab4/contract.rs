@@ -115,13 +115,29 @@ pub fn evaluate(names: &[&str], seed: u64) -> Result<Verdict, String> {
         &std::fs::read_to_string(out.join("report.json")).expect("report.json"),
     )
     .expect("report.json is JSON");
-    Ok(judge(names, h, &r, fig.describe(), draw_log))
+    Ok(judge(
+        names,
+        h,
+        &r,
+        fig.tau2_resolved(),
+        fig.describe(),
+        draw_log,
+    ))
 }
 
 /// The contract: exactly the hidden effects named (nothing on clean data); tau1 within 15 %,
-/// tau2 within 25 %, delay within 15 %, hysteresis angles within 1.5 deg, balance frequency
+/// tau2 within 25 % where the campaign resolves that (`tau2_resolved`, the validity rule's
+/// figure), else inside the report's 95 % interval (estimate +- 1.96 standard errors), delay
+/// within 15 %, hysteresis angles within 1.5 deg, balance frequency
 /// within 10 %; the right column and condition; every finding's held-out gain >= 0.25.
-fn judge(names: &[&str], h: Hidden, r: &Value, figures: String, draw_log: Vec<String>) -> Verdict {
+fn judge(
+    names: &[&str],
+    h: Hidden,
+    r: &Value,
+    tau2_resolved: Option<bool>,
+    figures: String,
+    draw_log: Vec<String>,
+) -> Verdict {
     let mut failures = Vec::new();
     if r["format"] != "diagnosis/1" || r["coefficient"] != "cm" {
         failures.push(format!(
@@ -158,10 +174,23 @@ fn judge(names: &[&str], h: Hidden, r: &Value, figures: String, draw_log: Vec<St
                         if !within(rel(t1, a), 0.15) {
                             bad.push(format!("tau1 {t1:.2} vs {a:.2}"));
                         }
-                        if !within(rel(t2, b), 0.25) {
+                        let se = |k: &str| f["standard_errors"][k].as_f64().unwrap_or(f64::NAN);
+                        let resolved = tau2_resolved.unwrap_or(true);
+                        if resolved && !within(rel(t2, b), 0.25) {
                             bad.push(format!("tau2 {t2:.2} vs {b:.2}"));
                         }
-                        format!("tau1 {t1:.2} ({a:.2}) tau2 {t2:.2} ({b:.2})")
+                        if !resolved && !within((t2 - b).abs(), 1.96 * se("tau2")) {
+                            bad.push(format!(
+                                "tau2 {t2:.2} +- {:.2} vs {b:.2}, outside its 95 % interval",
+                                se("tau2")
+                            ));
+                        }
+                        format!(
+                            "tau1 {t1:.2}+-{:.2} ({a:.2}) tau2 {t2:.2}+-{:.2} ({b:.2}{})",
+                            se("tau1"),
+                            se("tau2"),
+                            if resolved { "" } else { ", not resolvable" }
+                        )
                     }
                     None => format!("tau1 {t1:.2} tau2 {t2:.2} (not hidden)"),
                 }

@@ -28,7 +28,8 @@
 //! switched at alpha_up rising and alpha_down falling (band 4-6 deg wide from 12.5-15 deg).
 //!
 //! The contract ([`contract`], the project's): exactly the hidden effects named, nothing on
-//! clean data; tau1 within 15 %, tau2 within 25 %, delay within 15 %, hysteresis angles within
+//! clean data; tau1 within 15 %, tau2 within 25 % where the campaign resolves that (below),
+//! else inside the report's 95 % interval, delay within 15 %, hysteresis angles within
 //! 1.5 deg, balance frequency within 10 %; `control_effect` on `canard_deg`,
 //! `condition_effect` on `config`; every finding's held-out `gain` >= 0.25.
 //!
@@ -40,13 +41,19 @@
 //!   least [`validity::VISIBILITY_MARGIN`] (1.5) times the measurement-error RMS, so that a
 //!   perfect model adding it last gains >= 0.45;
 //! - resolvable: a tolerance-sized error of its toleranced parameters in the worst direction
-//!   (after its nuisance parameters, a lag's x0 place and width, a hysteresis's branch shift
-//!   or a mode's damping, and the tables have moved to hide it) still changes the truth by at least 3 noise RMS /
-//!   sqrt(N_eff), N_eff the campaign's independent samples: detectable at 3 sigma by the
-//!   truth's own model form; and a balance mode lies below 0.8 of the Nyquist frequency.
+//!   (after its nuisance parameters, a lag's x0 place and width and its attached-minus-
+//!   separated difference C_att - C_sep on a 2.5-deg table, a hysteresis's branch shift or a
+//!   mode's damping, and the tables have moved to hide it) still changes the truth by at least
+//!   3 noise RMS / sqrt(N_eff), N_eff the campaign's independent samples: detectable at
+//!   3 sigma by the truth's own model form; and a balance mode lies below 0.8 of the Nyquist
+//!   frequency. A lag's toleranced parameter here is tau1, with tau2 among its nuisance: a
+//!   campaign holds the static polars, not C_att and C_sep apart, and at low k the lag's
+//!   first-order response carries tau1 + tau2 times that difference, so a free difference
+//!   absorbs most of a tau2 error. Whether a 25 % tau2 error is resolvable (tau1 moved too)
+//!   is measured by the same rule and decides what the contract asks of tau2.
 //!
 //! An effect that breaks the rule is redrawn (the others kept) from the stream (seed, effect,
-//! attempt), at most 10 times; every redraw is printed with its reason.
+//! attempt), at most 20 times; every redraw is printed with its reason.
 
 pub mod campaign;
 pub mod contract;

@@ -55,9 +55,16 @@ fn row(names: &[&str], seed: u64, v: &Result<Verdict, String>) -> String {
     )
 }
 
-/// Runs every class at seeds first..first+count and returns the table.
-pub fn run(first: u64, count: u64) -> String {
+/// Runs every class (or those whose label, as in the table, `only` lists) at seeds
+/// first..first+count and returns the table.
+pub fn run(first: u64, count: u64, only: &[String]) -> String {
     let jobs: Vec<(usize, u64)> = (0..CLASSES.len())
+        .filter(|&c| {
+            only.is_empty()
+                || only.contains(&label(
+                    &CLASSES[c].iter().map(|s| s.to_string()).collect::<Vec<_>>(),
+                ))
+        })
         .flat_map(|c| (first..first + count).map(move |s| (c, s)))
         .collect();
     let next = Mutex::new(0usize);

@@ -31,7 +31,15 @@ pub struct Hidden {
     /// The shoulder moved (deg) and stretched about its 17 deg centre: not a hidden effect,
     /// a nuisance direction of the validity rule (any lag model must estimate x0 too).
     pub shoulder_moved: Option<(f64, f64)>,
+    /// The attached-minus-separated difference C_att - C_sep scaled by 1 + s h(alpha), h a
+    /// hat of half-width [`BUMP_HALF_DEG`] about the given angle: (centre deg, s). Not a hidden
+    /// effect, a nuisance direction of the validity rule: a campaign holds the static polars,
+    /// not C_att and C_sep apart, so any lag model must estimate that difference too.
+    pub increment_bump: Option<(f64, f64)>,
 }
+
+/// Half-width (deg) of an [`Hidden::increment_bump`]: a diagnosis's table spacing.
+pub const BUMP_HALF_DEG: f64 = 2.5;
 
 /// The effects of the catalogue this lab hides, in report.json's names.
 pub const EFFECTS: [&str; 6] = [
@@ -117,8 +125,20 @@ pub fn aero(h: &Hidden, a: f64, q_hat: f64, x: f64, canard_deg: f64) -> [f64; 2]
     let cm_sep = -0.07 - 0.52 * a - 0.25 * a * a;
     let cl_att = 0.05 + 4.4 * a;
     let cl_sep = 0.1 + 1.05 * (2.0 * a).sin();
-    let mut cm = x * cm_att + (1.0 - x) * cm_sep + (-4.5 + 2.0 * sep) * q_hat;
-    let mut cl = x * cl_att + (1.0 - x) * cl_sep + (3.2 - 1.5 * sep) * q_hat;
+    let (mut cm, mut cl) = match h.increment_bump {
+        // (without a bump, in the form that wrote every committed case)
+        None => (
+            x * cm_att + (1.0 - x) * cm_sep + (-4.5 + 2.0 * sep) * q_hat,
+            x * cl_att + (1.0 - x) * cl_sep + (3.2 - 1.5 * sep) * q_hat,
+        ),
+        Some((c, s)) => {
+            let b = 1.0 + s * (1.0 - ((a / DEG - c) / BUMP_HALF_DEG).abs()).max(0.0);
+            (
+                cm_sep + b * x * (cm_att - cm_sep) + (-4.5 + 2.0 * sep) * q_hat,
+                cl_sep + b * x * (cl_att - cl_sep) + (3.2 - 1.5 * sep) * q_hat,
+            )
+        }
+    };
     if let Some(k) = h.canard {
         cm += k * canard_deg * x;
         cl += 1.5 * k * canard_deg * x;

@@ -6,7 +6,7 @@ use super::lsq::{cholesky_solve, min_eig_schur};
 use super::matrix::{plans, Kind, RunPlan, CHORD_M, RATE_HZ};
 use super::noise;
 use super::rng::Rng;
-use super::truth::{measured, Hidden, EFFECTS};
+use super::truth::{measured, Hidden, BUMP_HALF_DEG, EFFECTS};
 
 const DEG: f64 = std::f64::consts::PI / 180.0;
 const TWO_PI: f64 = 2.0 * std::f64::consts::PI;
@@ -40,6 +40,11 @@ pub struct Figures {
     /// (effect, RMS of its part beyond quasi-steady, RMS of the least-resolved
     /// tolerance-sized parameter error or None when it has no toleranced parameter).
     pub effects: Vec<(String, f64, Option<f64>)>,
+    /// With a separation lag: the RMS misfit a 25 % error of tau2 leaves once tau1, x0 and
+    /// the attached-minus-separated difference have moved to hide it. tau2 is not part of the
+    /// draw's validity (at this lab's reduced frequencies it mostly is not resolvable, see
+    /// [`tau2_resolved`](Figures::tau2_resolved)); the contract asks for what this says.
+    pub tau2_error: Option<f64>,
 }
 
 impl Figures {
@@ -67,7 +72,16 @@ impl Figures {
         out
     }
 
+    /// Whether the campaign resolves a 25 % error of the lag's tau2 (`None` without a lag).
+    pub fn tau2_resolved(&self) -> Option<bool> {
+        self.tau2_error.map(|e| e >= self.resolve_floor)
+    }
+
     pub fn describe(&self) -> String {
+        let tau2 = match self.tau2_error {
+            Some(e) => format!("; tau2 tolerance error {:.2}", e / self.noise),
+            None => String::new(),
+        };
         self.effects
             .iter()
             .map(|(n, p, r)| match r {
@@ -80,6 +94,7 @@ impl Figures {
             })
             .collect::<Vec<_>>()
             .join("; ")
+            + &tau2
             + &format!(
                 " (x noise RMS {:.5}; tolerance floor {:.3})",
                 self.noise,
@@ -171,6 +186,7 @@ pub fn figures(h: &Hidden, names: &[&str], seed: u64) -> Figures {
     };
     let full = series(h);
     let mut effects = Vec::new();
+    let mut tau2_error = None;
     for &name in names {
         let rest = h.without(name);
         let part = diff(&full, &series(&rest));
@@ -190,8 +206,14 @@ pub fn figures(h: &Hidden, names: &[&str], seed: u64) -> Figures {
                     g[i * n + j] = dot_runs(&cols[i], &cols[j]);
                 }
             }
-            let t = steps.iter().filter(|s| s.1).count();
-            Some(min_eig_schur(&g, n, t).max(0.0).sqrt())
+            if name == "separation_lag" {
+                // steps: tau1, tau2, then nuisance; each judged with the other one moved too
+                tau2_error = Some(min_eig_schur(&swap_first_two(&g, n), n, 1).max(0.0).sqrt());
+                Some(min_eig_schur(&g, n, 1).max(0.0).sqrt())
+            } else {
+                let t = steps.iter().filter(|s| s.1).count();
+                Some(min_eig_schur(&g, n, t).max(0.0).sqrt())
+            }
         } else {
             None
         };
@@ -202,7 +224,18 @@ pub fn figures(h: &Hidden, names: &[&str], seed: u64) -> Figures {
         noise,
         resolve_floor,
         effects,
+        tau2_error,
     }
+}
+
+/// `g` (n x n) with its first two columns and rows swapped.
+fn swap_first_two(g: &[f64], n: usize) -> Vec<f64> {
+    let p = |i: usize| match i {
+        0 => 1,
+        1 => 0,
+        i => i,
+    };
+    (0..n * n).map(|k| g[p(k / n) * n + p(k % n)]).collect()
 }
 
 /// Per run: RMS of the noiseless truth of `h` less its own quasi-steady fit (what no
@@ -257,13 +290,23 @@ fn steps(h: &Hidden, name: &str) -> Vec<(Hidden, bool)> {
     match name {
         "separation_lag" => {
             let (t1, t2) = h.lag.unwrap();
-            // nuisance: x0's place and width, which every lag model estimates with tau1, tau2
-            vec![
+            // tau1 (toleranced: the draw's validity), tau2 (its resolution is judged apart, see
+            // `Figures::tau2_error`), then nuisance: x0's place and width, and the
+            // attached-minus-separated difference on a diagnosis's table spacing, which every
+            // lag model estimates with tau1 and tau2 (the quasi-steady tables, damping
+            // included, are projected out in `qs_residual`)
+            let mut v = vec![
                 (with(&|c| c.lag = Some((1.15 * t1, t2))), true),
-                (with(&|c| c.lag = Some((t1, 1.25 * t2))), true),
+                (with(&|c| c.lag = Some((t1, 1.25 * t2))), false),
                 (with(&|c| c.shoulder_moved = Some((0.3, 1.0))), false),
                 (with(&|c| c.shoulder_moved = Some((0.0, 1.05))), false),
-            ]
+            ];
+            let mut centre = 5.0;
+            while centre <= 32.5 {
+                v.push((with(&|c| c.increment_bump = Some((centre, 0.1))), false));
+                centre += BUMP_HALF_DEG;
+            }
+            v
         }
         "time_delay" => {
             let d = h.delay_s.unwrap();
