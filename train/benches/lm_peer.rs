@@ -12,10 +12,10 @@
 //! 50 000 samples, sigma = 0.02, a 3-16-1 network (81 weights), conventional (single-beta)
 //! Bayesian regularization, library defaults otherwise.
 
-use std::io::Write;
 use std::path::PathBuf;
 use std::time::Instant;
 
+use hialpha_train::emit::write_atomic;
 use hialpha_train::nn::synthetic::{bench_function, bench_set};
 use hialpha_train::nn::{train_mlp_observed, LmConfig, MlpWeights, Regularization};
 
@@ -31,14 +31,6 @@ fn cpu_time_s() -> Option<f64> {
     let f: Vec<&str> = rest.split_whitespace().collect();
     let ticks: f64 = f.get(11)?.parse::<f64>().ok()? + f.get(12)?.parse::<f64>().ok()?;
     Some(ticks / 100.0)
-}
-
-fn write_atomic(path: &std::path::Path, text: &str) -> std::io::Result<()> {
-    let dir = path.parent().unwrap_or_else(|| std::path::Path::new("."));
-    let mut tmp = tempfile::NamedTempFile::new_in(dir)?;
-    tmp.write_all(text.as_bytes())?;
-    tmp.persist(path).map_err(|e| e.error)?;
-    Ok(())
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -87,7 +79,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 x[0], x[1], x[2], data.targets[s]
             ));
         }
-        write_atomic(&dir.join("data.csv"), &csv)?;
+        write_atomic(&dir.join("data.csv"), csv.as_bytes())?;
         // Network description for the peer: scalings and initial theta (layout of mlp.rs).
         let meta = serde_json::json!({
             "n_inputs": 3,
@@ -101,7 +93,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             "output_gain": init.output_scaling.gain,
             "theta0": init.to_theta(),
         });
-        write_atomic(&dir.join("network.json"), &meta.to_string())?;
+        write_atomic(&dir.join("network.json"), meta.to_string().as_bytes())?;
     }
     let cfg = LmConfig {
         hidden,
@@ -155,7 +147,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     });
     println!("{result}");
     if let Some(dir) = &out {
-        write_atomic(&dir.join("rust.json"), &result.to_string())?;
+        write_atomic(&dir.join("rust.json"), result.to_string().as_bytes())?;
     }
     Ok(())
 }

@@ -18,6 +18,10 @@ fn csv_like() -> impl Strategy<Value = Vec<u8>> {
         Just(b"\n".to_vec()),
         Just(b"\r\n".to_vec()),
         Just(b"#".to_vec()),
+        // spreadsheet-export forms: quotes, doubled quotes, a byte order mark
+        Just(b"\"".to_vec()),
+        Just(b"\"\"".to_vec()),
+        Just("\u{feff}".as_bytes().to_vec()),
         Just(b"nan".to_vec()),
         Just(b"-1e308".to_vec()),
         Just(b"1e999".to_vec()),

@@ -463,3 +463,161 @@ fn invalid_campaign_is_not_written() {
 fn bits(v: &[f64]) -> Vec<u64> {
     v.iter().map(|x| x.to_bits()).collect()
 }
+
+/// Reads `osc` as the oscillation run of the test campaign.
+fn read_osc(osc: &str) -> hialpha_train::campaign::Run {
+    let f = with_osc(osc);
+    let d = make(TOML_OK, &files_ref(&f));
+    let mut c = read_campaign(d.path()).unwrap_or_else(|e| panic!("{e}"));
+    c.runs.remove(1)
+}
+
+/// The same run as OSC_OK, as plain text: what every spreadsheet form below must read as.
+fn assert_same_as_plain(r: &hialpha_train::campaign::Run) {
+    let p = read_osc(OSC_OK);
+    assert_eq!(
+        bits(r.data.t_s.as_ref().unwrap()),
+        bits(p.data.t_s.as_ref().unwrap())
+    );
+    assert_eq!(bits(&r.data.alpha_deg), bits(&p.data.alpha_deg));
+    assert_eq!(bits(&r.data.q_deg_s), bits(&p.data.q_deg_s));
+    for k in ["cm", "cl"] {
+        assert_eq!(bits(&r.data.coefficients[k]), bits(&p.data.coefficients[k]));
+    }
+    assert_eq!(r.data.controls_deg, p.data.controls_deg);
+    assert_eq!(bits(&r.data.extra["probe"]), bits(&p.data.extra["probe"]));
+}
+
+#[test]
+fn a_byte_order_mark_is_skipped() {
+    assert_same_as_plain(&read_osc(&format!("\u{feff}{OSC_OK}")));
+    // before a comment line too
+    assert_same_as_plain(&read_osc(&format!("\u{feff}# exported\n{OSC_OK}")));
+}
+
+#[test]
+fn a_spreadsheet_export_reads_as_the_plain_file() {
+    // CRLF line ends, a byte order mark, every field quoted
+    let quoted: String = OSC_OK
+        .lines()
+        .map(|l| {
+            let f: Vec<String> = l.split(',').map(|x| format!("\"{x}\"")).collect();
+            f.join(",") + "\r\n"
+        })
+        .collect();
+    assert_same_as_plain(&read_osc(&format!("\u{feff}{quoted}")));
+}
+
+#[test]
+fn quoted_header_and_quoted_numbers_are_read() {
+    let osc = "\"t_s\",alpha_deg,\"cm\",cl,canard_deg,\"probe\"\n\
+               0.0,\"10\",0.1,1.0,2,7\n0.1,12,\"0.2\",1.1,2,7.5\n\
+               0.2,13,0.25,\" 1.15 \",2,8\n0.4,14,0.3,1.2,\"2\",\"x\"\n";
+    assert_same_as_plain(&read_osc(osc));
+}
+
+#[test]
+fn a_quoted_text_field_may_hold_commas_and_quotes() {
+    let st = "alpha_deg,cm,cl,note\n0,0.01,0.1,\"tufts, upper surface\"\n\
+              5,0.02,0.5,\"the \"\"clean\"\" case\"\n10,0.0,0.9,c\n";
+    let f = vec![("data/st.csv", st), ("data/osc.csv", OSC_OK)];
+    let d = make(TOML_OK, &f);
+    let c = read_campaign(d.path()).unwrap_or_else(|e| panic!("{e}"));
+    let note = &c.runs[0].data.extra_text["note"];
+    assert_eq!(note, &["tufts, upper surface", "the \"clean\" case", "c"]);
+    assert_eq!(c.runs[0].data.alpha_deg, [0.0, 5.0, 10.0]);
+    // and the writer quotes them, so that they read back as they were
+    let out = tempfile::tempdir().unwrap();
+    let target = out.path().join("copy");
+    write_campaign(&c, &target).unwrap();
+    let c2 = read_campaign(&target).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(&c2.runs[0].data.extra_text["note"], note);
+}
+
+#[test]
+fn a_ragged_row_reports_its_line_when_fields_are_quoted() {
+    // The comma inside quotes separates nothing: line 2 has 5 fields; line 4 (after an empty
+    // line) has 4.
+    let osc = "t_s,alpha_deg,cm,cl,note\n0,1,0,0,\"a, b\"\n\n0.5,2,0,0\n";
+    let f = with_osc(osc);
+    reject(
+        TOML_OK,
+        &files_ref(&f),
+        &["osc.csv:4", "4 fields", "header has 5"],
+    );
+    // CRLF and a byte order mark do not move the line either
+    let osc = format!("\u{feff}# c\r\n{}", osc.replace('\n', "\r\n"));
+    let f = with_osc(&osc);
+    reject(
+        TOML_OK,
+        &files_ref(&f),
+        &["osc.csv:5", "4 fields", "header has 5"],
+    );
+}
+
+#[test]
+fn malformed_quoting_is_rejected_with_its_column() {
+    let f = with_osc("t_s,alpha_deg,cm,cl\n0,1,0,0\n0.1,1,\"0\"5,0\n");
+    reject(
+        TOML_OK,
+        &files_ref(&f),
+        &[
+            "osc.csv:3",
+            "`cm`",
+            "field 3",
+            "text after the closing quote",
+        ],
+    );
+    let f = with_osc("t_s,alpha_deg,cm,cl\n0,1,0,0\n0.1,1,0,\"0\n0.2,1,0,0\n");
+    reject(
+        TOML_OK,
+        &files_ref(&f),
+        &["osc.csv:3", "`cl`", "quoted field is not closed"],
+    );
+    let f = with_osc("t_s,\"alpha_deg,cm,cl\n0,1,0,0\n");
+    reject(
+        TOML_OK,
+        &files_ref(&f),
+        &["osc.csv:1", "header field 2", "not closed"],
+    );
+}
+
+#[test]
+fn a_quoted_line_break_stays_in_its_field_and_later_lines_keep_their_numbers() {
+    let st = "alpha_deg,cm,cl,note\n0,0.01,0.1,\"two\nlines\"\n5,0.02,0.5,b\n10,0.0,0.9,c\n";
+    let f = vec![("data/st.csv", st), ("data/osc.csv", OSC_OK)];
+    let d = make(TOML_OK, &f);
+    let c = read_campaign(d.path()).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(c.runs[0].data.extra_text["note"], ["two\nlines", "b", "c"]);
+    assert_eq!(c.runs[0].data.alpha_deg, [0.0, 5.0, 10.0]);
+    // the row after the two-line field starts on line 4, the bad one on line 5
+    let osc = "t_s,alpha_deg,cm,cl,note\n0,1,0,0,\"a\nb\"\n0.5,2,0,0,c\n0.7,x,0,0,d\n";
+    let f = with_osc(osc);
+    reject(
+        TOML_OK,
+        &files_ref(&f),
+        &["osc.csv:5", "`alpha_deg`", "field 2", "not a number"],
+    );
+}
+
+#[test]
+fn a_ragged_row_is_a_typed_error() {
+    let f = with_osc("# c\nt_s,alpha_deg,cm,cl\n0,1,0,0\n0.5,2,0,0,9\n");
+    let e = reject(
+        TOML_OK,
+        &files_ref(&f),
+        &["osc.csv:4", "5 fields", "header has 4"],
+    );
+    match e {
+        CampaignError::FieldCount {
+            file,
+            line,
+            found,
+            expected,
+        } => {
+            assert!(file.ends_with("data/osc.csv"));
+            assert_eq!((line, found, expected), (4, 5, 4));
+        }
+        other => panic!("not a field-count error: {other:?}"),
+    }
+}

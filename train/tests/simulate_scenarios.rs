@@ -300,7 +300,7 @@ fn every_scenario_flies_without_nan_and_writes_its_files() {
     let svgs = output::flight_figures("t", f).unwrap();
     for (n, svg) in &svgs {
         assert!(svg.starts_with("<svg") && svg.contains("polyline"), "{n}");
-        output::write_atomic(&dir.path().join(n), svg.as_bytes()).unwrap();
+        hialpha_train::emit::write_atomic(&dir.path().join(n), svg.as_bytes()).unwrap();
     }
     assert!(dir.path().join("alpha_nz.svg").exists());
 }

@@ -1,6 +1,8 @@
 //! One run's CSV file (campaign/1): comma-separated, one header row, `#` comment lines allowed
-//! before the header. Empty lines (only whitespace) are skipped anywhere; every other line must
+//! before the header. Empty lines (only whitespace) are skipped anywhere; every other row must
 //! have exactly as many fields as the header. Fields are trimmed of surrounding whitespace.
+//! What a spreadsheet export adds is accepted: RFC 4180 quoting (a quoted field may hold
+//! commas, doubled quotes and line breaks), a UTF-8 byte order mark, CRLF line ends.
 //!
 //! Columns the format names (`t_s`, `alpha_deg`, `q_deg_s`, `airspeed_m_s`, `beta_deg`,
 //! `<name>_deg` controls and the campaign's coefficients) must hold finite numbers in every row.
@@ -76,24 +78,41 @@ pub(crate) fn parse_run_csv(
         line,
         message,
     };
-    let mut lines = text
-        .lines()
-        .enumerate()
-        .map(|(i, l)| (i + 1, l.strip_suffix('\r').unwrap_or(l)));
-    // Header: the first line that is neither a comment nor empty.
-    let (header_line, header) = loop {
-        match lines.next() {
-            None => {
-                return Err(line_err(
-                    1,
-                    "no header row (the file is empty or only comments)".into(),
-                ))
-            }
-            Some((_, l)) if l.trim().is_empty() || l.trim_start().starts_with('#') => continue,
-            Some(h) => break h,
+    // Spreadsheet exports may start with a UTF-8 byte order mark.
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+    // Header: the first line that is neither a comment nor empty. The lines before it are
+    // skipped here rather than by the CSV parser, because `#` starts a comment only there.
+    let mut offset = 0;
+    let mut header_line = 1;
+    loop {
+        if offset >= text.len() {
+            return Err(line_err(
+                1,
+                "no header row (the file is empty or only comments)".into(),
+            ));
         }
+        let end = text[offset..]
+            .find('\n')
+            .map_or(text.len(), |i| offset + i + 1);
+        let l = text[offset..end].trim();
+        if !(l.is_empty() || l.starts_with('#')) {
+            break;
+        }
+        offset = end;
+        header_line += 1;
+    }
+    let mut rows = Rows::new(file, &text[offset..], header_line);
+    let header = match rows.next_row()? {
+        Some((_, raw)) => raw,
+        None => return Err(line_err(header_line, "no header row".into())),
     };
-    let names: Vec<String> = header.split(',').map(|s| s.trim().to_string()).collect();
+    if let Some((j, m)) = rows.quoting_error(header) {
+        return Err(line_err(
+            header_line,
+            format!("header field {}: {m}", j + 1),
+        ));
+    }
+    let names: Vec<String> = rows.record.iter().map(|f| f.trim().to_string()).collect();
     let mut roles = Vec::with_capacity(names.len());
     for (i, n) in names.iter().enumerate() {
         if n.is_empty() {
@@ -183,22 +202,31 @@ pub(crate) fn parse_run_csv(
     let mut cols: Vec<Vec<f64>> = vec![Vec::new(); names.len()];
     let mut text_cols: Vec<Vec<String>> = vec![Vec::new(); names.len()];
     let mut line_nos: Vec<usize> = Vec::new();
-    for (line_no, l) in lines {
-        if l.trim().is_empty() {
+    while let Some((line_no, raw)) = rows.next_row()? {
+        if rows.record.len() == 1 && raw.trim().is_empty() {
             continue;
         }
-        let fields: Vec<&str> = l.split(',').map(str::trim).collect();
-        if fields.len() != names.len() {
-            return Err(line_err(
-                line_no,
-                format!(
-                    "row has {} fields, the header has {}",
-                    fields.len(),
-                    names.len()
-                ),
-            ));
+        if let Some((j, m)) = rows.quoting_error(raw) {
+            return Err(match names.get(j) {
+                Some(name) => CampaignError::Field {
+                    file: file.to_path_buf(),
+                    line: line_no,
+                    column: name.clone(),
+                    column_index: j + 1,
+                    message: m.into(),
+                },
+                None => line_err(line_no, format!("field {}: {m}", j + 1)),
+            });
         }
-        for (j, f) in fields.iter().enumerate() {
+        if rows.record.len() != names.len() {
+            return Err(CampaignError::FieldCount {
+                file: file.to_path_buf(),
+                line: line_no,
+                found: rows.record.len(),
+                expected: names.len(),
+            });
+        }
+        for (j, f) in rows.record.iter().map(str::trim).enumerate() {
             let strict = !matches!(roles[j], Role::Extra(_));
             if strict {
                 let v = parse_number(f)
@@ -213,7 +241,7 @@ pub(crate) fn parse_run_csv(
                 cols[j].push(v);
             } else {
                 cols[j].push(f.parse::<f64>().unwrap_or(f64::NAN));
-                text_cols[j].push((*f).to_string());
+                text_cols[j].push(f.to_string());
             }
         }
         line_nos.push(line_no);
@@ -316,6 +344,114 @@ pub(crate) fn parse_run_csv(
     Ok(d)
 }
 
+/// The records of a run file from its header line on, through the `csv` crate: RFC 4180
+/// quoting, LF or CRLF line ends. The parser is flexible and does not trim: the caller checks
+/// field counts, so that a ragged row is reported with its line, and trims with `str::trim`
+/// (Unicode whitespace, where the crate's trim is ASCII only).
+struct Rows<'a> {
+    file: &'a Path,
+    body: &'a str,
+    /// Line of the file where `body` starts.
+    first_line: usize,
+    /// Whether `body` holds a quote at all: most files do not, and skip the quoting check.
+    quoted: bool,
+    reader: ::csv::Reader<&'a [u8]>,
+    record: ::csv::StringRecord,
+}
+
+impl<'a> Rows<'a> {
+    fn new(file: &'a Path, body: &'a str, first_line: usize) -> Self {
+        let reader = ::csv::ReaderBuilder::new()
+            .has_headers(false)
+            .flexible(true)
+            // '\n' alone ends a record, so that line numbers count '\n' as the file's lines;
+            // the '\r' of a CRLF is whitespace that trimming removes.
+            .terminator(::csv::Terminator::Any(b'\n'))
+            .from_reader(body.as_bytes());
+        Rows {
+            file,
+            body,
+            first_line,
+            quoted: body.contains('"'),
+            reader,
+            record: ::csv::StringRecord::new(),
+        }
+    }
+
+    /// The next record (into `self.record`): its line in the file and its raw text.
+    fn next_row(&mut self) -> Result<Option<(usize, &'a str)>, CampaignError> {
+        let start = self.reader.position().clone();
+        let more = self
+            .reader
+            .read_record(&mut self.record)
+            .map_err(|e| CampaignError::Line {
+                file: self.file.to_path_buf(),
+                line: self.first_line + start.line() as usize - 1,
+                message: format!("cannot parse the CSV: {e}"),
+            })?;
+        if !more {
+            return Ok(None);
+        }
+        // The parser skips empty lines before a record without counting them in the
+        // record's position: count them here.
+        let mut at = start.byte() as usize;
+        let mut line = start.line() as usize;
+        while self.body.as_bytes().get(at) == Some(&b'\n') {
+            at += 1;
+            line += 1;
+        }
+        // Both ends follow a '\n' or are the ends of the text, so they are char boundaries.
+        let end = (self.reader.position().byte() as usize).clamp(at, self.body.len());
+        let raw = self.body.get(at..end).unwrap_or_default();
+        Ok(Some((self.first_line + line - 1, raw)))
+    }
+
+    /// Malformed quoting in the raw record, which the parser would otherwise read silently:
+    /// text after a closing quote (`"1"2` would read as 12) or a quote never closed (it would
+    /// take in the rest of the file). Returns the 0-based field and the problem.
+    fn quoting_error(&self, raw: &str) -> Option<(usize, &'static str)> {
+        if !self.quoted {
+            return None;
+        }
+        let raw = raw.as_bytes();
+        let mut field = 0;
+        let mut i = 0;
+        loop {
+            if raw.get(i) == Some(&b'"') {
+                i += 1;
+                loop {
+                    let Some(q) = raw[i..].iter().position(|&b| b == b'"') else {
+                        return Some((field, "the quoted field is not closed"));
+                    };
+                    i += q + 1;
+                    if raw.get(i) != Some(&b'"') {
+                        break;
+                    }
+                    i += 1;
+                }
+                while raw
+                    .get(i)
+                    .is_some_and(|&b| b != b'\n' && b.is_ascii_whitespace())
+                {
+                    i += 1;
+                }
+                match raw.get(i) {
+                    None | Some(b'\n') => return None,
+                    Some(b',') => {}
+                    Some(_) => return Some((field, "text after the closing quote")),
+                }
+            } else {
+                match raw[i..].iter().position(|&b| b == b',' || b == b'\n') {
+                    Some(p) if raw[i + p] == b',' => i += p,
+                    _ => return None,
+                }
+            }
+            i += 1;
+            field += 1;
+        }
+    }
+}
+
 /// A finite decimal or exponent-notation number; empty fields, `nan` and `inf` are rejected.
 fn parse_number(f: &str) -> Result<f64, String> {
     if f.is_empty() {
@@ -394,4 +530,46 @@ pub fn derivative(t: &[f64], y: &[f64]) -> Vec<f64> {
             (y[i + 1] - y[i]) * h0 / (h1 * (h0 + h1)) + (y[i] - y[i - 1]) * h1 / (h0 * (h0 + h1));
     }
     d
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Rows;
+    use std::path::Path;
+
+    /// (line, fields) of every record of `body`, which starts on line `first`.
+    fn records(body: &str, first: usize) -> Vec<(usize, Vec<String>)> {
+        let mut rows = Rows::new(Path::new("r.csv"), body, first);
+        let mut v = Vec::new();
+        while let Some((line, _)) = rows.next_row().unwrap() {
+            v.push((line, rows.record.iter().map(str::to_string).collect()));
+        }
+        v
+    }
+
+    #[test]
+    fn records_carry_the_line_they_start_on() {
+        let body = "a,b\n\n\n1,\"x\ny\"\n2,z\n";
+        let r = records(body, 3);
+        let lines: Vec<usize> = r.iter().map(|(l, _)| *l).collect();
+        assert_eq!(lines, [3, 6, 8]);
+        assert_eq!(r[1].1, ["1", "x\ny"]);
+        // CRLF: the '\r' stays in the last field, for the caller's trim
+        let r = records("a,b\r\n\r\n1,2\r\n", 1);
+        assert_eq!(r.iter().map(|(l, _)| *l).collect::<Vec<_>>(), [1, 2, 3]);
+        assert_eq!(r[2].1, ["1", "2\r"]);
+    }
+
+    #[test]
+    fn malformed_quoting_is_found_in_its_field() {
+        let check = |raw: &str| Rows::new(Path::new("r.csv"), raw, 1).quoting_error(raw);
+        assert_eq!(check("\"a,b\",\"c\"\"d\"\n"), None);
+        assert_eq!(check("1,\"2\" \r\n"), None);
+        assert_eq!(check("\"a\nb\",c"), None);
+        assert_eq!(check("1,\"2\"3\n").map(|e| e.0), Some(1));
+        assert_eq!(
+            check("1,2,\"3\n4,5,6\n"),
+            Some((2, "the quoted field is not closed"))
+        );
+    }
 }

@@ -50,7 +50,19 @@ pub enum CampaignError {
         /// What is wrong.
         message: String,
     },
-    /// A CSV problem of a whole line (wrong field count, missing header, missing column).
+    /// A CSV row with another number of fields than the header.
+    #[error("{}:{line}: row has {found} fields, the header has {expected}", file.display())]
+    FieldCount {
+        /// The CSV file.
+        file: PathBuf,
+        /// 1-based line number where the row starts.
+        line: usize,
+        /// Fields in the row.
+        found: usize,
+        /// Fields in the header.
+        expected: usize,
+    },
+    /// A CSV problem of a whole line (missing header, missing column, malformed header).
     #[error("{}:{line}: {message}", file.display())]
     Line {
         /// The CSV file.
@@ -78,6 +90,7 @@ impl CampaignError {
             | CampaignError::TomlSyntax { file, .. }
             | CampaignError::Key { file, .. }
             | CampaignError::Field { file, .. }
+            | CampaignError::FieldCount { file, .. }
             | CampaignError::Line { file, .. }
             | CampaignError::Write { file, .. } => file,
         }

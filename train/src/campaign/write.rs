@@ -84,7 +84,11 @@ fn write_impl(
         manifest_text(campaign, aircraft).as_bytes(),
     )?;
     for run in &campaign.runs {
-        put(&run.file, csv_text(campaign, run).as_bytes())?;
+        let text = csv_text(campaign, run).map_err(|e| CampaignError::Write {
+            file: dir.join(&run.file),
+            message: format!("cannot format the CSV: {e}"),
+        })?;
+        put(&run.file, &text)?;
     }
     for (name, bytes) in extra_files {
         put(Path::new(name), bytes)?;
@@ -198,7 +202,8 @@ fn validate(c: &Campaign, dir: &Path) -> Result<(), CampaignError> {
             lens.push(("column", v.len()));
         }
         for (name, v) in &d.extra_text {
-            if !valid_column_name(name) || v.iter().any(|s| s.contains([',', '\n', '\r'])) {
+            // Commas and quotes are quoted; a line break would make a row span lines.
+            if !valid_column_name(name) || v.iter().any(|s| s.contains(['\n', '\r'])) {
                 return Err(bad(format!(
                     "run {:?}: text column {name:?} cannot be written",
                     r.id
@@ -301,7 +306,7 @@ fn manifest_text(c: &Campaign, aircraft: Option<&str>) -> String {
 
 /// One run's CSV. `q_deg_s` is written only when it was measured; `airspeed_m_s` only when
 /// the run has no constant nominal airspeed that reproduces it.
-pub(crate) fn csv_text(c: &Campaign, r: &Run) -> String {
+pub(crate) fn csv_text(c: &Campaign, r: &Run) -> Result<Vec<u8>, ::csv::Error> {
     let d = &r.data;
     let mut cols: Vec<(&str, &[f64])> = Vec::new();
     if let Some(t) = &d.t_s {
@@ -334,26 +339,30 @@ pub(crate) fn csv_text(c: &Campaign, r: &Run) -> String {
     for (k, v) in &d.extra {
         cols.push((k, v));
     }
-    let mut s = String::with_capacity(d.len() * 12 * (cols.len() + d.extra_text.len()));
-    let header: Vec<&str> = cols
+    // The csv crate's writer quotes a text field that holds a comma or a quote; numbers and
+    // column names never need it, so their bytes are exactly the Display form.
+    let mut w = ::csv::WriterBuilder::new()
+        .terminator(::csv::Terminator::Any(b'\n'))
+        .quote_style(::csv::QuoteStyle::Necessary)
+        .from_writer(Vec::with_capacity(
+            d.len() * 12 * (cols.len() + d.extra_text.len()),
+        ));
+    let header = cols
         .iter()
         .map(|(k, _)| *k)
-        .chain(d.extra_text.keys().map(String::as_str))
-        .collect();
-    s.push_str(&header.join(","));
-    s.push('\n');
+        .chain(d.extra_text.keys().map(String::as_str));
+    w.write_record(header)?;
+    let mut num = String::new();
     for i in 0..d.len() {
-        for (j, (_, v)) in cols.iter().enumerate() {
-            if j > 0 {
-                s.push(',');
-            }
-            let _ = write!(s, "{}", v[i]);
+        for (_, v) in &cols {
+            num.clear();
+            let _ = write!(num, "{}", v[i]);
+            w.write_field(&num)?;
         }
         for v in d.extra_text.values() {
-            s.push(',');
-            s.push_str(&v[i]);
+            w.write_field(&v[i])?;
         }
-        s.push('\n');
+        w.write_record(None::<&[u8]>)?;
     }
-    s
+    w.into_inner().map_err(|e| e.into_error().into())
 }

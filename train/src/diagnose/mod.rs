@@ -26,6 +26,7 @@ pub mod testbed;
 
 pub use engine::{diagnose, Diagnosis, Options};
 
+use crate::emit::write_atomic;
 use std::path::{Path, PathBuf};
 
 /// Arguments of `hialpha diagnose`.
@@ -42,22 +43,6 @@ pub struct Args {
     /// Skip the black-box ceiling (report.json's `ceiling` then says it was not measured).
     #[arg(long)]
     pub no_ceiling: bool,
-}
-
-/// Writes `bytes` to `path` via a temporary file in the same folder and a rename.
-pub fn write_atomic(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
-    use std::io::Write;
-    let dir = path
-        .parent()
-        .filter(|p| !p.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
-    let mut tmp = tempfile::NamedTempFile::new_in(dir)
-        .map_err(|e| anyhow::anyhow!("{}: {e}", dir.display()))?;
-    tmp.write_all(bytes)
-        .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
-    tmp.persist(path)
-        .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
-    Ok(())
 }
 
 /// Writes report.json, report.md, report.html, model.json and model.rs into `dir`.

@@ -48,20 +48,20 @@ pub fn run(args: Args) -> Result<()> {
         };
         std::fs::create_dir_all(&dir)
             .with_context(|| format!("cannot create {}", dir.display()))?;
-        output::write_atomic(&dir.join("trajectory.csv"), output::csv(f).as_bytes())?;
+        crate::emit::write_atomic(&dir.join("trajectory.csv"), output::csv(f).as_bytes())?;
         let title = if single {
             format!("{} ({})", sc.title, f.aero.name())
         } else {
             format!("{} [{}]", sc.title, f.name)
         };
         for (name, svg) in output::flight_figures(&title, f)? {
-            output::write_atomic(&dir.join(name), svg.as_bytes())?;
+            crate::emit::write_atomic(&dir.join(name), svg.as_bytes())?;
         }
         summary(f);
     }
     if !single {
         for (name, svg) in output::comparison_figures(&sc.title, &flights)? {
-            output::write_atomic(&args.out.join(name), svg.as_bytes())?;
+            crate::emit::write_atomic(&args.out.join(name), svg.as_bytes())?;
         }
     }
     Ok(())

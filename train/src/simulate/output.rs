@@ -2,26 +2,11 @@
 //! file through a temporary file in the same directory and a rename.
 
 use super::fly::{Flight, Row};
-use anyhow::{Context, Result};
+use anyhow::Result;
 use plotters::prelude::*;
-use std::io::Write;
-use std::path::Path;
 
 /// The CSV header: the trajectory columns of then controls and engine.
 pub const CSV_HEADER: &str = "t_s,airspeed_m_s,alpha_deg,beta_deg,p_deg_s,q_deg_s,r_deg_s,phi_deg,theta_deg,psi_deg,north_m,east_m,altitude_m,nz,elevator_deg,aileron_deg,rudder_deg,throttle,thrust_n,spool,fuel_flow_kg_s,mach,mass_kg,wing_separation,flags";
-
-/// Write `bytes` to `path` atomically (temp file in the same directory, then rename).
-pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
-    let dir = path.parent().unwrap_or_else(|| Path::new("."));
-    let mut tmp = tempfile::NamedTempFile::new_in(dir)
-        .with_context(|| format!("cannot create a temporary file in {}", dir.display()))?;
-    tmp.write_all(bytes)
-        .with_context(|| format!("cannot write {}", path.display()))?;
-    tmp.persist(path)
-        .map_err(|e| e.error)
-        .with_context(|| format!("cannot rename into {}", path.display()))?;
-    Ok(())
-}
 
 /// The CSV text of a flight.
 pub fn csv(f: &Flight) -> String {
