@@ -18,7 +18,6 @@ macro_rules! cases {
 // a lag's tau2 is asked within 25 % only where the truth's own form resolves that (see `lab4`).
 cases! {
     clean_seed_41: [], 41;
-    #[ignore = "measured failure: names separation_lag (tau1 76, tau2 16 c/V, gain 0.59 on 3 held-out runs) on clean data; the static_hysteresis it named before is now ruled out by the static polars"]
     clean_seed_42: [], 42;
     separation_lag_seed_43: ["separation_lag"], 43;
     time_delay_seed_44: ["time_delay"], 44;

@@ -941,6 +941,7 @@ fn core_artifact_with(d: &Diagnosis, omit_stall: Option<String>) -> anyhow::Resu
             grid: fin.structure.grid.clone(),
             c_static: fin.structure.c_static.clone(),
             effects: kept,
+            static_correction: false,
         };
         let data = Data {
             series: &d.series,

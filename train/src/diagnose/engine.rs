@@ -21,7 +21,7 @@ pub const LARGE_STEP_GAIN: f64 = 0.25;
 /// Held-out RMSE within this factor of the noise floor: nothing left to explain.
 pub const NOISE_FLOOR_FACTOR: f64 = 1.15;
 /// The significance rule, in words, for the report.
-pub const SIGNIFICANCE_RULE: &str = "an extension is added when (1) the held-out RMSE is at least 1.15 x the noise floor (estimated from second differences of the measured coefficient in the held-out runs, weighted as the held-out MSE), (2) it cuts the held-out RMSE by at least 12 % against the current model, and the first finding also by at least 10 % against the quasi-steady model with its damping refitted by least squares (so that a better damping fit alone never counts as a finding), and (3) the cut is consistent over runs: among held-out runs whose MSE changes by more than 4 %, at least three in four improve (two in three when the cut is 25 % or more); once every finding is in and refitted, a control or condition effect is kept only while removing it (the other findings refitted without it) raises the held-out RMSE by at least 12 %";
+pub const SIGNIFICANCE_RULE: &str = "an extension is added when (1) the held-out RMSE is at least 1.15 x the noise floor (estimated from second differences of the measured coefficient in the held-out runs, weighted as the held-out MSE), (2) it cuts the held-out RMSE by at least 12 % against the current model, and the first finding also by at least 10 % against the quasi-steady model refitted by least squares on the training runs (its damping, and its damping with a correction of its static table, whichever scores better held out; so that a better quasi-steady fit alone never counts as a finding), and (3) the cut is consistent over runs: among held-out runs whose MSE changes by more than 4 %, at least three in four improve (two in three when the cut is 25 % or more); once every finding is in and refitted, a control or condition effect is kept only while removing it (the other findings refitted without it) raises the held-out RMSE by at least 12 %";
 
 /// Options of a diagnosis.
 #[derive(Debug, Clone)]
@@ -109,6 +109,9 @@ pub struct Diagnosis {
     pub baseline_scored: Scored,
     /// The quasi-steady model with damping refitted by least squares, scored.
     pub qs_refit: Scored,
+    /// The quasi-steady model with static table and damping refitted by least squares on the
+    /// training runs, scored (the first finding's reference; never a reported model).
+    pub qs_ls: Scored,
     /// Findings, in order.
     pub findings: Vec<Finding>,
     /// The final model, scored.
@@ -185,8 +188,9 @@ fn significance(
 /// held-out RMSE by this fraction more.
 pub const MIN_INTERACTION_GAIN: f64 = 0.05;
 
-/// The first finding must also beat the quasi-steady model with its damping refitted by least
-/// squares by this fraction (a better damping fit alone is not an effect).
+/// The first finding must also beat the quasi-steady model refitted by least squares (its
+/// damping, or damping and a static-table correction) by this fraction (a better quasi-steady
+/// fit alone is not an effect).
 pub const MIN_GAIN_OVER_REFIT: f64 = 0.10;
 
 fn beats_refit(cand: &Scored, refit: &Scored) -> bool {
@@ -197,13 +201,15 @@ fn beats_refit(cand: &Scored, refit: &Scored) -> bool {
 /// is still this many times the noise floor away.
 pub const JOINT_MIN_NOISE_RATIO: f64 = 3.0;
 
-/// Single candidates paired in the joint first step (the best ones by held-out RMSE).
+/// Single candidates that may lead a pair in the joint first step (the best ones by held-out
+/// RMSE); the second member is any candidate.
 const JOINT_TOP: usize = 5;
 
 /// The joint first step. No single effect is significant, yet the residual is far above the
 /// noise: two effects whose phases a least-squares damping table each absorbs when alone (a
-/// separation lag with a balance filter, say) can together explain it. The best single
-/// candidates are paired, the second fitted as a round fits it with the first in place. The
+/// separation lag with a balance filter, say) can together explain it. Each of the best
+/// single candidates is paired with every other, the second fitted as a round fits it with the
+/// first in place. The
 /// best pair is kept when it is significant against the baseline, beats the refitted
 /// quasi-steady model by twice the first finding's margin and its first member alone by a
 /// step's gain; each member must then still earn its place in the backward check
@@ -225,7 +231,9 @@ fn first_pair(
             continue;
         }
         let first_effect = one.structure.effects.last()?;
-        for (j, (other, ..)) in top.iter().enumerate() {
+        // The second member is any candidate: alone it may look useless (a balance filter
+        // beside an unmodelled lag runs to its bound), which is why the pair is tried at all.
+        for (j, (other, ..)) in scored.iter().enumerate() {
             let second = other.structure.effects.last()?;
             if i == j
                 || first_effect.name() == second.name()
@@ -504,6 +512,7 @@ pub fn diagnose(c: &Campaign, opts: &Options) -> anyhow::Result<Diagnosis> {
         grid: grid.clone(),
         c_static: base.c_static.clone(),
         effects: Vec::new(),
+        static_correction: false,
     };
     let data = Data {
         series: &series,
@@ -523,6 +532,17 @@ pub fn diagnose(c: &Campaign, opts: &Options) -> anyhow::Result<Diagnosis> {
             c.name
         )
     })?;
+    // The quasi-steady model fitted by least squares (static table and damping) on the
+    // training runs: what the first finding must beat. The static table of the baseline comes
+    // from the static runs alone, so an effect whose only gain is to correct it for the dynamic
+    // runs (a lag slow enough that x stays near its mean, say) is not an effect.
+    let qs_ls = data
+        .score(&Structure {
+            static_correction: true,
+            ..base_st.clone()
+        })
+        .filter(|s| s.rmse_validation <= qs_refit.rmse_validation)
+        .unwrap_or_else(|| qs_refit.clone());
     // The noise floor is the same weighted mean over held-out runs as the held-out MSE it is
     // compared with: a record the screening found noisy weighs less in both.
     let (noise_num, noise_den) = val
@@ -646,7 +666,7 @@ pub fn diagnose(c: &Campaign, opts: &Options) -> anyhow::Result<Diagnosis> {
                 let mut sc = data.score(&s)?;
                 sc.se = se;
                 let (g, imp, wor, ok) = significance(&data, &ref_mse, &sc, ref_rmse);
-                let ok = ok && (!first || beats_refit(&sc, &qs_refit));
+                let ok = ok && (!first || beats_refit(&sc, &qs_ls));
                 let eff = s.effects.last().expect("candidate effect");
                 // A second-order stall must beat the first-order lag clearly to be preferred
                 // (it contains the lag as a special case); checked below.
@@ -720,7 +740,7 @@ pub fn diagnose(c: &Campaign, opts: &Options) -> anyhow::Result<Diagnosis> {
             if !first || !far_from_noise {
                 break;
             }
-            let Some((one, two, row)) = first_pair(&data, &scored, &ref_mse, ref_rmse, &qs_refit)
+            let Some((one, two, row)) = first_pair(&data, &scored, &ref_mse, ref_rmse, &qs_ls)
             else {
                 break;
             };
@@ -917,6 +937,7 @@ pub fn diagnose(c: &Campaign, opts: &Options) -> anyhow::Result<Diagnosis> {
         baseline: base,
         baseline_scored,
         qs_refit,
+        qs_ls,
         findings,
         final_scored: current,
         rounds,

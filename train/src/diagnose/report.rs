@@ -72,6 +72,7 @@ pub fn json_report(d: &Diagnosis) -> Value {
             "static_table_from": d.baseline.static_source,
             "damping_from": d.baseline.damping_source,
             "rmse_validation_damping_refitted": round(d.qs_refit.rmse_validation),
+            "rmse_validation_quasi_steady_refitted": round(d.qs_ls.rmse_validation),
         },
         "findings": findings,
         "final": {

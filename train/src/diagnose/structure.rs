@@ -440,6 +440,11 @@ pub struct Structure {
     pub c_static: Table,
     /// Effects.
     pub effects: Vec<Effect>,
+    /// A correction of C_st on the coarse grid, fitted with the other tables on every sample
+    /// (static and dynamic): with it and no effect the structure is the quasi-steady model
+    /// fitted by least squares, the reference a first finding must beat
+    /// ([`crate::diagnose::engine`]). Never part of a reported model.
+    pub static_correction: bool,
 }
 
 /// The linear part of a design: for each sample, `y ~ fixed + row . theta`.
@@ -557,6 +562,9 @@ impl Structure {
                     at += g;
                 }
             }
+        }
+        if self.static_correction {
+            out.push(("static correction".to_string(), at, g));
         }
         out
     }
@@ -885,6 +893,13 @@ impl Structure {
                 },
                 Effect::TimeDelay { .. } | Effect::MeasurementDynamics { .. } => {}
             }
+        }
+        if self.static_correction {
+            slots.push(Slot {
+                start,
+                basis: Basis::Hat,
+                z: vec![1.0; n],
+            });
         }
         slots
     }
@@ -1583,6 +1598,7 @@ mod tests {
                 grid: grid.clone(),
                 values: grid.nodes.iter().map(|a| 2.0 * a).collect(),
             },
+            static_correction: false,
             effects: vec![Effect::SeparationLag {
                 tau1: 5.0,
                 tau2: 2.0,
