@@ -209,17 +209,16 @@ const JOINT_TOP: usize = 5;
 /// noise: two effects whose phases a least-squares damping table each absorbs when alone (a
 /// separation lag with a balance filter, say) can together explain it. Each of the best
 /// single candidates is paired with every other, the second fitted as a round fits it with the
-/// first in place. The
-/// best pair is kept when it is significant against the baseline, beats the refitted
-/// quasi-steady model by twice the first finding's margin and its first member alone by a
-/// step's gain; each member must then still earn its place in the backward check
+/// first in place. The best pair is kept when it is significant against the baseline, beats
+/// the refitted quasi-steady model (`reference`) by twice the first finding's margin and its
+/// first member alone by a step's gain; each member must then still earn its place in the backward check
 /// ([`prune_findings`]). Returns the first member alone, the pair and the pair's row.
 fn first_pair(
     data: &Data,
     scored: &[ScoredCandidate],
     ref_mse: &[f64],
     ref_rmse: f64,
-    qs_refit: &Scored,
+    reference: &Scored,
 ) -> Option<(Scored, Scored, Candidate)> {
     let top = &scored[..scored.len().min(JOINT_TOP)];
     let mut best: Option<(usize, Scored)> = None;
@@ -259,7 +258,7 @@ fn first_pair(
     let (i, pair) = best?;
     let one = &top[i].0;
     let (g, imp, wor, ok) = significance(data, ref_mse, &pair, ref_rmse);
-    let over_refit = 1.0 - pair.rmse_validation / qs_refit.rmse_validation;
+    let over_refit = 1.0 - pair.rmse_validation / reference.rmse_validation;
     let over_one = 1.0 - pair.rmse_validation / one.rmse_validation;
     if !ok || over_refit < 2.0 * MIN_GAIN_OVER_REFIT || over_one < MIN_STEP_GAIN {
         return None;
