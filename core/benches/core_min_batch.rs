@@ -3,12 +3,19 @@
 //! criterion's mean includes the time the benchmark was descheduled; a batch of 2000 steps
 //! (tens of microseconds) usually runs undisturbed, so the minimum over 400 batches estimates
 //! the unloaded cost. Prints one line per model: name, ns per step.
+//!
+//! Two more modes, for `bench/core-instructions.sh` (which prints callgrind instructions per
+//! step beside these ns): `core_min_batch separation_lag` times only the separation-lag
+//! coefficient, and `core_min_batch callgrind f64|f32` runs a fixed number of its steps, untimed,
+//! for callgrind to count.
 
 mod common;
 
 use common::*;
 use hialpha_core::aero::{AeroModel, ModelKind};
 use hialpha_core::default_model::{aero_set_f32, aero_set_f64, CL_NARX_F32, CL_NARX_F64};
+use hialpha_core::flow::FlowSample;
+use hialpha_core::model::{CoefficientModel, CoefficientState};
 use hialpha_core::nn::activation::tanh_approx;
 use hialpha_core::nn::narx::NarxState;
 use hialpha_core::Real;
@@ -62,9 +69,78 @@ fn aero<F: Real>(
     println!("{label:<44} {ns:8.1}");
 }
 
+/// Steps per callgrind run: ten passes over the samples.
+const CALLGRIND_STEPS: usize = 10 * N;
+
+/// `steps` steps of a coefficient model over the samples, cycled.
+fn run_steps<F: Real>(
+    m: &CoefficientModel<'static, F>,
+    st: &mut CoefficientState<F>,
+    s: &[FlowSample<F>],
+    steps: usize,
+) {
+    let (cm, dt) = (F::from_f64(C_M), F::from_f64(DT_S));
+    for k in 0..steps {
+        black_box(m.step(st, black_box(&s[k % N]), cm, dt).unwrap());
+    }
+}
+
+// One symbol per float type, not inlined, so that callgrind counts the steps alone
+// (`--toggle-collect=*callgrind_lag_steps_f64*`): setup stays outside.
+#[inline(never)]
+fn callgrind_lag_steps_f64(
+    m: &CoefficientModel<'static, f64>,
+    st: &mut CoefficientState<f64>,
+    s: &[FlowSample<f64>],
+) {
+    run_steps(m, st, s, CALLGRIND_STEPS);
+}
+
+#[inline(never)]
+fn callgrind_lag_steps_f32(
+    m: &CoefficientModel<'static, f32>,
+    st: &mut CoefficientState<f32>,
+    s: &[FlowSample<f32>],
+) {
+    run_steps(m, st, s, CALLGRIND_STEPS);
+}
+
+/// `core_min_batch callgrind f64|f32`: only the separation-lag steps, for
+/// `bench/core-instructions.sh` (instructions per step under callgrind).
+fn callgrind_mode(float: &str) {
+    println!("steps {CALLGRIND_STEPS}");
+    match float {
+        "f32" => {
+            let m = cl_model(aero_set_f32(), ModelKind::StateSpace);
+            let s = samples::<f32>();
+            let mut st = m.initial_state(&s[0], C_M as f32).unwrap();
+            callgrind_lag_steps_f32(&m, &mut st, &s);
+            black_box(st);
+        }
+        _ => {
+            let m = cl_model(aero_set_f64(), ModelKind::StateSpace);
+            let s = samples::<f64>();
+            let mut st = m.initial_state(&s[0], C_M).unwrap();
+            callgrind_lag_steps_f64(&m, &mut st, &s);
+            black_box(st);
+        }
+    }
+}
+
 fn main() {
-    // `cargo bench` passes `--bench`; nothing to parse.
+    // `cargo bench` passes `--bench`; the two modes are named by their own words.
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    if let Some(i) = args.iter().position(|a| a == "callgrind") {
+        callgrind_mode(args.get(i + 1).map_or("f64", String::as_str));
+        return;
+    }
     println!("{:<44} {:>8}", "model (min over batches)", "ns/step");
+    if args.iter().any(|a| a == "separation_lag") {
+        let (kind, label) = (ModelKind::StateSpace, "separation_lag");
+        coefficient(&format!("coefficient/{label}/f64"), aero_set_f64(), kind);
+        coefficient(&format!("coefficient/{label}/f32"), aero_set_f32(), kind);
+        return;
+    }
     for (kind, label) in KINDS {
         coefficient(&format!("coefficient/{label}/f64"), aero_set_f64(), kind);
         coefficient(&format!("coefficient/{label}/f32"), aero_set_f32(), kind);
