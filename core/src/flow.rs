@@ -50,18 +50,16 @@ impl<F: Real> FlowSample<F> {
     }
 
     /// `Err(NonFiniteInput)` when any field is NaN or infinite.
+    #[inline]
     pub fn check_finite(&self) -> Result<(), StepError> {
-        let scalars = [
-            self.alpha_rad,
-            self.alpha_dot_rad_s,
-            self.q_rad_s,
-            self.airspeed_m_s,
-        ];
-        if scalars
-            .iter()
-            .chain(self.controls_rad.iter())
-            .all(|v| v.is_finite())
-        {
+        // `v * 0` is +-0 for a finite v and NaN for an infinite or NaN one, so the sum is 0
+        // exactly when every field is finite: one comparison instead of one per field.
+        let z = |v: F| v * F::ZERO;
+        let c = &self.controls_rad;
+        let sum = (z(self.alpha_rad) + z(self.alpha_dot_rad_s))
+            + (z(self.q_rad_s) + z(self.airspeed_m_s))
+            + c.iter().fold(F::ZERO, |acc, &v| acc + z(v));
+        if sum == F::ZERO {
             Ok(())
         } else {
             Err(StepError::NonFiniteInput)
@@ -130,6 +128,34 @@ mod tests {
         assert!(FlowSample::pitch(f64::NAN, 0.0, 1.0)
             .check_finite()
             .is_err());
+    }
+
+    #[test]
+    fn every_non_finite_field_is_refused_and_every_finite_one_accepted() {
+        let base = FlowSample::pitch(0.1_f64, 1.0, 30.0);
+        for i in 0..8 {
+            let with = |v: f64| {
+                let mut s = base;
+                match i {
+                    0 => s.alpha_rad = v,
+                    1 => s.alpha_dot_rad_s = v,
+                    2 => s.q_rad_s = v,
+                    3 => s.airspeed_m_s = v,
+                    _ => s.controls_rad[i - 4] = v,
+                }
+                s
+            };
+            for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+                assert_eq!(with(bad).check_finite(), Err(StepError::NonFiniteInput));
+            }
+            for good in [f64::MAX, -f64::MAX, 5e-324, -0.0] {
+                assert_eq!(with(good).check_finite(), Ok(()));
+            }
+        }
+        let mut s = FlowSample::pitch(f32::MAX, -f32::MAX, f32::MAX);
+        assert_eq!(s.check_finite(), Ok(()));
+        s.controls_rad[0] = f32::INFINITY;
+        assert_eq!(s.check_finite(), Err(StepError::NonFiniteInput));
     }
 
     #[test]

@@ -40,7 +40,7 @@ use crate::nn::network::{features, FeedForwardNet, RecurrentNet};
 use crate::onera::{OneraParams, OneraState};
 use crate::quasi_steady::QuasiSteadyParams;
 use crate::real::Real;
-use crate::separation_lag::{lag_update, LagState, SeparationLagParams};
+use crate::separation_lag::{LagMemo, LagState, SeparationLagParams};
 use crate::serial::Codec;
 use crate::status::{Flags, StepError};
 use crate::table::Table1;
@@ -143,6 +143,8 @@ impl std::error::Error for ModelError {}
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct CoefficientState<F> {
     pub(crate) lag: LagState<F>,
+    /// Not serialized and not compared (see [`LagMemo`]).
+    pub(crate) lag_memo: LagMemo<F>,
     pub(crate) onera: OneraState<F>,
     pub(crate) narx: NarxState<F>,
     pub(crate) hysteresis: HysteresisState,
@@ -155,6 +157,7 @@ impl<F: Real> Default for CoefficientState<F> {
     fn default() -> Self {
         CoefficientState {
             lag: LagState::default(),
+            lag_memo: LagMemo::default(),
             onera: OneraState::default(),
             narx: NarxState::default(),
             hysteresis: HysteresisState::default(),
@@ -392,7 +395,8 @@ impl<'a, F: Real> CoefficientModel<'a, F> {
 
     /// Hysteresis increment, control and damping increments and the separation output, after
     /// the dynamics gave `(c, x_dyn)`; the hysteresis branch in `st` is already up to date.
-    #[inline]
+    // Always inlined: a model without these blocks then pays a few branches, not a call.
+    #[inline(always)]
     fn blocks_before_delay(
         &self,
         st: &CoefficientState<F>,
@@ -527,7 +531,11 @@ impl<'a, F: Real> CoefficientModel<'a, F> {
                 let tau1 = tuning.tau1.unwrap_or(p.tau1);
                 let tau2 = tuning.tau2.unwrap_or(p.tau2);
                 let (u, c1) = p.forcing(alpha, r.alpha_dot_hat, tau2);
-                let x = lag_update(st.lag.x, st.lag.u_prev, u, tau1 * r.c_over_v_s, dt_s);
+                let x = st.lag_memo.propagator(tau1 * r.c_over_v_s, dt_s).apply(
+                    st.lag.x,
+                    st.lag.u_prev,
+                    u,
+                );
                 st.lag = LagState { x, u_prev: u };
                 let (c, c2) = p.output(x, alpha, r.q_hat);
                 (c, Some(x), c1 || c2, false)

@@ -68,8 +68,7 @@ impl<F: Real> SeparationLagParams<'_, F> {
     /// table was clamped.
     #[inline]
     pub fn forcing(&self, alpha_rad: F, alpha_dot_hat: F, tau2: F) -> (F, bool) {
-        let l = self.x0.eval(alpha_rad - F::TWO * tau2 * alpha_dot_hat);
-        (l.value, l.clamped)
+        self.x0.value(alpha_rad - F::TWO * tau2 * alpha_dot_hat)
     }
 
     /// The coefficient for state `x` at `alpha_rad`, `q_hat`; and whether a table was clamped.
@@ -77,14 +76,11 @@ impl<F: Real> SeparationLagParams<'_, F> {
     pub fn output(&self, x: F, alpha_rad: F, q_hat: F) -> (F, bool) {
         // One search serves every table on the same abscissa.
         let p = self.c_static.position(alpha_rad);
-        let st = self.c_static.at(&p);
-        let dc = self.c_delta.eval_at(&self.c_static, &p, alpha_rad);
-        let x0 = self.x0.eval_at(&self.c_static, &p, alpha_rad);
-        let cq = self.c_q.eval_at(&self.c_static, &p, alpha_rad);
-        (
-            st.value + dc.value * (x - x0.value) + cq.value * q_hat,
-            st.clamped || dc.clamped || x0.clamped || cq.clamped,
-        )
+        let (st, c1) = self.c_static.value_at(&p);
+        let (dc, c2) = self.c_delta.value_at_or(&self.c_static, &p, alpha_rad);
+        let (x0, c3) = self.x0.value_at_or(&self.c_static, &p, alpha_rad);
+        let (cq, c4) = self.c_q.value_at_or(&self.c_static, &p, alpha_rad);
+        (st + dc * (x - x0) + cq * q_hat, c1 || c2 || c3 || c4)
     }
 }
 
@@ -98,26 +94,100 @@ impl<F: Real> SeparationLagParams<'_, F> {
 /// accuracy; `a -> inf` (`tau_s = 0` or a very long step) gives `x_end = u_end` exactly, and
 /// `a = 0` (no time passes, or an infinite lag) gives `x_end = x`. A negative `tau_s` is
 /// treated as 0, a non-positive `dt_s` as no time passing. Never produces NaN from finite
-/// inputs.
+/// inputs. It is `LagPropagator::new(tau_s, dt_s).apply(x, u_start, u_end)`.
 #[inline]
 pub fn lag_update<F: Real>(x: F, u_start: F, u_end: F, tau_s: F, dt_s: F) -> F {
-    if !is_positive(dt_s) {
-        return x;
+    LagPropagator::new(tau_s, dt_s).apply(x, u_start, u_end)
+}
+
+/// The part of [`lag_update`] that depends only on the lag `tau_s` (s) and the step `dt_s`
+/// (s): which of its three cases applies and, for a proper lag, `E - 1 = exp_m1(-dt/tau)`
+/// and `g = 1 - (1 - E)/a` (both dimensionless). Computing it once and applying it to many
+/// `(x, u_start, u_end)` gives the bits of [`lag_update`] every time.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub enum LagPropagator<F> {
+    /// No measurable time passes on the scale of the lag: `x_end = x`.
+    #[default]
+    Hold,
+    /// No lag (or a step far longer than it): `x_end = u_end`.
+    Follow,
+    /// `x_end = x + em1 (x - u_start) + g (u_end - u_start)`.
+    Lag {
+        /// `E - 1 = exp(-dt/tau) - 1`, in [-1, 0).
+        em1: F,
+        /// `1 - (1 - E)/a`, in [0, 1).
+        g: F,
+    },
+}
+
+impl<F: Real> LagPropagator<F> {
+    /// The propagator over `dt_s` seconds of a lag of `tau_s` seconds (the cases of
+    /// [`lag_update`]).
+    #[inline]
+    pub fn new(tau_s: F, dt_s: F) -> Self {
+        if !is_positive(dt_s) {
+            return LagPropagator::Hold;
+        }
+        if !is_positive(tau_s) {
+            return LagPropagator::Follow;
+        }
+        let a = dt_s / tau_s;
+        if !is_positive(a) {
+            // dt/tau underflowed: no measurable time passes on the scale of the lag.
+            return LagPropagator::Hold;
+        }
+        if !a.is_finite() {
+            return LagPropagator::Follow;
+        }
+        let em1 = (-a).exp_m1(); // E - 1, in [-1, 0)
+        let g = F::ONE + em1 / a; // 1 - (1 - E)/a, in [0, 1)
+        LagPropagator::Lag { em1, g }
     }
-    if !is_positive(tau_s) {
-        return u_end;
+
+    /// `x_end` from the state `x` and the forcing at the step's start and end.
+    #[inline]
+    pub fn apply(self, x: F, u_start: F, u_end: F) -> F {
+        match self {
+            LagPropagator::Hold => x,
+            LagPropagator::Follow => u_end,
+            LagPropagator::Lag { em1, g } => x + em1 * (x - u_start) + g * (u_end - u_start),
+        }
     }
-    let a = dt_s / tau_s;
-    if !is_positive(a) {
-        // dt/tau underflowed: no measurable time passes on the scale of the lag.
-        return x;
+}
+
+/// The [`LagPropagator`] of the last `(tau_s, dt_s)` asked for, so that a run at a constant
+/// step and airspeed pays for `exp_m1` and two divisions once. It is a memo of a pure
+/// function, right for any key it holds (the default holds `(0, 0)`, whose propagator is
+/// `Hold`), so it never needs invalidating; keys compare with `==`, under which only +-0 are
+/// equal with different bits, and those give the same case.
+///
+/// It is not part of a state's value: it is not serialized, and any two memos compare equal.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct LagMemo<F> {
+    tau_s: F,
+    dt_s: F,
+    propagator: LagPropagator<F>,
+}
+
+impl<F> PartialEq for LagMemo<F> {
+    fn eq(&self, _: &Self) -> bool {
+        true
     }
-    if !a.is_finite() {
-        return u_end;
+}
+
+impl<F: Real> LagMemo<F> {
+    /// `LagPropagator::new(tau_s, dt_s)`, computed only when the key differs from the last.
+    #[inline]
+    pub fn propagator(&mut self, tau_s: F, dt_s: F) -> LagPropagator<F> {
+        if !(tau_s == self.tau_s && dt_s == self.dt_s) {
+            *self = LagMemo {
+                tau_s,
+                dt_s,
+                propagator: LagPropagator::new(tau_s, dt_s),
+            };
+        }
+        self.propagator
     }
-    let em1 = (-a).exp_m1(); // E - 1, in [-1, 0)
-    let g = F::ONE + em1 / a; // 1 - (1 - E)/a, in [0, 1)
-    x + em1 * (x - u_start) + g * (u_end - u_start)
 }
 
 /// `v > 0`, false for NaN.
@@ -204,6 +274,213 @@ mod tests {
         // f32 stays accurate for a short step on a long lag (where 1 - exp(-a) would cancel).
         let x32 = lag_update(0.0_f32, 1.0, 1.0, 1000.0, 1e-3);
         assert!((x32 - 1e-6).abs() < 1e-12, "{x32}");
+    }
+
+    /// The update as one formula, recomputed every call (the form before the propagator was
+    /// split out and memoized): the reference the cached path must match bit for bit.
+    fn lag_update_formula<F: Real>(x: F, u_start: F, u_end: F, tau_s: F, dt_s: F) -> F {
+        if !is_positive(dt_s) {
+            return x;
+        }
+        if !is_positive(tau_s) {
+            return u_end;
+        }
+        let a = dt_s / tau_s;
+        if !is_positive(a) {
+            return x;
+        }
+        if !a.is_finite() {
+            return u_end;
+        }
+        let em1 = (-a).exp_m1();
+        let g = F::ONE + em1 / a;
+        x + em1 * (x - u_start) + g * (u_end - u_start)
+    }
+
+    /// Keys (tau_s, dt_s) that hold for a few steps then change, edge cases included.
+    fn key_runs() -> [(f64, f64, usize); 14] {
+        [
+            (0.05, 0.005, 7),
+            (0.05, 0.001, 3),  // step changes
+            (0.033, 0.001, 4), // airspeed changes the lag
+            (0.033, 0.001, 1),
+            (0.05, 0.005, 5),   // back to a key seen before
+            (0.0, 0.005, 2),    // no lag
+            (-0.0, 0.005, 2),   // -0 hits the memo of +0: same case
+            (1e-300, 1.0, 2),   // dt/tau overflows
+            (1e300, 1e-300, 2), // dt/tau underflows
+            (f64::INFINITY, 0.01, 2),
+            (0.2, 0.0, 2), // no time passes
+            (0.2, -0.0, 2),
+            (1e3, 1e-3, 3), // long lag, short step
+            (0.05, 0.005, 3),
+        ]
+    }
+
+    fn memo_matches_formula<F: Real>() {
+        let mut memo = LagMemo::<F>::default();
+        let (mut x, mut u_prev) = (F::from_f64(0.9), F::from_f64(0.8));
+        let mut k = 0usize;
+        for (tau, dt, n) in key_runs() {
+            let (tau, dt) = (F::from_f64(tau), F::from_f64(dt));
+            for _ in 0..25 * n {
+                k += 1;
+                let u = F::from_f64(0.5 + 0.45 * libm::sin(0.7 * k as f64));
+                let cached = memo.propagator(tau, dt).apply(x, u_prev, u);
+                let reference = lag_update_formula(x, u_prev, u, tau, dt);
+                assert_eq!(
+                    cached.to_f64().to_bits(),
+                    reference.to_f64().to_bits(),
+                    "step {k}, tau {tau:?}, dt {dt:?}"
+                );
+                assert_eq!(
+                    lag_update(x, u_prev, u, tau, dt).to_f64().to_bits(),
+                    reference.to_f64().to_bits()
+                );
+                (x, u_prev) = (cached, u);
+            }
+        }
+        // x = -0 on a held step stays -0 (a propagator of zeros would give +0).
+        let held = memo
+            .propagator(F::ONE, F::ZERO)
+            .apply(-F::ZERO, F::ONE, F::TWO);
+        assert_eq!(held.to_f64().to_bits(), (-0.0f64).to_bits());
+    }
+
+    #[test]
+    fn memoized_propagator_is_bit_identical_to_the_formula() {
+        memo_matches_formula::<f64>();
+        memo_matches_formula::<f32>();
+    }
+
+    /// One separation-lag step as first written: every lookup through `eval`/`at`, the lag
+    /// recomputed from its formula. Returns (C, x, u).
+    #[allow(clippy::too_many_arguments)]
+    fn reference_step<F: Real>(
+        p: &SeparationLagParams<'_, F>,
+        x: F,
+        u_prev: F,
+        s: &crate::flow::FlowSample<F>,
+        c_m: F,
+        dt: F,
+        tau1: F,
+        tau2: F,
+    ) -> (F, F, F) {
+        let (r, _) = s.reduced(c_m);
+        let a = s.alpha_rad;
+        let u = p.x0.eval(a - F::TWO * tau2 * r.alpha_dot_hat).value;
+        let x = lag_update_formula(x, u_prev, u, tau1 * r.c_over_v_s, dt);
+        let pos = p.c_static.position(a);
+        let st = p.c_static.at(&pos).value;
+        let dc = p.c_delta.eval_at(&p.c_static, &pos, a).value;
+        let x0 = p.x0.eval_at(&p.c_static, &pos, a).value;
+        let cq = p.c_q.eval_at(&p.c_static, &pos, a).value;
+        (st + dc * (x - x0) + cq * r.q_hat, x, u)
+    }
+
+    /// (steps, airspeed m/s, step s, tau1 override): a run whose step, airspeed and lag change
+    /// mid-run, through low airspeed and back to settings seen before.
+    const RUNS: [(usize, f64, f64, Option<f64>); 9] = [
+        (40, 30.0, 0.005, None),
+        (25, 30.0, 0.001, None),
+        (25, 22.0, 0.001, None),
+        (10, 22.0, 0.001, Some(0.0)),
+        (20, 22.0, 0.001, Some(9.5)),
+        (5, 0.2, 0.02, None),
+        (30, 30.0, 0.005, None),
+        (15, 45.0, 0.0123, Some(1e-9)),
+        (30, 30.0, 0.005, None),
+    ];
+
+    fn model_step_matches_reference<F: Real>(set: &'static crate::aero::AeroModelSet<'static, F>) {
+        use crate::aero::ModelKind;
+        use crate::flow::FlowSample;
+        use crate::model::{Dynamics, Tuning};
+        let coefficients = set.get(ModelKind::StateSpace).unwrap();
+        for m in [coefficients.cl, coefficients.cd, coefficients.cm] {
+            let m = m.unwrap();
+            let Dynamics::SeparationLag(p) = m.dynamics else {
+                unreachable!()
+            };
+            let c_m = F::from_f64(0.2729);
+            let at = |t: f64, v: f64| {
+                // Through stall and beyond the table's ends (clamped).
+                let w = 5.0;
+                let a = 0.5 + 1.3 * libm::sin(w * t);
+                let ad = 1.3 * w * libm::cos(w * t);
+                FlowSample::pitch(F::from_f64(a), F::from_f64(ad), F::from_f64(v))
+            };
+            let mut st = m.initial_state(&at(0.0, 30.0), c_m).unwrap();
+            let (mut x, mut u_prev) = (st.lag.x, st.lag.u_prev);
+            let mut t = 0.0;
+            for (n, v, dt, tau1) in RUNS {
+                let tuning = Tuning {
+                    tau1: tau1.map(F::from_f64),
+                    tau2: None,
+                };
+                let tau1 = tuning.tau1.unwrap_or(p.tau1);
+                for _ in 0..n {
+                    t += dt;
+                    let s = at(t, v);
+                    let dt = F::from_f64(dt);
+                    let o = m.step_tuned(&mut st, &s, c_m, dt, &tuning).unwrap();
+                    let (c, xr, u) = reference_step(&p, x, u_prev, &s, c_m, dt, tau1, p.tau2);
+                    let bits = |v: F| v.to_f64().to_bits();
+                    assert_eq!(bits(o.value), bits(c), "t {t}: {:?} {:?}", o.value, c);
+                    assert_eq!(bits(o.x_sep), bits(xr), "t {t}");
+                    assert_eq!(bits(st.lag.u_prev), bits(u), "t {t}");
+                    (x, u_prev) = (xr, u);
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn model_steps_are_bit_identical_to_the_reference_as_step_and_airspeed_change() {
+        model_step_matches_reference(crate::default_model::aero_set_f64());
+        model_step_matches_reference(crate::default_model::aero_set_f32());
+    }
+
+    #[test]
+    fn a_restored_state_steps_as_the_state_it_was_taken_from() {
+        // A deserialized state has an empty memo; it must continue bit for bit.
+        use crate::aero::{AeroInput, AeroModel, AeroState, ModelKind};
+        let set = crate::default_model::aero_set_f64();
+        let input = |k: usize, v: f64| AeroInput {
+            alpha_rad: 0.5 + 0.6 * libm::sin(0.05 * k as f64),
+            q_rad_s: 0.3 * libm::cos(0.05 * k as f64),
+            airspeed_m_s: v,
+            canard_rad: 0.0,
+        };
+        let mut a = AeroModel::new(set, ModelKind::StateSpace).unwrap();
+        a.reset(&input(0, 30.0)).unwrap();
+        for k in 1..50 {
+            a.step(&input(k, 30.0), 0.005).unwrap();
+        }
+        let mut buf = [0u8; AeroState::<f64>::SERIALIZED_LEN];
+        a.state().to_bytes(&mut buf).unwrap();
+        let mut b = AeroModel::new(set, ModelKind::StateSpace).unwrap();
+        b.set_state(&AeroState::from_bytes(&buf).unwrap()).unwrap();
+        assert_eq!(a.state(), b.state());
+        for k in 50..150 {
+            let (v, dt) = if k < 100 {
+                (30.0, 0.005)
+            } else {
+                (26.0, 0.002)
+            };
+            let (oa, ob) = (
+                a.step(&input(k, v), dt).unwrap(),
+                b.step(&input(k, v), dt).unwrap(),
+            );
+            for (p, q) in [
+                (oa.cl, ob.cl),
+                (oa.cd, ob.cd),
+                (oa.cm, ob.cm),
+                (oa.x_sep, ob.x_sep),
+            ] {
+                assert_eq!(p.to_bits(), q.to_bits(), "step {k}");
+            }
+        }
     }
 
     #[test]

@@ -136,8 +136,10 @@ fn locate_uniform<F: Real>(x: &[F], t: F, inv_step: F) -> (usize, F, bool) {
     if t >= last {
         return (n.saturating_sub(2), F::ONE, t > last);
     }
-    // t is strictly inside: the guess is in 0..n-1 after the min.
-    let mut i = (((t - first) * inv_step).to_f64() as usize).min(n - 2);
+    // t is strictly inside: the guess is in 0..n-1 after the min. The product is >= 0 and
+    // below n, so going through isize (one instruction on x86-64, where f64 -> u64 takes
+    // several) gives the index `as usize` would.
+    let mut i = ((((t - first) * inv_step).to_f64() as isize) as usize).min(n - 2);
     for _ in 0..2 {
         match x.get(i) {
             Some(&xi) if xi > t && i > 0 => i -= 1,
@@ -230,6 +232,34 @@ impl<'a, F: Real> Table1<'a, F> {
             slope,
             clamped,
         }
+    }
+
+    /// `(value, clamped)` of [`Table1::at`] without the slope: only the two ordinates are read
+    /// (`x` and `y` have one length, so the index check on `y` is the one on `x`), for the
+    /// steps that need the value alone. Same bits as `at(p).value`.
+    #[inline]
+    pub fn value_at(&self, p: &Position<F>) -> (F, bool) {
+        match (self.y.get(p.index), self.y.get(p.index + 1)) {
+            (Some(&y0), Some(&y1)) => (y0 + (y1 - y0) * p.fraction, p.clamped),
+            _ => (F::ZERO, true),
+        }
+    }
+
+    /// [`Table1::value_at`] at `p` if it was found on this table's abscissa, else at a fresh
+    /// position of `t` (as [`Table1::eval_at`]).
+    #[inline]
+    pub fn value_at_or(&self, other_axis: &Table1<'_, F>, p: &Position<F>, t: F) -> (F, bool) {
+        if self.same_axis(other_axis) {
+            self.value_at(p)
+        } else {
+            self.value_at(&self.position(t))
+        }
+    }
+
+    /// `(value, clamped)` of [`Table1::eval`] at `t`, without the slope.
+    #[inline]
+    pub fn value(&self, t: F) -> (F, bool) {
+        self.value_at(&self.position(t))
     }
 
     /// The lookup at `p` if it was found on this table's abscissa, else a fresh lookup at `t`.
