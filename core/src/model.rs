@@ -586,15 +586,22 @@ pub(crate) fn check_inputs<F: Real>(
     tuning: &Tuning<F>,
 ) -> Result<(), StepError> {
     sample.check_finite()?;
-    if !(c_m.is_finite() && c_m > F::ZERO) {
+    if !positive_finite(c_m) {
         return Err(StepError::InvalidParameter);
     }
     tuning.check()
 }
 
+/// `v` finite and > 0, as two comparisons (a NaN fails both): `is_finite() && v > 0` compiles
+/// to a longer sequence of integer operations on the bits, and this runs every step.
+#[inline]
+fn positive_finite<F: Real>(v: F) -> bool {
+    v > F::ZERO && v <= F::MAX
+}
+
 /// `Err(InvalidStepSize)` unless `dt_s` is finite and > 0.
 pub(crate) fn check_dt<F: Real>(dt_s: F) -> Result<(), StepError> {
-    if dt_s.is_finite() && dt_s > F::ZERO {
+    if positive_finite(dt_s) {
         Ok(())
     } else {
         Err(StepError::InvalidStepSize)
