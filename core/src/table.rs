@@ -42,6 +42,8 @@ pub struct Table1<'a, F> {
     y: &'a [F],
     /// `(n - 1) / (x_last - x_first)` for an evenly spaced abscissa, 0 otherwise.
     inv_step: F,
+    /// `(n - 1) / (x_last - x_first)` for any abscissa: where an uneven one starts its search.
+    guess_scale: F,
 }
 
 /// Where an argument lies on a table's abscissa: interval `index` (`x[index] <= t <=
@@ -121,6 +123,50 @@ fn uniform_inv_step<F: Real>(x: &[F]) -> F {
     }
 }
 
+/// `(n - 1) / (x_last - x_first)`, 0 when that is not finite.
+fn guess_scale<F: Real>(x: &[F]) -> F {
+    let (Some(&first), Some(&last)) = (x.first(), x.last()) else {
+        return F::ZERO;
+    };
+    let scale = F::from_f64(x.len().saturating_sub(1) as f64) / (last - first);
+    if scale.is_finite() {
+        scale
+    } else {
+        F::ZERO
+    }
+}
+
+/// [`locate`] for an uneven axis: the interval the axis would have if it were even, moved by
+/// one toward `t`, taken when it holds `t`, else the binary search. Either way it is the one
+/// interval with `x[i] <= t < x[i + 1]`, and the fraction is the same division as `locate`'s:
+/// the same result, without the search on an axis that is nearly even (an even axis rounded
+/// to f32, for one).
+#[inline]
+fn locate_near<F: Real>(x: &[F], t: F, scale: F) -> (usize, F, bool) {
+    let n = x.len();
+    let (first, last) = match (x.first(), x.last()) {
+        (Some(a), Some(b)) => (*a, *b),
+        _ => return (0, F::ZERO, true),
+    };
+    if t.partial_cmp(&first) != Some(core::cmp::Ordering::Greater) {
+        return (0, F::ZERO, t != first);
+    }
+    if t >= last {
+        return (n.saturating_sub(2), F::ONE, t > last);
+    }
+    // Inside: the guess is >= 0 and saturates (to 0 for NaN), so the min keeps it in 0..n-1.
+    let mut i = ((((t - first) * scale).to_f64() as isize) as usize).min(n - 2);
+    match (x.get(i), x.get(i + 1)) {
+        (Some(&a), _) if t < a && i > 0 => i -= 1,
+        (_, Some(&b)) if t >= b && i + 2 < n => i += 1,
+        _ => {}
+    }
+    match (x.get(i), x.get(i + 1)) {
+        (Some(&x0), Some(&x1)) if x0 <= t && t < x1 => (i, (t - x0) / (x1 - x0), false),
+        _ => locate(x, t),
+    }
+}
+
 /// [`locate`] for an evenly spaced axis: the interval from one multiplication, then moved by
 /// at most a step or two to absorb rounding (so it is the interval `locate` finds).
 #[inline]
@@ -175,6 +221,7 @@ impl<'a, F: Real> Table1<'a, F> {
             x,
             y,
             inv_step: uniform_inv_step(x),
+            guess_scale: guess_scale(x),
         })
     }
 
@@ -191,7 +238,7 @@ impl<'a, F: Real> Table1<'a, F> {
         let (index, fraction, clamped) = if self.inv_step > F::ZERO {
             locate_uniform(self.x, t, self.inv_step)
         } else {
-            locate(self.x, t)
+            locate_near(self.x, t, self.guess_scale)
         };
         Position {
             index,
@@ -379,6 +426,16 @@ macro_rules! const_constructors {
             }
         }
 
+        /// `const` twin of `guess_scale` (same arithmetic, same result).
+        const fn guess_scale_const(x: &[$t]) -> $t {
+            let scale = (x.len() - 1) as f64 as $t / (x[x.len() - 1] - x[0]);
+            if scale.is_finite() {
+                scale
+            } else {
+                0.0
+            }
+        }
+
         const fn check_finite_const(v: &[$t]) -> Result<(), TableError> {
             let mut i = 0;
             while i < v.len() {
@@ -406,6 +463,7 @@ macro_rules! const_constructors {
                     x,
                     y,
                     inv_step: uniform_inv_step_const(x),
+                    guess_scale: guess_scale_const(x),
                 })
             }
             /// For `const`/`static` initializers: an invalid table fails the build.
@@ -506,6 +564,50 @@ mod tests {
         }
         let uneven = [0.0, 1.0, 3.0];
         assert_eq!(Table1::new(&uneven, &[0.0; 3]).unwrap().inv_step, 0.0);
+    }
+
+    fn near_matches_search<F: Real>(x: &[F]) {
+        let y = std::vec![F::ZERO; x.len()];
+        let t = Table1::new(x, &y).unwrap();
+        assert_eq!(t.inv_step, F::ZERO, "uneven axis expected");
+        let (first, last) = (x[0].to_f64(), x[x.len() - 1].to_f64());
+        let span = last - first;
+        let mut args: std::vec::Vec<F> = (-50..=1050)
+            .map(|k| F::from_f64(first + span * k as f64 / 1000.0))
+            .collect();
+        args.extend_from_slice(x);
+        args.extend([F::from_f64(f64::NAN), F::from_f64(1e30), F::from_f64(-1e30)]);
+        for &a in &args {
+            let (i, s, c) = locate(x, a);
+            let p = t.position(a);
+            assert_eq!((p.index, p.clamped), (i, c), "at {a:?}");
+            assert_eq!(
+                p.fraction.to_f64().to_bits(),
+                s.to_f64().to_bits(),
+                "at {a:?}"
+            );
+        }
+    }
+
+    #[test]
+    fn an_uneven_axis_finds_the_searched_interval_and_fraction_bit_for_bit() {
+        // An even grid in degrees rounded to f32 radians: uneven to the detection, nearly even.
+        let deg: std::vec::Vec<f32> = (0..32)
+            .map(|i| (-10.0 + 3.0 * i as f64).to_radians() as f32)
+            .collect();
+        assert_eq!(
+            Table1::<f32>::new_const(&deg, &[0.0; 32])
+                .unwrap()
+                .guess_scale,
+            Table1::new(&deg, &[0.0; 32]).unwrap().guess_scale
+        );
+        near_matches_search(&deg);
+        // Truly uneven: clustered, geometric, two points, and a span near the f64 limit.
+        near_matches_search(&[0.0, 0.01, 0.02, 0.5, 0.51, 3.0, 10.0]);
+        let geometric: std::vec::Vec<f64> = (0..20).map(|i| libm::pow(1.7, i as f64)).collect();
+        near_matches_search(&geometric);
+        near_matches_search(&[-1e308, -1.0, 1e308]);
+        near_matches_search(&[1.0, 1.0 + 2.0 * f64::EPSILON, 1.0 + 8.0 * f64::EPSILON]);
     }
 
     #[test]
