@@ -72,7 +72,9 @@ impl<F: Real> SeparationLagParams<'_, F> {
     }
 
     /// The coefficient for state `x` at `alpha_rad`, `q_hat`; and whether a table was clamped.
-    #[inline]
+    // Always inlined: a step calls it once, and the call's register saves cost more than its
+    // interpolations.
+    #[inline(always)]
     pub fn output(&self, x: F, alpha_rad: F, q_hat: F) -> (F, bool) {
         // One search serves every table on the same abscissa.
         let p = self.c_static.position(alpha_rad);
