@@ -106,10 +106,9 @@ pub fn lag_update<F: Real>(x: F, u_start: F, u_end: F, tau_s: F, dt_s: F) -> F {
 /// (s): which of its three cases applies and, for a proper lag, `E - 1 = exp_m1(-dt/tau)`
 /// and `g = 1 - (1 - E)/a` (both dimensionless). Computing it once and applying it to many
 /// `(x, u_start, u_end)` gives the bits of [`lag_update`] every time.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub enum LagPropagator<F> {
     /// No measurable time passes on the scale of the lag: `x_end = x`.
-    #[default]
     Hold,
     /// No lag (or a step far longer than it): `x_end = u_end`.
     Follow,
@@ -157,18 +156,32 @@ impl<F: Real> LagPropagator<F> {
     }
 }
 
-/// The [`LagPropagator`] of the last `(tau_s, dt_s)` asked for, so that a run at a constant
-/// step and airspeed pays for `exp_m1` and two divisions once. It is a memo of a pure
-/// function, right for any key it holds (the default holds `(0, 0)`, whose propagator is
-/// `Hold`), so it never needs invalidating; keys compare with `==`, under which only +-0 are
-/// equal with different bits, and those give the same case.
+/// The last proper lag ([`LagPropagator::Lag`]) computed, with its `(tau_s, dt_s)`, so that a
+/// run at a constant step and airspeed pays for `exp_m1` and two divisions once. It is a memo
+/// of a pure function: it holds only keys with `tau_s > 0` and `dt_s > 0` (those of a proper
+/// lag), for which `==` is equality of the bits, and starts empty (NaN keys equal nothing), so
+/// it never needs invalidating. The other two cases cost no `exp_m1` and are not kept. Four
+/// floats, because a state's size is part of the C interface's storage bound.
 ///
 /// It is not part of a state's value: it is not serialized, and any two memos compare equal.
-#[derive(Clone, Copy, Debug, Default)]
+#[derive(Clone, Copy, Debug)]
 pub struct LagMemo<F> {
     tau_s: F,
     dt_s: F,
-    propagator: LagPropagator<F>,
+    em1: F,
+    g: F,
+}
+
+impl<F: Real> Default for LagMemo<F> {
+    fn default() -> Self {
+        let nan = F::from_f64(f64::NAN);
+        LagMemo {
+            tau_s: nan,
+            dt_s: nan,
+            em1: F::ZERO,
+            g: F::ZERO,
+        }
+    }
 }
 
 impl<F> PartialEq for LagMemo<F> {
@@ -178,17 +191,25 @@ impl<F> PartialEq for LagMemo<F> {
 }
 
 impl<F: Real> LagMemo<F> {
-    /// `LagPropagator::new(tau_s, dt_s)`, computed only when the key differs from the last.
+    /// `LagPropagator::new(tau_s, dt_s)`, from the memo when the key is the last lag's.
     #[inline]
     pub fn propagator(&mut self, tau_s: F, dt_s: F) -> LagPropagator<F> {
-        if !(tau_s == self.tau_s && dt_s == self.dt_s) {
+        if tau_s == self.tau_s && dt_s == self.dt_s {
+            return LagPropagator::Lag {
+                em1: self.em1,
+                g: self.g,
+            };
+        }
+        let p = LagPropagator::new(tau_s, dt_s);
+        if let LagPropagator::Lag { em1, g } = p {
             *self = LagMemo {
                 tau_s,
                 dt_s,
-                propagator: LagPropagator::new(tau_s, dt_s),
+                em1,
+                g,
             };
         }
-        self.propagator
+        p
     }
 }
 
@@ -308,7 +329,7 @@ mod tests {
             (0.033, 0.001, 1),
             (0.05, 0.005, 5),   // back to a key seen before
             (0.0, 0.005, 2),    // no lag
-            (-0.0, 0.005, 2),   // -0 hits the memo of +0: same case
+            (-0.0, 0.005, 2),   // -0 and +0: the same case
             (1e-300, 1.0, 2),   // dt/tau overflows
             (1e300, 1e-300, 2), // dt/tau underflows
             (f64::INFINITY, 0.01, 2),
@@ -342,6 +363,11 @@ mod tests {
                 (x, u_prev) = (cached, u);
             }
         }
+        // An empty memo answers every case, the memo's key included, as the formula does.
+        let mut empty = LagMemo::<F>::default();
+        assert_eq!(empty.propagator(F::ZERO, F::ZERO), LagPropagator::Hold);
+        assert_eq!(empty.propagator(-F::ZERO, F::ONE), LagPropagator::Follow);
+        assert_eq!(empty, memo);
         // x = -0 on a held step stays -0 (a propagator of zeros would give +0).
         let held = memo
             .propagator(F::ONE, F::ZERO)
