@@ -36,6 +36,11 @@ pub struct Hidden {
     /// effect, a nuisance direction of the validity rule: a campaign holds the static polars,
     /// not C_att and C_sep apart, so any lag model must estimate that difference too.
     pub increment_bump: Option<(f64, f64)>,
+    /// The canard's effectiveness scaled by 1 + s h(alpha), h as for
+    /// [`Hidden::increment_bump`]: (centre deg, s). Not a hidden effect, a nuisance direction
+    /// of the validity rule: a diagnosis estimates a control's effectiveness as a function of
+    /// alpha, not as one number times the attached fraction.
+    pub canard_bump: Option<(f64, f64)>,
 }
 
 /// Half-width (deg) of an [`Hidden::increment_bump`]: a diagnosis's table spacing.
@@ -140,6 +145,10 @@ pub fn aero(h: &Hidden, a: f64, q_hat: f64, x: f64, canard_deg: f64) -> [f64; 2]
         }
     };
     if let Some(k) = h.canard {
+        let k = match h.canard_bump {
+            None => k,
+            Some((c, s)) => k * (1.0 + s * (1.0 - ((a / DEG - c) / BUMP_HALF_DEG).abs()).max(0.0)),
+        };
         cm += k * canard_deg * x;
         cl += 1.5 * k * canard_deg * x;
     }

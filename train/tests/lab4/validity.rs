@@ -304,6 +304,11 @@ fn steps(h: &Hidden, name: &str) -> Vec<(Hidden, bool)> {
             let mut centre = 5.0;
             while centre <= 32.5 {
                 v.push((with(&|c| c.increment_bump = Some((centre, 0.1))), false));
+                // with a canard effect hidden beside the lag, its effectiveness over alpha is
+                // estimated beside tau1 and tau2 too
+                if h.canard.is_some() {
+                    v.push((with(&|c| c.canard_bump = Some((centre, 0.1))), false));
+                }
                 centre += BUMP_HALF_DEG;
             }
             v
