@@ -1359,6 +1359,10 @@ pub struct FitOptions {
     pub own_weight_smoothing: bool,
 }
 
+/// Shares of the linear fit's normal equations summed in parallel: a fixed number, so the
+/// order of the sum follows the runs alone, on any number of threads.
+const LINEAR_CHUNKS: usize = 8;
+
 /// Solves the linear unknowns on the runs `train` (each run weighs the same in total).
 pub fn fit_linear(st: &Structure, series: &[Series], train: &[usize]) -> Option<LinearFit> {
     fit_linear_with(st, series, train, FitOptions::default())
@@ -1373,58 +1377,66 @@ pub fn fit_linear_with(
 ) -> Option<LinearFit> {
     let run_offsets = opts.run_offsets;
     let p = st.n_linear();
-    let ne = train
-        .par_iter()
-        .map(|&ri| {
-            let s = &series[ri];
-            let d = st.design(s);
-            let mut ne = Normal::new(p);
-            let mut nz = Vec::new();
-            let mut sa = vec![0.0; p];
-            let mut sb = 0.0;
-            for i in 0..d.n {
-                let w = s.fit_weight(i);
-                if w == 0.0 {
+    let per_run = |ri: usize| {
+        let s = &series[ri];
+        let d = st.design(s);
+        let mut ne = Normal::new(p);
+        let mut nz = Vec::new();
+        let mut sa = vec![0.0; p];
+        let mut sb = 0.0;
+        for i in 0..d.n {
+            let w = s.fit_weight(i);
+            if w == 0.0 {
+                continue;
+            }
+            let b = s.y[i] - d.fixed[i];
+            match d.row(i) {
+                (Some(ix), v) => {
+                    ne.add_sparse(ix, v, b, w);
+                    if run_offsets {
+                        for (j, x) in ix.iter().zip(v) {
+                            sa[*j as usize] += w * x;
+                        }
+                    }
+                }
+                (None, v) => {
+                    ne.add_row(v, b, w, &mut nz);
+                    if run_offsets {
+                        for (o, x) in sa.iter_mut().zip(v) {
+                            *o += w * x;
+                        }
+                    }
+                }
+            }
+            sb += w * b;
+        }
+        if run_offsets && ne.wsum > 0.0 {
+            let ww = ne.wsum;
+            for a in 0..p {
+                if sa[a] == 0.0 {
                     continue;
                 }
-                let b = s.y[i] - d.fixed[i];
-                match d.row(i) {
-                    (Some(ix), v) => {
-                        ne.add_sparse(ix, v, b, w);
-                        if run_offsets {
-                            for (j, x) in ix.iter().zip(v) {
-                                sa[*j as usize] += w * x;
-                            }
-                        }
-                    }
-                    (None, v) => {
-                        ne.add_row(v, b, w, &mut nz);
-                        if run_offsets {
-                            for (o, x) in sa.iter_mut().zip(v) {
-                                *o += w * x;
-                            }
-                        }
-                    }
+                for c in 0..p {
+                    ne.ata[a * p + c] -= sa[a] * sa[c] / ww;
                 }
-                sb += w * b;
+                ne.atb[a] -= sa[a] * sb / ww;
             }
-            if run_offsets && ne.wsum > 0.0 {
-                let ww = ne.wsum;
-                for a in 0..p {
-                    if sa[a] == 0.0 {
-                        continue;
-                    }
-                    for c in 0..p {
-                        ne.ata[a * p + c] -= sa[a] * sa[c] / ww;
-                    }
-                    ne.atb[a] -= sa[a] * sb / ww;
-                }
-                ne.btb -= sb * sb / ww;
-            }
-            ne
+            ne.btb -= sb * sb / ww;
+        }
+        ne
+    };
+    // Fixed chunks of runs, merged in run order: the tree of a rayon reduce follows the work
+    // stealing, and f64 sums taken in another order differ in the last bits, so the same data
+    // gave different models from run to run.
+    let chunk = train.len().div_ceil(LINEAR_CHUNKS).max(1);
+    let parts: Vec<Normal> = train
+        .par_chunks(chunk)
+        .map(|c| {
+            c.iter()
+                .fold(Normal::new(p), |a, &ri| a.merge(&per_run(ri)))
         })
-        .reduce(|| Normal::new(p), |a, b| a.merge(&b));
-    let mut ne = ne;
+        .collect();
+    let mut ne = parts.iter().fold(Normal::new(p), |a, b| a.merge(b));
     let g = st.grid.len();
     let mean_diag = (0..p).map(|i| ne.ata[i * p + i]).sum::<f64>() / p.max(1) as f64;
     for (_, start, len) in st.table_layout() {
