@@ -949,6 +949,7 @@ fn core_artifact_with(d: &Diagnosis, omit_stall: Option<String>) -> anyhow::Resu
             val: d.val.clone(),
             fit: Default::default(),
             bounds: d.bounds.clone(),
+            work: Default::default(),
         };
         data.score(&st).ok_or_else(|| {
             anyhow::anyhow!(

@@ -136,6 +136,12 @@ pub struct Diagnosis {
     pub predictions: Vec<(Vec<f64>, Vec<f64>)>,
     /// Wall-clock time of the analysis (s).
     pub run_time_s: f64,
+    /// Structures whose linear unknowns were solved on the training runs (every trial of every
+    /// nonlinear search, every candidate and refit): with the samples, what the time scales
+    /// with. Not in the reports.
+    pub structures_fitted: usize,
+    /// Structures scored on the held-out runs.
+    pub structures_scored: usize,
     /// Faults the data screening found, each handled before any fit.
     pub data_faults: Vec<crate::faults::Fault>,
     /// What the runs resolve of a filter or a delay.
@@ -519,6 +525,7 @@ pub fn diagnose(c: &Campaign, opts: &Options) -> anyhow::Result<Diagnosis> {
         val: val.clone(),
         fit: Default::default(),
         bounds: Bounds::of(&series, &all_runs),
+        work: Default::default(),
     };
     let speeds = rules::speeds_separate(&series, &train);
     let mut ambiguous: Vec<Ambiguity> = Vec::new();
@@ -925,6 +932,7 @@ pub fn diagnose(c: &Campaign, opts: &Options) -> anyhow::Result<Diagnosis> {
     } else {
         Err("not measured (--no-ceiling)".into())
     };
+    let (structures_fitted, structures_scored) = (data.work.fitted(), data.work.scored());
     let mut d = Diagnosis {
         campaign: c.name.clone(),
         data_hash: c.data_hash.clone(),
@@ -949,6 +957,8 @@ pub fn diagnose(c: &Campaign, opts: &Options) -> anyhow::Result<Diagnosis> {
         residual_description,
         predictions,
         run_time_s: 0.0,
+        structures_fitted,
+        structures_scored,
         data_faults: screened.faults,
         bounds,
         attached,

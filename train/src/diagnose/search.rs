@@ -13,6 +13,8 @@ use super::structure::{
     Effect, FitOptions, LinearFit, Structure,
 };
 use rayon::prelude::*;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Arc;
 
 const DEG: f64 = std::f64::consts::PI / 180.0;
 
@@ -32,6 +34,32 @@ pub struct Data<'a> {
     pub fit: FitOptions,
     /// What the runs resolve of a filter or a delay: every search stays inside.
     pub bounds: Bounds,
+    /// Structures fitted and scored so far, shared by the clones.
+    pub work: Work,
+}
+
+/// How many structures were fitted (linear unknowns solved on the training runs: every trial
+/// of every nonlinear search) and scored (predicted on the held-out runs). Each is one pass
+/// over its runs, so these are the units of a diagnosis's cost. A count only: nothing reads
+/// it to decide anything.
+#[derive(Debug, Clone, Default)]
+pub struct Work {
+    fitted: Arc<AtomicUsize>,
+    scored: Arc<AtomicUsize>,
+}
+
+impl Work {
+    /// Structures fitted.
+    pub fn fitted(&self) -> usize {
+        self.fitted.load(Ordering::Relaxed)
+    }
+    /// Structures scored.
+    pub fn scored(&self) -> usize {
+        self.scored.load(Ordering::Relaxed)
+    }
+    fn add_fit(&self) {
+        self.fitted.fetch_add(1, Ordering::Relaxed);
+    }
 }
 
 /// A structure with its linear unknowns solved and its held-out score.
@@ -128,6 +156,7 @@ impl Data<'_> {
     /// for the other fixed, up to the default preference of [`Data::estimate_initial`]).
     pub fn fit(&self, st: &Structure) -> Option<(Structure, LinearFit)> {
         let mut st = self.refresh(st);
+        self.work.add_fit();
         let mut lf = fit_linear_with(&st, self.series, &self.train, self.fit)?;
         if !st
             .effects
@@ -142,6 +171,7 @@ impl Data<'_> {
                 break;
             }
             let next = self.refresh(&next);
+            self.work.add_fit();
             let Some(l2) = fit_linear_with(&next, self.series, &self.train, self.fit) else {
                 break;
             };
@@ -251,6 +281,7 @@ impl Data<'_> {
 
     /// Scores given linear unknowns.
     pub fn score_with(&self, st: Structure, theta: Vec<f64>, train_mse: f64) -> Scored {
+        self.work.scored.fetch_add(1, Ordering::Relaxed);
         let val_mse = self.run_mse(&st, &theta, &self.val);
         let rmse_validation = held_out_rmse(self.series, &self.val, &val_mse);
         Scored {
@@ -414,6 +445,7 @@ fn lm_effects(
     };
     let resid = |u: &[f64]| -> Option<Vec<f64>> {
         let st = build(u);
+        data.work.add_fit();
         let lf = fit_linear_with(&st, data.series, &data.train, data.fit)?;
         Some(residual_vector_with(
             &st,
