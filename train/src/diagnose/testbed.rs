@@ -129,6 +129,15 @@ struct Plan {
 
 /// Builds the campaign with `hidden` effects; the noise and the draws follow `seed`.
 pub fn campaign(hidden: &Hidden, seed: u64) -> Campaign {
+    campaign_sampled(hidden, seed, 1)
+}
+
+/// [`campaign`] with `density` times the samples in every run: the oscillations sampled
+/// `density` times as fast over the same cycles, the polars in steps of `1 / density` deg. For
+/// measuring how the diagnosis's cost grows with the samples per run; `density` 1 is
+/// [`campaign`], bit for bit.
+pub fn campaign_sampled(hidden: &Hidden, seed: u64, density: usize) -> Campaign {
+    assert!(density >= 1, "testbed: density {density} < 1");
     let chord = 0.3;
     let mut plans = Vec::new();
     for (cfg, canard) in [("A", 0.0), ("B", 0.0)] {
@@ -182,7 +191,7 @@ pub fn campaign(hidden: &Hidden, seed: u64) -> Campaign {
     let mut rng = Rng::new(seed);
     let runs = plans
         .iter()
-        .map(|p| simulate(p, hidden, chord, &mut rng))
+        .map(|p| simulate(p, hidden, chord, density, &mut rng))
         .collect();
     Campaign {
         name: format!("testbed seed {seed}"),
@@ -218,16 +227,18 @@ fn truth_aero(
     c
 }
 
-fn simulate(p: &Plan, h: &Hidden, chord: f64, rng: &mut Rng) -> Run {
+fn simulate(p: &Plan, h: &Hidden, chord: f64, density: usize, rng: &mut Rng) -> Run {
     let mut conditions = BTreeMap::new();
     conditions.insert(
         "config".to_string(),
         ConditionValue::Text(p.config.to_string()),
     );
     let (t_s, alpha_deg, y) = if p.kind == RunKind::Static {
-        // Up from -2 to 36 deg in 1-deg steps and back down.
-        let mut a: Vec<f64> = (-2..=36).map(|v| v as f64).collect();
-        let down: Vec<f64> = (-2..36).rev().map(|v| v as f64).collect();
+        // Up from -2 to 36 deg in 1-deg steps (at density 1) and back down.
+        let k = density as i32;
+        let step = |v: i32| v as f64 / density as f64;
+        let mut a: Vec<f64> = (-2 * k..=36 * k).map(step).collect();
+        let down: Vec<f64> = (-2 * k..36 * k).rev().map(step).collect();
         a.extend(down);
         let mut branch = 0.0;
         let y: Vec<f64> = a
@@ -249,7 +260,8 @@ fn simulate(p: &Plan, h: &Hidden, chord: f64, rng: &mut Rng) -> Run {
     } else {
         let cycles = if p.f_hz < 0.3 { 2.0 } else { 4.0 };
         let dur = cycles / p.f_hz;
-        let rate = (1200.0 / dur).clamp(50.0, 250.0);
+        let dens = density as f64;
+        let rate = (1200.0 * dens / dur).clamp(50.0 * dens, 250.0 * dens);
         let n = (dur * rate) as usize;
         let dt = 1.0 / rate;
         let w = 2.0 * std::f64::consts::PI * p.f_hz;
