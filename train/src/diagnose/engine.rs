@@ -30,7 +30,7 @@ pub struct Options {
     pub coefficient: Option<String>,
     /// Largest number of findings.
     pub max_findings: usize,
-    /// Measure the black-box ceiling (it trains a recurrent network: a fifth to a third of the
+    /// Measure the black-box ceiling (it trains a recurrent network: 40-55 % of the
     /// diagnosis's time).
     pub ceiling: bool,
 }
