@@ -432,3 +432,11 @@ impl AircraftHandle {
         Ok(())
     }
 }
+
+// The C caller's compile-time bounds hold for this build's handle.
+const _: () = {
+    use crate::limits::*;
+    assert!(AircraftHandle::SIZE <= HIALPHA_AIRCRAFT_STORAGE_MAX_SIZE);
+    assert!(AircraftHandle::ALIGN <= HIALPHA_AIRCRAFT_STORAGE_MAX_ALIGN);
+    assert!(aircraft_snapshot::LEN == HIALPHA_AIRCRAFT_SNAPSHOT_SIZE);
+};

@@ -322,3 +322,16 @@ impl<F: Family> Handle<F> {
         Ok(())
     }
 }
+
+// The C caller's compile-time bounds hold for this build's handles.
+const _: () = {
+    use crate::limits::*;
+    assert!(Handle::<f64>::SIZE <= HIALPHA_AERO_STORAGE_MAX_SIZE);
+    assert!(Handle::<f32>::SIZE <= HIALPHA_AERO_STORAGE_MAX_SIZE);
+    assert!(Handle::<f64>::ALIGN <= HIALPHA_AERO_STORAGE_MAX_ALIGN);
+    assert!(Handle::<f32>::ALIGN <= HIALPHA_AERO_STORAGE_MAX_ALIGN);
+    assert!(Handle::<f64>::SNAPSHOT_SIZE == HIALPHA_AERO_SNAPSHOT_SIZE);
+    assert!(Handle::<f32>::SNAPSHOT_SIZE == HIALPHA_AERO_F32_SNAPSHOT_SIZE);
+    // The restore path re-serializes into a stack buffer of HIALPHA_AERO_SNAPSHOT_SIZE bytes.
+    assert!(HIALPHA_AERO_F32_SNAPSHOT_SIZE <= HIALPHA_AERO_SNAPSHOT_SIZE);
+};

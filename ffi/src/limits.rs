@@ -1,7 +1,6 @@
-//! Sizes a C caller can use at compile time, checked against the real ones when this crate
-//! is built (for every target it is built for).
-
-use crate::handle::Handle;
+//! Sizes a C caller can use at compile time. Each handle's module checks its real sizes
+//! against these when the crate is built (for every target it is built for), so this module
+//! depends on no other.
 
 /// Storage that fits a model of either precision on every supported target: a static or
 /// stack buffer of this many bytes, aligned to `HIALPHA_AERO_STORAGE_MAX_ALIGN`, can always be
@@ -15,17 +14,6 @@ pub const HIALPHA_AERO_SNAPSHOT_SIZE: usize = 3859;
 /// Size in bytes of a single-precision state snapshot (`hialpha_aero_f32_get_snapshot`).
 pub const HIALPHA_AERO_F32_SNAPSHOT_SIZE: usize = 1947;
 
-const _: () = {
-    assert!(Handle::<f64>::SIZE <= HIALPHA_AERO_STORAGE_MAX_SIZE);
-    assert!(Handle::<f32>::SIZE <= HIALPHA_AERO_STORAGE_MAX_SIZE);
-    assert!(Handle::<f64>::ALIGN <= HIALPHA_AERO_STORAGE_MAX_ALIGN);
-    assert!(Handle::<f32>::ALIGN <= HIALPHA_AERO_STORAGE_MAX_ALIGN);
-    assert!(Handle::<f64>::SNAPSHOT_SIZE == HIALPHA_AERO_SNAPSHOT_SIZE);
-    assert!(Handle::<f32>::SNAPSHOT_SIZE == HIALPHA_AERO_F32_SNAPSHOT_SIZE);
-    // The restore path re-serializes into a stack buffer of HIALPHA_AERO_SNAPSHOT_SIZE bytes.
-    assert!(HIALPHA_AERO_F32_SNAPSHOT_SIZE <= HIALPHA_AERO_SNAPSHOT_SIZE);
-};
-
 /// Storage that fits an aircraft (`hialpha_aircraft_init`) on every supported target: a
 /// static buffer of this many bytes aligned to `HIALPHA_AIRCRAFT_STORAGE_MAX_ALIGN`. The exact
 /// need of this build is `hialpha_aircraft_storage_size()`.
@@ -34,9 +22,3 @@ pub const HIALPHA_AIRCRAFT_STORAGE_MAX_SIZE: usize = 16384;
 pub const HIALPHA_AIRCRAFT_STORAGE_MAX_ALIGN: usize = 16;
 /// Size in bytes of an aircraft snapshot (`hialpha_aircraft_get_snapshot`).
 pub const HIALPHA_AIRCRAFT_SNAPSHOT_SIZE: usize = 1768;
-
-const _: () = {
-    assert!(crate::aircraft_handle::AircraftHandle::SIZE <= HIALPHA_AIRCRAFT_STORAGE_MAX_SIZE);
-    assert!(crate::aircraft_handle::AircraftHandle::ALIGN <= HIALPHA_AIRCRAFT_STORAGE_MAX_ALIGN);
-    assert!(crate::aircraft_snapshot::LEN == HIALPHA_AIRCRAFT_SNAPSHOT_SIZE);
-};
