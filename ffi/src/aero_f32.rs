@@ -2,10 +2,11 @@
 //! (Cortex-M4F has a single-precision FPU). It mirrors `aero_f64.rs` function for function;
 //! a host run and a thumbv7em run of it give the same bits (the core uses `libm` only).
 
+use crate::aero_handle::{AeroInstance, DegInput};
 use crate::guard::ffi_guard;
-use crate::handle::{DegInput, Handle};
+use crate::handle::{self, read, with_mut, Instance, Opaque};
 use crate::kinds::HialphaModelKind;
-use crate::status::{to_status, Error, HialphaStatus, HIALPHA_OK};
+use crate::status::HialphaStatus;
 use core::ffi::c_void;
 
 /// An aerodynamic model instance in single precision: parameters, state and last outputs.
@@ -36,64 +37,24 @@ pub struct HialphaAeroOutputF32 {
     pub flags: u32,
 }
 
-type H = Handle<f32>;
+type I = AeroInstance<f32>;
 
-fn cast(p: *const HialphaAeroModelF32) -> *const H {
-    p.cast()
-}
-fn cast_mut(p: *mut HialphaAeroModelF32) -> *mut H {
-    p.cast()
-}
-
-/// Run `f` on the live handle behind `model`, with the status of the outcome.
-///
-/// # Safety
-/// `model` must be NULL or a pointer obtained from create/init (see the crate's safety note).
-#[inline(always)]
-unsafe fn with_mut(
-    model: *mut HialphaAeroModelF32,
-    f: impl FnOnce(&mut H) -> Result<(), Error>,
-) -> HialphaStatus {
-    // SAFETY: forwarded contract.
-    to_status(unsafe { H::live_mut(cast_mut(model)) }.and_then(f))
-}
-
-/// Read a value out of the live handle into `*out`.
-///
-/// # Safety
-/// As [`with_mut`]; `out` must be NULL or valid for a write of `T`.
-#[inline(always)]
-unsafe fn read<T>(
-    model: *const HialphaAeroModelF32,
-    out: *mut T,
-    f: impl FnOnce(&H) -> Result<T, Error>,
-) -> HialphaStatus {
-    if out.is_null() {
-        return Error::NullPointer.code();
-    }
-    // SAFETY: forwarded contract.
-    match unsafe { H::live(cast(model)) }.and_then(f) {
-        Ok(v) => {
-            // SAFETY: checked non-null; validity is the caller's contract.
-            unsafe { out.write(v) };
-            HIALPHA_OK
-        }
-        Err(e) => e.code(),
-    }
+impl Opaque for HialphaAeroModelF32 {
+    type Instance = I;
 }
 
 /// Size in bytes of the storage `hialpha_aero_f32_init` needs for one model. Fixed for a given
 /// library build and target; at most `HIALPHA_AERO_STORAGE_MAX_SIZE`.
 #[no_mangle]
 pub extern "C" fn hialpha_aero_f32_storage_size() -> usize {
-    H::SIZE
+    I::HANDLE_SIZE
 }
 
 /// Alignment in bytes the storage given to `hialpha_aero_f32_init` must have (a power of two, at
 /// most `HIALPHA_AERO_STORAGE_MAX_ALIGN`).
 #[no_mangle]
 pub extern "C" fn hialpha_aero_f32_storage_align() -> usize {
-    H::ALIGN
+    I::HANDLE_ALIGN
 }
 
 /// Build a model of `kind` (a `HIALPHA_MODEL_*` value) in storage you provide: no heap is
@@ -119,24 +80,8 @@ pub unsafe extern "C" fn hialpha_aero_f32_init(
     storage_size: usize,
     out_model: *mut *mut HialphaAeroModelF32,
 ) -> HialphaStatus {
-    ffi_guard!({
-        if out_model.is_null() {
-            return Error::NullPointer.code();
-        }
-        // SAFETY: out_model checked non-null; storage per contract.
-        unsafe {
-            match H::init_in(kind, storage.cast(), storage_size) {
-                Ok(p) => {
-                    out_model.write(p.cast());
-                    HIALPHA_OK
-                }
-                Err(e) => {
-                    out_model.write(core::ptr::null_mut());
-                    e.code()
-                }
-            }
-        }
-    })
+    // SAFETY: forwarded contract.
+    ffi_guard!(unsafe { handle::init(kind, storage, storage_size, out_model) })
 }
 
 /// End a model made by `hialpha_aero_f32_init`: the handle becomes invalid (later calls with it
@@ -152,7 +97,7 @@ pub unsafe extern "C" fn hialpha_aero_f32_init(
 #[no_mangle]
 pub unsafe extern "C" fn hialpha_aero_f32_deinit(model: *mut HialphaAeroModelF32) -> HialphaStatus {
     // SAFETY: forwarded contract.
-    ffi_guard!(to_status(unsafe { H::deinit(cast_mut(model)) }))
+    ffi_guard!(unsafe { handle::deinit(model) })
 }
 
 /// Allocate a model of `kind` (a `HIALPHA_MODEL_*` value) on the heap, with the shipped
@@ -172,18 +117,8 @@ pub unsafe extern "C" fn hialpha_aero_f32_create(
     kind: HialphaModelKind,
     out_model: *mut *mut HialphaAeroModelF32,
 ) -> HialphaStatus {
-    ffi_guard!({
-        if out_model.is_null() {
-            return Error::NullPointer.code();
-        }
-        let (p, status) = match H::create(kind) {
-            Ok(p) => (p.cast(), HIALPHA_OK),
-            Err(e) => (core::ptr::null_mut(), e.code()),
-        };
-        // SAFETY: checked non-null; validity is the caller's contract.
-        unsafe { out_model.write(p) };
-        status
-    })
+    // SAFETY: forwarded contract.
+    ffi_guard!(unsafe { handle::create(kind, out_model) })
 }
 
 /// Free a model made by `hialpha_aero_f32_create`. The pointer is invalid afterwards.
@@ -201,7 +136,7 @@ pub unsafe extern "C" fn hialpha_aero_f32_destroy(
     model: *mut HialphaAeroModelF32,
 ) -> HialphaStatus {
     // SAFETY: forwarded contract.
-    ffi_guard!(to_status(unsafe { H::destroy(cast_mut(model)) }))
+    ffi_guard!(unsafe { handle::destroy(model) })
 }
 
 /// Write the model's kind (a `HIALPHA_MODEL_*` value) to `*out_kind`.
@@ -442,7 +377,7 @@ pub unsafe extern "C" fn hialpha_aero_f32_get_output(
 /// `HIALPHA_AERO_F32_SNAPSHOT_SIZE`, the same on every target).
 #[no_mangle]
 pub extern "C" fn hialpha_aero_f32_snapshot_size() -> usize {
-    H::SNAPSHOT_SIZE
+    I::SNAPSHOT_SIZE
 }
 
 /// Save the model's dynamic state into `buf` (`buf_size` must equal
@@ -462,20 +397,8 @@ pub unsafe extern "C" fn hialpha_aero_f32_get_snapshot(
     buf: *mut u8,
     buf_size: usize,
 ) -> HialphaStatus {
-    ffi_guard!({
-        if buf.is_null() {
-            return Error::NullPointer.code();
-        }
-        // SAFETY: forwarded contract for model; buf checked non-null, its extent is the
-        // caller's contract.
-        to_status(unsafe { H::live(cast(model)) }.and_then(|h| {
-            if buf_size != H::SNAPSHOT_SIZE {
-                return Err(Error::InvalidSnapshot);
-            }
-            // SAFETY: buf is valid for buf_size bytes, which is a small constant.
-            h.snapshot(unsafe { core::slice::from_raw_parts_mut(buf, buf_size) })
-        }))
-    })
+    // SAFETY: forwarded contract.
+    ffi_guard!(unsafe { handle::get_snapshot(model, buf, buf_size) })
 }
 
 /// Restore the state (and so the outputs) from a snapshot made by `hialpha_aero_f32_get_snapshot`
@@ -494,19 +417,6 @@ pub unsafe extern "C" fn hialpha_aero_f32_set_snapshot(
     buf: *const u8,
     buf_size: usize,
 ) -> HialphaStatus {
-    ffi_guard!({
-        if buf.is_null() {
-            return Error::NullPointer.code();
-        }
-        // SAFETY: as in get_snapshot.
-        unsafe {
-            with_mut(model, |h| {
-                if buf_size != H::SNAPSHOT_SIZE {
-                    return Err(Error::InvalidSnapshot);
-                }
-                // SAFETY: buf is valid for buf_size bytes, which is a small constant.
-                h.restore(core::slice::from_raw_parts(buf, buf_size))
-            })
-        }
-    })
+    // SAFETY: forwarded contract.
+    ffi_guard!(unsafe { handle::set_snapshot(model, buf, buf_size) })
 }

@@ -2,10 +2,11 @@
 //! core's generic agile fighter flown by fixed RK4 steps, as `hialpha simulate` and the
 //! `hialpha_aircraft` FMU fly it.
 
-use crate::aircraft_handle::{AircraftHandle, DegControls, DegInitialCondition};
+use crate::aircraft_handle::{AircraftInstance, DegControls, DegInitialCondition};
 use crate::aircraft_snapshot;
 use crate::guard::ffi_guard;
-use crate::status::{to_status, Error, HialphaStatus, HIALPHA_OK};
+use crate::handle::{self, read, with_mut, Instance, Opaque};
+use crate::status::{Error, HialphaStatus};
 use core::ffi::c_void;
 
 /// Aerodynamic model of the aircraft's strips: one of the `HIALPHA_AIRCRAFT_AERO_*` values.
@@ -151,64 +152,24 @@ pub struct HialphaAircraftOutput {
     pub flags: u32,
 }
 
-type H = AircraftHandle;
+type I = AircraftInstance;
 
-fn cast(p: *const HialphaAircraft) -> *const H {
-    p.cast()
-}
-fn cast_mut(p: *mut HialphaAircraft) -> *mut H {
-    p.cast()
-}
-
-/// Run `f` on the live aircraft behind `aircraft`, with the status of the outcome.
-///
-/// # Safety
-/// `aircraft` must be NULL or a pointer obtained from create/init.
-#[inline(always)]
-unsafe fn with_mut(
-    aircraft: *mut HialphaAircraft,
-    f: impl FnOnce(&mut H) -> Result<(), Error>,
-) -> HialphaStatus {
-    // SAFETY: forwarded contract.
-    to_status(unsafe { H::live_mut(cast_mut(aircraft)) }.and_then(f))
-}
-
-/// Read a value out of the live aircraft into `*out`.
-///
-/// # Safety
-/// As [`with_mut`]; `out` must be NULL or valid for a write of `T`.
-#[inline(always)]
-unsafe fn read<T>(
-    aircraft: *const HialphaAircraft,
-    out: *mut T,
-    f: impl FnOnce(&H) -> Result<T, Error>,
-) -> HialphaStatus {
-    if out.is_null() {
-        return Error::NullPointer.code();
-    }
-    // SAFETY: forwarded contract.
-    match unsafe { H::live(cast(aircraft)) }.and_then(f) {
-        Ok(v) => {
-            // SAFETY: checked non-null; validity is the caller's contract.
-            unsafe { out.write(v) };
-            HIALPHA_OK
-        }
-        Err(e) => e.code(),
-    }
+impl Opaque for HialphaAircraft {
+    type Instance = I;
 }
 
 /// Size in bytes of the storage `hialpha_aircraft_init` needs. Fixed for a given library
 /// build and target; at most `HIALPHA_AIRCRAFT_STORAGE_MAX_SIZE`.
 #[no_mangle]
 pub extern "C" fn hialpha_aircraft_storage_size() -> usize {
-    H::SIZE
+    I::HANDLE_SIZE
 }
 
 /// Alignment in bytes the storage given to `hialpha_aircraft_init` must have (a power of two,
 /// at most `HIALPHA_AIRCRAFT_STORAGE_MAX_ALIGN`).
 #[no_mangle]
 pub extern "C" fn hialpha_aircraft_storage_align() -> usize {
-    H::ALIGN
+    I::HANDLE_ALIGN
 }
 
 /// Build an aircraft with strips of `aero_mode` (a `HIALPHA_AIRCRAFT_AERO_*` value) in
@@ -235,24 +196,8 @@ pub unsafe extern "C" fn hialpha_aircraft_init(
     storage_size: usize,
     out_aircraft: *mut *mut HialphaAircraft,
 ) -> HialphaStatus {
-    ffi_guard!({
-        if out_aircraft.is_null() {
-            return Error::NullPointer.code();
-        }
-        // SAFETY: out_aircraft checked non-null; storage per contract.
-        unsafe {
-            match H::init_in(aero_mode, storage.cast(), storage_size) {
-                Ok(p) => {
-                    out_aircraft.write(p.cast());
-                    HIALPHA_OK
-                }
-                Err(e) => {
-                    out_aircraft.write(core::ptr::null_mut());
-                    e.code()
-                }
-            }
-        }
-    })
+    // SAFETY: forwarded contract.
+    ffi_guard!(unsafe { handle::init(aero_mode, storage, storage_size, out_aircraft) })
 }
 
 /// End an aircraft made by `hialpha_aircraft_init`: the handle becomes invalid (later calls
@@ -268,7 +213,7 @@ pub unsafe extern "C" fn hialpha_aircraft_init(
 #[no_mangle]
 pub unsafe extern "C" fn hialpha_aircraft_deinit(aircraft: *mut HialphaAircraft) -> HialphaStatus {
     // SAFETY: forwarded contract.
-    ffi_guard!(to_status(unsafe { H::deinit(cast_mut(aircraft)) }))
+    ffi_guard!(unsafe { handle::deinit(aircraft) })
 }
 
 /// Allocate an aircraft with strips of `aero_mode` (a `HIALPHA_AIRCRAFT_AERO_*` value) on the
@@ -287,18 +232,8 @@ pub unsafe extern "C" fn hialpha_aircraft_create(
     aero_mode: HialphaAircraftAeroMode,
     out_aircraft: *mut *mut HialphaAircraft,
 ) -> HialphaStatus {
-    ffi_guard!({
-        if out_aircraft.is_null() {
-            return Error::NullPointer.code();
-        }
-        let (p, status) = match H::create(aero_mode) {
-            Ok(p) => (p.cast(), HIALPHA_OK),
-            Err(e) => (core::ptr::null_mut(), e.code()),
-        };
-        // SAFETY: checked non-null; validity is the caller's contract.
-        unsafe { out_aircraft.write(p) };
-        status
-    })
+    // SAFETY: forwarded contract.
+    ffi_guard!(unsafe { handle::create(aero_mode, out_aircraft) })
 }
 
 /// Free an aircraft made by `hialpha_aircraft_create`. The pointer is invalid afterwards.
@@ -314,7 +249,7 @@ pub unsafe extern "C" fn hialpha_aircraft_create(
 #[no_mangle]
 pub unsafe extern "C" fn hialpha_aircraft_destroy(aircraft: *mut HialphaAircraft) -> HialphaStatus {
     // SAFETY: forwarded contract.
-    ffi_guard!(to_status(unsafe { H::destroy(cast_mut(aircraft)) }))
+    ffi_guard!(unsafe { handle::destroy(aircraft) })
 }
 
 /// Write the aircraft's aerodynamic mode (a `HIALPHA_AIRCRAFT_AERO_*` value) to `*out_mode`.
@@ -611,20 +546,8 @@ pub unsafe extern "C" fn hialpha_aircraft_get_snapshot(
     buf: *mut u8,
     buf_size: usize,
 ) -> HialphaStatus {
-    ffi_guard!({
-        if buf.is_null() {
-            return Error::NullPointer.code();
-        }
-        // SAFETY: forwarded contract for aircraft; buf checked non-null, its extent is the
-        // caller's contract.
-        to_status(unsafe { H::live(cast(aircraft)) }.and_then(|h| {
-            if buf_size != aircraft_snapshot::LEN {
-                return Err(Error::InvalidSnapshot);
-            }
-            // SAFETY: buf is valid for buf_size bytes, a small constant.
-            h.snapshot(unsafe { core::slice::from_raw_parts_mut(buf, buf_size) })
-        }))
-    })
+    // SAFETY: forwarded contract.
+    ffi_guard!(unsafe { handle::get_snapshot(aircraft, buf, buf_size) })
 }
 
 /// Restore a flight from a snapshot made by `hialpha_aircraft_get_snapshot` of an aircraft of
@@ -643,19 +566,6 @@ pub unsafe extern "C" fn hialpha_aircraft_set_snapshot(
     buf: *const u8,
     buf_size: usize,
 ) -> HialphaStatus {
-    ffi_guard!({
-        if buf.is_null() {
-            return Error::NullPointer.code();
-        }
-        // SAFETY: as in get_snapshot.
-        unsafe {
-            with_mut(aircraft, |h| {
-                if buf_size != aircraft_snapshot::LEN {
-                    return Err(Error::InvalidSnapshot);
-                }
-                // SAFETY: buf is valid for buf_size bytes, a small constant.
-                h.restore(core::slice::from_raw_parts(buf, buf_size))
-            })
-        }
-    })
+    // SAFETY: forwarded contract.
+    ffi_guard!(unsafe { handle::set_snapshot(aircraft, buf, buf_size) })
 }

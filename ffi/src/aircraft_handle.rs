@@ -1,15 +1,11 @@
-//! The object behind an opaque `HialphaAircraft*`: the core's six-degree-of-freedom aircraft
-//! (the generic agile fighter of `hialpha_core::aircraft::data`), its flight state, the
-//! pilot's controls held until changed, and the checks every entry point runs on it.
-//!
-//! Like the aerodynamic handles it is `repr(C)` with the magic word first, so that a
-//! dead, foreign or other-family pointer is recognised by its first four bytes before
-//! anything else is touched.
+//! What an opaque `HialphaAircraft*` holds: the core's six-degree-of-freedom aircraft (the
+//! generic agile fighter of `hialpha_core::aircraft::data`), its flight state and the pilot's
+//! controls held until changed. The handle around it (magic word, owner, lifecycle) is
+//! [`crate::handle`].
 
 use crate::aircraft_snapshot;
-use crate::handle::{Owner, DEAD_MAGIC};
+use crate::handle::Instance;
 use crate::status::Error;
-use core::mem::{align_of, size_of};
 use hialpha_core::aircraft::data::generic_fighter;
 use hialpha_core::aircraft::{
     Aircraft, AircraftOutputs, AircraftState, Controls, InitialCondition,
@@ -62,12 +58,11 @@ pub(crate) struct DegInitialCondition {
     pub stores_attached: u32,
 }
 
-/// One aircraft instance.
+/// One aircraft instance. `repr(C)` like the handle around it: fields in declaration order, so
+/// the storage size a build reports does not depend on the compiler's choice of field order.
 #[repr(C)]
 #[derive(Debug)]
-pub(crate) struct AircraftHandle {
-    magic: u32,
-    owner: Owner,
+pub(crate) struct AircraftInstance {
     /// False until the first successful trim, reset or snapshot restore: before that there is
     /// no flight state.
     ready: bool,
@@ -79,13 +74,11 @@ pub(crate) struct AircraftHandle {
     step_flags: Flags,
 }
 
-impl AircraftHandle {
-    /// Exact storage size for the caller-storage variant.
-    pub(crate) const SIZE: usize = size_of::<Self>();
-    /// Exact storage alignment for the caller-storage variant.
-    pub(crate) const ALIGN: usize = align_of::<Self>();
+impl Instance for AircraftInstance {
+    const MAGIC: u32 = AIRCRAFT_MAGIC;
+    const SNAPSHOT_SIZE: usize = aircraft_snapshot::LEN;
 
-    fn new(aero_mode: i32, owner: Owner) -> Result<Self, Error> {
+    fn new(aero_mode: i32) -> Result<Self, Error> {
         let mode = aircraft_snapshot::mode_from_code(aero_mode).ok_or(Error::InvalidModelKind)?;
         let aircraft = Aircraft::new(generic_fighter(), mode).map_err(|_| Error::Internal)?;
         // A placeholder state (never flown: `ready` is false until a trim, reset or restore
@@ -100,9 +93,7 @@ impl AircraftHandle {
         let state = aircraft
             .initial_state(&ic, &controls)
             .map_err(|_| Error::Internal)?;
-        Ok(AircraftHandle {
-            magic: AIRCRAFT_MAGIC,
-            owner,
+        Ok(AircraftInstance {
             ready: false,
             aircraft,
             state,
@@ -111,109 +102,29 @@ impl AircraftHandle {
         })
     }
 
-    /// Build a handle in caller storage. Checks size and alignment before writing anything.
-    ///
-    /// # Safety
-    /// `storage` must be NULL or valid for writes of `storage_size` bytes.
-    pub(crate) unsafe fn init_in(
-        aero_mode: i32,
-        storage: *mut u8,
-        storage_size: usize,
-    ) -> Result<*mut Self, Error> {
-        if storage.is_null() {
-            return Err(Error::NullPointer);
+    fn snapshot(&self, buf: &mut [u8]) -> Result<(), Error> {
+        if !self.ready {
+            return Err(Error::NotReset);
         }
-        if storage_size < Self::SIZE {
-            return Err(Error::StorageTooSmall);
-        }
-        if (storage as usize) % Self::ALIGN != 0 {
-            return Err(Error::StorageMisaligned);
-        }
-        let h = Self::new(aero_mode, Owner::Caller)?;
-        let p = storage.cast::<Self>();
-        // SAFETY: non-null, aligned, and the caller vouches for SIZE writable bytes.
-        unsafe { p.write(h) };
-        Ok(p)
+        aircraft_snapshot::write(
+            buf,
+            self.aircraft.mode(),
+            &self.state,
+            &self.controls,
+            self.step_flags,
+        )
     }
 
-    /// Build a handle on the heap (hosted builds only).
-    #[cfg(feature = "std")]
-    pub(crate) fn create(aero_mode: i32) -> Result<*mut Self, Error> {
-        let h = Self::new(aero_mode, Owner::Heap)?;
-        let layout = std::alloc::Layout::new::<Self>();
-        // SAFETY: the layout has non-zero size.
-        let p = unsafe { std::alloc::alloc(layout) }.cast::<Self>();
-        if p.is_null() {
-            return Err(Error::OutOfMemory);
-        }
-        // SAFETY: freshly allocated with this type's layout.
-        unsafe { p.write(h) };
-        Ok(p)
-    }
-
-    /// Free a heap handle.
-    ///
-    /// # Safety
-    /// `p` must be NULL or a pointer this library returned and that was not freed since.
-    #[cfg(feature = "std")]
-    pub(crate) unsafe fn destroy(p: *mut Self) -> Result<(), Error> {
-        // SAFETY: forwarded contract.
-        let h = unsafe { Self::live_mut(p) }?;
-        if h.owner != Owner::Heap {
-            return Err(Error::WrongAllocation);
-        }
-        h.magic = DEAD_MAGIC;
-        // SAFETY: allocated in `create` with this layout; the handle owns no other resource.
-        unsafe { std::alloc::dealloc(p.cast(), std::alloc::Layout::new::<Self>()) };
+    /// Replaces state, controls and step flags.
+    fn restore(&mut self, buf: &[u8]) -> Result<(), Error> {
+        let (state, controls, flags) = aircraft_snapshot::read(buf, &self.aircraft)?;
+        self.start(state, controls);
+        self.step_flags = flags;
         Ok(())
     }
+}
 
-    /// Mark a caller-storage handle dead.
-    ///
-    /// # Safety
-    /// As [`Self::live_mut`].
-    pub(crate) unsafe fn deinit(p: *mut Self) -> Result<(), Error> {
-        // SAFETY: forwarded contract.
-        let h = unsafe { Self::live_mut(p) }?;
-        if h.owner != Owner::Caller {
-            return Err(Error::WrongAllocation);
-        }
-        h.magic = DEAD_MAGIC;
-        Ok(())
-    }
-
-    /// Check that `p` points at a live aircraft handle.
-    ///
-    /// # Safety
-    /// `p` must be NULL or point to at least 4 readable bytes; if those bytes hold the
-    /// aircraft magic, to a handle this library built and nobody else aliases mutably.
-    pub(crate) unsafe fn live<'a>(p: *const Self) -> Result<&'a Self, Error> {
-        if p.is_null() {
-            return Err(Error::NullPointer);
-        }
-        if (p as usize) % Self::ALIGN != 0 {
-            return Err(Error::InvalidHandle);
-        }
-        // SAFETY: aligned, non-null; `magic` is the first field of a repr(C) struct.
-        let magic = unsafe { core::ptr::addr_of!((*p).magic).read() };
-        if magic != AIRCRAFT_MAGIC {
-            return Err(Error::InvalidHandle);
-        }
-        // SAFETY: a live aircraft handle, per the magic word and the contract.
-        Ok(unsafe { &*p })
-    }
-
-    /// As [`Self::live`], mutable.
-    ///
-    /// # Safety
-    /// As [`Self::live`], and no other reference to the handle exists during the call.
-    pub(crate) unsafe fn live_mut<'a>(p: *mut Self) -> Result<&'a mut Self, Error> {
-        // SAFETY: forwarded contract.
-        unsafe { Self::live(p) }?;
-        // SAFETY: checked live above; exclusivity is the caller's contract.
-        Ok(unsafe { &mut *p })
-    }
-
+impl AircraftInstance {
     /// The aerodynamic mode code (`HIALPHA_AIRCRAFT_AERO_*`).
     pub(crate) fn aero_mode(&self) -> i32 {
         aircraft_snapshot::mode_code(self.aircraft.mode())
@@ -409,34 +320,12 @@ impl AircraftHandle {
         o.flags |= self.step_flags;
         Ok((o, self.aircraft.limit_controls(&self.controls)))
     }
-
-    /// Write the snapshot into `buf` (exactly [`aircraft_snapshot::LEN`] bytes).
-    pub(crate) fn snapshot(&self, buf: &mut [u8]) -> Result<(), Error> {
-        if !self.ready {
-            return Err(Error::NotReset);
-        }
-        aircraft_snapshot::write(
-            buf,
-            self.aircraft.mode(),
-            &self.state,
-            &self.controls,
-            self.step_flags,
-        )
-    }
-
-    /// Replace state, controls and step flags by a snapshot, validated completely first.
-    pub(crate) fn restore(&mut self, buf: &[u8]) -> Result<(), Error> {
-        let (state, controls, flags) = aircraft_snapshot::read(buf, &self.aircraft)?;
-        self.start(state, controls);
-        self.step_flags = flags;
-        Ok(())
-    }
 }
 
 // The C caller's compile-time bounds hold for this build's handle.
 const _: () = {
     use crate::limits::*;
-    assert!(AircraftHandle::SIZE <= HIALPHA_AIRCRAFT_STORAGE_MAX_SIZE);
-    assert!(AircraftHandle::ALIGN <= HIALPHA_AIRCRAFT_STORAGE_MAX_ALIGN);
+    assert!(AircraftInstance::HANDLE_SIZE <= HIALPHA_AIRCRAFT_STORAGE_MAX_SIZE);
+    assert!(AircraftInstance::HANDLE_ALIGN <= HIALPHA_AIRCRAFT_STORAGE_MAX_ALIGN);
     assert!(aircraft_snapshot::LEN == HIALPHA_AIRCRAFT_SNAPSHOT_SIZE);
 };

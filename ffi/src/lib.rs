@@ -33,6 +33,7 @@ mod aero_f32;
 
 mod aircraft;
 
+mod aero_handle;
 mod aircraft_handle;
 mod aircraft_snapshot;
 mod guard;
