@@ -1,8 +1,13 @@
 //! The single-precision aerodynamic-model API (`hialpha_aero_f32_*`), for flight computers
 //! (Cortex-M4F has a single-precision FPU). It mirrors `aero_f64.rs` function for function;
 //! a host run and a thumbv7em run of it give the same bits (the core uses `libm` only).
+//!
+//! Both precisions share every body (see `aero_f64.rs`). What differs on purpose: the C names
+//! (`_f32` functions, `F32` types, so one program can link both), the docs, and per float type
+//! the handle's magic word, the rounding of pi/180 and the built-in model set
+//! (`aero_handle::Family`).
 
-use crate::aero_handle::{AeroInstance, DegInput};
+use crate::aero_handle::{output_from_core, AeroInstance, DegInput};
 use crate::guard::ffi_guard;
 use crate::handle::{self, read, with_mut, Instance, Opaque};
 use crate::kinds::HialphaModelKind;
@@ -42,6 +47,8 @@ type I = AeroInstance<f32>;
 impl Opaque for HialphaAeroModelF32 {
     type Instance = I;
 }
+
+output_from_core!(HialphaAeroOutputF32, f32);
 
 /// Size in bytes of the storage `hialpha_aero_f32_init` needs for one model. Fixed for a given
 /// library build and target; at most `HIALPHA_AERO_STORAGE_MAX_SIZE`.
@@ -277,12 +284,7 @@ pub unsafe extern "C" fn hialpha_aero_f32_reset(
     airspeed_m_s: f32,
     canard_deg: f32,
 ) -> HialphaStatus {
-    let input = DegInput {
-        alpha_deg,
-        q_deg_s,
-        airspeed_m_s,
-        canard_deg,
-    };
+    let input = DegInput::new(alpha_deg, q_deg_s, airspeed_m_s, canard_deg);
     // SAFETY: forwarded contract.
     ffi_guard!(unsafe { with_mut(model, |h| h.reset(input)) })
 }
@@ -308,12 +310,7 @@ pub unsafe extern "C" fn hialpha_aero_f32_reset_on_branch(
     canard_deg: f32,
     separated: core::ffi::c_int,
 ) -> HialphaStatus {
-    let input = DegInput {
-        alpha_deg,
-        q_deg_s,
-        airspeed_m_s,
-        canard_deg,
-    };
+    let input = DegInput::new(alpha_deg, q_deg_s, airspeed_m_s, canard_deg);
     // SAFETY: forwarded contract.
     ffi_guard!(unsafe { with_mut(model, |h| h.reset_on_branch(input, separated != 0)) })
 }
@@ -337,12 +334,7 @@ pub unsafe extern "C" fn hialpha_aero_f32_step(
     airspeed_m_s: f32,
     canard_deg: f32,
 ) -> HialphaStatus {
-    let input = DegInput {
-        alpha_deg,
-        q_deg_s,
-        airspeed_m_s,
-        canard_deg,
-    };
+    let input = DegInput::new(alpha_deg, q_deg_s, airspeed_m_s, canard_deg);
     // SAFETY: forwarded contract.
     ffi_guard!(unsafe { with_mut(model, |h| h.step(dt_s, input)) })
 }
@@ -360,17 +352,7 @@ pub unsafe extern "C" fn hialpha_aero_f32_get_output(
     out: *mut HialphaAeroOutputF32,
 ) -> HialphaStatus {
     // SAFETY: forwarded contract.
-    ffi_guard!(unsafe {
-        read(model, out, |h| {
-            h.output().map(|o| HialphaAeroOutputF32 {
-                cl: o.cl,
-                cd: o.cd,
-                cm: o.cm,
-                x_sep: o.x_sep,
-                flags: o.flags.0,
-            })
-        })
-    })
+    ffi_guard!(unsafe { read(model, out, |h| h.output().map(Into::into)) })
 }
 
 /// Size in bytes of a state snapshot of a single-precision model (equal to

@@ -1,7 +1,11 @@
 //! The double-precision aerodynamic-model API (`hialpha_aero_*`), for hosts and simulators.
-//! Its single-precision twin is in `aero_f32.rs`; keep the two in step.
+//!
+//! Its single-precision twin `aero_f32.rs` runs the same code: the bodies are generic over the
+//! float type (`aero_handle.rs`, `handle.rs`), and the two files hold only the C items with
+//! their one-line bodies. Those items are written out in both (not made by a macro) because
+//! cbindgen reads the source as it stands; their names and docs are the C API and header.
 
-use crate::aero_handle::{AeroInstance, DegInput};
+use crate::aero_handle::{output_from_core, AeroInstance, DegInput};
 use crate::guard::ffi_guard;
 use crate::handle::{self, read, with_mut, Instance, Opaque};
 use crate::kinds::HialphaModelKind;
@@ -41,6 +45,8 @@ type I = AeroInstance<f64>;
 impl Opaque for HialphaAeroModel {
     type Instance = I;
 }
+
+output_from_core!(HialphaAeroOutput, f64);
 
 /// Size in bytes of the storage `hialpha_aero_init` needs for one model. Fixed for a given
 /// library build and target; at most `HIALPHA_AERO_STORAGE_MAX_SIZE`.
@@ -274,12 +280,7 @@ pub unsafe extern "C" fn hialpha_aero_reset(
     airspeed_m_s: f64,
     canard_deg: f64,
 ) -> HialphaStatus {
-    let input = DegInput {
-        alpha_deg,
-        q_deg_s,
-        airspeed_m_s,
-        canard_deg,
-    };
+    let input = DegInput::new(alpha_deg, q_deg_s, airspeed_m_s, canard_deg);
     // SAFETY: forwarded contract.
     ffi_guard!(unsafe { with_mut(model, |h| h.reset(input)) })
 }
@@ -305,12 +306,7 @@ pub unsafe extern "C" fn hialpha_aero_reset_on_branch(
     canard_deg: f64,
     separated: core::ffi::c_int,
 ) -> HialphaStatus {
-    let input = DegInput {
-        alpha_deg,
-        q_deg_s,
-        airspeed_m_s,
-        canard_deg,
-    };
+    let input = DegInput::new(alpha_deg, q_deg_s, airspeed_m_s, canard_deg);
     // SAFETY: forwarded contract.
     ffi_guard!(unsafe { with_mut(model, |h| h.reset_on_branch(input, separated != 0)) })
 }
@@ -334,12 +330,7 @@ pub unsafe extern "C" fn hialpha_aero_step(
     airspeed_m_s: f64,
     canard_deg: f64,
 ) -> HialphaStatus {
-    let input = DegInput {
-        alpha_deg,
-        q_deg_s,
-        airspeed_m_s,
-        canard_deg,
-    };
+    let input = DegInput::new(alpha_deg, q_deg_s, airspeed_m_s, canard_deg);
     // SAFETY: forwarded contract.
     ffi_guard!(unsafe { with_mut(model, |h| h.step(dt_s, input)) })
 }
@@ -357,17 +348,7 @@ pub unsafe extern "C" fn hialpha_aero_get_output(
     out: *mut HialphaAeroOutput,
 ) -> HialphaStatus {
     // SAFETY: forwarded contract.
-    ffi_guard!(unsafe {
-        read(model, out, |h| {
-            h.output().map(|o| HialphaAeroOutput {
-                cl: o.cl,
-                cd: o.cd,
-                cm: o.cm,
-                x_sep: o.x_sep,
-                flags: o.flags.0,
-            })
-        })
-    })
+    ffi_guard!(unsafe { read(model, out, |h| h.output().map(Into::into)) })
 }
 
 /// Size in bytes of a state snapshot of a double-precision model (equal to

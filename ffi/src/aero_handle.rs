@@ -50,13 +50,24 @@ pub(crate) struct AeroInstance<F: Family> {
 /// The flow of one sample as the C caller gives it (degrees), before conversion.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct DegInput<F> {
-    pub alpha_deg: F,
-    pub q_deg_s: F,
-    pub airspeed_m_s: F,
-    pub canard_deg: F,
+    alpha_deg: F,
+    q_deg_s: F,
+    airspeed_m_s: F,
+    canard_deg: F,
 }
 
 impl<F: Family> DegInput<F> {
+    /// The four values in the order every C entry point takes them.
+    #[inline]
+    pub(crate) fn new(alpha_deg: F, q_deg_s: F, airspeed_m_s: F, canard_deg: F) -> Self {
+        DegInput {
+            alpha_deg,
+            q_deg_s,
+            airspeed_m_s,
+            canard_deg,
+        }
+    }
+
     /// Degrees to radians with the float type's own rounding of pi/180 (what
     /// `f64::to_radians` / `f32::to_radians` do), so a Rust caller of the core that converts
     /// with `to_radians` feeds it the same bits.
@@ -196,6 +207,25 @@ impl<F: Family> AeroInstance<F> {
         }
     }
 }
+
+/// `From<AeroOutput<$float>>` for `$output`, the C output struct of that precision (one C
+/// type per precision, with the same fields).
+macro_rules! output_from_core {
+    ($output:ty, $float:ty) => {
+        impl From<hialpha_core::aero::AeroOutput<$float>> for $output {
+            fn from(o: hialpha_core::aero::AeroOutput<$float>) -> Self {
+                Self {
+                    cl: o.cl,
+                    cd: o.cd,
+                    cm: o.cm,
+                    x_sep: o.x_sep,
+                    flags: o.flags.0,
+                }
+            }
+        }
+    };
+}
+pub(crate) use output_from_core;
 
 // The C caller's compile-time bounds hold for this build's handles.
 const _: () = {
