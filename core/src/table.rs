@@ -71,22 +71,32 @@ fn check_axis<F: Real>(x: &[F]) -> Result<(), TableError> {
     Ok(())
 }
 
+/// What every `locate` returns at or beyond an end of the axis `x`, for a NaN `t` (it fails
+/// every comparison and lands at the lower end, flagged) and for an empty axis; `Ok` with the
+/// first node when `t` lies strictly inside.
+#[inline(always)]
+fn inside<F: Real>(x: &[F], t: F) -> Result<F, (usize, F, bool)> {
+    let (first, last) = match (x.first(), x.last()) {
+        (Some(a), Some(b)) => (*a, *b),
+        _ => return Err((0, F::ZERO, true)),
+    };
+    if t.partial_cmp(&first) != Some(core::cmp::Ordering::Greater) {
+        return Err((0, F::ZERO, t != first));
+    }
+    if t >= last {
+        return Err((x.len().saturating_sub(2), F::ONE, t > last));
+    }
+    Ok(first)
+}
+
 /// Locate `t` on axis `x`: the interval index `i` (so that `x[i] <= t <= x[i+1]` inside),
 /// the interpolation fraction in [0, 1], and whether `t` was clamped. A NaN `t` clamps to the
 /// lower end. `x` must be a validated axis (length >= 2).
 #[inline]
 fn locate<F: Real>(x: &[F], t: F) -> (usize, F, bool) {
     let n = x.len();
-    let (first, last) = match (x.first(), x.last()) {
-        (Some(a), Some(b)) => (*a, *b),
-        _ => return (0, F::ZERO, true),
-    };
-    // A NaN argument fails every comparison and lands here, at the lower end, flagged.
-    if t.partial_cmp(&first) != Some(core::cmp::Ordering::Greater) {
-        return (0, F::ZERO, t != first);
-    }
-    if t >= last {
-        return (n.saturating_sub(2), F::ONE, t > last);
+    if let Err(end) = inside(x, t) {
+        return end;
     }
     // Binary search for the interval; `lo` and `hi` stay inside 0..n.
     let (mut lo, mut hi) = (0usize, n - 1);
@@ -144,16 +154,10 @@ fn guess_scale<F: Real>(x: &[F]) -> F {
 #[inline]
 fn locate_near<F: Real>(x: &[F], t: F, scale: F) -> (usize, F, bool) {
     let n = x.len();
-    let (first, last) = match (x.first(), x.last()) {
-        (Some(a), Some(b)) => (*a, *b),
-        _ => return (0, F::ZERO, true),
+    let first = match inside(x, t) {
+        Ok(first) => first,
+        Err(end) => return end,
     };
-    if t.partial_cmp(&first) != Some(core::cmp::Ordering::Greater) {
-        return (0, F::ZERO, t != first);
-    }
-    if t >= last {
-        return (n.saturating_sub(2), F::ONE, t > last);
-    }
     // Inside: the guess is >= 0 and saturates (to 0 for NaN), so the min keeps it in 0..n-1.
     let mut i = ((((t - first) * scale).to_f64() as isize) as usize).min(n - 2);
     match (x.get(i), x.get(i + 1)) {
@@ -172,16 +176,10 @@ fn locate_near<F: Real>(x: &[F], t: F, scale: F) -> (usize, F, bool) {
 #[inline]
 fn locate_uniform<F: Real>(x: &[F], t: F, inv_step: F) -> (usize, F, bool) {
     let n = x.len();
-    let (first, last) = match (x.first(), x.last()) {
-        (Some(a), Some(b)) => (*a, *b),
-        _ => return (0, F::ZERO, true),
+    let first = match inside(x, t) {
+        Ok(first) => first,
+        Err(end) => return end,
     };
-    if t.partial_cmp(&first) != Some(core::cmp::Ordering::Greater) {
-        return (0, F::ZERO, t != first);
-    }
-    if t >= last {
-        return (n.saturating_sub(2), F::ONE, t > last);
-    }
     // t is strictly inside: the guess is in 0..n-1 after the min. The product is >= 0 and
     // below n, so going through isize (one instruction on x86-64, where f64 -> u64 takes
     // several) gives the index `as usize` would.
