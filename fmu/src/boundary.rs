@@ -102,6 +102,20 @@ mod tests {
         Box::into_raw(Box::new(i)) as *mut c_void
     }
 
+    /// Frees what [`boxed`] made, as freeInstance does (the boundary stands below the FMI
+    /// functions and does not call them).
+    ///
+    /// # Safety
+    /// `c` must come from [`boxed`] and not be freed yet.
+    unsafe fn free(c: *mut c_void) {
+        // SAFETY: forwarded from the caller.
+        if let Some(inst) = unsafe { Instance::from_ptr(c) } {
+            inst.invalidate();
+            // SAFETY: `c` came from Box::into_raw in `boxed`.
+            drop(unsafe { Box::from_raw(c as *mut Instance) });
+        }
+    }
+
     #[test]
     fn a_panic_becomes_fatal_and_only_free_remains() {
         let c = boxed();
@@ -110,7 +124,7 @@ mod tests {
             assert_eq!(call(c, "t", |_| panic!("boom")), Status::Fatal);
             assert_eq!(Instance::from_ptr(c).unwrap().v.mode, Mode::Failed);
             assert_eq!(call(c, "t", |_| Ok(())), Status::Error);
-            crate::fmi2::free_instance(c);
+            free(c);
         }
     }
 
@@ -122,7 +136,7 @@ mod tests {
             assert_eq!(call(c, "t", |_| error("no")), Status::Error);
             assert_eq!(call(c, "t", |_| Ok(())), Status::Ok);
             assert_eq!(call(std::ptr::null_mut(), "t", |_| Ok(())), Status::Error);
-            crate::fmi2::free_instance(c);
+            free(c);
         }
         assert_eq!(guard(7, || panic!("x")), 7);
         assert_eq!(panic_message(&"m"), "m");
